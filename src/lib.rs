@@ -8,4 +8,5 @@
 pub mod actuator;
 pub mod arm;
 pub mod fmi2;
+pub mod fmus;
 pub mod solvers;

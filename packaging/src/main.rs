@@ -1,1 +1,106 @@
-fn main() {}
+//! `cargo run --release -p packaging`: builds the FMU shared libraries and writes `dist/<Model>.fmu`.
+//!
+//! Each `.fmu` holds `modelDescription.xml` and `documentation/index.html` as generated from the
+//! model's declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, plus any
+//! built elsewhere and given with `--binary`. A binary that does not carry the model's GUID is stale
+//! (built from another interface) and refused. The same sources give a byte-identical `.fmu`.
+
+mod archive;
+
+use clap::Parser;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+#[derive(Parser)]
+#[command(about = "Builds the FMU binaries and zips them into .fmu files")]
+struct Args {
+    /// Output folder.
+    #[arg(long, default_value = "dist")]
+    out: PathBuf,
+    /// Package binaries that are already built instead of running `cargo build --release`.
+    #[arg(long)]
+    no_build: bool,
+    /// A binary built elsewhere: `MODEL:PLATFORM=PATH`, e.g.
+    /// `PneumaticActuator:win64=build/PneumaticActuator.dll`. May be repeated.
+    #[arg(long = "binary", value_name = "MODEL:PLATFORM=PATH")]
+    extra: Vec<String>,
+}
+
+fn main() -> ExitCode {
+    match run(Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("packaging: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: Args) -> Result<(), String> {
+    let root = workspace_root();
+    let fmus = flexarm::fmus::all();
+    if !args.no_build {
+        build(&root, fmus.iter().map(|f| f.package))?;
+    }
+    let extra = args
+        .extra
+        .iter()
+        .map(|e| parse_extra(e))
+        .collect::<Result<Vec<_>, _>>()?;
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    for fmu in &fmus {
+        let name = fmu.info.name;
+        let mut binaries = vec![(
+            "linux64".to_string(),
+            target_dir(&root)
+                .join("release")
+                .join(format!("lib{}.so", fmu.package)),
+        )];
+        binaries.extend(
+            extra
+                .iter()
+                .filter(|(m, _, _)| m == name)
+                .map(|(_, p, path)| (p.clone(), path.clone())),
+        );
+        let path = args.out.join(format!("{name}.fmu"));
+        archive::write_fmu(&path, fmu.info, &binaries)?;
+        println!("packaging: wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("packaging/ sits in the workspace")
+        .to_path_buf()
+}
+
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"))
+}
+
+fn build<'a>(root: &Path, packages: impl Iterator<Item = &'a str>) -> Result<(), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(root)
+        .args(["build", "--release", "--locked"]);
+    for p in packages {
+        cmd.args(["-p", p]);
+    }
+    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    status
+        .success()
+        .then_some(())
+        .ok_or_else(|| format!("cargo build failed ({status})"))
+}
+
+/// `MODEL:PLATFORM=PATH`.
+fn parse_extra(spec: &str) -> Result<(String, String, PathBuf), String> {
+    let bad = || format!("--binary {spec:?}: expected MODEL:PLATFORM=PATH");
+    let (target, path) = spec.split_once('=').ok_or_else(bad)?;
+    let (model, platform) = target.split_once(':').ok_or_else(bad)?;
+    Ok((model.to_string(), platform.to_string(), PathBuf::from(path)))
+}

@@ -1,1 +1,2 @@
-//! placeholder
+//! placeholder until the physics lands
+pub mod fmu;

@@ -1,1 +1,53 @@
-//! placeholder
+//! One FMI 2.0 co-simulation layer for every model of the project.
+//!
+//! A model is a plain Rust type implementing [`Model`]: it declares its variables (generated from
+//! `modelDescription/<Model>.toml`), builds itself from parameters, recomputes outputs and steps.
+//! This layer owns everything else: the C ABI ([`export_fmi2!`]), the call-sequence state machine
+//! ([`state`]), pointer and value checks, logging through the importer's callback, the FMU state
+//! (save, restore, serialize). It follows the idea of the Modelica Association's Reference FMUs
+//! (one `fmi2Functions.c` over many `model.c`), with Rust types instead of masks.
+
+mod export;
+pub mod ffi;
+mod fmu_state;
+mod instance;
+mod logger;
+pub mod state;
+mod uri;
+mod values;
+mod variables;
+
+pub use instance::Instance;
+pub use logger::Logger;
+pub use values::Values;
+pub use variables::{Causality, ModelInfo, VarType, Variability, Variable};
+
+use serde::{de::DeserializeOwned, Serialize};
+
+/// What a model supplies; the FMI layer does the rest.
+///
+/// All values live in [`Values`], indexed by value reference, initialised from the start values of
+/// the declaration. A model reads its parameters and inputs there and writes its outputs and
+/// calculated parameters there.
+pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
+    /// The interface, generated from `modelDescription/<Model>.toml`.
+    fn info() -> &'static ModelInfo;
+
+    /// Builds the model from the parameters and inputs in `values` and writes every output and
+    /// calculated parameter. Called in Initialization Mode, again whenever a value changed there.
+    /// An error names the offending parameter.
+    fn initialize(values: &mut Values) -> Result<Self, String>;
+
+    /// Recomputes the outputs that depend directly on inputs, after an input changed.
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), String>;
+
+    /// Advances from `t` to `t + h` with the inputs in `values` (values at `t`) and writes the outputs.
+    /// On error the model must leave `self` and the outputs as they were.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), String>;
+
+    /// ∂unknown/∂known at the current point, for `fmi2GetDirectionalDerivative`; `None` when the
+    /// model does not provide that derivative.
+    fn partial_derivative(&self, _values: &Values, _unknown: u32, _known: u32) -> Option<f64> {
+        None
+    }
+}

@@ -1,0 +1,483 @@
+//! The C side of every FMI 2.0 co-simulation function, generic over the model.
+//!
+//! Each entry point: checks its pointers, checks the call against the state machine, catches
+//! panics, and reports failures through the importer's logger. [`crate::export_fmi2!`] defines the
+//! exported `fmi2…` symbols on top of these.
+
+use super::fmu_state::{self, Snapshot};
+use super::instance::Instance;
+use super::logger::Logger;
+use super::state::{Call, State};
+use super::uri::file_uri_to_path;
+use super::{Model, VarType};
+pub use fmi_sys::fmi2 as sys;
+use std::ffi::{c_char, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
+const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
+
+/// Why a call did not return `fmi2OK`.
+pub struct Failure {
+    status: sys::fmi2Status,
+    message: String,
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure {
+            status: ERROR,
+            message,
+        }
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(message: &str) -> Self {
+        message.to_string().into()
+    }
+}
+
+type Outcome = Result<(), Failure>;
+
+/// The instance behind `c`, if it is one.
+///
+/// # Safety
+/// `c` is NULL or a pointer the importer got from `fmi2Instantiate` of this library.
+unsafe fn instance<'a, M: Model>(c: sys::fmi2Component) -> Option<&'a mut Instance<M>> {
+    let instance = unsafe { (c as *mut Instance<M>).as_mut() }?;
+    instance.is_valid().then_some(instance)
+}
+
+/// Runs `body` for the instance behind `c` when `call` is allowed now, and turns its outcome,
+/// or a panic, into a status and a log message.
+pub fn guarded<M: Model>(
+    c: sys::fmi2Component,
+    call: Call,
+    body: impl FnOnce(&mut Instance<M>) -> Outcome,
+) -> sys::fmi2Status {
+    // SAFETY: the importer passes what fmi2Instantiate returned, or NULL (checked).
+    let Some(instance) = (unsafe { instance::<M>(c) }) else {
+        return ERROR;
+    };
+    if !call.allowed_in(instance.state()) {
+        instance.logger.error(&format!(
+            "fmi2{call:?} is not allowed in state {:?}",
+            instance.state()
+        ));
+        return ERROR;
+    }
+    instance
+        .logger
+        .call(|| format!("fmi2{call:?} at t = {}", instance.time()));
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
+        Ok(Ok(())) => OK,
+        Ok(Err(failure)) => {
+            if failure.status == ERROR {
+                instance
+                    .logger
+                    .error(&format!("fmi2{call:?}: {}", failure.message));
+            }
+            failure.status
+        }
+        Err(panic) => {
+            instance.core.state = State::Error;
+            instance.logger.error(&format!(
+                "fmi2{call:?}: internal error: {}",
+                panic_message(&panic)
+            ));
+            ERROR
+        }
+    }
+}
+
+fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
+    panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "panic".into())
+}
+
+/// A slice from a C array; NULL is accepted only for an empty array.
+///
+/// # Safety
+/// When not NULL, `p` points to `n` valid values.
+unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    match (n, p.is_null()) {
+        (0, _) => Ok(&[]),
+        (_, true) => Err(format!("{what} is NULL")),
+        // SAFETY: the caller guarantees `n` values at `p`.
+        (_, false) => Ok(unsafe { std::slice::from_raw_parts(p, n) }),
+    }
+}
+
+/// # Safety
+/// As [`slice`], writable.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    match (n, p.is_null()) {
+        (0, _) => Ok(&mut []),
+        (_, true) => Err(format!("{what} is NULL")),
+        // SAFETY: the caller guarantees `n` writable values at `p`.
+        (_, false) => Ok(unsafe { std::slice::from_raw_parts_mut(p, n) }),
+    }
+}
+
+fn str_arg<'a>(p: sys::fmi2String, what: &str) -> Result<&'a str, String> {
+    if p.is_null() {
+        return Err(format!("{what} is NULL"));
+    }
+    // SAFETY: FMI strings are NUL-terminated.
+    unsafe { CStr::from_ptr(p) }
+        .to_str()
+        .map_err(|_| format!("{what} is not UTF-8"))
+}
+
+pub fn types_platform() -> *const c_char {
+    sys::fmi2TypesPlatform.as_ptr().cast()
+}
+
+pub fn version() -> *const c_char {
+    sys::fmi2Version.as_ptr().cast()
+}
+
+/// `fmi2Instantiate`: NULL on any error, reported through the logger when there is one.
+pub fn instantiate<M: Model>(
+    instance_name: sys::fmi2String,
+    fmu_type: sys::fmi2Type,
+    guid: sys::fmi2String,
+    resource_location: sys::fmi2String,
+    functions: *const sys::fmi2CallbackFunctions,
+    logging_on: sys::fmi2Boolean,
+) -> sys::fmi2Component {
+    // SAFETY: the importer passes NULL or a valid callback struct.
+    let Some(functions) = (unsafe { functions.as_ref() }) else {
+        return std::ptr::null_mut();
+    };
+    let name = str_arg(instance_name, "instanceName").unwrap_or("?");
+    let mut logger = Logger::new(functions.logger, functions.componentEnvironment, name);
+    let built = catch_unwind(AssertUnwindSafe(|| {
+        check_instantiate::<M>(instance_name, fmu_type, guid)?;
+        logger.set_debug_logging(logging_on != 0, &[])?;
+        let resources =
+            match str_arg(resource_location, "fmuResourceLocation").and_then(file_uri_to_path) {
+                Ok(path) => Some(path),
+                Err(e) => {
+                    logger.warning(&format!(
+                        "fmi2Instantiate: {e}; continuing without resources"
+                    ));
+                    None
+                }
+            };
+        Ok::<_, String>(Box::new(Instance::<M>::new(logger, resources)))
+    }));
+    match built {
+        Ok(Ok(instance)) => Box::into_raw(instance).cast(),
+        Ok(Err(message)) => {
+            Logger::new(functions.logger, functions.componentEnvironment, name)
+                .error(&format!("fmi2Instantiate: {message}"));
+            std::ptr::null_mut()
+        }
+        Err(_) => std::ptr::null_mut(),
+    }
+}
+
+fn check_instantiate<M: Model>(
+    instance_name: sys::fmi2String,
+    fmu_type: sys::fmi2Type,
+    guid: sys::fmi2String,
+) -> Result<(), String> {
+    str_arg(instance_name, "instanceName")?;
+    if fmu_type != sys::fmi2Type_fmi2CoSimulation {
+        return Err(format!(
+            "{} supports co-simulation only, not fmuType {fmu_type}",
+            M::info().name
+        ));
+    }
+    let guid = str_arg(guid, "fmuGUID")?;
+    if guid != M::info().guid {
+        return Err(format!("fmuGUID {guid} does not match this binary's {} (is modelDescription.xml of another version?)", M::info().guid));
+    }
+    Ok(())
+}
+
+pub fn free_instance<M: Model>(c: sys::fmi2Component) {
+    let freed = guarded::<M>(c, Call::FreeInstance, |instance| {
+        instance.invalidate();
+        Ok(())
+    });
+    if freed == OK {
+        // SAFETY: `c` came from Box::into_raw in `instantiate` and is valid (checked above).
+        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+    }
+}
+
+pub fn set_debug_logging<M: Model>(
+    c: sys::fmi2Component,
+    on: sys::fmi2Boolean,
+    n: usize,
+    categories: *const sys::fmi2String,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::SetDebugLogging, |instance| {
+        // SAFETY: the importer passes `n` category strings.
+        let names = unsafe { slice(categories, n, "categories") }?;
+        let names = names
+            .iter()
+            .map(|&p| str_arg(p, "category"))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(instance.logger.set_debug_logging(on != 0, &names)?)
+    })
+}
+
+pub fn setup_experiment<M: Model>(c: sys::fmi2Component, start_time: f64) -> sys::fmi2Status {
+    guarded::<M>(c, Call::SetupExperiment, |instance| {
+        Ok(instance.setup_experiment(start_time)?)
+    })
+}
+
+pub fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    guarded::<M>(c, Call::EnterInitializationMode, |instance| {
+        Ok(instance.enter_initialization_mode()?)
+    })
+}
+
+pub fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    guarded::<M>(c, Call::ExitInitializationMode, |instance| {
+        Ok(instance.exit_initialization_mode()?)
+    })
+}
+
+pub fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    guarded::<M>(c, Call::Terminate, |instance| {
+        instance.terminate();
+        Ok(())
+    })
+}
+
+pub fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    guarded::<M>(c, Call::Reset, |instance| {
+        instance.reset();
+        Ok(())
+    })
+}
+
+/// `fmi2GetReal`, `fmi2GetInteger`, `fmi2GetBoolean`, converting from the stored `f64`.
+pub fn get<M: Model, T>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    value: *mut T,
+    ty: VarType,
+    convert: fn(f64) -> T,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::Get, |instance| {
+        // SAFETY: the importer passes `n` references and room for `n` values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        let out = unsafe { slice_mut(value, n, "value") }?;
+        Ok(instance.get(vrs, ty, &mut |i, v| out[i] = convert(v))?)
+    })
+}
+
+/// `fmi2SetReal`, `fmi2SetInteger`, `fmi2SetBoolean`, converting to the stored `f64`.
+pub fn set<M: Model, T: Copy>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    value: *const T,
+    ty: VarType,
+    convert: fn(T) -> f64,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::Set, |instance| {
+        // SAFETY: the importer passes `n` references and `n` values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        let values: Vec<f64> = unsafe { slice(value, n, "value") }?
+            .iter()
+            .map(|&v| convert(v))
+            .collect();
+        Ok(instance.set(vrs, &values, ty)?)
+    })
+}
+
+/// No model has String variables: any reference is unknown.
+pub fn strings<M: Model>(
+    c: sys::fmi2Component,
+    call: Call,
+    vr: *const u32,
+    n: usize,
+) -> sys::fmi2Status {
+    guarded::<M>(c, call, |_| {
+        // SAFETY: the importer passes `n` references.
+        match unsafe { slice(vr, n, "vr") }?.first() {
+            Some(vr) => Err(format!("unknown String value reference {vr}").into()),
+            None => Ok(()),
+        }
+    })
+}
+
+pub fn do_step<M: Model>(c: sys::fmi2Component, t: f64, h: f64) -> sys::fmi2Status {
+    guarded::<M>(c, Call::DoStep, |instance| Ok(instance.do_step(t, h)?))
+}
+
+pub fn get_directional_derivative<M: Model>(
+    c: sys::fmi2Component,
+    unknown: *const u32,
+    n_unknown: usize,
+    known: *const u32,
+    n_known: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::GetDirectionalDerivative, |instance| {
+        // SAFETY: the importer passes arrays of the stated lengths.
+        let unknowns = unsafe { slice(unknown, n_unknown, "vUnknown_ref") }?;
+        let knowns = unsafe { slice(known, n_known, "vKnown_ref") }?;
+        let dv_known = unsafe { slice(dv_known, n_known, "dvKnown") }?;
+        let dv_unknown = unsafe { slice_mut(dv_unknown, n_unknown, "dvUnknown") }?;
+        Ok(instance.directional_derivative(unknowns, knowns, dv_known, dv_unknown)?)
+    })
+}
+
+/// What the capability flags say is not there: `canInterpolateInputs`, `maxOutputDerivativeOrder`
+/// and `canRunAsynchronuously` are false or 0.
+pub fn unsupported<M: Model>(c: sys::fmi2Component, call: Call, what: &str) -> sys::fmi2Status {
+    guarded::<M>(c, call, |_| {
+        Err(format!("{what} is not supported (see the capability flags)").into())
+    })
+}
+
+/// `fmi2GetFMUstate`: a new state, or the importer's existing one overwritten.
+pub fn get_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    state: *mut sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        // SAFETY: the importer passes a place for the state pointer (checked for NULL).
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate is NULL")?;
+        let snapshot = instance.snapshot();
+        *slot = instance.snapshots.put((*slot).cast(), snapshot).cast();
+        Ok(())
+    })
+}
+
+pub fn set_fmu_state<M: Model>(c: sys::fmi2Component, state: sys::fmi2FMUstate) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        let snapshot = instance.snapshots.get(state.cast())?.clone();
+        instance.restore(&snapshot);
+        Ok(())
+    })
+}
+
+pub fn free_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    state: *mut sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        // SAFETY: the importer passes a place holding the state pointer (checked for NULL).
+        let Some(slot) = (unsafe { state.as_mut() }) else {
+            return Err("FMUstate is NULL".into());
+        };
+        if slot.is_null() {
+            return Ok(()); // freeing NULL does nothing, as free() does
+        }
+        instance.snapshots.free((*slot).cast())?;
+        *slot = std::ptr::null_mut();
+        Ok(())
+    })
+}
+
+fn serialized<M: Model>(
+    instance: &Instance<M>,
+    state: sys::fmi2FMUstate,
+) -> Result<Vec<u8>, String> {
+    fmu_state::serialize::<M>(instance.snapshots.get(state.cast())?)
+}
+
+pub fn serialized_fmu_state_size<M: Model>(
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+    size: *mut usize,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        // SAFETY: the importer passes a place for the size (checked for NULL).
+        let size = unsafe { size.as_mut() }.ok_or("size is NULL")?;
+        *size = serialized(instance, state)?.len();
+        Ok(())
+    })
+}
+
+pub fn serialize_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+    bytes: *mut c_char,
+    size: usize,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        let data = serialized(instance, state)?;
+        if data.len() > size {
+            return Err(format!(
+                "the buffer holds {size} bytes, the state needs {}",
+                data.len()
+            )
+            .into());
+        }
+        // SAFETY: the importer passes `size` writable bytes.
+        let out = unsafe { slice_mut(bytes.cast::<u8>(), data.len(), "serializedState") }?;
+        out.copy_from_slice(&data);
+        Ok(())
+    })
+}
+
+pub fn deserialize_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        // SAFETY: the importer passes `size` bytes and a place for the state pointer.
+        let data = unsafe { slice(bytes.cast::<u8>(), size, "serializedState") }?;
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate is NULL")?;
+        let snapshot: Snapshot<M> = fmu_state::deserialize(data)?;
+        *slot = instance.snapshots.put((*slot).cast(), snapshot).cast();
+        Ok(())
+    })
+}
+
+/// `fmi2GetStatus` and friends: only `fmi2LastSuccessfulTime` and `fmi2Terminated` apply to a
+/// synchronous FMU; the other kinds are answered with `fmi2Discard`, as the standard says.
+pub fn get_status<M: Model, T>(
+    c: sys::fmi2Component,
+    kind: sys::fmi2StatusKind,
+    value: *mut T,
+    answer: fn(&Instance<M>, sys::fmi2StatusKind) -> Option<T>,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::GetStatus, |instance| {
+        // SAFETY: the importer passes a place for the value (checked for NULL).
+        let out = unsafe { value.as_mut() }.ok_or("value is NULL")?;
+        match answer(instance, kind) {
+            Some(v) => {
+                *out = v;
+                Ok(())
+            }
+            None => Err(Failure {
+                status: sys::fmi2Status_fmi2Discard,
+                message: format!("status kind {kind} does not apply"),
+            }),
+        }
+    })
+}
+
+pub fn real_status<M: Model>(instance: &Instance<M>, kind: sys::fmi2StatusKind) -> Option<f64> {
+    (kind == sys::fmi2StatusKind_fmi2LastSuccessfulTime).then(|| instance.time())
+}
+
+pub fn boolean_status<M: Model>(
+    _: &Instance<M>,
+    kind: sys::fmi2StatusKind,
+) -> Option<sys::fmi2Boolean> {
+    (kind == sys::fmi2StatusKind_fmi2Terminated).then_some(sys::fmi2False as sys::fmi2Boolean)
+}
+
+pub fn no_status<M: Model, T>(_: &Instance<M>, _: sys::fmi2StatusKind) -> Option<T> {
+    None
+}

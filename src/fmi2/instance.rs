@@ -1,0 +1,331 @@
+//! One FMU instance in safe Rust: values, model, state machine, time, FMU states.
+//! The C entry points in [`super::ffi`] check pointers and call sequence, then call these methods.
+
+use super::fmu_state::{Snapshot, SnapshotRegistry};
+use super::logger::Logger;
+use super::state::State;
+use super::values::Values;
+use super::variables::{Causality, SetPhase, VarType, Variable};
+use super::Model;
+use std::path::PathBuf;
+
+/// Tells a corrupted or foreign `fmi2Component` from one of ours.
+const MAGIC: u64 = 0x666c_6578_6172_6d32; // "flexarm2"
+
+/// How much of the model is out of date after `fmi2Set…`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub(crate) enum Stale {
+    Nothing,
+    /// An input changed while running: outputs with direct feedthrough are recomputed.
+    Inputs,
+    /// Something changed in Initialization Mode: the model is built again.
+    Everything,
+}
+
+/// What an FMU state holds besides the model itself.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub(crate) struct Core {
+    pub state: State,
+    pub time: f64,
+    pub values: Values,
+    pub stale: Stale,
+}
+
+pub struct Instance<M: Model> {
+    magic: u64,
+    pub(crate) logger: Logger,
+    pub(crate) core: Core,
+    model: Option<M>,
+    /// The outputs before the current step, to restore them if it fails.
+    saved: Values,
+    outputs: Vec<u32>,
+    pub(crate) snapshots: SnapshotRegistry<M>,
+    /// Where the FMU's `resources/` folder is, when the importer told us.
+    pub resources: Option<PathBuf>,
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Self {
+        let info = M::info();
+        let values = Values::from_starts(info);
+        let outputs = info
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| v.vr)
+            .collect();
+        Instance {
+            magic: MAGIC,
+            logger,
+            core: Core {
+                state: State::Instantiated,
+                time: 0.0,
+                values: values.clone(),
+                stale: Stale::Everything,
+            },
+            model: None,
+            saved: values,
+            outputs,
+            snapshots: SnapshotRegistry::default(),
+            resources,
+        }
+    }
+
+    pub fn is_valid(&self) -> bool {
+        self.magic == MAGIC
+    }
+
+    /// Marks the memory as no longer an instance, just before it is freed.
+    pub fn invalidate(&mut self) {
+        self.magic = 0;
+    }
+
+    pub fn state(&self) -> State {
+        self.core.state
+    }
+
+    pub fn time(&self) -> f64 {
+        self.core.time
+    }
+
+    pub fn model(&self) -> Option<&M> {
+        self.model.as_ref()
+    }
+
+    pub fn setup_experiment(&mut self, start_time: f64) -> Result<(), String> {
+        if !start_time.is_finite() {
+            return Err(format!("startTime = {start_time} is not finite"));
+        }
+        self.core.time = start_time;
+        Ok(())
+    }
+
+    /// Enters Initialization Mode and builds the model from the values set so far, so that a bad
+    /// parameter is reported at once.
+    pub fn enter_initialization_mode(&mut self) -> Result<(), String> {
+        self.core.state = State::InitializationMode;
+        self.core.stale = Stale::Everything;
+        self.refresh()
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<(), String> {
+        self.refresh()
+            .inspect_err(|_| self.core.state = State::Error)?;
+        self.core.state = State::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) {
+        self.core.state = State::Terminated;
+    }
+
+    /// Back to the state after `fmi2Instantiate`, start values restored; FMU states stay valid.
+    pub fn reset(&mut self) {
+        self.core = Core {
+            state: State::Instantiated,
+            time: 0.0,
+            values: Values::from_starts(M::info()),
+            stale: Stale::Everything,
+        };
+        self.model = None;
+    }
+
+    /// Brings the model up to date with the values set since it last ran.
+    fn refresh(&mut self) -> Result<(), String> {
+        match (self.core.stale, self.core.state) {
+            (Stale::Nothing, _) | (_, State::Instantiated) => return Ok(()),
+            (_, State::InitializationMode) => {
+                self.model = Some(M::initialize(&mut self.core.values)?)
+            }
+            (_, _) => {
+                let model = self
+                    .model
+                    .as_mut()
+                    .ok_or("the model was never initialized")?;
+                model.update_outputs(&mut self.core.values)?;
+            }
+        }
+        self.core.stale = Stale::Nothing;
+        Ok(())
+    }
+
+    fn variable(&self, vr: u32, ty: VarType) -> Result<&'static Variable, String> {
+        let v = M::info()
+            .variable(vr)
+            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+        let same = v.ty == ty || (ty == VarType::Integer && v.ty == VarType::Enumeration);
+        if !same {
+            return Err(format!(
+                "{} (value reference {vr}) is {:?}, not {ty:?}",
+                v.name, v.ty
+            ));
+        }
+        Ok(v)
+    }
+
+    /// `fmi2Get…`: the values of `vrs`, the model brought up to date first.
+    pub fn get(
+        &mut self,
+        vrs: &[u32],
+        ty: VarType,
+        out: &mut dyn FnMut(usize, f64),
+    ) -> Result<(), String> {
+        for &vr in vrs {
+            self.variable(vr, ty)?;
+        }
+        self.refresh()?;
+        for (i, &vr) in vrs.iter().enumerate() {
+            out(i, self.core.values.get(vr));
+        }
+        Ok(())
+    }
+
+    /// `fmi2Set…`: all values are checked before any is stored, so a rejected call changes nothing.
+    pub fn set(&mut self, vrs: &[u32], values: &[f64], ty: VarType) -> Result<(), String> {
+        let phase = match self.core.state {
+            State::Instantiated | State::InitializationMode => SetPhase::BeforeStart,
+            _ => SetPhase::Running,
+        };
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.variable(vr, ty)?;
+            if !v.settable(phase) {
+                return Err(format!(
+                    "{} ({:?}, {:?}) cannot be set now",
+                    v.name, v.causality, v.variability
+                ));
+            }
+            v.check(value)?;
+            check_kind(v, value)?;
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            self.core.values.set(vr, value);
+        }
+        if !vrs.is_empty() {
+            self.core.stale = match self.core.state {
+                State::Instantiated | State::InitializationMode => Stale::Everything,
+                _ => self.core.stale.max_with_inputs(),
+            };
+        }
+        Ok(())
+    }
+
+    /// `fmi2DoStep`; a failed step leaves the outputs as they were and the instance in `Error`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!(
+                "communicationStepSize = {h} must be positive and finite"
+            ));
+        }
+        let now = self.core.time;
+        if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(1.0) {
+            return Err(format!(
+                "currentCommunicationPoint = {t} but the instance is at t = {now}"
+            ));
+        }
+        let model = self
+            .model
+            .as_mut()
+            .ok_or("the model was never initialized")?;
+        self.saved.copy_from(&self.core.values, &self.outputs);
+        let result = model
+            .do_step(&mut self.core.values, t, h)
+            .and_then(|()| self.check_outputs());
+        if let Err(e) = result {
+            self.core.values.copy_from(&self.saved, &self.outputs);
+            self.core.state = State::Error;
+            return Err(format!("step from t = {t} failed: {e}"));
+        }
+        self.core.stale = Stale::Nothing;
+        self.core.time = t + h;
+        Ok(())
+    }
+
+    fn check_outputs(&self) -> Result<(), String> {
+        match self
+            .outputs
+            .iter()
+            .find(|&&vr| !self.core.values.get(vr).is_finite())
+        {
+            Some(&vr) => Err(format!(
+                "the model computed {} = {}",
+                M::info().variables[vr as usize].name,
+                self.core.values.get(vr)
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// `fmi2GetDirectionalDerivative`: dv_unknown = J · dv_known.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), String> {
+        let info = M::info();
+        if !info.provides_directional_derivative {
+            return Err("this model does not provide directional derivatives".into());
+        }
+        for &vr in unknowns.iter().chain(knowns) {
+            self.variable(vr, VarType::Real)?;
+        }
+        self.refresh()?;
+        let model = self
+            .model
+            .as_ref()
+            .ok_or("the model was never initialized")?;
+        for (i, &u) in unknowns.iter().enumerate() {
+            let mut sum = 0.0;
+            for (&k, &dk) in knowns.iter().zip(dv_known) {
+                let partial = model
+                    .partial_derivative(&self.core.values, u, k)
+                    .ok_or_else(|| {
+                        format!(
+                            "no derivative of {} with respect to {}",
+                            info.variables[u as usize].name, info.variables[k as usize].name
+                        )
+                    })?;
+                sum += partial * dk;
+            }
+            dv_unknown[i] = sum;
+        }
+        Ok(())
+    }
+
+    pub fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            core: self.core.clone(),
+            model: self.model.clone(),
+        }
+    }
+
+    pub fn restore(&mut self, snapshot: &Snapshot<M>) {
+        self.core = snapshot.core.clone();
+        self.model = snapshot.model.clone();
+    }
+}
+
+impl Stale {
+    fn max_with_inputs(self) -> Stale {
+        if self == Stale::Everything {
+            Stale::Everything
+        } else {
+            Stale::Inputs
+        }
+    }
+}
+
+/// Integer, Boolean and Enumeration values must be what their type allows.
+fn check_kind(v: &Variable, value: f64) -> Result<(), String> {
+    let ok = match v.ty {
+        VarType::Real => true,
+        VarType::Integer | VarType::Enumeration => value.fract() == 0.0,
+        VarType::Boolean => value == 0.0 || value == 1.0,
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(format!("{} = {value} is not a valid {:?}", v.name, v.ty))
+    }
+}

@@ -1,0 +1,94 @@
+//! Messages to the importer's logger callback, with its `componentEnvironment`.
+
+use fmi_sys::fmi2 as sys;
+use std::ffi::CString;
+
+/// Log categories, as declared in every modelDescription.xml (see `modelDescription/generator.rs`).
+pub const CATEGORIES: [&str; 3] = ["logStatusError", "logStatusWarning", "logCalls"];
+const CALLS: usize = 2;
+
+/// The importer's logger and what it asked to see.
+pub struct Logger {
+    callback: sys::fmi2CallbackLogger,
+    environment: sys::fmi2ComponentEnvironment,
+    instance_name: CString,
+    /// `logCalls` is reported only when debug logging is on for it.
+    calls_enabled: bool,
+}
+
+// The callback and environment belong to the importer, which calls this instance from one thread
+// at a time (FMI 2.0 section 2.1.5); the logger holds nothing shared with other instances.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    pub fn new(
+        callback: sys::fmi2CallbackLogger,
+        environment: sys::fmi2ComponentEnvironment,
+        instance_name: &str,
+    ) -> Self {
+        Logger {
+            callback,
+            environment,
+            instance_name: c_string(instance_name),
+            calls_enabled: false,
+        }
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("?")
+    }
+
+    /// `fmi2SetDebugLogging`: no categories means all of them.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+        if let Some(bad) = categories.iter().find(|c| !CATEGORIES.contains(c)) {
+            return Err(format!(
+                "unknown log category {bad:?}; known: {}",
+                CATEGORIES.join(", ")
+            ));
+        }
+        if categories.is_empty() || categories.contains(&CATEGORIES[CALLS]) {
+            self.calls_enabled = on;
+        }
+        Ok(())
+    }
+
+    pub fn error(&self, message: &str) {
+        self.send(sys::fmi2Status_fmi2Error, CATEGORIES[0], message);
+    }
+
+    pub fn warning(&self, message: &str) {
+        self.send(sys::fmi2Status_fmi2Warning, CATEGORIES[1], message);
+    }
+
+    /// A trace of a call, when the importer switched `logCalls` on.
+    pub fn call(&self, message: impl FnOnce() -> String) {
+        if self.calls_enabled {
+            self.send(sys::fmi2Status_fmi2OK, CATEGORIES[CALLS], &message());
+        }
+    }
+
+    /// The message is formatted here; `%` is escaped because the callback treats it as a format.
+    fn send(&self, status: sys::fmi2Status, category: &str, message: &str) {
+        let Some(callback) = self.callback else {
+            return;
+        };
+        let category = c_string(category);
+        let message = c_string(&message.replace('%', "%%"));
+        // SAFETY: the importer gave us this callback for this purpose; all strings are valid and
+        // NUL-terminated for the duration of the call.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.as_ptr(),
+                message.as_ptr(),
+            )
+        };
+    }
+}
+
+/// A C string, with any interior NUL replaced so that nothing is lost silently.
+pub fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "\u{FFFD}")).unwrap_or_default()
+}

@@ -1,0 +1,83 @@
+//! The FMI 2.0 co-simulation state machine: which function each state allows
+//! (FMI 2.0.4 standard, section 4.2.4, the table of allowed calling sequences).
+
+use serde::{Deserialize, Serialize};
+
+/// The states of a co-simulation instance (`startAndEnd` is "no instance").
+/// `stepInProgress` and `stepCanceled` never occur: `fmi2DoStep` is synchronous.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+}
+
+/// Every FMI function that takes an instance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    Get,
+    Set,
+    FmuState,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+}
+
+impl Call {
+    /// Whether the standard allows this call in `state`.
+    pub fn allowed_in(self, state: State) -> bool {
+        use State::*;
+        match self {
+            Call::SetDebugLogging | Call::FreeInstance | Call::Reset | Call::FmuState => true,
+            Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
+            Call::ExitInitializationMode => state == InitializationMode,
+            Call::Terminate => matches!(state, StepComplete | StepFailed),
+            Call::Get | Call::GetDirectionalDerivative => state != Instantiated,
+            Call::Set | Call::SetRealInputDerivatives => {
+                matches!(state, Instantiated | InitializationMode | StepComplete)
+            }
+            Call::GetRealOutputDerivatives => {
+                matches!(state, StepComplete | StepFailed | Terminated | Error)
+            }
+            Call::DoStep => state == StepComplete,
+            Call::CancelStep => false,
+            Call::GetStatus => matches!(state, StepComplete | StepFailed | Terminated),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_normal_sequence_is_allowed_and_shortcuts_are_not() {
+        assert!(Call::SetupExperiment.allowed_in(State::Instantiated));
+        assert!(Call::Set.allowed_in(State::Instantiated));
+        assert!(!Call::Get.allowed_in(State::Instantiated));
+        assert!(!Call::DoStep.allowed_in(State::Instantiated));
+        assert!(!Call::DoStep.allowed_in(State::InitializationMode));
+        assert!(Call::Get.allowed_in(State::InitializationMode));
+        assert!(Call::DoStep.allowed_in(State::StepComplete));
+        assert!(!Call::EnterInitializationMode.allowed_in(State::StepComplete));
+        assert!(!Call::Set.allowed_in(State::Terminated));
+        assert!(!Call::Set.allowed_in(State::Error));
+        assert!(Call::Get.allowed_in(State::Error));
+        assert!(Call::Reset.allowed_in(State::Error));
+        assert!(!Call::Terminate.allowed_in(State::Terminated));
+        assert!(!Call::CancelStep.allowed_in(State::StepComplete));
+    }
+}
