@@ -1,0 +1,217 @@
+//! Geometry and link data of the driving mechanism (paper II-E; the paper gives no numbers).
+//!
+//! Coordinates in the inertial frame (X right, Y up, origin at the base pivot O), in metres.
+//! The default is a design of this project for a 1.5 m PVC arm and the paper's 102 mm stroke:
+//!
+//! | point | where | default |
+//! |---|---|---|
+//! | O | base (link 6) pivot | (0, 0) |
+//! | A | barrel (link 2) pivot on the ground | (−0.281, −0.320) |
+//! | O4 | crank (link 4) pivot on the ground | (0.020, −0.200) |
+//! | D | coupler pin on the base, at 0.100 from O, at θ6 + 180° | (−0.100, 0) at θ6 = 0 |
+//! | C | coupler pin on the crank, at 0.120 from O4, at θ4 | (−0.100, −0.200) at mid-stroke |
+//! | B | rod-end pin on the crank, at 0.120 from O4, at θ4 + 90° | (0.020, −0.320) at mid-stroke |
+//!
+//! Coupler C–D 0.200 m, pin-to-pin length A–B 0.250 m fully retracted (0.301 m at mid-stroke,
+//! where the rod is horizontal and perpendicular to the crank arm O4–B and the coupler is
+//! vertical, perpendicular to both rockers). The four-bar (0.201 m ground, rockers 0.120 and
+//! 0.100 m) is close to, but not, a parallelogram. Full stroke: θ6 from −30.8° to +30.6°.
+//!
+//! Links (steel cylinder, aluminium crank and coupler), centres of mass and moments of inertia
+//! about them:
+//!
+//! | link | mass | centre of mass | inertia |
+//! |---|---|---|---|
+//! | 2 barrel | 1.0 kg | 0.085 m from A towards B | 2.8e-3 kg·m² (0.17 m tube, 75 mm across) |
+//! | 3 piston and rod | 0.35 kg | 0.14 m from B towards A | 1.9e-3 kg·m² (0.22 m rod 16 mm, piston 0.1 kg) |
+//! | 4 crank | 0.2 kg | 0.0424 m from O4 at θ4 + 45° | 6.0e-4 kg·m² (two 0.12 m arms at 90°) |
+//! | 5 coupler | 0.2 kg | 0.100 m from C towards D | 6.7e-4 kg·m² (0.2 m bar) |
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+/// The FMU name, unit and meaning of one mechanism parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ParameterInfo {
+    /// Full structured name, `mechanism.<name>`.
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub description: &'static str,
+}
+
+/// What values a parameter may take; `validate` checks them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// Any finite number (coordinates, angles, offsets along a link).
+    Finite,
+    /// A distance between two pins: finite and positive.
+    Length,
+    /// Masses, inertias, margins: finite and not negative.
+    NonNegative,
+    /// +1 or −1.
+    Sign,
+}
+
+impl Kind {
+    fn check(self, name: &str, value: f64) -> Result<(), String> {
+        let ok = value.is_finite()
+            && match self {
+                Kind::Finite => true,
+                Kind::Length => value > 0.0,
+                Kind::NonNegative => value >= 0.0,
+                Kind::Sign => value == 1.0 || value == -1.0,
+            };
+        let rule = match self {
+            Kind::Finite => "finite",
+            Kind::Length => "finite and positive",
+            Kind::NonNegative => "finite and not negative",
+            Kind::Sign => "+1 or -1",
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(format!("{name} must be {rule}, got {value}"))
+        }
+    }
+}
+
+/// Declares the parameter struct, its defaults, its FMU names and access by name in one place.
+macro_rules! mechanism_params {
+    ($( #[doc = $doc:literal] $field:ident : $name:literal, $unit:literal, $kind:ident = $default:expr; )*) => {
+        /// Geometry and link data of the driving mechanism; `Default` is the documented design.
+        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+        pub struct MechanismParams {
+            $( #[doc = $doc] pub $field: f64, )*
+        }
+
+        impl Default for MechanismParams {
+            fn default() -> Self {
+                Self { $( $field: $default, )* }
+            }
+        }
+
+        impl MechanismParams {
+            /// Every parameter with its FMU name (`mechanism.` prefix included) and unit.
+            pub const PARAMETERS: &'static [ParameterInfo] = &[
+                $( ParameterInfo {
+                    name: concat!("mechanism.", $name),
+                    unit: $unit,
+                    description: $doc,
+                }, )*
+            ];
+
+            /// The value of the parameter with this full FMU name.
+            pub fn get(&self, name: &str) -> Option<f64> {
+                match name {
+                    $( concat!("mechanism.", $name) => Some(self.$field), )*
+                    _ => None,
+                }
+            }
+
+            /// Sets the parameter with this full FMU name (checked later by `validate`).
+            pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
+                match name {
+                    $( concat!("mechanism.", $name) => self.$field = value, )*
+                    _ => return Err(format!("unknown mechanism parameter {name}")),
+                }
+                Ok(())
+            }
+
+            /// Checks each value on its own; whether the linkage assembles is `Mechanism::new`'s job.
+            pub fn validate(&self) -> Result<(), String> {
+                $( Kind::$kind.check(concat!("mechanism.", $name), self.$field)?; )*
+                Ok(())
+            }
+        }
+    };
+}
+
+mechanism_params! {
+    /// X of the barrel's ground pin A.
+    barrel_pivot_x: "barrelPivotX", "m", Finite = -0.281;
+    /// Y of the barrel's ground pin A.
+    barrel_pivot_y: "barrelPivotY", "m", Finite = -0.320;
+    /// X of the crank's ground pin O4.
+    crank_pivot_x: "crankPivotX", "m", Finite = 0.020;
+    /// Y of the crank's ground pin O4.
+    crank_pivot_y: "crankPivotY", "m", Finite = -0.200;
+    /// Distance O–D from the base pivot to the coupler pin on the base (link 6).
+    base_pin_radius: "basePinRadius", "m", Length = 0.100;
+    /// Angle of O–D measured from the base's reference line (the one at angle θ6).
+    base_pin_angle: "basePinAngle", "rad", Finite = PI;
+    /// Distance O4–C from the crank pivot to the coupler pin on the crank.
+    crank_radius: "crankRadius", "m", Length = 0.120;
+    /// Distance O4–B from the crank pivot to the rod-end pin.
+    crank_rod_radius: "crankRodRadius", "m", Length = 0.120;
+    /// Angle from O4–C to O4–B on the crank, counter-clockwise.
+    crank_rod_angle: "crankRodAngle", "rad", Finite = FRAC_PI_2;
+    /// Coupler length C–D (link 5).
+    coupler_length: "couplerLength", "m", Length = 0.200;
+    /// Pin-to-pin length A–B with the piston fully retracted (X = 0).
+    retracted_length: "retractedLength", "m", Length = 0.250;
+    /// Assembly mode of the four-bar: sign of (C − O4) × (D − C).
+    assembly_mode: "assemblyMode", "1", Sign = -1.0;
+    /// How far beyond each end of the stroke the linkage must still work (end-stop penetration).
+    stroke_margin: "strokeMargin", "m", NonNegative = 0.010;
+    /// Mass of the barrel (link 2).
+    barrel_mass: "barrelMass", "kg", NonNegative = 1.0;
+    /// Moment of inertia of the barrel about its centre of mass.
+    barrel_inertia: "barrelInertia", "kg.m2", NonNegative = 2.8e-3;
+    /// Barrel centre of mass: distance from A along the cylinder axis towards B.
+    barrel_center_of_mass: "barrelCenterOfMass", "m", Finite = 0.085;
+    /// Mass of the piston and rod (link 3).
+    rod_mass: "rodMass", "kg", NonNegative = 0.35;
+    /// Moment of inertia of piston and rod about their centre of mass.
+    rod_inertia: "rodInertia", "kg.m2", NonNegative = 1.9e-3;
+    /// Piston-and-rod centre of mass: distance from B along the axis towards A.
+    rod_center_of_mass: "rodCenterOfMass", "m", Finite = 0.14;
+    /// Mass of the crank (link 4).
+    crank_mass: "crankMass", "kg", NonNegative = 0.2;
+    /// Moment of inertia of the crank about its centre of mass.
+    crank_inertia: "crankInertia", "kg.m2", NonNegative = 6.0e-4;
+    /// Crank centre of mass: distance from O4.
+    crank_center_of_mass_radius: "crankCenterOfMassRadius", "m", NonNegative = 0.0424;
+    /// Crank centre of mass: angle from O4–C, counter-clockwise.
+    crank_center_of_mass_angle: "crankCenterOfMassAngle", "rad", Finite = FRAC_PI_4;
+    /// Mass of the coupler (link 5).
+    coupler_mass: "couplerMass", "kg", NonNegative = 0.2;
+    /// Moment of inertia of the coupler about its centre of mass.
+    coupler_inertia: "couplerInertia", "kg.m2", NonNegative = 6.7e-4;
+    /// Coupler centre of mass: distance from C along C–D.
+    coupler_center_of_mass: "couplerCenterOfMass", "m", Finite = 0.100;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_every_name_round_trips() {
+        let mut p = MechanismParams::default();
+        assert!(p.validate().is_ok());
+        for (i, info) in MechanismParams::PARAMETERS.iter().enumerate() {
+            assert!(info.name.starts_with("mechanism."));
+            let value = 1.0 + i as f64;
+            p.set(info.name, value).unwrap();
+            assert_eq!(p.get(info.name), Some(value), "{}", info.name);
+        }
+        assert!(p.set("mechanism.noSuchThing", 1.0).is_err());
+        assert_eq!(p.get("couplerLength"), None);
+    }
+
+    #[test]
+    fn bad_values_are_rejected_with_the_parameter_name() {
+        let cases = [
+            ("mechanism.couplerLength", 0.0),
+            ("mechanism.barrelMass", -1.0),
+            ("mechanism.crankPivotX", f64::NAN),
+            ("mechanism.assemblyMode", 0.5),
+        ];
+        for (name, value) in cases {
+            let mut p = MechanismParams::default();
+            p.set(name, value).unwrap();
+            let err = p.validate().unwrap_err();
+            assert!(err.contains(name), "{err}");
+        }
+    }
+}
