@@ -38,11 +38,11 @@ impl Reduced {
 }
 
 /// Mass, moment of inertia about the centre of mass, centre of mass and angle of one link.
-struct Body {
-    mass: f64,
-    inertia: f64,
-    center: PointJet,
-    angle: Jet,
+pub(super) struct Body {
+    pub mass: f64,
+    pub inertia: f64,
+    pub center: PointJet,
+    pub angle: Jet,
 }
 
 impl Mechanism {
@@ -68,7 +68,8 @@ impl Mechanism {
             })
     }
 
-    fn bodies(&self, pose: &Pose) -> [Body; 4] {
+    /// Links 2 (barrel), 3 (piston and rod), 4 (crank), 5 (coupler), in that order.
+    pub(super) fn bodies(&self, pose: &Pose) -> [Body; 4] {
         let p = self.params();
         let a = PointJet::fixed(Vector2::new(p.barrel_pivot_x, p.barrel_pivot_y));
         let o4 = PointJet::fixed(Vector2::new(p.crank_pivot_x, p.crank_pivot_y));

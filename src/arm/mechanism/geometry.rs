@@ -14,8 +14,12 @@
 //!
 //! Coupler C–D 0.200 m, pin-to-pin length A–B 0.250 m fully retracted (0.301 m at mid-stroke,
 //! where the rod is horizontal and perpendicular to the crank arm O4–B and the coupler is
-//! vertical, perpendicular to both rockers). The four-bar (0.201 m ground, rockers 0.120 and
-//! 0.100 m) is close to, but not, a parallelogram. Full stroke: θ6 from −30.8° to +30.6°.
+//! vertical, perpendicular to both rockers). The four-bar (0.201 m ground, 0.120 and 0.100 m
+//! rockers) is close to, but not, a parallelogram; it satisfies Grashof's condition with the base
+//! as the shortest link, so the four-bar alone has no dead point and only the cylinder limits
+//! the motion. Full stroke: θ6 from −30.8° to +30.6°; over the stroke and 10 mm beyond each end
+//! the transmission angles stay above 51° (rod–crank 55.0°, coupler–base 51.5°, coupler–crank
+//! 58.5° at their least).
 //!
 //! Links (steel cylinder, aluminium crank and coupler), centres of mass and moments of inertia
 //! about them:
@@ -23,7 +27,7 @@
 //! | link | mass | centre of mass | inertia |
 //! |---|---|---|---|
 //! | 2 barrel | 1.0 kg | 0.085 m from A towards B | 2.8e-3 kg·m² (0.17 m tube, 75 mm across) |
-//! | 3 piston and rod | 0.35 kg | 0.14 m from B towards A | 1.9e-3 kg·m² (0.22 m rod 16 mm, piston 0.1 kg) |
+//! | 3 piston and rod | 0.35 kg | 0.14 m from B towards A | 1.9e-3 kg·m² (0.22 m steel rod of 14 mm, 0.08 kg piston) |
 //! | 4 crank | 0.2 kg | 0.0424 m from O4 at θ4 + 45° | 6.0e-4 kg·m² (two 0.12 m arms at 90°) |
 //! | 5 coupler | 0.2 kg | 0.100 m from C towards D | 6.7e-4 kg·m² (0.2 m bar) |
 

@@ -34,6 +34,9 @@ pub const STANDARD_GRAVITY: f64 = 9.81;
 const REFERENCE_THETA6: f64 = 0.0;
 /// Largest θ6 step (rad) when continuing the solution from the reference configuration.
 const CONTINUATION_STEP: f64 = 0.05;
+/// No θ6 farther than this (rad) from the reference is searched for: a rocker linkage cannot
+/// turn the base by half a revolution.
+const MAX_CONTINUATION_SPAN: f64 = std::f64::consts::PI;
 /// Points at which `new` checks the linkage over the stroke and its margins.
 const SCAN_POINTS: usize = 64;
 /// Tolerance (m) on X when inverting X(θ6).
@@ -58,6 +61,7 @@ pub struct Mechanism {
 impl Mechanism {
     /// Builds the mechanism and checks that it assembles, without a toggle and with the rod
     /// extending as θ6 grows, over the whole stroke plus `mechanism.strokeMargin` at each end.
+    /// The reference configuration, where the solver starts, is θ6 = 0 (the arm level).
     pub fn new(params: MechanismParams, stroke: f64) -> Result<Self, String> {
         params.validate()?;
         if !(stroke.is_finite() && stroke > 0.0) {
@@ -157,9 +161,14 @@ impl Mechanism {
     /// Follows the solution from the reference configuration to θ6 in small steps.
     fn continue_from_reference(&self, theta6: f64) -> Result<(f64, f64), String> {
         let span = theta6 - self.reference.theta6;
+        if span.abs() > MAX_CONTINUATION_SPAN {
+            return Err(format!(
+                "mechanism: theta6 = {theta6} rad is beyond any position the linkage can reach"
+            ));
+        }
+        // A whole number from 1 to MAX_CONTINUATION_SPAN / CONTINUATION_STEP.
         let steps = (span.abs() / CONTINUATION_STEP).ceil().max(1.0);
         let mut state = self.reference;
-        // `steps` is a small positive whole number: θ6 is finite and the span sub-radian in use.
         for i in 1..=(steps as usize) {
             let t = self.reference.theta6 + span * (i as f64 / steps);
             let (theta4, theta5) = solve_four_bar(&self.params, t, state.predict(t)).map_err(|e| {

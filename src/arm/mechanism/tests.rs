@@ -317,3 +317,127 @@ fn state_round_trips_through_serde() {
     let back: Mechanism = postcard::from_bytes(&bytes).unwrap();
     assert_eq!(back.pose(0.31).unwrap(), m.pose(0.31).unwrap());
 }
+
+/// Unknown pin reactions of the Newton–Euler check, as indices into the unknown vector.
+const R_A: usize = 0; // ground on barrel at A (x, y)
+const N_AXIS: usize = 2; // barrel on rod, normal to the axis, at A (rod gets minus)
+const M_AXIS: usize = 3; // barrel on rod, couple of the prismatic joint (rod gets minus)
+const R_B: usize = 4; // crank on rod at B (x, y)
+const R_O4: usize = 6; // ground on crank at O4 (x, y)
+const R_C: usize = 8; // coupler on crank at C (x, y)
+const R_D: usize = 10; // base on coupler at D (x, y)
+
+/// Force (x, y), moment about O, for one link: unknown coefficients and the known right side.
+struct Balance {
+    rows: [[f64; 12]; 3],
+    known: [f64; 3],
+}
+
+impl Balance {
+    fn new() -> Self {
+        Self {
+            rows: [[0.0; 12]; 3],
+            known: [0.0; 3],
+        }
+    }
+    fn unknown_force(&mut self, index: usize, at: Vector2<f64>, sign: f64) {
+        self.rows[0][index] += sign;
+        self.rows[1][index + 1] += sign;
+        self.rows[2][index] -= sign * at.y;
+        self.rows[2][index + 1] += sign * at.x;
+    }
+    fn unknown_along(&mut self, index: usize, at: Vector2<f64>, dir: Vector2<f64>, sign: f64) {
+        self.rows[0][index] += sign * dir.x;
+        self.rows[1][index] += sign * dir.y;
+        self.rows[2][index] += sign * (at.x * dir.y - at.y * dir.x);
+    }
+    fn unknown_couple(&mut self, index: usize, sign: f64) {
+        self.rows[2][index] += sign;
+    }
+    fn known_force(&mut self, force: Vector2<f64>, at: Vector2<f64>) {
+        self.known[0] -= force.x;
+        self.known[1] -= force.y;
+        self.known[2] -= at.x * force.y - at.y * force.x;
+    }
+}
+
+/// Eq. 47 for links 2–5 one by one (d'Alembert form, pin reactions solved for) gives the torque
+/// the links exert on the base; it must equal the reduced form F·X' − J θ̈6 − ½ J' θ̇6² − V'.
+#[test]
+fn newton_euler_per_link_agrees_with_the_reduced_form() {
+    use nalgebra::{SMatrix, SVector};
+    const GRAVITY: f64 = 9.81;
+    const ROD_FORCE: f64 = 80.0;
+    let m = default_mechanism().with_gravity(GRAVITY).unwrap();
+    let p = m.params().clone();
+    let a = Vector2::new(p.barrel_pivot_x, p.barrel_pivot_y);
+    let o4 = Vector2::new(p.crank_pivot_x, p.crank_pivot_y);
+    for (theta6, rate, accel) in [(-0.45, 3.0, -20.0), (0.0, -1.5, 40.0), (0.5, 6.0, 5.0)] {
+        let pose = m.pose(theta6).unwrap();
+        let (b, c) = (pose.b.p, pose.c.p);
+        let d = p.base_pin_radius * unit(theta6 + p.base_pin_angle);
+        let axis = unit(pose.theta2.value);
+        let normal = Vector2::new(-axis.y, axis.x);
+        let mut links = [
+            Balance::new(),
+            Balance::new(),
+            Balance::new(),
+            Balance::new(),
+        ];
+        for (balance, body) in links.iter_mut().zip(m.bodies(&pose)) {
+            let acc = body.center.d1 * accel + body.center.d2 * rate * rate;
+            let alpha = body.angle.d1 * accel + body.angle.d2 * rate * rate;
+            let g = body.center.p;
+            balance.known_force(
+                -body.mass * acc + Vector2::new(0.0, -body.mass * GRAVITY),
+                g,
+            );
+            balance.known[2] += body.inertia * alpha; // inertia couple −I α moved to the right
+        }
+        let [barrel, rod, crank, coupler] = &mut links;
+        barrel.unknown_force(R_A, a, 1.0);
+        barrel.unknown_along(N_AXIS, a, normal, 1.0);
+        barrel.unknown_couple(M_AXIS, 1.0);
+        barrel.known_force(-ROD_FORCE * axis, a);
+        rod.unknown_along(N_AXIS, a, normal, -1.0);
+        rod.unknown_couple(M_AXIS, -1.0);
+        rod.known_force(ROD_FORCE * axis, a);
+        rod.unknown_force(R_B, b, 1.0);
+        crank.unknown_force(R_O4, o4, 1.0);
+        crank.unknown_force(R_B, b, -1.0);
+        crank.unknown_force(R_C, c, 1.0);
+        coupler.unknown_force(R_C, c, -1.0);
+        coupler.unknown_force(R_D, d, 1.0);
+        let mut matrix = SMatrix::<f64, 12, 12>::zeros();
+        let mut rhs = SVector::<f64, 12>::zeros();
+        for (k, balance) in links.iter().enumerate() {
+            for row in 0..3 {
+                for col in 0..12 {
+                    matrix[(3 * k + row, col)] = balance.rows[row][col];
+                }
+                rhs[3 * k + row] = balance.known[row];
+            }
+        }
+        let reactions = matrix.lu().solve(&rhs).expect("statically determinate");
+        let on_base = -(d.x * reactions[R_D + 1] - d.y * reactions[R_D]);
+        let r = m.reduce(&pose);
+        let reduced = ROD_FORCE * pose.dx_dtheta6 - r.j * accel + r.generalized_force(rate);
+        assert!((on_base - reduced).abs() < 1e-10, "{on_base} vs {reduced}");
+    }
+}
+
+#[test]
+fn unreachable_theta6_is_an_error_and_leaves_the_solver_usable() {
+    let m = default_mechanism();
+    let before = m.pose(0.2).unwrap();
+    // The default four-bar lets the base turn all the way round (see geometry.rs), so only a
+    // θ6 beyond the search span, or not a number, has no pose.
+    for theta6 in [4.0, -4.0, 1e9, f64::INFINITY, f64::NAN] {
+        assert!(m.pose(theta6).is_err(), "theta6 = {theta6}");
+    }
+    assert!(
+        m.theta6_at(1.0).is_err(),
+        "X = 1 m is far beyond the linkage"
+    );
+    assert_eq!(m.pose(0.2).unwrap().x, before.x);
+}
