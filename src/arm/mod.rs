@@ -6,5 +6,6 @@
 //! - [`equations`]: M(q) zdot = h(q, z) + Q, re-derived from eqs. 1–5 (see its doc).
 //! - [`constraint`]: the scalar root constraint, eq. 18.
 
+pub mod integrals;
 pub mod modes;
 pub mod params;
