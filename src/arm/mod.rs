@@ -6,6 +6,7 @@
 //! - [`equations`]: M(q) zdot = h(q, z) + Q, re-derived from eqs. 1–5 (see its doc).
 //! - [`constraint`]: the scalar root constraint, eq. 18.
 
+pub mod constraint;
 pub mod equations;
 pub mod integrals;
 pub mod modes;
