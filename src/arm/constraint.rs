@@ -31,7 +31,9 @@ impl RootConstraint {
 
     /// s = sum psi_r'(0) x_r for x = q or z.
     fn root(&self, x: &[f64]) -> f64 {
-        (0..self.modes()).map(|r| self.root_slope[r] * x[FIRST_MODE + r]).sum()
+        (0..self.modes())
+            .map(|r| self.root_slope[r] * x[FIRST_MODE + r])
+            .sum()
     }
 
     /// Elastic root slope angle atan(s): the root tangent is at theta + atan(s).
@@ -79,7 +81,11 @@ mod tests {
 
     fn sample() -> (RootConstraint, Vec<f64>, Vec<f64>) {
         let c = RootConstraint::new(DVector::from_vec(vec![-1.2, 0.7, 2.1]), -0.4);
-        (c, vec![0.3, -0.2, 0.05, -0.1, 0.02], vec![0.9, -0.5, 0.4, 0.3, -0.6])
+        (
+            c,
+            vec![0.3, -0.2, 0.05, -0.1, 0.02],
+            vec![0.9, -0.5, 0.4, 0.3, -0.6],
+        )
     }
 
     /// F, d(Fz)/dq and the curvature term agree with central differences of f and F z.

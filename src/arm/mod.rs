@@ -9,5 +9,6 @@
 pub mod constraint;
 pub mod equations;
 pub mod integrals;
+pub mod locked;
 pub mod modes;
 pub mod params;
