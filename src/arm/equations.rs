@@ -8,18 +8,25 @@
 //!
 //! Truncation: T and V keep every term up to second order in (q, qdot), counting theta,
 //! theta6 and their rates as order zero, exactly the terms that the integrals 9–16 describe.
-//! With phi = theta − theta6, A = mu L^2 r0 / 2 − q'Jq / 2, B = b'q, N = M − H:
+//! With phi = theta − theta6, A = mu L^2 r0 / 2 − q'Jq / 2, B = b'q, N = M − H,
+//! w6 = theta6dot, w = thetadot:
 //!
+//! ```text
 //! T = 1/2 (I6 + mu L r0^2) w6^2 + (A cos phi − B sin phi) w6 w + w6 (b cos phi − Jq sin phi)'qdot
-//!   + 1/2 (I0 + q'Nq) w^2 + w a'qdot + 1/2 qdot'M qdot,                (w6 = theta6dot, w = thetadot)
-//! V = 1/2 q'Kq + (mu L r0 + m6 r6G) g0 sin theta6 + (mu g0 L^2/2 − q'Gq/2) sin theta + g'q cos theta.
+//!     + 1/2 (I0 + q'Nq) w^2 + w a'qdot + 1/2 qdot'M qdot
+//! V = 1/2 q'Kq + (mu L r0 + m6 r6G) g0 sin theta6 + (mu g0 L^2/2 − q'Gq/2) sin theta
+//!     + g'q cos theta
+//! ```
 //!
 //! The equations follow from this T and V exactly (checked against `derivation/arm_lagrange.py`),
 //! so with Q = 0 and no damping T + V is conserved exactly by the continuous equations. With
 //! S = A sin phi + B cos phi and W = b sin phi + Jq cos phi, the velocity terms c = −h_vel are
-//! c_theta6 = −w^2 S − 2 w W'qdot − qdot'J qdot sin phi,
-//! c_theta  = w6^2 S + 2 w q'N qdot,
-//! c_q      = w6^2 W − w^2 N q.
+//!
+//! ```text
+//! c_theta6 = −w^2 S − 2 w W'qdot − qdot'J qdot sin phi
+//! c_theta  = w6^2 S + 2 w q'N qdot
+//! c_q      = w6^2 W − w^2 N q
+//! ```
 //!
 //! Where this differs from the printed eqs. 6–8, and why:
 //! - Eq. 6 multiplies the coupling terms 1/2 (mu L^2 r0 − q'Jq) cos phi and −b'q sin phi by
@@ -121,9 +128,9 @@ impl ArmEquations {
         let mut jq = [0.0; MAX_MODES];
         let mut nq = [0.0; MAX_MODES];
         for r in 0..n {
-            for s in 0..n {
-                jq[r] += self.c.j[(r, s)] * e[s];
-                nq[r] += self.n_mat[(r, s)] * e[s];
+            for (s, es) in e.iter().enumerate() {
+                jq[r] += self.c.j[(r, s)] * es;
+                nq[r] += self.n_mat[(r, s)] * es;
             }
         }
         let qjq: f64 = (0..n).map(|r| e[r] * jq[r]).sum();
@@ -221,9 +228,9 @@ impl ArmEquations {
         let mut gq = 0.0;
         for r in 0..n {
             let (mut kq, mut gmq) = (0.0, 0.0);
-            for s in 0..n {
-                kq += c.k[(r, s)] * e[s];
-                gmq += c.g_mat[(r, s)] * e[s];
+            for (s, es) in e.iter().enumerate() {
+                kq += c.k[(r, s)] * es;
+                gmq += c.g_mat[(r, s)] * es;
             }
             qgq += e[r] * gmq;
             gq += c.g_vec[r] * e[r];

@@ -5,6 +5,8 @@
 //! - [`integrals`]: coefficient integrals of eqs. 9–16, once, by Gauss–Legendre quadrature.
 //! - [`equations`]: M(q) zdot = h(q, z) + Q, re-derived from eqs. 1–5 (see its doc).
 //! - [`constraint`]: the scalar root constraint, eq. 18.
+//! - [`locked`]: natural frequencies and modal damping with the base locked.
+//! - [`statics`]: static equilibrium under gravity with the base locked.
 
 pub mod constraint;
 pub mod equations;
@@ -12,3 +14,86 @@ pub mod integrals;
 pub mod locked;
 pub mod modes;
 pub mod params;
+pub mod statics;
+
+use constraint::RootConstraint;
+use equations::{ArmEquations, BaseInertia, FIRST_MODE};
+use integrals::Coefficients;
+use locked::LockedModes;
+use modes::{AssumedModes, ModeShapes};
+use params::ArmParams;
+use serde::{Deserialize, Serialize};
+
+/// Everything about the bar and base that is fixed once the parameters are: modes, coefficient
+/// integrals, equations, constraint and locked-base modes.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct FlexibleBar {
+    /// The validated parameters.
+    pub params: ArmParams,
+    /// psi_r of eq. 2.
+    pub modes: AssumedModes,
+    /// M(q), h(q, z), energies.
+    pub equations: ArmEquations,
+    /// f(q) of eq. 24.
+    pub constraint: RootConstraint,
+    /// Locked-base frequencies and shapes.
+    pub locked: LockedModes,
+}
+
+impl FlexibleBar {
+    /// Validates the parameters and precomputes everything (integrals, eigen-analysis).
+    pub fn new(params: &ArmParams) -> Result<Self, String> {
+        params.validate()?;
+        let modes = AssumedModes::new(params.mode_family, params.modes, params.length);
+        let coefficients = Coefficients::compute(
+            &modes,
+            params.mass_per_length(),
+            params.bending_stiffness(),
+            params.length,
+            params.base_radius,
+            params.gravity,
+        );
+        let locked = LockedModes::compute(&coefficients, params.damping_ratio)?;
+        let constraint = RootConstraint::new(
+            coefficients.root_slope.clone(),
+            params.base_attachment_angle,
+        );
+        let base = BaseInertia {
+            inertia: params.base_inertia,
+            mass: params.base_mass,
+            center_of_mass: params.base_center_of_mass,
+        };
+        let equations = ArmEquations::new(coefficients, base, locked.damping.clone());
+        Ok(Self {
+            params: params.clone(),
+            modes,
+            equations,
+            constraint,
+            locked,
+        })
+    }
+
+    /// v(x) of eq. 2 (m).
+    pub fn deflection(&self, x: f64, q: &[f64]) -> f64 {
+        self.sum_modes(q, |r| self.modes.eval(r, x).value)
+    }
+
+    /// v''(x) (1/m); the surface strain of eq. 48 on the +v side is −(D/2) v''.
+    pub fn curvature(&self, x: f64, q: &[f64]) -> f64 {
+        self.sum_modes(q, |r| self.modes.eval(r, x).curvature)
+    }
+
+    /// Transverse offset of the free end from the root tangent line (m), −L sin b + v(L) cos b
+    /// with b = atan(v'(0)); the foreshortening u(L) would add a third-order term, dropped.
+    pub fn tip_deflection_from_root(&self, q: &[f64]) -> f64 {
+        let b = self.constraint.root_angle(q);
+        let l = self.params.length;
+        -l * b.sin() + self.deflection(l, q) * b.cos()
+    }
+
+    fn sum_modes(&self, q: &[f64], f: impl Fn(usize) -> f64) -> f64 {
+        (0..self.modes.count())
+            .map(|r| f(r) * q[FIRST_MODE + r])
+            .sum()
+    }
+}
