@@ -97,3 +97,55 @@ impl FlexibleBar {
             .sum()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invalid_parameters_are_reported_not_panicked() {
+        let p = ArmParams {
+            outer_diameter: -1.0,
+            ..ArmParams::default()
+        };
+        let err = FlexibleBar::new(&p).unwrap_err();
+        assert!(err.starts_with("arm.outerDiameter"), "{err}");
+    }
+
+    /// The whole bundle survives a serialisation round trip (FMU state snapshots).
+    #[test]
+    fn serialises_and_restores() {
+        let bar = FlexibleBar::new(&ArmParams::default()).expect("defaults");
+        let bytes = postcard::to_stdvec(&bar).expect("serialise");
+        let back: FlexibleBar = postcard::from_bytes(&bytes).expect("deserialise");
+        let q = [1.5, 0.0, 0.01, -0.002, 0.0005, 0.0];
+        assert_eq!(
+            bar.tip_deflection_from_root(&q),
+            back.tip_deflection_from_root(&q)
+        );
+        assert_eq!(
+            bar.equations.potential_energy(&q),
+            back.equations.potential_energy(&q)
+        );
+    }
+
+    /// v(x) and v''(x) are the modal sums of eq. 2 and its second derivative; tip offset from
+    /// the root tangent is v(L) − L v'(0) to first order.
+    #[test]
+    fn shape_outputs_follow_eq_2() {
+        let bar = FlexibleBar::new(&ArmParams::default()).expect("defaults");
+        let q = [0.0, 0.0, 1e-6, -2e-7, 0.0, 3e-8];
+        let l = bar.params.length;
+        let slope: f64 = (0..4)
+            .map(|r| bar.modes.eval(r, 0.0).slope * q[2 + r])
+            .sum();
+        let linear = bar.deflection(l, &q) - l * slope;
+        assert!((bar.tip_deflection_from_root(&q) - linear).abs() < 1e-12 * linear.abs().max(1e-9));
+        let h = 1e-4;
+        let x = 0.6;
+        let fd = (bar.deflection(x + h, &q) - 2.0 * bar.deflection(x, &q)
+            + bar.deflection(x - h, &q))
+            / (h * h);
+        assert!((fd - bar.curvature(x, &q)).abs() < 1e-6 * bar.curvature(x, &q).abs());
+    }
+}
