@@ -1,10 +1,129 @@
-//! The PneumaticActuator FMU: the FMI layer's view of [`super::Actuator`].
+//! The PneumaticActuator FMU: the FMI layer's view of [`Actuator`].
+
+use super::{Actuator, ActuatorParams, FrictionParams, Inputs, Outputs};
+use crate::fmi2::{Model, ModelInfo, Values};
+use interface::vr;
+use serde::{Deserialize, Serialize};
 
 /// Variable table, value references and GUID, generated from `modelDescription/PneumaticActuator.toml`.
 pub mod interface {
     include!(concat!(env!("OUT_DIR"), "/PneumaticActuator.rs"));
 }
 
-pub fn info() -> &'static crate::fmi2::ModelInfo {
+pub fn info() -> &'static ModelInfo {
     &interface::INFO
+}
+
+/// The parameters as set in `values` (the declaration's start values are the defaults).
+pub fn params(values: &Values) -> ActuatorParams {
+    let p = |r| values.get(r);
+    ActuatorParams {
+        bore: p(vr::CYLINDER_BORE),
+        rod_diameter: p(vr::CYLINDER_ROD_DIAMETER),
+        stroke: p(vr::CYLINDER_STROKE),
+        dead_length: p(vr::CYLINDER_DEAD_LENGTH),
+        cushion_length: p(vr::CUSHION_LENGTH),
+        cushion_diameter: p(vr::CUSHION_DIAMETER),
+        cushion_effective_area: p(vr::CUSHION_EFFECTIVE_AREA),
+        valve_effective_area: p(vr::VALVE_EFFECTIVE_AREA),
+        needle1_effective_area: p(vr::NEEDLE1_EFFECTIVE_AREA),
+        needle2_effective_area: p(vr::NEEDLE2_EFFECTIVE_AREA),
+        supply_pressure: p(vr::SUPPLY_PRESSURE),
+        ambient_pressure: p(vr::AMBIENT_PRESSURE),
+        gas_temperature: p(vr::GAS_TEMPERATURE),
+        gas_r: p(vr::GAS_R),
+        gas_kappa: p(vr::GAS_KAPPA),
+        polytropic_exponent: p(vr::GAS_POLYTROPIC_EXPONENT),
+        friction: FrictionParams {
+            kv: p(vr::FRICTION_KV),
+            kc: p(vr::FRICTION_KC),
+            ks: p(vr::FRICTION_KS),
+            alpha: p(vr::FRICTION_ALPHA),
+            beta: p(vr::FRICTION_BETA),
+            delta: p(vr::FRICTION_DELTA),
+        },
+        initial_force: p(vr::INITIAL_FORCE),
+        initial_pressure2: p(vr::INITIAL_PRESSURE2),
+    }
+}
+
+impl Default for ActuatorParams {
+    /// The documented defaults: the start values of the FMU's declaration.
+    fn default() -> Self {
+        params(&Values::from_starts(info()))
+    }
+}
+
+fn inputs(values: &Values) -> Inputs {
+    Inputs {
+        command: values.get(vr::VALVE_COMMAND),
+        position: values.get(vr::PISTON_POSITION),
+        velocity: values.get(vr::PISTON_VELOCITY),
+        effective_mass: values.get(vr::PISTON_EFFECTIVE_MASS),
+        free_acceleration: values.get(vr::PISTON_FREE_ACCELERATION),
+    }
+}
+
+/// The known inputs of `fmi2GetDirectionalDerivative`, in the order of
+/// [`Actuator::rod_force_partials`].
+const KNOWNS: [u32; 5] = [vr::VALVE_COMMAND, vr::PISTON_POSITION, vr::PISTON_VELOCITY, vr::PISTON_EFFECTIVE_MASS, vr::PISTON_FREE_ACCELERATION];
+
+fn write(values: &mut Values, o: &Outputs) {
+    for (r, x) in [
+        (vr::ROD_FORCE, o.rod_force),
+        (vr::CHAMBER1_PRESSURE, o.chamber1_pressure),
+        (vr::CHAMBER2_PRESSURE, o.chamber2_pressure),
+        (vr::CUSHION1_PRESSURE, o.cushion1_pressure),
+        (vr::CUSHION2_PRESSURE, o.cushion2_pressure),
+        (vr::FRICTION_FORCE, o.friction_force),
+        (vr::CHAMBER1_MASS_FLOW, o.chamber1_mass_flow),
+        (vr::CHAMBER2_MASS_FLOW, o.chamber2_mass_flow),
+        (vr::GAS_MASS, o.gas_mass),
+        (vr::SUPPLY_MASS, o.supply_mass),
+        (vr::EXHAUST_MASS, o.exhaust_mass),
+        (vr::ROD_WORK, o.rod_work),
+    ] {
+        values.set(r, x);
+    }
+}
+
+/// The actuator as an FMU model.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct PneumaticActuator(Actuator);
+
+impl Model for PneumaticActuator {
+    fn info() -> &'static ModelInfo {
+        info()
+    }
+
+    /// The initial pressures hold `initial.force` at the `piston.position` input's value.
+    fn initialize(values: &mut Values) -> Result<Self, String> {
+        let input = inputs(values);
+        let actuator = Actuator::new(params(values), input.position)?;
+        actuator.check_inputs(&input)?;
+        write(values, &actuator.outputs(&input));
+        Ok(PneumaticActuator(actuator))
+    }
+
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
+        let input = inputs(values);
+        self.0.check_inputs(&input)?;
+        write(values, &self.0.outputs(&input));
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), String> {
+        let input = inputs(values);
+        self.0.check_inputs(&input)?;
+        let mut next = self.0.clone();
+        next.step(&input, h)?;
+        write(values, &next.outputs(&input));
+        self.0 = next;
+        Ok(())
+    }
+
+    fn partial_derivative(&self, values: &Values, unknown: u32, known: u32) -> Option<f64> {
+        let k = KNOWNS.iter().position(|&r| r == known)?;
+        (unknown == vr::ROD_FORCE).then(|| self.0.rod_force_partials(&inputs(values))[k])
+    }
 }
