@@ -1,1 +1,11 @@
-//! placeholder
+//! Integrators, kept apart from the models: they see only the small ODE trait [`StiffOde`].
+//!
+//! - [`ode`]: the trait a model implements (right-hand side, optional Jacobian, quadratures).
+//! - [`trbdf2`]: TR-BDF2, an L-stable, stiffly accurate ESDIRK of order 2 with an embedded
+//!   order-3 error estimate and step control, for stiff systems of a few states.
+
+pub mod ode;
+pub mod trbdf2;
+
+pub use ode::StiffOde;
+pub use trbdf2::{integrate, StepReport, Tolerances};
