@@ -1,0 +1,461 @@
+//! Whole-actuator tests against independent truth (closed forms, conservation laws,
+//! finite differences).
+
+use super::chambers::{Geometry, CUSHION_TRANSITION};
+use super::valve::series_area;
+use super::*;
+use approx::assert_relative_eq;
+
+const H: f64 = 1e-3;
+
+fn rt(p: &ActuatorParams) -> f64 {
+    p.gas_r * p.gas_temperature
+}
+
+/// Steps `act` along the prescribed motion `x(t)` (linear between 1 ms samples) with the
+/// command `u(t)`, calling `observe(t_end, outputs)` after every step.
+fn run(
+    act: &mut Actuator,
+    steps: usize,
+    x: impl Fn(f64) -> f64,
+    u: impl Fn(f64) -> f64,
+    mut observe: impl FnMut(f64, &Outputs),
+) {
+    for k in 0..steps {
+        let t = k as f64 * H;
+        let inputs = Inputs {
+            command: u(t),
+            position: x(t),
+            velocity: (x(t + H) - x(t)) / H,
+            ..Inputs::default()
+        };
+        act.step(&inputs, H).unwrap();
+        let next = Inputs {
+            position: x(t + H),
+            ..inputs
+        };
+        observe(t + H, &act.outputs(&next));
+    }
+}
+
+#[test]
+fn force_at_rest_is_the_initial_force_at_any_position() {
+    for force in [0.0, 250.0, -400.0] {
+        let p = ActuatorParams {
+            initial_force: force,
+            ..Default::default()
+        };
+        for x in [
+            -p.dead_length,
+            0.0,
+            0.005,
+            0.0205,
+            0.051,
+            0.09,
+            p.stroke,
+            p.stroke + p.dead_length,
+        ] {
+            let act = Actuator::new(p, x).unwrap();
+            let out = act.outputs(&Inputs {
+                position: x,
+                ..Default::default()
+            });
+            assert!(
+                (out.rod_force - force).abs() < 1e-9,
+                "x = {x}: {}",
+                out.rod_force
+            );
+            assert_eq!(out.friction_force, 0.0);
+            assert_eq!(out.cushion1_pressure, out.chamber1_pressure);
+        }
+    }
+}
+
+/// Valve closed, cushions open, piston moved sinusoidally inside the open zone: each
+/// chamber's gas obeys p V^n = const (n = 1 and n = 1.4).
+#[test]
+fn closed_valve_gas_is_polytropic() {
+    for n in [1.0, 1.4] {
+        let p = ActuatorParams {
+            polytropic_exponent: n,
+            ..Default::default()
+        };
+        let g = Geometry::new(&p);
+        let (mid, amp) = (
+            0.5 * p.stroke,
+            0.5 * p.stroke - p.cushion_length - 2.0 * CUSHION_TRANSITION,
+        );
+        let x = |t: f64| mid + amp * (2.0 * std::f64::consts::PI * 2.0 * t).sin();
+        let mut act = Actuator::new(p, x(0.0)).unwrap();
+        let invariant = |x: f64, o: &Outputs| {
+            let (v, _) = g.volumes(x, 0.0);
+            [
+                o.chamber1_pressure * (v[0] + v[1]).powf(n),
+                o.chamber2_pressure * (v[2] + v[3]).powf(n),
+            ]
+        };
+        let c0 = invariant(x(0.0), &act.outputs(&Inputs::default()));
+        let mut worst: f64 = 0.0;
+        run(
+            &mut act,
+            500,
+            x,
+            |_| 0.0,
+            |t, o| {
+                let c = invariant(x(t), o);
+                for i in 0..2 {
+                    worst = worst.max((c[i] / c0[i] - 1.0).abs());
+                }
+            },
+        );
+        println!("n = {n}: max |pV^n / (pV^n)_0 - 1| = {worst:.3e}");
+        assert!(worst < 1e-4, "n = {n}: {worst}");
+    }
+}
+
+/// Valve fully open, piston held: the initial port flows are eqs. 27-28 by hand (both
+/// choked: supply into chamber 1 at ambient pressure, chamber 2 at 0.2 MPa to ambient).
+#[test]
+fn open_valve_initial_flow_by_hand() {
+    let mut p = ActuatorParams::default();
+    let g = Geometry::new(&p);
+    // Chamber 1 at ambient: F0 = (p_amb - p2)(A_p - A_r).
+    p.initial_force = (p.ambient_pressure - p.initial_pressure2) * (g.a_p - g.a_r);
+    let act = Actuator::new(p, 0.05).unwrap();
+    let o0 = act.outputs(&Inputs::default());
+    assert_relative_eq!(
+        o0.chamber1_pressure,
+        p.ambient_pressure,
+        max_relative = 1e-12
+    );
+    let choked = 0.578_704 * (1.4 / rt(&p)).sqrt();
+    let o = act.outputs(&Inputs {
+        command: 1.0,
+        position: 0.05,
+        ..Default::default()
+    });
+    assert_relative_eq!(
+        o.chamber1_mass_flow,
+        1e-5 * choked * 310_000.0,
+        max_relative = 1e-5
+    );
+    let out_area = series_area(1e-5, 3e-6);
+    assert_relative_eq!(
+        o.chamber2_mass_flow,
+        -out_area * choked * 200_000.0,
+        max_relative = 1e-5
+    );
+    // Half open: half the inflow (still choked).
+    let half = act.outputs(&Inputs {
+        command: 0.5,
+        position: 0.05,
+        ..Default::default()
+    });
+    assert_relative_eq!(
+        half.chamber1_mass_flow,
+        0.5 * o.chamber1_mass_flow,
+        max_relative = 1e-12
+    );
+}
+
+/// Mass balance over a run with valve switching and piston motion through both cushions.
+#[test]
+fn mass_balance_is_exact() {
+    let p = ActuatorParams::default();
+    let x = |t: f64| 0.051 + 0.05 * (2.0 * std::f64::consts::PI * 0.7 * t).sin();
+    let u = |t: f64| match (t / 0.25) as usize % 4 {
+        0 => 1.0,
+        2 => -0.6,
+        _ => 0.0,
+    };
+    let mut act = Actuator::new(p, x(0.0)).unwrap();
+    let m0 = act.outputs(&Inputs::default()).gas_mass;
+    let mut worst: f64 = 0.0;
+    let mut last = Outputs::default();
+    run(&mut act, 2000, x, u, |_, o| {
+        let imbalance = (o.gas_mass - m0) - (o.supply_mass - o.exhaust_mass);
+        worst = worst.max(imbalance.abs() / o.gas_mass);
+        last = *o;
+    });
+    println!(
+        "mass balance: worst relative {worst:.3e}, supply {:.4e} kg, exhaust {:.4e} kg",
+        last.supply_mass, last.exhaust_mass
+    );
+    assert!(last.supply_mass > 1e-4 && last.exhaust_mass > 1e-4);
+    assert!(worst < 1e-12, "{worst}");
+}
+
+#[test]
+fn rod_force_partials_match_central_differences() {
+    let p = ActuatorParams {
+        initial_force: 150.0,
+        ..Default::default()
+    };
+    let act = Actuator::new(p, 0.05).unwrap();
+    let cases = [
+        Inputs {
+            command: 0.3,
+            position: 0.05,
+            velocity: 0.02,
+            effective_mass: 3.0,
+            free_acceleration: 1.0,
+        },
+        Inputs {
+            command: 0.0,
+            position: 0.05,
+            velocity: 0.0,
+            effective_mass: 3.0,
+            free_acceleration: -49.5,
+        },
+        Inputs {
+            command: -0.2,
+            position: 0.05,
+            velocity: -0.1,
+            effective_mass: 0.0,
+            free_acceleration: 0.0,
+        },
+    ];
+    let steps = [1e-6, 1e-7, 1e-7, 1e-6, 1e-4];
+    for inputs in cases {
+        let partials = act.rod_force_partials(&inputs);
+        for (i, d) in steps.iter().enumerate() {
+            if i == 3 && inputs.effective_mass == 0.0 {
+                continue; // the model switches at mass 0: no derivative there (reported as 0)
+            }
+            let shifted = |s: f64| {
+                let mut v = [
+                    inputs.command,
+                    inputs.position,
+                    inputs.velocity,
+                    inputs.effective_mass,
+                    inputs.free_acceleration,
+                ];
+                v[i] += s;
+                let inp = Inputs {
+                    command: v[0],
+                    position: v[1],
+                    velocity: v[2],
+                    effective_mass: v[3],
+                    free_acceleration: v[4],
+                };
+                act.outputs(&inp).rod_force
+            };
+            let fd = (shifted(*d) - shifted(-*d)) / (2.0 * d);
+            assert!(
+                (partials[i] - fd).abs() <= 1e-5 * fd.abs().max(1.0),
+                "{inputs:?} input {i}: {} vs {fd}",
+                partials[i]
+            );
+        }
+    }
+}
+
+/// A point mass on the rod, valve closed, started slowly moving near rest, 1 ms loop.
+/// Returns the number of friction sign changes and the final |velocity|.
+fn point_mass_loop(connected: bool) -> (usize, f64) {
+    let m = 3.0;
+    let p = ActuatorParams::default();
+    let mut x = 0.05;
+    let mut v = 0.01;
+    let mut act = Actuator::new(p, x).unwrap();
+    let mut changes = 0;
+    let mut last_sign = 0.0;
+    for _ in 0..2000 {
+        let inputs = Inputs {
+            position: x,
+            velocity: v,
+            effective_mass: if connected { m } else { 0.0 },
+            ..Default::default()
+        };
+        let out = act.outputs(&inputs);
+        act.step(&inputs, H).unwrap();
+        let sign = out.friction_force.signum();
+        if out.friction_force != 0.0 && sign != last_sign && last_sign != 0.0 {
+            changes += 1;
+        }
+        if out.friction_force != 0.0 {
+            last_sign = sign;
+        }
+        x += v * H;
+        v += H * out.rod_force / m;
+    }
+    (changes, v.abs())
+}
+
+#[test]
+fn explicit_coupling_chatters_implicit_comes_to_rest() {
+    let (chatter, v_free) = point_mass_loop(false);
+    let (calm, v_rest) = point_mass_loop(true);
+    println!("unconnected: {chatter} sign changes, |v| = {v_free:.3e}; connected: {calm}, |v| = {v_rest:.3e}");
+    assert!(chatter > 1000, "{chatter}");
+    assert!(v_rest < 1e-9, "{v_rest}");
+}
+
+/// The piston runs into the cap-end cushion and out again; no pressure jumps at
+/// engagement or release (each step's change is no spike against its neighbours), and
+/// the cushion pressure tracks the chamber's while the cushion is open.
+#[test]
+fn pressures_continuous_through_cushion() {
+    let p = ActuatorParams::default();
+    // Down from 0.04 m to 0.008 m and back at 0.05 m/s, valve closed.
+    let x = |t: f64| 0.024 + (0.016 - 0.05 * t).abs();
+    let mut act = Actuator::new(p, x(0.0)).unwrap();
+    let mut series = Vec::new();
+    let mut open_gap: f64 = 0.0;
+    run(
+        &mut act,
+        640,
+        x,
+        |_| 0.0,
+        |t, o| {
+            series.push((o.chamber1_pressure, o.cushion1_pressure));
+            if x(t) > p.cushion_length + CUSHION_TRANSITION {
+                open_gap = open_gap.max((o.chamber1_pressure - o.cushion1_pressure).abs());
+            }
+        },
+    );
+    let peak = series.iter().map(|s| s.1).fold(0.0, f64::max);
+    println!("cushion peak {peak:.0} Pa, max |p1 - p1c| while open {open_gap:.3e} Pa");
+    assert!(
+        peak > 1.5 * series[0].1,
+        "cushion must compress the trapped gas"
+    );
+    for which in 0..2 {
+        let d: Vec<f64> = series
+            .windows(2)
+            .map(|w| {
+                if which == 0 {
+                    w[1].0 - w[0].0
+                } else {
+                    w[1].1 - w[0].1
+                }
+            })
+            .collect();
+        for k in 1..d.len() - 1 {
+            let neighbours = d[k - 1].abs().max(d[k + 1].abs());
+            assert!(
+                d[k].abs() <= 2.0 * neighbours + 1.0,
+                "jump at step {k}: {} vs {neighbours}",
+                d[k]
+            );
+        }
+    }
+    assert!(open_gap < 50.0, "{open_gap}");
+}
+
+#[test]
+fn bad_inputs_are_rejected_by_name() {
+    let act = Actuator::new(ActuatorParams::default(), 0.05).unwrap();
+    let ok = Inputs {
+        position: 0.05,
+        ..Default::default()
+    };
+    assert!(act.check_inputs(&ok).is_ok());
+    let bad = [
+        (Inputs { command: 1.5, ..ok }, "valve.command"),
+        (
+            Inputs {
+                velocity: f64::NAN,
+                ..ok
+            },
+            "piston.velocity",
+        ),
+        (
+            Inputs {
+                position: 0.2,
+                ..ok
+            },
+            "piston.position",
+        ),
+        (
+            Inputs {
+                effective_mass: -1.0,
+                ..ok
+            },
+            "piston.effectiveMass",
+        ),
+    ];
+    for (inputs, name) in bad {
+        assert!(act.check_inputs(&inputs).unwrap_err().contains(name));
+        let o = act.outputs(&inputs);
+        assert!([o.rod_force, o.friction_force, o.chamber1_mass_flow]
+            .iter()
+            .all(|v| v.is_finite()));
+    }
+    assert!(Actuator::new(ActuatorParams::default(), 0.5).is_err());
+    let p = ActuatorParams {
+        initial_force: -1e4,
+        ..Default::default()
+    };
+    assert!(Actuator::new(p, 0.05)
+        .unwrap_err()
+        .contains("initial.force"));
+}
+
+#[test]
+fn snapshot_restores_identical_continuation() {
+    let mut a = Actuator::new(ActuatorParams::default(), 0.05).unwrap();
+    let inputs = Inputs {
+        command: 0.8,
+        position: 0.05,
+        velocity: 0.05,
+        ..Default::default()
+    };
+    a.step(&inputs, H).unwrap();
+    let bytes = postcard::to_stdvec(&a).unwrap();
+    let mut b: Actuator = postcard::from_bytes(&bytes).unwrap();
+    let next = Inputs {
+        position: 0.05 + 0.05 * H,
+        ..inputs
+    };
+    a.step(&next, H).unwrap();
+    b.step(&next, H).unwrap();
+    assert_eq!(a.outputs(&next), b.outputs(&next));
+}
+
+/// Rod work: at constant pressures and velocity it is the force times the distance.
+#[test]
+fn rod_work_accumulates_force_times_velocity() {
+    let p = ActuatorParams {
+        initial_force: 200.0,
+        ..Default::default()
+    };
+    let mut act = Actuator::new(p, 0.05).unwrap();
+    let inputs = Inputs {
+        position: 0.05,
+        velocity: 0.0,
+        ..Default::default()
+    };
+    act.step(&inputs, H).unwrap();
+    assert_eq!(act.outputs(&inputs).rod_work, 0.0);
+    let moving = Inputs {
+        velocity: 0.1,
+        ..inputs
+    };
+    let f = act.outputs(&moving).rod_force;
+    act.step(&moving, H).unwrap();
+    assert_relative_eq!(
+        act.outputs(&moving).rod_work,
+        f * 0.1 * H,
+        max_relative = 1e-14
+    );
+}
+
+/// Release-build timing of a run with valve switching (run with `--release -- --ignored`).
+#[test]
+#[ignore]
+fn timing_of_one_millisecond_step() {
+    let p = ActuatorParams::default();
+    let x = |t: f64| 0.051 + 0.05 * (2.0 * std::f64::consts::PI * 0.5 * t).sin();
+    let u = |t: f64| match (t / 0.5) as usize % 4 {
+        0 => 1.0,
+        2 => -1.0,
+        _ => 0.0,
+    };
+    let mut act = Actuator::new(p, x(0.0)).unwrap();
+    let steps = 20_000;
+    let start = std::time::Instant::now();
+    run(&mut act, steps, x, u, |_, _| {});
+    let per_step = start.elapsed().as_secs_f64() / steps as f64;
+    println!("average step: {:.3} us", per_step * 1e6);
+}

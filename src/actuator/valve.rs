@@ -1,0 +1,167 @@
+//! The 3-position closed-centre proportional valve and the two free-return meter-out needle
+//! valves between it and the ports (paper III-A).
+
+use super::flow::FlowFunction;
+use super::params::ActuatorParams;
+
+/// Cd A of two orifices in series, `1/sqrt(1/a^2 + 1/b^2)`: exact for incompressible
+/// orifices (equal mass flow, pressure drops add with `dp ~ (mdot/A)^2`), an approximation
+/// for compressible flow. Zero when either is closed.
+pub fn series_area(a: f64, b: f64) -> f64 {
+    if a <= 0.0 || b <= 0.0 {
+        0.0
+    } else {
+        a * b / (a * a + b * b).sqrt()
+    }
+}
+
+/// Mass flow into a chamber at `p_chamber` from a valve line at `p_line` through a valve
+/// opening `open` and a free-return needle `needle`: inflow passes the check valve freely
+/// (area `open`), outflow passes needle and valve in series. The branch follows the sign of
+/// the pressure difference; both give 0 at equal pressures, so the flow is continuous.
+pub fn meter_out_flow(
+    flow: &FlowFunction,
+    open: f64,
+    needle: f64,
+    p_line: f64,
+    p_chamber: f64,
+) -> f64 {
+    let area = if p_line >= p_chamber {
+        open
+    } else {
+        series_area(open, needle)
+    };
+    flow.mass_flow(area, p_line, p_chamber)
+}
+
+/// Flows at the valve, kg/s.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PortFlows {
+    /// Into chamber 1 through port 1 (negative: out).
+    pub port1: f64,
+    /// Into chamber 2 through port 2.
+    pub port2: f64,
+    /// Drawn from the supply (negative: backflow into it).
+    pub supply: f64,
+    /// Vented to the atmosphere (negative: air drawn in).
+    pub exhaust: f64,
+}
+
+/// Port flows for spool command `u` in [-1, 1] and port-side chamber pressures `p1`, `p2`.
+///
+/// `u > 0`: port 1 to supply, port 2 to exhaust, open areas `|u| valve_effective_area`;
+/// `u < 0`: the reverse; `u = 0`: both blocked (closed centre).
+pub fn port_flows(
+    params: &ActuatorParams,
+    flow: &FlowFunction,
+    u: f64,
+    p1: f64,
+    p2: f64,
+) -> PortFlows {
+    let open = u.abs() * params.valve_effective_area;
+    let (ps, pa) = (params.supply_pressure, params.ambient_pressure);
+    let (n1, n2) = (params.needle1_effective_area, params.needle2_effective_area);
+    if u > 0.0 {
+        let port1 = meter_out_flow(flow, open, n1, ps, p1);
+        let port2 = meter_out_flow(flow, open, n2, pa, p2);
+        PortFlows {
+            port1,
+            port2,
+            supply: port1,
+            exhaust: -port2,
+        }
+    } else if u < 0.0 {
+        let port1 = meter_out_flow(flow, open, n1, pa, p1);
+        let port2 = meter_out_flow(flow, open, n2, ps, p2);
+        PortFlows {
+            port1,
+            port2,
+            supply: port2,
+            exhaust: -port1,
+        }
+    } else {
+        PortFlows::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn setup() -> (ActuatorParams, FlowFunction) {
+        let p = ActuatorParams::default();
+        let f = FlowFunction::new(p.gas_kappa, p.gas_r, p.gas_temperature);
+        (p, f)
+    }
+
+    #[test]
+    fn series_area_of_a_3_4_5_triangle() {
+        assert_relative_eq!(series_area(3.0, 4.0), 2.4, epsilon = 1e-15);
+        assert_eq!(series_area(0.0, 4.0), 0.0);
+        assert_eq!(series_area(3.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn closed_centre_blocks_both_ports() {
+        let (p, f) = setup();
+        assert_eq!(port_flows(&p, &f, 0.0, 1e5, 3e5), PortFlows::default());
+    }
+
+    #[test]
+    fn extend_fills_1_and_vents_2_through_needle() {
+        let (p, f) = setup();
+        let (p1, p2) = (1.5e5, 2.5e5);
+        let q = port_flows(&p, &f, 0.5, p1, p2);
+        let open = 0.5 * p.valve_effective_area;
+        assert_relative_eq!(
+            q.port1,
+            f.mass_flow(open, p.supply_pressure, p1),
+            epsilon = 0.0
+        );
+        let out = series_area(open, p.needle2_effective_area);
+        assert_relative_eq!(
+            q.port2,
+            -f.mass_flow(out, p2, p.ambient_pressure),
+            epsilon = 0.0
+        );
+        assert!(q.port1 > 0.0 && q.port2 < 0.0);
+        assert_eq!((q.supply, q.exhaust), (q.port1, -q.port2));
+    }
+
+    #[test]
+    fn retract_mirrors_extend() {
+        let (mut p, f) = setup();
+        p.needle2_effective_area = p.needle1_effective_area;
+        let a = port_flows(&p, &f, 0.7, 1.2e5, 2.2e5);
+        let b = port_flows(&p, &f, -0.7, 2.2e5, 1.2e5);
+        assert_eq!(
+            (a.port1, a.port2, a.supply, a.exhaust),
+            (b.port2, b.port1, b.supply, b.exhaust)
+        );
+    }
+
+    #[test]
+    fn backflow_into_supply_counts_negative() {
+        let (p, f) = setup();
+        let q = port_flows(&p, &f, 1.0, 3.5e5, 1e5);
+        assert!(q.supply < 0.0 && q.port1 == q.supply);
+        let out = series_area(p.valve_effective_area, p.needle1_effective_area);
+        assert_relative_eq!(
+            q.port1,
+            -f.mass_flow(out, 3.5e5, p.supply_pressure),
+            epsilon = 0.0
+        );
+    }
+
+    #[test]
+    fn continuous_in_pressure_and_command() {
+        let (p, f) = setup();
+        let ps = p.supply_pressure;
+        let below = port_flows(&p, &f, 1.0, ps * (1.0 - 1e-12), 1e5).port1;
+        let above = port_flows(&p, &f, 1.0, ps * (1.0 + 1e-12), 1e5).port1;
+        assert!(below.abs() < 1e-12 && above.abs() < 1e-12);
+        let tiny = port_flows(&p, &f, 1e-12, 1e5, 3e5);
+        assert!(tiny.port1.abs() < 1e-12 && tiny.port2.abs() < 1e-12);
+    }
+}
