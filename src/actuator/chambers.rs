@@ -25,7 +25,7 @@
 
 use super::flow::FlowFunction;
 use super::params::ActuatorParams;
-use super::valve::port_flows;
+use super::valve::{check_valve_area, port_flows};
 use crate::solvers::StiffOde;
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -133,7 +133,9 @@ impl Geometry {
     }
 }
 
-/// Flow from the port side (pressure `pa`) into the trapped side (`pc`) of one cushion.
+/// Flow from the port side (pressure `pa`) into the trapped side (`pc`) of one cushion:
+/// needle and open gap both ways, plus the cushion check valve (area `valve_effective_area`)
+/// into the trapped side.
 fn cushion_flow(
     params: &ActuatorParams,
     geom: &Geometry,
@@ -143,11 +145,7 @@ fn cushion_flow(
     opening: f64,
 ) -> f64 {
     let always = params.cushion_effective_area + opening * geom.a_gap;
-    let area = if pa >= pc {
-        always + params.valve_effective_area
-    } else {
-        always
-    };
+    let area = check_valve_area(always + params.valve_effective_area, always, pa, pc);
     flow.mass_flow(area, pa, pc)
 }
 

@@ -20,7 +20,7 @@ pub mod params;
 mod tests;
 pub mod valve;
 
-use crate::solvers::{integrate, Tolerances};
+use crate::solvers::{integrate, StepReport, Tolerances};
 use chambers::{ChamberOde, Geometry, EXHAUST, P1A, P1C, P2A, P2C, QUADRATURES, STATES, SUPPLY};
 use flow::FlowFunction;
 use friction::FrictionSolution;
@@ -99,6 +99,9 @@ pub struct Actuator {
     last_step: f64,
     /// Substep proposed by the integrator's step control for the next step, s.
     next_substep: f64,
+    /// What the integrator did in the last step (diagnostics only, not part of the state).
+    #[serde(skip)]
+    last_report: StepReport,
 }
 
 impl Actuator {
@@ -125,6 +128,7 @@ impl Actuator {
             rod_work: 0.0,
             last_step: DEFAULT_FRICTION_STEP,
             next_substep: DEFAULT_FRICTION_STEP,
+            last_report: StepReport::default(),
         };
         actuator.check_inputs(&Inputs {
             position,
@@ -275,7 +279,13 @@ impl Actuator {
         self.rod_work += rod_force * inputs.velocity * h;
         self.last_step = h;
         self.next_substep = report.next_step;
+        self.last_report = report;
         Ok(())
+    }
+
+    /// The integrator's statistics of the last step (substeps, rejections, evaluations).
+    pub fn last_report(&self) -> StepReport {
+        self.last_report
     }
 
     /// d rod_force / d input, for command, position, velocity, effective_mass,

@@ -458,4 +458,68 @@ fn timing_of_one_millisecond_step() {
     run(&mut act, steps, x, u, |_, _| {});
     let per_step = start.elapsed().as_secs_f64() / steps as f64;
     println!("average step: {:.3} us", per_step * 1e6);
+    let (mut sub, mut rej, mut rhs, mut jac, mut worst) = (0, 0, 0, 0, 0);
+    let mut act = Actuator::new(p, x(0.0)).unwrap();
+    for k in 0..steps {
+        let t = k as f64 * H;
+        let inputs = Inputs {
+            command: u(t),
+            position: x(t),
+            velocity: (x(t + H) - x(t)) / H,
+            ..Inputs::default()
+        };
+        act.step(&inputs, H).unwrap();
+        let r = act.last_report();
+        (sub, rej, rhs, jac, worst) = (
+            sub + r.substeps,
+            rej + r.rejected,
+            rhs + r.rhs_evals,
+            jac + r.jacobians,
+            worst.max(r.substeps),
+        );
+    }
+    let n = steps as f64;
+    println!(
+        "per step: {:.3} substeps (max {worst}), {:.4} rejected, {:.2} rhs, {:.2} jacobians",
+        sub as f64 / n,
+        rej as f64 / n,
+        rhs as f64 / n,
+        jac as f64 / n
+    );
+}
+#[test]
+#[ignore]
+fn debug_reports() {
+    let p = ActuatorParams::default();
+    let x = |t: f64| 0.051 + 0.05 * (2.0 * std::f64::consts::PI * 0.5 * t).sin();
+    let u = |t: f64| match (t / 0.5) as usize % 4 {
+        0 => 1.0,
+        2 => -1.0,
+        _ => 0.0,
+    };
+    let mut act = Actuator::new(p, x(0.0)).unwrap();
+    for k in 0..2000 {
+        let t = k as f64 * H;
+        let inputs = Inputs {
+            command: u(t),
+            position: x(t),
+            velocity: (x(t + H) - x(t)) / H,
+            ..Inputs::default()
+        };
+        act.step(&inputs, H).unwrap();
+        let r = act.last_report();
+        if k % 10 == 0 || r.rejected > 0 {
+            let o = act.outputs(&inputs);
+            println!(
+                "{k} x={:.4} u={} {:?} p={:.0} {:.0} {:.0} {:.0}",
+                x(t),
+                u(t),
+                r,
+                o.chamber1_pressure,
+                o.cushion1_pressure,
+                o.chamber2_pressure,
+                o.cushion2_pressure
+            );
+        }
+    }
 }

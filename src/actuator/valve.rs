@@ -1,8 +1,24 @@
 //! The 3-position closed-centre proportional valve and the two free-return meter-out needle
 //! valves between it and the ports (paper III-A).
 
+use super::chambers::smoothstep;
 use super::flow::FlowFunction;
 use super::params::ActuatorParams;
+
+/// Pressure difference over which a check valve goes from closed to free, Pa. An ideal
+/// check valve switches the area at zero difference, which leaves a kink (slope jump by
+/// the area ratio) in the flow exactly where closed volumes settle: Newton's method stalls
+/// on it. Blending the areas by a C1 smoothstep over +-50 Pa makes the flow C1 (it is
+/// linear in the difference there, see [`FlowFunction`]); 50 Pa is far below the cracking
+/// pressure of real check valves (~10 kPa), so the valve is still "free".
+pub const CHECK_VALVE_BAND: f64 = 50.0;
+
+/// Effective area of a path whose area is `forward` for flow from `pa` to `pb` and
+/// `reverse` the other way, blended over [`CHECK_VALVE_BAND`].
+pub fn check_valve_area(forward: f64, reverse: f64, pa: f64, pb: f64) -> f64 {
+    let s = smoothstep(0.5 + 0.5 * (pa - pb) / CHECK_VALVE_BAND);
+    reverse + s * (forward - reverse)
+}
 
 /// Cd A of two orifices in series, `1/sqrt(1/a^2 + 1/b^2)`: exact for incompressible
 /// orifices (equal mass flow, pressure drops add with `dp ~ (mdot/A)^2`), an approximation
@@ -18,7 +34,8 @@ pub fn series_area(a: f64, b: f64) -> f64 {
 /// Mass flow into a chamber at `p_chamber` from a valve line at `p_line` through a valve
 /// opening `open` and a free-return needle `needle`: inflow passes the check valve freely
 /// (area `open`), outflow passes needle and valve in series. The branch follows the sign of
-/// the pressure difference; both give 0 at equal pressures, so the flow is continuous.
+/// the pressure difference (blended over [`CHECK_VALVE_BAND`]); the flow is 0 at equal
+/// pressures and C1 in the pressures.
 pub fn meter_out_flow(
     flow: &FlowFunction,
     open: f64,
@@ -26,11 +43,7 @@ pub fn meter_out_flow(
     p_line: f64,
     p_chamber: f64,
 ) -> f64 {
-    let area = if p_line >= p_chamber {
-        open
-    } else {
-        series_area(open, needle)
-    };
+    let area = check_valve_area(open, series_area(open, needle), p_line, p_chamber);
     flow.mass_flow(area, p_line, p_chamber)
 }
 
@@ -100,6 +113,26 @@ mod tests {
         assert_relative_eq!(series_area(3.0, 4.0), 2.4, epsilon = 1e-15);
         assert_eq!(series_area(0.0, 4.0), 0.0);
         assert_eq!(series_area(3.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn meter_out_flow_is_c1_through_zero() {
+        let (p, f) = setup();
+        let (open, needle, pc) = (p.valve_effective_area, p.needle1_effective_area, 2e5);
+        let q = |dp: f64| meter_out_flow(&f, open, needle, pc + dp, pc);
+        let d = 1e-3;
+        let slope = |x: f64| (q(x + d) - q(x - d)) / (2.0 * d);
+        for x in [-CHECK_VALVE_BAND, 0.0, CHECK_VALVE_BAND] {
+            let (l, r) = (slope(x - 10.0 * d), slope(x + 10.0 * d));
+            assert!(
+                (l - r).abs() < 1e-3 * l.abs().max(r.abs()),
+                "slope jump at {x}: {l} {r}"
+            );
+        }
+        // Beyond the band: the free area in, the series area out.
+        let dp = 2.0 * CHECK_VALVE_BAND;
+        assert_eq!(q(dp), f.mass_flow(open, pc + dp, pc));
+        assert_eq!(q(-dp), f.mass_flow(series_area(open, needle), pc - dp, pc));
     }
 
     #[test]
