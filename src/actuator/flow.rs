@@ -4,8 +4,11 @@ use serde::{Deserialize, Serialize};
 
 /// Pressure ratio above which eq. 28 is replaced by a smooth polynomial that reaches zero
 /// linearly at equal pressures. Eq. 28 behaves like `sqrt(1 - pr)` there, whose infinite
-/// slope at `pr = 1` would wreck Newton's method; below `1 - 1e-3` the nozzle law is kept.
-pub const LAMINAR_RATIO: f64 = 0.999;
+/// slope at `pr = 1` would wreck Newton's method. The switch sits at `1 - 1e-5` (3 Pa at
+/// 3 bar) rather than a coarser 0.999: the linear branch conducts less than the nozzle law
+/// it replaces, and with 0.999 an open cushion gap dropped ~10 Pa while the valve filled a
+/// chamber, against ~1 Pa now (the nozzle law's own drop is about the dynamic pressure).
+pub const LAMINAR_RATIO: f64 = 0.99999;
 
 /// The flow function `mdot = CdA * gamma(pr) * sqrt(k / (R T0)) * p_up` of eqs. 27-28 for one
 /// gas, with its constants precomputed.
@@ -180,12 +183,16 @@ mod tests {
         let f = air();
         let (a, p) = (1e-5, 3e5);
         assert_eq!(f.mass_flow(a, p, p), 0.0);
-        let d = 1e-6;
+        // Flow -> 0 linearly from both sides, with the same slope (C1 through zero flow).
+        let d = 1e-4;
         let left = f.mass_flow(a, p - d, p);
         let right = f.mass_flow(a, p + d, p);
         assert!(left < 0.0 && right > 0.0);
-        assert!(right.abs() < 1e-11 && left.abs() < 1e-11);
-        // Same slope from both sides (C1 through zero flow).
+        assert_relative_eq!(
+            f.mass_flow(a, p + 1e-2, p) / 1e-2,
+            right / d,
+            max_relative = 1e-2
+        );
         assert_relative_eq!(-left / d, right / d, max_relative = 1e-6);
         for (pa, pb) in [(3e5, 1e5), (2e5, 1.9e5), (1e5, 4e5)] {
             assert_eq!(f.mass_flow(a, pa, pb), -f.mass_flow(a, pb, pa));

@@ -185,6 +185,53 @@ fn mass_balance_is_exact() {
     assert!(worst < 1e-12, "{worst}");
 }
 
+/// Isothermal (n = 1) with the valve switching and the piston moving through the cushions:
+/// the first law reduces to d(pV)/dt = R T0 mdot, so every volume keeps p V = m R T0 (the
+/// masses are the integrator's quadratures, the pressures its states). Also: with a
+/// cushion open the two pressures of its chamber stay within a few pascal. The masses are
+/// quadratures outside the error control, so the bound is their integration error (7e-5
+/// measured over this violent 1.5 s run).
+#[test]
+fn isothermal_volumes_keep_pv_equal_mrt() {
+    let p = ActuatorParams {
+        polytropic_exponent: 1.0,
+        ..Default::default()
+    };
+    let g = Geometry::new(&p);
+    let x = |t: f64| 0.051 + 0.05 * (2.0 * std::f64::consts::PI * 0.7 * t).sin();
+    let u = |t: f64| {
+        if ((t / 0.25) as usize).is_multiple_of(2) {
+            1.0
+        } else {
+            -1.0
+        }
+    };
+    let mut act = Actuator::new(p, x(0.0)).unwrap();
+    let (mut worst, mut gap_drop): (f64, f64) = (0.0, 0.0);
+    for k in 0..1500 {
+        let t = k as f64 * H;
+        let inputs = Inputs {
+            command: u(t),
+            position: x(t),
+            velocity: (x(t + H) - x(t)) / H,
+            ..Inputs::default()
+        };
+        act.step(&inputs, H).unwrap();
+        let (vol, _) = g.volumes(x(t + H), 0.0);
+        for ((pi, vi), mi) in act.pressures.iter().zip(vol).zip(act.masses) {
+            worst = worst.max((pi * vi / (mi * rt(&p)) - 1.0).abs());
+        }
+        if x(t + H) > p.cushion_length + CUSHION_TRANSITION {
+            gap_drop = gap_drop.max((act.pressures[0] - act.pressures[1]).abs());
+        }
+    }
+    println!(
+        "max |pV/(mRT) - 1| = {worst:.3e}; max |p1 - p1c| with the cushion open = {gap_drop:.2} Pa"
+    );
+    assert!(worst < 2e-4, "{worst}");
+    assert!(gap_drop < 10.0, "{gap_drop}");
+}
+
 #[test]
 fn rod_force_partials_match_central_differences() {
     let p = ActuatorParams {
@@ -486,40 +533,4 @@ fn timing_of_one_millisecond_step() {
         rhs as f64 / n,
         jac as f64 / n
     );
-}
-#[test]
-#[ignore]
-fn debug_reports() {
-    let p = ActuatorParams::default();
-    let x = |t: f64| 0.051 + 0.05 * (2.0 * std::f64::consts::PI * 0.5 * t).sin();
-    let u = |t: f64| match (t / 0.5) as usize % 4 {
-        0 => 1.0,
-        2 => -1.0,
-        _ => 0.0,
-    };
-    let mut act = Actuator::new(p, x(0.0)).unwrap();
-    for k in 0..2000 {
-        let t = k as f64 * H;
-        let inputs = Inputs {
-            command: u(t),
-            position: x(t),
-            velocity: (x(t + H) - x(t)) / H,
-            ..Inputs::default()
-        };
-        act.step(&inputs, H).unwrap();
-        let r = act.last_report();
-        if k % 10 == 0 || r.rejected > 0 {
-            let o = act.outputs(&inputs);
-            println!(
-                "{k} x={:.4} u={} {:?} p={:.0} {:.0} {:.0} {:.0}",
-                x(t),
-                u(t),
-                r,
-                o.chamber1_pressure,
-                o.cushion1_pressure,
-                o.chamber2_pressure,
-                o.cushion2_pressure
-            );
-        }
-    }
 }

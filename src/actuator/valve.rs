@@ -120,12 +120,12 @@ mod tests {
         let (p, f) = setup();
         let (open, needle, pc) = (p.valve_effective_area, p.needle1_effective_area, 2e5);
         let q = |dp: f64| meter_out_flow(&f, open, needle, pc + dp, pc);
+        // One-sided slopes agree (a kink would differ by the area ratio, ~3.5).
         let d = 1e-3;
-        let slope = |x: f64| (q(x + d) - q(x - d)) / (2.0 * d);
         for x in [-CHECK_VALVE_BAND, 0.0, CHECK_VALVE_BAND] {
-            let (l, r) = (slope(x - 10.0 * d), slope(x + 10.0 * d));
+            let (l, r) = ((q(x) - q(x - d)) / d, (q(x + d) - q(x)) / d);
             assert!(
-                (l - r).abs() < 1e-3 * l.abs().max(r.abs()),
+                (l - r).abs() < 1e-2 * l.abs().max(r.abs()),
                 "slope jump at {x}: {l} {r}"
             );
         }
@@ -193,7 +193,8 @@ mod tests {
         let ps = p.supply_pressure;
         let below = port_flows(&p, &f, 1.0, ps * (1.0 - 1e-12), 1e5).port1;
         let above = port_flows(&p, &f, 1.0, ps * (1.0 + 1e-12), 1e5).port1;
-        assert!(below.abs() < 1e-12 && above.abs() < 1e-12);
+        let near = port_flows(&p, &f, 1.0, ps * (1.0 - 1e-8), 1e5).port1;
+        assert!(below > 0.0 && above < 0.0 && below < 1e-3 * near && -above < 1e-3 * near);
         let tiny = port_flows(&p, &f, 1e-12, 1e5, 3e5);
         assert!(tiny.port1.abs() < 1e-12 && tiny.port2.abs() < 1e-12);
     }

@@ -36,8 +36,11 @@ const D: f64 = GAMMA / 2.0;
 const W: f64 = SQRT_2 / 4.0;
 /// `b - b_hat`: weights of the local error estimate (order-2 minus order-3 solution).
 const ERR: [f64; 3] = [W - (1.0 - W) / 3.0, W - (3.0 * W + 1.0) / 3.0, D - D / 3.0];
-/// Newton stops when the scaled update is below this fraction of the error tolerance.
-const NEWTON_TOL: f64 = 1e-2;
+/// Newton stops when the scaled update is below this fraction of the error tolerance. The
+/// quadratures use `g` at the stage values, so in stiff components Newton's residual,
+/// amplified by `h lambda`, shows up as a quadrature/state mismatch: in the actuator's
+/// isothermal test `pV/(mRT) - 1` reached 4e-4 with 1e-2 and 7e-5 with 1e-3.
+const NEWTON_TOL: f64 = 1e-3;
 /// At most this many Newton iterations per stage.
 const NEWTON_MAX_ITER: usize = 8;
 /// Newton is declared divergent when an update is not this much smaller than the last one.
