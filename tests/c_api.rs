@@ -37,7 +37,7 @@ fn a_wrong_guid_or_type_or_null_argument_refuses_to_instantiate() {
         assert!(no_functions.is_null());
         let wrong = unsafe { fmu.lib.fmi2Instantiate(name.as_ptr(), sys::fmi2Type_fmi2CoSimulation, bad_guid.as_ptr(), std::ptr::null(), &functions, 0, 0) };
         assert!(wrong.is_null());
-        assert_eq!(log.errors(), 4, "{:?}", log.messages());
+        assert_eq!(log.errors(), 3, "each refusal but the one without callbacks is logged: {:?}", log.messages());
         assert!(log.messages().iter().any(|m| m.contains("100%% wrong")), "% is escaped: {:?}", log.messages());
     });
 }
