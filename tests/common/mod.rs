@@ -10,14 +10,17 @@ pub const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
 pub const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
 pub const DISCARD: sys::fmi2Status = sys::fmi2Status_fmi2Discard;
 
-/// Builds the workspace package's cdylib (debug) once per test binary and returns its path.
+/// Builds the workspace package's cdylib once per process and returns its path: debug for tests,
+/// release for benchmarks (the profile this code itself was built with).
 pub fn library(package: &str) -> PathBuf {
+    let profile = if cfg!(debug_assertions) { "debug" } else { "release" };
     static BUILT: OnceLock<Mutex<Vec<String>>> = OnceLock::new();
     let built = BUILT.get_or_init(Default::default);
     let mut built = built.lock().unwrap();
     if !built.iter().any(|p| p == package) {
         let status = std::process::Command::new(env!("CARGO"))
             .args(["build", "-q", "-p", package])
+            .args((profile == "release").then_some("--release"))
             .current_dir(env!("CARGO_MANIFEST_DIR"))
             .status()
             .expect("cargo runs");
@@ -27,7 +30,7 @@ pub fn library(package: &str) -> PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
-    target.join("debug").join(format!("lib{package}.so"))
+    target.join(profile).join(format!("lib{package}.so"))
 }
 
 /// What the FMU sent to the logger of one instance.
