@@ -1,0 +1,137 @@
+//! The constraint manifold: projection of (q, z) onto f(q) = 0, F(q) z = 0, and the
+//! consistent accelerations and multipliers from the KKT system. Both run once per call of
+//! `advance_to`, not per internal step.
+//!
+//! The Newton iteration leaves f(q) at the size of its stopping tolerance (about 1e-9 here);
+//! the projection along M⁻¹Fᵀ, the direction in which λ2 acts in paper eq. 22, takes it to
+//! round-off at the cost of a few constraint evaluations. Projecting a convergent method's
+//! solution onto the manifold keeps its order (Hairer, Lubich & Wanner, *Geometric Numerical
+//! Integration*, sect. IV.4; Ascher & Petzold, *Computer Methods for ODEs and DAEs*, sect. 10.3).
+//!
+//! λ1 and ż come from [M Fᵀ; F 0] [ż; λ1] = [h; -(∂(F z)/∂q) z] at the projected state
+//! (the index-1 form, paper eqs. 20 and 21 differentiated twice): they are then as accurate as
+//! q and z, while the Radau stage value of a multiplier is only of order 3 for index 2.
+
+use super::solver::GglSolver;
+use super::work::ManifoldWork;
+use super::GglSystem;
+use nalgebra::{DMatrix, DVector};
+
+/// Gauss-Newton corrections of the position: the first takes the Newton residual of ~1e-9
+/// to ~1e-18 already; the second covers the looser residuals allowed at initialization.
+const POSITION_SWEEPS: usize = 2;
+/// Central-difference step for the curvature term, relative to ‖q‖ (ε^(1/3) balances the
+/// O(s²) truncation against the O(ε/s) cancellation).
+const CURVATURE_RELATIVE_STEP: f64 = 6.0554544523933395e-6;
+/// Magnitude below which the curvature step stops scaling with ‖q‖ (coordinate units).
+const CURVATURE_MIN_MAGNITUDE: f64 = 1.0;
+
+/// Factors M and S = F M⁻¹ Fᵀ, with Y = M⁻¹ Fᵀ.
+fn factor_schur(w: &mut ManifoldWork, mass: &DMatrix<f64>, fq: &DMatrix<f64>) -> Result<(), String> {
+    w.lu_m.a.copy_from(mass);
+    w.lu_m.factor("mass matrix")?;
+    for i in 0..fq.nrows() {
+        w.vn.copy_from(&fq.row(i).transpose());
+        w.lu_m.solve(&mut w.vn);
+        w.y.set_column(i, &w.vn);
+    }
+    w.lu_s.a.gemm(1.0, fq, &w.y, 0.0);
+    w.lu_s.factor("constraint Schur complement F M⁻¹ Fᵀ (redundant constraints?)")
+}
+
+/// x -= Y S⁻¹ r, with r in `w.vm` (overwritten by S⁻¹ r).
+fn correct(w: &mut ManifoldWork, x: &mut DVector<f64>) {
+    w.lu_s.solve(&mut w.vm);
+    x.gemv(-1.0, &w.y, &w.vm, 1.0);
+}
+
+impl GglSolver {
+    /// Rejects an initial state too far from the manifold to be projected reliably.
+    pub(super) fn check_consistent<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+        let p = &mut self.ws.p;
+        sys.constraint(&self.s.q, &mut p.f);
+        sys.constraint_jacobian(&self.s.q, &mut p.fq);
+        let pos = p.f.amax();
+        let w = &mut self.ws.man;
+        w.vm.gemv(1.0, &p.fq, &self.s.z, 0.0);
+        let vel = w.vm.amax();
+        if !(pos <= self.tol.atol && vel <= self.tol.atol) {
+            return Err(format!(
+                "initial state is not consistent: |f(q0)| = {pos:e}, |F z0| = {vel:e} (need ≤ atol = {:e})",
+                self.tol.atol
+            ));
+        }
+        Ok(())
+    }
+
+    /// Projects (q, z) onto the manifold, then computes ż and λ1.
+    pub(super) fn settle<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+        self.factor_at_q(sys)?;
+        let (w, s) = (&mut self.ws.man, &mut self.s);
+        for _ in 0..POSITION_SWEEPS {
+            sys.constraint(&s.q, &mut w.vm);
+            correct(w, &mut s.q);
+        }
+        self.factor_at_q(sys)?;
+        let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &mut self.s);
+        w.vm.gemv(1.0, &p.fq, &s.z, 0.0);
+        correct(w, &mut s.z);
+        self.kkt(sys)
+    }
+
+    /// ż and λ1 at the current state.
+    pub(super) fn accelerations<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+        self.factor_at_q(sys)?;
+        self.kkt(sys)
+    }
+
+    /// M(q), F(q) into the point scratch, and the Schur factors made from them.
+    fn factor_at_q<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+        let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &self.s);
+        sys.mass_matrix(&s.q, &mut p.mass);
+        sys.constraint_jacobian(&s.q, &mut p.fq);
+        factor_schur(w, &p.mass, &p.fq)
+    }
+
+    /// The KKT system by its Schur complement, with M and F factored at the current q:
+    /// S λ1 = F M⁻¹ h + (∂(F z)/∂q) z, ż = M⁻¹ (h - Fᵀ λ1).
+    fn kkt<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+        let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &mut self.s);
+        curvature(sys, &s.q, &s.z, w);
+        sys.forces(self.t, &s.q, &s.z, &mut p.h);
+        w.vn.copy_from(&p.h);
+        w.lu_m.solve(&mut w.vn);
+        w.vm.gemv(1.0, &p.fq, &w.vn, 1.0);
+        w.lu_s.solve(&mut w.vm);
+        s.lambda1.copy_from(&w.vm);
+        self.zdot.copy_from(&w.vn);
+        self.zdot.gemv(-1.0, &w.y, &w.vm, 1.0);
+        if self.zdot.iter().chain(s.lambda1.iter()).all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(format!("accelerations are not finite at t = {}", self.t))
+        }
+    }
+}
+
+/// (∂(F(q) z)/∂q) z into `w.vm`: analytic if the system has it, else a central difference of
+/// F along z.
+fn curvature<S: GglSystem + ?Sized>(sys: &mut S, q: &DVector<f64>, z: &DVector<f64>, w: &mut ManifoldWork) {
+    if sys.constraint_curvature(q, z, &mut w.vm) {
+        return;
+    }
+    let zmax = z.amax();
+    if zmax == 0.0 {
+        w.vm.fill(0.0);
+        return;
+    }
+    let s = CURVATURE_RELATIVE_STEP * q.amax().max(CURVATURE_MIN_MAGNITUDE) / zmax;
+    w.qs.copy_from(q);
+    w.qs.axpy(s, z, 1.0);
+    sys.constraint_jacobian(&w.qs, &mut w.fq2);
+    w.vm.gemv(1.0, &w.fq2, z, 0.0);
+    w.qs.axpy(-2.0 * s, z, 1.0);
+    sys.constraint_jacobian(&w.qs, &mut w.fq2);
+    w.vm.gemv(-1.0, &w.fq2, z, 1.0);
+    w.vm /= 2.0 * s;
+}

@@ -1,0 +1,106 @@
+//! Integrator for index-2 DAEs in Gear-Gupta-Leimkuhler (GGL) form, paper eqs. 22-25:
+//!
+//! ```text
+//! M(q) q' = M(q) z - F(q)ᵀ λ2        (22)
+//! M(q) z' = h(t, q, z) - F(q)ᵀ λ1    (23)
+//! 0 = f(q)                           (24)
+//! 0 = F(q) z                         (25)   (printed as Fᵀ z; F = ∂f/∂q is m x n)
+//! ```
+//!
+//! # Method: Radau IIA, 3 stages, order 5
+//!
+//! Why this method:
+//! - It is made for this problem class: for index-2 systems in Hessenberg form (GGL is one,
+//!   with y = (q, z) and the multipliers (λ1, λ2)), Radau IIA converges with order 5 in q and z
+//!   (Hairer, Lubich & Roche, *The Numerical Solution of Differential-Algebraic Systems by
+//!   Runge-Kutta Methods*, LNM 1409, 1989; Hairer & Wanner, *Solving ODEs II*, sect. VII.4).
+//! - It is L-stable: stiff elastic modes and end-stop contacts with ωh ≫ 1 are damped, not
+//!   amplified; BDF above order 2 is not A-stable near the imaginary axis, where the arm's
+//!   lightly damped modes live.
+//! - It is a one-step method: the caller's inputs are piecewise constant on 1 ms macro steps,
+//!   and every call must land exactly on its end time. Radau needs no multistep history to
+//!   restart or rescale at a step-size change, so landing and discontinuities cost nothing.
+//!
+//! Implementation after RADAU5 (Hairer & Wanner, sect. IV.8): simplified Newton on the stage
+//! equations decoupled by the eigen-transformation of A⁻¹ into one real and one complex
+//! system, iteration matrices reused across steps while Newton contracts well, the embedded
+//! error estimate with the multipliers left out of the error test, the predictive (Gustafsson)
+//! step-size controller. The time-dependent mass matrix B(q) = diag(M, M, 0, 0) enters the
+//! residuals exactly and the iteration matrix frozen. After each call the state is projected
+//! onto f = 0, F z = 0 and λ1, ż are recomputed from the KKT system (see `manifold`).
+//! No allocation happens inside `advance_to` (all work space is sized at construction).
+
+mod dense;
+mod eval;
+mod jacobian;
+mod lu;
+mod manifold;
+mod newton;
+mod radau;
+mod solver;
+mod step_control;
+mod work;
+
+#[cfg(test)]
+mod tests;
+
+pub use solver::GglSolver;
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// A mechanical system in the form of paper eqs. 22-25.
+pub trait GglSystem {
+    /// n: number of coordinates q (and velocities z).
+    fn dim(&self) -> usize;
+    /// m: number of constraints f.
+    fn constraints(&self) -> usize;
+    /// M(q), n x n, symmetric positive definite.
+    fn mass_matrix(&mut self, q: &DVector<f64>, m: &mut DMatrix<f64>);
+    /// h(t, q, z): applied, elastic, damping and velocity-dependent inertial forces.
+    fn forces(&mut self, t: f64, q: &DVector<f64>, z: &DVector<f64>, h: &mut DVector<f64>);
+    /// f(q), m entries (paper eq. 24).
+    fn constraint(&mut self, q: &DVector<f64>, f: &mut DVector<f64>);
+    /// F(q) = ∂f/∂q, m x n.
+    fn constraint_jacobian(&mut self, q: &DVector<f64>, fq: &mut DMatrix<f64>);
+    /// ∂h/∂q and ∂h/∂z (n x n each). Return false (the default) to have the solver use
+    /// finite differences of `forces`; returning true promises both are filled.
+    fn forces_jacobian(
+        &mut self,
+        _t: f64,
+        _q: &DVector<f64>,
+        _z: &DVector<f64>,
+        _hq: &mut DMatrix<f64>,
+        _hz: &mut DMatrix<f64>,
+    ) -> bool {
+        false
+    }
+    /// (∂(F(q) z)/∂q) z, m entries: the curvature term of the acceleration constraint. Return
+    /// false (the default) to have the solver use a central difference of F along z.
+    fn constraint_curvature(&mut self, _q: &DVector<f64>, _z: &DVector<f64>, _c: &mut DVector<f64>) -> bool {
+        false
+    }
+}
+
+/// Error tolerances for q and z: the local error of entry i is held below atol + rtol |y_i|
+/// (in the scaled RMS norm). The multipliers are not error-controlled.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Tolerances {
+    pub rtol: f64,
+    pub atol: f64,
+}
+
+/// Work counters since construction.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Steps rejected by the error test.
+    pub rejected_steps: u64,
+    /// Steps retried because Newton did not converge.
+    pub newton_failures: u64,
+    pub newton_iterations: u64,
+    pub jacobian_evaluations: u64,
+    /// LU factorizations of the pair of iteration matrices.
+    pub factorizations: u64,
+}

@@ -1,0 +1,78 @@
+//! Scratch space, allocated once per solver (and again after deserialization): nothing here
+//! outlives a call, so none of it is serialized.
+
+use super::eval::{Layout, Point};
+use super::jacobian::FdWork;
+use super::lu::DenseLu;
+use nalgebra::{DMatrix, DVector};
+
+#[derive(Clone, Debug)]
+pub(super) struct Work {
+    pub lay: Layout,
+    pub p: Point,
+    pub fd: FdWork,
+    /// Stage increments Z_i = Y_i - y0.
+    pub zs: [DVector<f64>; 3],
+    /// ψ at the stages; then the Newton corrections ΔZ_i.
+    pub psi: [DVector<f64>; 3],
+    /// A stage derivative guess (differential part).
+    pub k: DVector<f64>,
+    /// Right-hand sides of the real (size N) and complex-pair (2N) systems.
+    pub r1: DVector<f64>,
+    pub r2: DVector<f64>,
+    /// Error estimate.
+    pub err: DVector<f64>,
+    /// atol + rtol |y0| over the differential entries.
+    pub scal: DVector<f64>,
+    pub man: ManifoldWork,
+}
+
+/// Scratch for projection and consistent accelerations.
+#[derive(Clone, Debug)]
+pub(super) struct ManifoldWork {
+    /// LU of M(q).
+    pub lu_m: DenseLu,
+    /// M⁻¹ Fᵀ.
+    pub y: DMatrix<f64>,
+    /// LU of F M⁻¹ Fᵀ.
+    pub lu_s: DenseLu,
+    pub vn: DVector<f64>,
+    pub qs: DVector<f64>,
+    pub vm: DVector<f64>,
+    pub fq2: DMatrix<f64>,
+}
+
+impl Work {
+    pub fn new(lay: Layout) -> Self {
+        let (n, m, size) = (lay.n, lay.m, lay.size());
+        let man = ManifoldWork {
+            lu_m: DenseLu::new(n),
+            y: DMatrix::zeros(n, m),
+            lu_s: DenseLu::new(m),
+            vn: DVector::zeros(n),
+            qs: DVector::zeros(n),
+            vm: DVector::zeros(m),
+            fq2: DMatrix::zeros(m, n),
+        };
+        Self {
+            lay,
+            p: Point::new(lay),
+            fd: FdWork::new(lay),
+            zs: std::array::from_fn(|_| DVector::zeros(size)),
+            psi: std::array::from_fn(|_| DVector::zeros(size)),
+            k: DVector::zeros(lay.nd()),
+            r1: DVector::zeros(size),
+            r2: DVector::zeros(2 * size),
+            err: DVector::zeros(size),
+            scal: DVector::zeros(lay.nd()),
+            man,
+        }
+    }
+}
+
+impl Default for Work {
+    /// Empty: sized on first use (see `GglSolver::ensure_work`).
+    fn default() -> Self {
+        Self::new(Layout { n: 0, m: 0 })
+    }
+}
