@@ -16,7 +16,11 @@ pub(super) struct Dense {
 
 impl Dense {
     pub fn new(size: usize) -> Self {
-        Self { d: std::array::from_fn(|_| DVector::zeros(size)), h: 0.0, valid: false }
+        Self {
+            d: std::array::from_fn(|_| DVector::zeros(size)),
+            h: 0.0,
+            valid: false,
+        }
     }
 
     /// Divided differences from the stage increments Z_i = Y_i - y0 of a step h.

@@ -44,7 +44,10 @@ impl FdWork {
 
 impl Jacobian {
     pub fn new(lay: Layout) -> Self {
-        Self { jac: DMatrix::zeros(lay.size(), lay.size()), mass: DMatrix::zeros(lay.n, lay.n) }
+        Self {
+            jac: DMatrix::zeros(lay.size(), lay.size()),
+            mass: DMatrix::zeros(lay.n, lay.n),
+        }
     }
 
     /// Evaluates J at (t, s) with zdot the current acceleration estimate.

@@ -16,7 +16,10 @@ pub(super) struct DenseLu {
 
 impl DenseLu {
     pub fn new(dim: usize) -> Self {
-        Self { a: DMatrix::zeros(dim, dim), piv: vec![0; dim] }
+        Self {
+            a: DMatrix::zeros(dim, dim),
+            piv: vec![0; dim],
+        }
     }
 
     /// Overwrites `a` with its LU factors. Fails on a zero or non-finite pivot.

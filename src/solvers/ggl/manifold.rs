@@ -27,7 +27,11 @@ const CURVATURE_RELATIVE_STEP: f64 = 6.0554544523933395e-6;
 const CURVATURE_MIN_MAGNITUDE: f64 = 1.0;
 
 /// Factors M and S = F M⁻¹ Fᵀ, with Y = M⁻¹ Fᵀ.
-fn factor_schur(w: &mut ManifoldWork, mass: &DMatrix<f64>, fq: &DMatrix<f64>) -> Result<(), String> {
+fn factor_schur(
+    w: &mut ManifoldWork,
+    mass: &DMatrix<f64>,
+    fq: &DMatrix<f64>,
+) -> Result<(), String> {
     w.lu_m.a.copy_from(mass);
     w.lu_m.factor("mass matrix")?;
     for i in 0..fq.nrows() {
@@ -36,7 +40,8 @@ fn factor_schur(w: &mut ManifoldWork, mass: &DMatrix<f64>, fq: &DMatrix<f64>) ->
         w.y.set_column(i, &w.vn);
     }
     w.lu_s.a.gemm(1.0, fq, &w.y, 0.0);
-    w.lu_s.factor("constraint Schur complement F M⁻¹ Fᵀ (redundant constraints?)")
+    w.lu_s
+        .factor("constraint Schur complement F M⁻¹ Fᵀ (redundant constraints?)")
 }
 
 /// x -= Y S⁻¹ r, with r in `w.vm` (overwritten by S⁻¹ r).
@@ -47,7 +52,10 @@ fn correct(w: &mut ManifoldWork, x: &mut DVector<f64>) {
 
 impl GglSolver {
     /// Rejects an initial state too far from the manifold to be projected reliably.
-    pub(super) fn check_consistent<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+    pub(super) fn check_consistent<S: GglSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+    ) -> Result<(), String> {
         let p = &mut self.ws.p;
         sys.constraint(&self.s.q, &mut p.f);
         sys.constraint_jacobian(&self.s.q, &mut p.fq);
@@ -80,7 +88,10 @@ impl GglSolver {
     }
 
     /// ż and λ1 at the current state.
-    pub(super) fn accelerations<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+    pub(super) fn accelerations<S: GglSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+    ) -> Result<(), String> {
         self.factor_at_q(sys)?;
         self.kkt(sys)
     }
@@ -106,7 +117,12 @@ impl GglSolver {
         s.lambda1.copy_from(&w.vm);
         self.zdot.copy_from(&w.vn);
         self.zdot.gemv(-1.0, &w.y, &w.vm, 1.0);
-        if self.zdot.iter().chain(s.lambda1.iter()).all(|v| v.is_finite()) {
+        if self
+            .zdot
+            .iter()
+            .chain(s.lambda1.iter())
+            .all(|v| v.is_finite())
+        {
             Ok(())
         } else {
             Err(format!("accelerations are not finite at t = {}", self.t))
@@ -116,7 +132,12 @@ impl GglSolver {
 
 /// (∂(F(q) z)/∂q) z into `w.vm`: analytic if the system has it, else a central difference of
 /// F along z.
-fn curvature<S: GglSystem + ?Sized>(sys: &mut S, q: &DVector<f64>, z: &DVector<f64>, w: &mut ManifoldWork) {
+fn curvature<S: GglSystem + ?Sized>(
+    sys: &mut S,
+    q: &DVector<f64>,
+    z: &DVector<f64>,
+    w: &mut ManifoldWork,
+) {
     if sys.constraint_curvature(q, z, &mut w.vm) {
         return;
     }

@@ -77,7 +77,12 @@ pub trait GglSystem {
     }
     /// (∂(F(q) z)/∂q) z, m entries: the curvature term of the acceleration constraint. Return
     /// false (the default) to have the solver use a central difference of F along z.
-    fn constraint_curvature(&mut self, _q: &DVector<f64>, _z: &DVector<f64>, _c: &mut DVector<f64>) -> bool {
+    fn constraint_curvature(
+        &mut self,
+        _q: &DVector<f64>,
+        _z: &DVector<f64>,
+        _c: &mut DVector<f64>,
+    ) -> bool {
         false
     }
 }

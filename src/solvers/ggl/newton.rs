@@ -42,7 +42,10 @@ pub(super) struct IterationMatrices {
 
 /// Outcome of the Newton iteration.
 pub(super) enum Newton {
-    Converged { iterations: usize, theta: f64 },
+    Converged {
+        iterations: usize,
+        theta: f64,
+    },
     /// Retry with h multiplied by this factor.
     Failed(f64),
 }
@@ -50,7 +53,12 @@ pub(super) enum Newton {
 impl IterationMatrices {
     pub fn new(lay: Layout) -> Self {
         let size = lay.size();
-        Self { e1: DenseLu::new(size), e2: DenseLu::new(2 * size), h: 0.0, valid: false }
+        Self {
+            e1: DenseLu::new(size),
+            e2: DenseLu::new(2 * size),
+            h: 0.0,
+            valid: false,
+        }
     }
 
     /// The factors can serve a step h.
@@ -79,7 +87,8 @@ impl IterationMatrices {
                 for d in [0, n] {
                     self.e1.a[(d + i, d + j)] += r.gamma * mij;
                     for (bi, bj) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-                        self.e2.a[(bi * size + d + i, bj * size + d + j)] += r.block[(bi, bj)] * mij;
+                        self.e2.a[(bi * size + d + i, bj * size + d + j)] +=
+                            r.block[(bi, bj)] * mij;
                     }
                 }
             }
@@ -108,7 +117,13 @@ impl GglSolver {
             self.stage_derivative(i, h);
             let ws = &mut self.ws;
             ws.p.set(&self.s, Some(&ws.zs[i]));
-            ws.p.psi(sys, self.t + self.coef.c[i] * h, &ws.k, true, &mut ws.psi[i]);
+            ws.p.psi(
+                sys,
+                self.t + self.coef.c[i] * h,
+                &ws.k,
+                true,
+                &mut ws.psi[i],
+            );
             if !ws.psi[i].iter().all(|v| v.is_finite()) {
                 return false;
             }
@@ -188,7 +203,10 @@ impl GglSolver {
             }
             if faccon * dyno <= kappa {
                 self.hist.faccon = faccon;
-                return Newton::Converged { iterations: it, theta };
+                return Newton::Converged {
+                    iterations: it,
+                    theta,
+                };
             }
         }
         Newton::Failed(NEWTON_FAIL_FACTOR)

@@ -37,7 +37,11 @@ impl Internal {
         let rtol = 0.1 * tol.rtol.powf(2.0 / 3.0);
         let atol = rtol * tol.atol / tol.rtol;
         let newton_tol = (10.0 * f64::EPSILON / rtol).max(MAX_NEWTON_TOLERANCE.min(rtol.sqrt()));
-        Self { rtol, atol, newton_tol }
+        Self {
+            rtol,
+            atol,
+            newton_tol,
+        }
     }
 }
 
@@ -64,7 +68,13 @@ fn quotient(err: f64, newton_iterations: usize, max_iterations: usize) -> f64 {
 
 impl History {
     pub fn new() -> Self {
-        Self { first: true, reject_last: false, faccon: 1.0, h_acc: 0.0, err_acc: 0.0 }
+        Self {
+            first: true,
+            reject_last: false,
+            faccon: 1.0,
+            h_acc: 0.0,
+            err_acc: 0.0,
+        }
     }
 
     /// Forgets the smoothness seen so far (after a discontinuity of the inputs).
@@ -120,7 +130,7 @@ mod tests {
         assert!(grown > 1e-3 && grown <= MAX_GROWTH * 1e-3);
         let shrunk = h.rejected(1e-3, 10.0, 2, 7);
         // err = 10 → h·0.9/10^0.25 ≈ 0.51 h (within SAFETY and the clamp).
-        assert!(shrunk < 1e-3 && shrunk >= MAX_SHRINK * 1e-3);
+        assert!((MAX_SHRINK * 1e-3..1e-3).contains(&shrunk));
         assert!((shrunk - 1e-3 * 0.9 / 10f64.powf(0.25)).abs() < 1e-3 * 0.05);
     }
 

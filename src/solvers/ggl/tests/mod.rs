@@ -53,7 +53,12 @@ impl GglSystem for Pendulum {
         hz.fill(0.0);
         self.analytic
     }
-    fn constraint_curvature(&mut self, _q: &DVector<f64>, z: &DVector<f64>, c: &mut DVector<f64>) -> bool {
+    fn constraint_curvature(
+        &mut self,
+        _q: &DVector<f64>,
+        z: &DVector<f64>,
+        c: &mut DVector<f64>,
+    ) -> bool {
         c[0] = 2.0 * z.norm_squared();
         self.analytic
     }
@@ -73,7 +78,12 @@ const REFERENCE_STEP: f64 = 1e-4;
 
 impl AngleReference {
     pub fn new(theta0: f64, g_over_l: f64) -> Self {
-        Self { theta: theta0, omega: 0.0, t: 0.0, g_over_l }
+        Self {
+            theta: theta0,
+            omega: 0.0,
+            t: 0.0,
+            g_over_l,
+        }
     }
 
     /// Advances to t_end (a multiple of nothing in particular: the last step is shortened).

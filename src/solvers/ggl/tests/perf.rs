@@ -36,7 +36,8 @@ impl GglSystem for ArmLike {
         h[1] = -BOB_MASS * GRAVITY;
         for (i, hz) in MODE_HZ.iter().enumerate() {
             let w = 2.0 * PI * hz;
-            let f = MODE_MASS * (w * w * (q[2 + i] - q[0]) + 2.0 * MODE_DAMPING * w * (z[2 + i] - z[0]));
+            let f = MODE_MASS
+                * (w * w * (q[2 + i] - q[0]) + 2.0 * MODE_DAMPING * w * (z[2 + i] - z[0]));
             h[2 + i] = -f;
             h[0] += f;
         }
@@ -57,7 +58,10 @@ impl GglSystem for ArmLike {
 fn six_dof_macro_steps_are_cheap() {
     let mut sys = ArmLike { input: 0.0 };
     let q0 = DVector::from_vec(vec![0.0, -ROD, 0.0, 0.0, 0.0, 0.0]);
-    let tol = Tolerances { rtol: 1e-6, atol: 1e-8 };
+    let tol = Tolerances {
+        rtol: 1e-6,
+        atol: 1e-8,
+    };
     let mut s = GglSolver::new(&mut sys, 0.0, q0, DVector::zeros(6), tol).expect("start");
     let (dt, calls) = (1e-3, 4000);
     let start = std::time::Instant::now();
@@ -79,5 +83,8 @@ fn six_dof_macro_steps_are_cheap() {
     let q = s.q();
     assert!((q[0] * q[0] + q[1] * q[1] - ROD * ROD).abs() < 1e-12);
     assert!(q[0].abs() > 0.01, "the input did swing the pendulum");
-    assert!(st.steps as f64 / (calls as f64) < 4.0, "too many steps per macro step");
+    assert!(
+        st.steps as f64 / (calls as f64) < 4.0,
+        "too many steps per macro step"
+    );
 }

@@ -3,18 +3,28 @@ use crate::solvers::ggl::{GglSolver, Tolerances};
 use nalgebra::DVector;
 
 fn pendulum() -> Pendulum {
-    Pendulum { mass: 1.0, length: 1.0, gravity: 9.81, analytic: false }
+    Pendulum {
+        mass: 1.0,
+        length: 1.0,
+        gravity: 9.81,
+        analytic: false,
+    }
 }
 
 fn same_bits(a: &DVector<f64>, b: &DVector<f64>) -> bool {
-    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits())
+    a.iter()
+        .zip(b.iter())
+        .all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 #[test]
 fn restored_snapshot_continues_bit_identically() {
     let mut sys = pendulum();
     let q0 = DVector::from_vec(vec![0.8f64.sin(), -0.8f64.cos()]);
-    let tol = Tolerances { rtol: 1e-7, atol: 1e-7 };
+    let tol = Tolerances {
+        rtol: 1e-7,
+        atol: 1e-7,
+    };
     let mut a = GglSolver::new(&mut sys, 0.0, q0, DVector::zeros(2), tol).expect("start");
     let dt = 1e-3;
     for k in 1..=500 {
