@@ -35,7 +35,9 @@ fn factor_schur(
     w.lu_m.a.copy_from(mass);
     w.lu_m.factor("mass matrix")?;
     for i in 0..fq.nrows() {
-        w.vn.copy_from(&fq.row(i).transpose());
+        for j in 0..fq.ncols() {
+            w.vn[j] = fq[(i, j)];
+        }
         w.lu_m.solve(&mut w.vn);
         w.y.set_column(i, &w.vn);
     }

@@ -22,7 +22,7 @@ pub(super) struct Radau5 {
     pub gamma: f64,
     /// The 2x2 block B = [[α, -β], [β, α]] of the complex pair α ± iβ of W.
     pub block: Matrix2<f64>,
-    /// Error-estimate weights d_i = (b̂_i - b_i)-combination / γ0 of HW IV.8 eq. 8.19-8.20.
+    /// Error-estimate weights d = Wᵀ(b̂ - b) / γ0 (HW IV.8 eqs. 8.19-8.20, γ0 = 1/γ).
     pub dd: [f64; 3],
 }
 
