@@ -3,7 +3,9 @@
 //! - [`ode`]: the trait a model implements (right-hand side, optional Jacobian, quadratures).
 //! - [`trbdf2`]: TR-BDF2, an L-stable, stiffly accurate ESDIRK of order 2 with an embedded
 //!   order-3 error estimate and step control, for stiff systems of a few states.
+//! - [`ggl`]: Radau IIA for index-2 DAEs in the Gear-Gupta-Leimkuhler form (the arm).
 
+pub mod ggl;
 pub mod ode;
 pub mod trbdf2;
 
