@@ -79,6 +79,7 @@ pub struct Var {
 }
 
 /// Everything generated for one model.
+#[derive(Debug)]
 pub struct Generated {
     pub xml: String,
     pub html: String,

@@ -130,10 +130,11 @@ impl<M: Model> Instance<M> {
         self.model = None;
     }
 
-    /// Brings the model up to date with the values set since it last ran.
+    /// Brings the model up to date with the values set since it last ran. After an error the
+    /// last good values stay as they are, for the importer to inspect.
     fn refresh(&mut self) -> Result<(), String> {
         match (self.core.stale, self.core.state) {
-            (Stale::Nothing, _) | (_, State::Instantiated) => return Ok(()),
+            (Stale::Nothing, _) | (_, State::Instantiated | State::Error) => return Ok(()),
             (_, State::InitializationMode) => {
                 self.model = Some(M::initialize(&mut self.core.values)?)
             }

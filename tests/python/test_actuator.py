@@ -123,3 +123,17 @@ def test_friction_and_force_balance_at_a_steady_velocity(actuator):
                           - r["chamber2.pressure"] * (a_c - a_r) - r["cushion2.pressure"] * (a_p - a_c)
                           - p["ambient.pressure"] * a_r)
         assert r["rod.force"][-1] == pytest.approx(pressure_force[-1] - r["friction.force"][-1], rel=1e-9, abs=1e-6)
+
+
+def test_rod_work_is_the_integral_of_force_times_velocity(actuator):
+    times = np.linspace(0, 2, 2001)
+    velocity = lambda t: 0.04 * math.cos(math.pi * t)
+    position = lambda t: 0.051 + 0.04 / math.pi * math.sin(math.pi * t)
+    r = run(actuator, inputs(times, lambda t: 1.0 if t < 1 else -1.0, position, velocity), 2.0)
+    v = np.array([velocity(t) for t in r["time"]])
+    # Each step holds the force reported at its start and the velocity input of its start.
+    work = np.concatenate([[0.0], np.cumsum(r["rod.force"][:-1] * v[:-1] * np.diff(r["time"]))])
+    scale = np.max(np.abs(work))
+    assert scale > 1.0
+    # The recorded force was computed with the previous velocity input: O(h) friction differences.
+    assert np.max(np.abs(r["rod.work"] - work)) < 1e-4 * scale
