@@ -3,6 +3,12 @@
 //! Each entry point: checks its pointers, checks the call against the state machine, catches
 //! panics, and reports failures through the importer's logger. [`crate::export_fmi2!`] defines the
 //! exported `fmi2…` symbols on top of these.
+//!
+//! # Safety
+//! Every `unsafe fn` here takes the pointers of the FMI function of the same name and must be
+//! called with pointers as the FMI 2.0 standard defines them for it (NULL is checked where the
+//! standard lets a careless master pass it); the exported wrappers pass the importer's through.
+#![allow(clippy::missing_safety_doc)]
 
 use super::fmu_state::{self, Snapshot};
 use super::instance::Instance;
@@ -51,7 +57,7 @@ unsafe fn instance<'a, M: Model>(c: sys::fmi2Component) -> Option<&'a mut Instan
 
 /// Runs `body` for the instance behind `c` when `call` is allowed now, and turns its outcome,
 /// or a panic, into a status and a log message.
-pub fn guarded<M: Model>(
+pub unsafe fn guarded<M: Model>(
     c: sys::fmi2Component,
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> Outcome,
@@ -142,7 +148,7 @@ pub fn version() -> *const c_char {
 }
 
 /// `fmi2Instantiate`: NULL on any error, reported through the logger when there is one.
-pub fn instantiate<M: Model>(
+pub unsafe fn instantiate<M: Model>(
     instance_name: sys::fmi2String,
     fmu_type: sys::fmi2Type,
     guid: sys::fmi2String,
@@ -201,7 +207,7 @@ fn check_instantiate<M: Model>(
     Ok(())
 }
 
-pub fn free_instance<M: Model>(c: sys::fmi2Component) {
+pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
     let freed = guarded::<M>(c, Call::FreeInstance, |instance| {
         instance.invalidate();
         Ok(())
@@ -212,7 +218,7 @@ pub fn free_instance<M: Model>(c: sys::fmi2Component) {
     }
 }
 
-pub fn set_debug_logging<M: Model>(
+pub unsafe fn set_debug_logging<M: Model>(
     c: sys::fmi2Component,
     on: sys::fmi2Boolean,
     n: usize,
@@ -229,32 +235,32 @@ pub fn set_debug_logging<M: Model>(
     })
 }
 
-pub fn setup_experiment<M: Model>(c: sys::fmi2Component, start_time: f64) -> sys::fmi2Status {
+pub unsafe fn setup_experiment<M: Model>(c: sys::fmi2Component, start_time: f64) -> sys::fmi2Status {
     guarded::<M>(c, Call::SetupExperiment, |instance| {
         Ok(instance.setup_experiment(start_time)?)
     })
 }
 
-pub fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     guarded::<M>(c, Call::EnterInitializationMode, |instance| {
         Ok(instance.enter_initialization_mode()?)
     })
 }
 
-pub fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     guarded::<M>(c, Call::ExitInitializationMode, |instance| {
         Ok(instance.exit_initialization_mode()?)
     })
 }
 
-pub fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     guarded::<M>(c, Call::Terminate, |instance| {
         instance.terminate();
         Ok(())
     })
 }
 
-pub fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     guarded::<M>(c, Call::Reset, |instance| {
         instance.reset();
         Ok(())
@@ -262,7 +268,7 @@ pub fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
 }
 
 /// `fmi2GetReal`, `fmi2GetInteger`, `fmi2GetBoolean`, converting from the stored `f64`.
-pub fn get<M: Model, T>(
+pub unsafe fn get<M: Model, T>(
     c: sys::fmi2Component,
     vr: *const u32,
     n: usize,
@@ -279,7 +285,7 @@ pub fn get<M: Model, T>(
 }
 
 /// `fmi2SetReal`, `fmi2SetInteger`, `fmi2SetBoolean`, converting to the stored `f64`.
-pub fn set<M: Model, T: Copy>(
+pub unsafe fn set<M: Model, T: Copy>(
     c: sys::fmi2Component,
     vr: *const u32,
     n: usize,
@@ -299,7 +305,7 @@ pub fn set<M: Model, T: Copy>(
 }
 
 /// No model has String variables: any reference is unknown.
-pub fn strings<M: Model>(
+pub unsafe fn strings<M: Model>(
     c: sys::fmi2Component,
     call: Call,
     vr: *const u32,
@@ -314,11 +320,11 @@ pub fn strings<M: Model>(
     })
 }
 
-pub fn do_step<M: Model>(c: sys::fmi2Component, t: f64, h: f64) -> sys::fmi2Status {
+pub unsafe fn do_step<M: Model>(c: sys::fmi2Component, t: f64, h: f64) -> sys::fmi2Status {
     guarded::<M>(c, Call::DoStep, |instance| Ok(instance.do_step(t, h)?))
 }
 
-pub fn get_directional_derivative<M: Model>(
+pub unsafe fn get_directional_derivative<M: Model>(
     c: sys::fmi2Component,
     unknown: *const u32,
     n_unknown: usize,
@@ -339,14 +345,14 @@ pub fn get_directional_derivative<M: Model>(
 
 /// What the capability flags say is not there: `canInterpolateInputs`, `maxOutputDerivativeOrder`
 /// and `canRunAsynchronuously` are false or 0.
-pub fn unsupported<M: Model>(c: sys::fmi2Component, call: Call, what: &str) -> sys::fmi2Status {
+pub unsafe fn unsupported<M: Model>(c: sys::fmi2Component, call: Call, what: &str) -> sys::fmi2Status {
     guarded::<M>(c, call, |_| {
         Err(format!("{what} is not supported (see the capability flags)").into())
     })
 }
 
 /// `fmi2GetFMUstate`: a new state, or the importer's existing one overwritten.
-pub fn get_fmu_state<M: Model>(
+pub unsafe fn get_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: *mut sys::fmi2FMUstate,
 ) -> sys::fmi2Status {
@@ -359,7 +365,7 @@ pub fn get_fmu_state<M: Model>(
     })
 }
 
-pub fn set_fmu_state<M: Model>(c: sys::fmi2Component, state: sys::fmi2FMUstate) -> sys::fmi2Status {
+pub unsafe fn set_fmu_state<M: Model>(c: sys::fmi2Component, state: sys::fmi2FMUstate) -> sys::fmi2Status {
     guarded::<M>(c, Call::FmuState, |instance| {
         let snapshot = instance.snapshots.get(state.cast())?.clone();
         instance.restore(&snapshot);
@@ -367,7 +373,7 @@ pub fn set_fmu_state<M: Model>(c: sys::fmi2Component, state: sys::fmi2FMUstate) 
     })
 }
 
-pub fn free_fmu_state<M: Model>(
+pub unsafe fn free_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: *mut sys::fmi2FMUstate,
 ) -> sys::fmi2Status {
@@ -392,7 +398,7 @@ fn serialized<M: Model>(
     fmu_state::serialize::<M>(instance.snapshots.get(state.cast())?)
 }
 
-pub fn serialized_fmu_state_size<M: Model>(
+pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: sys::fmi2Component,
     state: sys::fmi2FMUstate,
     size: *mut usize,
@@ -405,7 +411,7 @@ pub fn serialized_fmu_state_size<M: Model>(
     })
 }
 
-pub fn serialize_fmu_state<M: Model>(
+pub unsafe fn serialize_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: sys::fmi2FMUstate,
     bytes: *mut c_char,
@@ -427,7 +433,7 @@ pub fn serialize_fmu_state<M: Model>(
     })
 }
 
-pub fn deserialize_fmu_state<M: Model>(
+pub unsafe fn deserialize_fmu_state<M: Model>(
     c: sys::fmi2Component,
     bytes: *const c_char,
     size: usize,
@@ -445,7 +451,7 @@ pub fn deserialize_fmu_state<M: Model>(
 
 /// `fmi2GetStatus` and friends: only `fmi2LastSuccessfulTime` and `fmi2Terminated` apply to a
 /// synchronous FMU; the other kinds are answered with `fmi2Discard`, as the standard says.
-pub fn get_status<M: Model, T>(
+pub unsafe fn get_status<M: Model, T>(
     c: sys::fmi2Component,
     kind: sys::fmi2StatusKind,
     value: *mut T,

@@ -60,8 +60,9 @@ unsafe extern "C" fn record(env: *mut c_void, _name: sys::fmi2String, status: sy
 
 pub fn callbacks(log: &Log) -> sys::fmi2CallbackFunctions {
     type Plain = unsafe extern "C" fn(*mut c_void, sys::fmi2String, sys::fmi2Status, sys::fmi2String, sys::fmi2String);
+    type Variadic = unsafe extern "C" fn(*mut c_void, sys::fmi2String, sys::fmi2Status, sys::fmi2String, sys::fmi2String, ...);
     // SAFETY: see `record`.
-    let logger: sys::fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<Plain, _>(record as Plain) });
+    let logger: sys::fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<Plain, Variadic>(record as Plain) });
     sys::fmi2CallbackFunctions {
         logger,
         allocateMemory: None,
