@@ -1,0 +1,139 @@
+//! The FlexibleArm FMU: the FMI layer's view of [`FlexibleArm`].
+
+use super::initial::InitialState;
+use super::mechanism::MechanismParams;
+use super::model::{ArmConfig, FlexibleArm};
+use super::outputs::ArmOutputs;
+use super::params::{ArmParams, ModeFamily};
+use crate::fmi2::{Model, ModelInfo, Values};
+use interface::vr;
+use serde::{Deserialize, Serialize};
+
+/// Variable table, value references and GUID, generated from `modelDescription/FlexibleArm.toml`.
+pub mod interface {
+    include!(concat!(env!("OUT_DIR"), "/FlexibleArm.rs"));
+}
+
+pub fn info() -> &'static ModelInfo {
+    &interface::INFO
+}
+
+/// The declared default of a parameter (the declaration is the one place defaults live).
+pub fn start(name: &str) -> f64 {
+    info().by_name(name).and_then(|v| v.start).unwrap_or_else(|| panic!("{name} is declared with a start value"))
+}
+
+/// The bar and base parameters as set in `values`.
+fn arm_params(values: &Values) -> ArmParams {
+    let p = |r| values.get(r);
+    ArmParams {
+        length: p(vr::ARM_LENGTH),
+        outer_diameter: p(vr::ARM_OUTER_DIAMETER),
+        inner_diameter: p(vr::ARM_INNER_DIAMETER),
+        youngs_modulus: p(vr::ARM_YOUNGS_MODULUS),
+        density: p(vr::ARM_DENSITY),
+        damping_ratio: p(vr::ARM_DAMPING_RATIO),
+        modes: values.get_int(vr::ARM_MODES).max(0) as usize,
+        mode_family: if values.get_int(vr::ARM_MODE_FAMILY) == 2 { ModeFamily::PinnedFree } else { ModeFamily::Clamped },
+        gravity: p(vr::GRAVITY),
+        base_mass: p(vr::BASE_MASS),
+        base_inertia: p(vr::BASE_INERTIA),
+        base_radius: p(vr::BASE_RADIUS),
+        base_center_of_mass: p(vr::BASE_CENTER_OF_MASS),
+        base_attachment_angle: p(vr::BASE_ATTACHMENT_ANGLE),
+    }
+}
+
+fn mechanism_params(values: &Values) -> Result<MechanismParams, String> {
+    let mut m = MechanismParams::default();
+    for p in MechanismParams::PARAMETERS {
+        let v = info().by_name(p.name).ok_or_else(|| format!("{} is not declared", p.name))?;
+        m.set(p.name, values.get(v.vr))?;
+    }
+    Ok(m)
+}
+
+/// Everything that defines the arm, as set in `values`.
+pub fn config(values: &Values) -> Result<ArmConfig, String> {
+    Ok(ArmConfig {
+        arm: arm_params(values),
+        mechanism: mechanism_params(values)?,
+        stroke: values.get(vr::CYLINDER_STROKE),
+        end_stop_stiffness: values.get(vr::END_STOP_STIFFNESS),
+        end_stop_damping: values.get(vr::END_STOP_DAMPING),
+        gauges: vr::GAUGE_POSITION.map(|r| values.get(r)),
+        initial_piston_position: values.get(vr::INITIAL_PISTON_POSITION),
+        initial_state: if values.get_int(vr::INITIAL_STATE) == 2 { InitialState::Undeformed } else { InitialState::StaticEquilibrium },
+        base_locked: values.get_bool(vr::BASE_LOCKED),
+        tolerance: values.get(vr::SOLVER_RELATIVE_TOLERANCE),
+    })
+}
+
+impl Default for ArmParams {
+    /// The documented defaults: the start values of the FMU's declaration.
+    fn default() -> Self {
+        arm_params(&Values::from_starts(info()))
+    }
+}
+
+fn write(values: &mut Values, o: &ArmOutputs) {
+    for (r, x) in [
+        (vr::PISTON_POSITION, o.piston_position),
+        (vr::PISTON_VELOCITY, o.piston_velocity),
+        (vr::PISTON_ACCELERATION, o.piston_acceleration),
+        (vr::PISTON_EFFECTIVE_MASS, o.piston_effective_mass),
+        (vr::PISTON_FREE_ACCELERATION, o.piston_free_acceleration),
+        (vr::BASE_ANGLE, o.base_angle),
+        (vr::BASE_ANGULAR_VELOCITY, o.base_angular_velocity),
+        (vr::ARM_ANGLE, o.arm_angle),
+        (vr::FRAME_ANGLE, o.frame_angle),
+        (vr::TIP_DEFLECTION, o.tip_deflection),
+        (vr::TIP_DEFLECTION_FROM_ROOT, o.tip_deflection_from_root),
+        (vr::TIP_ACCELERATION, o.tip_acceleration),
+        (vr::CLAMP_TORQUE, o.clamp_torque),
+        (vr::CONSTRAINT_RESIDUAL, o.constraint_residual),
+        (vr::ENERGY_KINETIC, o.energy_kinetic),
+        (vr::ENERGY_POTENTIAL, o.energy_potential),
+        (vr::ENERGY_DISSIPATED, o.energy_dissipated),
+        (vr::ROD_WORK, o.rod_work),
+    ] {
+        values.set(r, x);
+    }
+    for (r, x) in vr::ARM_Q.iter().zip(o.q).chain(vr::STRAIN.iter().zip(o.strain)) {
+        values.set(*r, x);
+    }
+}
+
+/// The arm as an FMU model.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct FlexibleArmFmu(FlexibleArm);
+
+impl Model for FlexibleArmFmu {
+    fn info() -> &'static ModelInfo {
+        info()
+    }
+
+    fn initialize(values: &mut Values) -> Result<Self, String> {
+        let arm = FlexibleArm::new(config(values)?)?;
+        values.set(vr::ROD_STATIC_FORCE, arm.static_force());
+        for (r, f) in vr::ARM_NATURAL_FREQUENCY.iter().zip(arm.natural_frequencies_hz()) {
+            values.set(*r, f);
+        }
+        write(values, &arm.outputs(values.get(vr::ROD_FORCE)));
+        Ok(FlexibleArmFmu(arm))
+    }
+
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
+        write(values, &self.0.outputs(values.get(vr::ROD_FORCE)));
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), String> {
+        let force = values.get(vr::ROD_FORCE);
+        let mut next = self.0.clone();
+        next.step(force, h)?;
+        write(values, &next.outputs(force));
+        self.0 = next;
+        Ok(())
+    }
+}
