@@ -8,15 +8,21 @@
 //! - [`locked`]: natural frequencies and modal damping with the base locked.
 //! - [`statics`]: static equilibrium under gravity with the base locked.
 //! - [`mechanism`]: the driving six-bar linkage (II-E).
+//! - [`system`]: bar, base, mechanism and end stops as one GGL system (eqs. 22–25).
+//! - [`initial`], [`outputs`], [`model`]: the FlexibleArm model, its start and its outputs.
 
 pub mod constraint;
 pub mod equations;
+pub mod initial;
 pub mod integrals;
 pub mod locked;
 pub mod mechanism;
+pub mod model;
 pub mod modes;
+pub mod outputs;
 pub mod params;
 pub mod statics;
+pub mod system;
 
 use constraint::RootConstraint;
 use equations::{ArmEquations, BaseInertia, FIRST_MODE};

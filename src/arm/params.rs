@@ -76,9 +76,9 @@ impl Default for ArmParams {
             base_inertia,
             base_radius: BASE_LENGTH,
             base_center_of_mass: BASE_LENGTH / 2.0,
-            // Eq. 18 read literally: the root tangent is opposite to dr0/dtheta6, i.e. the arm
-            // leaves the base at right angles, clockwise from it (Fig. 1's "perpendicularity").
-            base_attachment_angle: -PI / 2.0,
+            // The arm continues the base radially: the mechanism's default geometry puts
+            // theta6 = 0 at mid-stroke with the arm horizontal (arm.angle = theta6 + alpha).
+            base_attachment_angle: 0.0,
         }
     }
 }

@@ -36,6 +36,7 @@ mod jacobian;
 mod lu;
 mod manifold;
 mod newton;
+mod quadrature;
 mod radau;
 mod solver;
 mod step_control;
@@ -77,8 +78,27 @@ pub trait GglSystem {
     }
     /// (∂(F(q) z)/∂q) z, m entries: the curvature term of the acceleration constraint. Return
     /// false (the default) to have the solver use a central difference of F along z.
-    fn constraint_curvature(&mut self, _q: &DVector<f64>, _z: &DVector<f64>, _c: &mut DVector<f64>) -> bool {
+    fn constraint_curvature(
+        &mut self,
+        _q: &DVector<f64>,
+        _z: &DVector<f64>,
+        _c: &mut DVector<f64>,
+    ) -> bool {
         false
+    }
+    /// Number of quadratures ∫ g(t, q, z) dt the solver integrates along the solution (default
+    /// none); see [`GglSolver::quadratures`].
+    fn quadratures(&self) -> usize {
+        0
+    }
+    /// The integrands g(t, q, z), `quadratures()` entries.
+    fn quadrature_integrands(
+        &mut self,
+        _t: f64,
+        _q: &DVector<f64>,
+        _z: &DVector<f64>,
+        _g: &mut DVector<f64>,
+    ) {
     }
 }
 

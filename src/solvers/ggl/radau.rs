@@ -12,6 +12,8 @@ use nalgebra::{Complex, Matrix2, Matrix3, Vector3};
 pub(super) struct Radau5 {
     /// Collocation nodes c_i (c_3 = 1: the last stage is the step's end point).
     pub c: [f64; 3],
+    /// Weights b_i = a_3i (stiffly accurate): the quadrature of the collocation solution.
+    pub b: [f64; 3],
     /// W = A⁻¹: stage derivatives are K_i = (1/h) Σ_j W_ij Z_j.
     pub w: Matrix3<f64>,
     /// Real T with T⁻¹ W T = diag(γ, B): decouples the 3 stages into one real and one complex system.
@@ -66,11 +68,23 @@ impl Radau5 {
         let v1 = eigenvector(&w, Complex::new(gamma, 0.0));
         let v2 = eigenvector(&w, mu);
         let t = Matrix3::from_columns(&[v1.map(|x| x.re), v2.map(|x| x.re), v2.map(|x| -x.im)]);
-        let ti = t.try_inverse().expect("eigenvectors of distinct eigenvalues are independent");
+        let ti = t
+            .try_inverse()
+            .expect("eigenvectors of distinct eigenvalues are independent");
         let lam = ti * w * t;
         let block = Matrix2::new(lam[(1, 1)], lam[(1, 2)], lam[(2, 1)], lam[(2, 2)]);
         let dd = error_weights(&c, &a, &w, gamma);
-        Self { c, w, t, ti, gamma, block, dd }
+        let b = [a[(2, 0)], a[(2, 1)], a[(2, 2)]];
+        Self {
+            c,
+            b,
+            w,
+            t,
+            ti,
+            gamma,
+            block,
+            dd,
+        }
     }
 }
 
@@ -93,7 +107,10 @@ fn error_weights(c: &[f64; 3], a: &Matrix3<f64>, w: &Matrix3<f64>, gamma: f64) -
     let gamma0 = 1.0 / gamma;
     let v = Matrix3::from_fn(|k, j| c[j].powi(k as i32));
     let rhs = Vector3::new(1.0 - gamma0, 0.5, 1.0 / 3.0);
-    let bhat = v.lu().solve(&rhs).expect("distinct nodes give a regular Vandermonde matrix");
+    let bhat = v
+        .lu()
+        .solve(&rhs)
+        .expect("distinct nodes give a regular Vandermonde matrix");
     let b = a.row(2).transpose();
     let e = w.transpose() * (bhat - b);
     [e[0] / gamma0, e[1] / gamma0, e[2] / gamma0]
@@ -110,7 +127,10 @@ mod tests {
         for i in 0..3 {
             for k in 1..=3 {
                 let s: f64 = (0..3).map(|j| a[(i, j)] * c[j].powi(k - 1)).sum();
-                assert!((s - c[i].powi(k) / k as f64).abs() < 1e-15, "C({k}) row {i}");
+                assert!(
+                    (s - c[i].powi(k) / k as f64).abs() < 1e-15,
+                    "C({k}) row {i}"
+                );
             }
         }
         // Nodes: roots of the Radau polynomial d²/dx² (x²(x-1)³) up to a factor: 10x²-8x+1 = 0.
@@ -124,7 +144,11 @@ mod tests {
         let r = Radau5::new();
         let lam = r.ti * r.w * r.t;
         for (i, j) in [(0, 1), (0, 2), (1, 0), (2, 0)] {
-            assert!(lam[(i, j)].abs() < 1e-12, "off-block entry ({i},{j}) = {}", lam[(i, j)]);
+            assert!(
+                lam[(i, j)].abs() < 1e-12,
+                "off-block entry ({i},{j}) = {}",
+                lam[(i, j)]
+            );
         }
         assert!((lam[(0, 0)] - r.gamma).abs() < 1e-12);
         let (al, be) = (r.block[(0, 0)], r.block[(1, 0)]);
@@ -135,7 +159,9 @@ mod tests {
         assert!(p(Complex::new(al, be)).norm() < 1e-11);
         // Published values of HW IV.8 (Table 8.x / RADAU5): γ ≈ 3.637834, α ≈ 2.681083, β ≈ 3.050430.
         assert!((r.gamma - 3.637834252744496).abs() < 1e-12);
-        assert!((al - 2.681082873627752).abs() < 1e-12 && (be.abs() - 3.050430199247411).abs() < 1e-12);
+        assert!(
+            (al - 2.681082873627752).abs() < 1e-12 && (be.abs() - 3.050430199247411).abs() < 1e-12
+        );
     }
 
     #[test]
@@ -143,7 +169,11 @@ mod tests {
         // HW IV.8 (and RADAU5): d = (-(13 + 7√6)/3, (-13 + 7√6)/3, -1/3).
         let r = Radau5::new();
         let s6 = 6f64.sqrt();
-        let expect = [-(13.0 + 7.0 * s6) / 3.0, (-13.0 + 7.0 * s6) / 3.0, -1.0 / 3.0];
+        let expect = [
+            -(13.0 + 7.0 * s6) / 3.0,
+            (-13.0 + 7.0 * s6) / 3.0,
+            -1.0 / 3.0,
+        ];
         for (d, e) in r.dd.iter().zip(expect) {
             assert!((d - e).abs() < 1e-12, "{d} vs {e}");
         }

@@ -45,6 +45,10 @@ pub struct GglSolver {
     pub(super) iter: IterationMatrices,
     pub(super) dense: Dense,
     pub(super) stats: Stats,
+    /// ∫ g dt since t0 of the system's quadrature integrands.
+    pub(super) quad: DVector<f64>,
+    #[serde(skip)]
+    pub(super) quad_g: DVector<f64>,
     #[serde(skip)]
     pub(super) coef: Radau5,
     #[serde(skip)]
@@ -62,7 +66,10 @@ impl GglSolver {
         z0: DVector<f64>,
         tol: Tolerances,
     ) -> Result<Self, String> {
-        let lay = Layout { n: sys.dim(), m: sys.constraints() };
+        let lay = Layout {
+            n: sys.dim(),
+            m: sys.constraints(),
+        };
         validate(lay, t0, &q0, &z0, tol)?;
         let s = State {
             q: q0,
@@ -85,6 +92,8 @@ impl GglSolver {
             iter: IterationMatrices::new(lay),
             dense: Dense::new(lay.size()),
             stats: Stats::default(),
+            quad: DVector::zeros(sys.quadratures()),
+            quad_g: DVector::zeros(sys.quadratures()),
             coef: Radau5::new(),
             ws: Work::new(lay),
         };
@@ -97,7 +106,10 @@ impl GglSolver {
     /// they are. On error the state stays at the last accepted internal step.
     pub fn advance_to(&mut self, sys: &mut impl GglSystem, t_end: f64) -> Result<(), String> {
         if !t_end.is_finite() || t_end < self.t {
-            return Err(format!("t_end = {t_end} is not a finite time after t = {}", self.t));
+            return Err(format!(
+                "t_end = {t_end} is not a finite time after t = {}",
+                self.t
+            ));
         }
         if t_end == self.t {
             return Ok(());
@@ -156,6 +168,10 @@ impl GglSolver {
     pub fn stats(&self) -> Stats {
         self.stats
     }
+    /// ∫ g(t, q, z) dt from t0 to t of the system's quadrature integrands.
+    pub fn quadratures(&self) -> &DVector<f64> {
+        &self.quad
+    }
 
     /// Scratch is not serialized: size it after deserialization.
     fn ensure_work(&mut self) {
@@ -194,6 +210,7 @@ impl GglSolver {
                 Newton::Converged { iterations, theta } => {
                     let err = self.error_estimate(sys, h);
                     if err < 1.0 {
+                        self.integrate_quadratures(sys, h);
                         let newh = self.hist.accepted(h, err, iterations, NEWTON_MAX_ITER);
                         self.accept(h, h == remaining, t_end, theta);
                         self.h = newh;
@@ -207,14 +224,22 @@ impl GglSolver {
                 self.jac_valid = false;
             }
         }
-        Err(format!("no acceptable step after {MAX_ATTEMPTS} attempts at t = {}", self.t))
+        Err(format!(
+            "no acceptable step after {MAX_ATTEMPTS} attempts at t = {}",
+            self.t
+        ))
     }
 
     /// Evaluates the Jacobian and factors the iteration matrices where needed for a step h.
-    fn prepare_matrices<S: GglSystem + ?Sized>(&mut self, sys: &mut S, h: f64) -> Result<(), String> {
+    fn prepare_matrices<S: GglSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+    ) -> Result<(), String> {
         if !self.jac_valid {
             let ws = &mut self.ws;
-            self.jac.evaluate(sys, self.t, &self.s, &self.zdot, &mut ws.p, &mut ws.fd);
+            self.jac
+                .evaluate(sys, self.t, &self.s, &self.zdot, &mut ws.p, &mut ws.fd);
             self.stats.jacobian_evaluations += 1;
             self.jac_valid = true;
             self.jac_current = true;
@@ -236,7 +261,8 @@ impl GglSolver {
             let w = &self.coef.w;
             let zs = &self.ws.zs;
             self.zdot[i] =
-                (w[(2, 0)] * zs[0][n + i] + w[(2, 1)] * zs[1][n + i] + w[(2, 2)] * zs[2][n + i]) / h;
+                (w[(2, 0)] * zs[0][n + i] + w[(2, 1)] * zs[1][n + i] + w[(2, 2)] * zs[2][n + i])
+                    / h;
         }
         let z3 = &self.ws.zs[2];
         let m = self.lay.m;
@@ -252,13 +278,21 @@ impl GglSolver {
 
     /// `count` steps of constant size h without error control (for convergence-order tests).
     #[cfg(test)]
-    pub(super) fn fixed_steps<S: GglSystem>(&mut self, sys: &mut S, h: f64, count: usize) -> Result<(), String> {
+    pub(super) fn fixed_steps<S: GglSystem>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+        count: usize,
+    ) -> Result<(), String> {
         self.ensure_work();
         for _ in 0..count {
             self.scale();
             self.prepare_matrices(sys, h)?;
             match self.newton(sys, h) {
-                Newton::Converged { theta, .. } => self.accept(h, false, 0.0, theta),
+                Newton::Converged { theta, .. } => {
+                    self.integrate_quadratures(sys, h);
+                    self.accept(h, false, 0.0, theta)
+                }
                 Newton::Failed(_) => return Err(format!("Newton failed at t = {}", self.t)),
             }
         }
@@ -284,17 +318,28 @@ fn validate(
     tol: Tolerances,
 ) -> Result<(), String> {
     if lay.n == 0 || lay.m > lay.n {
-        return Err(format!("system sizes n = {}, m = {} (need n > 0, m ≤ n)", lay.n, lay.m));
+        return Err(format!(
+            "system sizes n = {}, m = {} (need n > 0, m ≤ n)",
+            lay.n, lay.m
+        ));
     }
     if q0.len() != lay.n || z0.len() != lay.n {
-        return Err(format!("q0, z0 have {} and {} entries, the system {}", q0.len(), z0.len(), lay.n));
+        return Err(format!(
+            "q0, z0 have {} and {} entries, the system {}",
+            q0.len(),
+            z0.len(),
+            lay.n
+        ));
     }
     if !t0.is_finite() || !q0.iter().chain(z0.iter()).all(|v| v.is_finite()) {
         return Err("t0, q0 and z0 must be finite".into());
     }
     let ok = |v: f64| v.is_finite() && v > 0.0;
     if !ok(tol.rtol) || !ok(tol.atol) || tol.rtol >= 1.0 {
-        return Err(format!("tolerances rtol = {}, atol = {} (need 0 < rtol < 1, atol > 0)", tol.rtol, tol.atol));
+        return Err(format!(
+            "tolerances rtol = {}, atol = {} (need 0 < rtol < 1, atol > 0)",
+            tol.rtol, tol.atol
+        ));
     }
     Ok(())
 }

@@ -1,0 +1,310 @@
+//! The FlexibleArm model: bar, base, driving mechanism and end stops integrated together as
+//! one GGL system (paper eqs. 22–25) by the Radau IIA solver, with the rod force as input.
+//! Plain Rust; the FMI layer wraps it.
+
+use super::equations::{BASE, FIRST_MODE, FRAME};
+use super::initial::{start, InitialState};
+use super::mechanism::{Mechanism, MechanismParams};
+use super::outputs::{ArmOutputs, Probes, GAUGES};
+use super::params::{ArmParams, MAX_MODES};
+use super::system::{ArmSystem, EndStops, Linkage, Response, MAX_DIM};
+use super::FlexibleBar;
+use crate::solvers::ggl::{GglSolver, Stats, Tolerances};
+use nalgebra::DVector;
+use serde::{Deserialize, Serialize};
+
+/// `piston.effectiveMass` with `base.locked` (kg): the piston cannot move, so 1/(dXddot/dF) is
+/// infinite; a finite stand-in keeps the actuator's implicit friction solve well defined and
+/// makes its velocity change per step vanish (1e12 kg against a few kg when free).
+pub const LOCKED_EFFECTIVE_MASS: f64 = 1e12;
+/// Absolute tolerance per unit of relative tolerance, in the state's units (rad, m, rad/s,
+/// m/s): 1e-3 is the smallest size of interest of q_r (mm) and of the angles (mrad).
+const ABSOLUTE_SCALE: f64 = 1e-3;
+
+/// Everything that defines a FlexibleArm (contract parameters plus the solver tolerance).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmConfig {
+    /// `arm.*`, `base.*`, `gravity`.
+    pub arm: ArmParams,
+    /// `mechanism.*`.
+    pub mechanism: MechanismParams,
+    /// `cylinder.stroke` (m).
+    pub stroke: f64,
+    /// `endStop.stiffness` (N/m).
+    pub end_stop_stiffness: f64,
+    /// `endStop.damping` (N.s/m).
+    pub end_stop_damping: f64,
+    /// `gauge.position[1…8]` (m from the root).
+    pub gauges: [f64; GAUGES],
+    /// `initial.pistonPosition` (m), inside [0, stroke].
+    pub initial_piston_position: f64,
+    /// `initial.state`.
+    pub initial_state: InitialState,
+    /// `base.locked`.
+    pub base_locked: bool,
+    /// Relative tolerance of the Radau solver (the FMU's `fmi2SetupExperiment` tolerance);
+    /// the absolute tolerance is 1e-3 of it in rad, m, rad/s and m/s. Default 1e-6.
+    pub tolerance: f64,
+}
+
+impl Default for ArmConfig {
+    /// The defaults of modelDescription/FlexibleArm.toml.
+    fn default() -> Self {
+        let stroke = 0.102;
+        Self {
+            arm: ArmParams::default(),
+            mechanism: MechanismParams::default(),
+            stroke,
+            end_stop_stiffness: 2.0e6,
+            end_stop_damping: 2000.0,
+            gauges: [0.05, 0.22, 0.39, 0.56, 0.73, 0.90, 1.07, 1.24],
+            initial_piston_position: stroke / 2.0,
+            initial_state: InitialState::StaticEquilibrium,
+            base_locked: false,
+            tolerance: 1e-6,
+        }
+    }
+}
+
+impl ArmConfig {
+    /// Checks what the component constructors do not: gauges, initial position, tolerance.
+    fn validate(&self) -> Result<(), String> {
+        for (i, &x) in self.gauges.iter().enumerate() {
+            if !(x.is_finite() && (0.0..=self.arm.length).contains(&x)) {
+                return Err(format!(
+                    "gauge.position[{}] must lie on the arm, 0…arm.length = {} m, got {x}",
+                    i + 1,
+                    self.arm.length
+                ));
+            }
+        }
+        let x0 = self.initial_piston_position;
+        if !(x0.is_finite() && (0.0..=self.stroke).contains(&x0)) {
+            return Err(format!(
+                "initial.pistonPosition must lie in the stroke, 0…{} m, got {x0}",
+                self.stroke
+            ));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(format!(
+                "tolerance (solver relative tolerance) must be in (0, 1), got {}",
+                self.tolerance
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The arm at its current time and state; `step` moves it, `outputs` reads it.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct FlexibleArm {
+    system: ArmSystem,
+    solver: GglSolver,
+    probes: Probes,
+    tolerances: Tolerances,
+    static_force: f64,
+    /// The linkage and the constrained response at the current state.
+    linkage: Linkage,
+    response: Response,
+    /// Energy dissipated before the current solver was started (J).
+    dissipated_before: f64,
+    rod_work: f64,
+}
+
+impl FlexibleArm {
+    /// Validates every parameter and sets up the initial state at t = 0.
+    pub fn new(config: ArmConfig) -> Result<Self, String> {
+        let bar = FlexibleBar::new(&config.arm)?;
+        let mechanism = Mechanism::new(config.mechanism.clone(), config.stroke)?
+            .with_gravity(config.arm.gravity)?;
+        let stops = EndStops::new(
+            config.stroke,
+            config.end_stop_stiffness,
+            config.end_stop_damping,
+        )?;
+        config.validate()?;
+        let theta6_0 = mechanism.theta6_at(config.initial_piston_position)?;
+        let locked = config.base_locked.then_some(theta6_0);
+        let probes = Probes::new(&bar, &config.gauges);
+        let mut system = ArmSystem::new(bar, mechanism, stops, locked);
+        let initial = start(&mut system, theta6_0, config.initial_state)?;
+        let tolerances = Tolerances {
+            rtol: config.tolerance,
+            atol: config.tolerance * ABSOLUTE_SCALE,
+        };
+        let q0 = DVector::from_vec(initial.q);
+        let z0 = DVector::zeros(q0.len());
+        let solver = GglSolver::new(&mut system, 0.0, q0, z0, tolerances)?;
+        let mut arm = Self {
+            system,
+            solver,
+            probes,
+            tolerances,
+            static_force: initial.static_force,
+            linkage: Linkage::default(),
+            response: Response::default(),
+            dissipated_before: 0.0,
+            rod_work: 0.0,
+        };
+        arm.refresh()?;
+        Ok(arm)
+    }
+
+    /// `rod.staticForce` (N): the rod force that holds the static equilibrium at
+    /// `initial.pistonPosition` (also with the base locked, and for `undeformed`).
+    pub fn static_force(&self) -> f64 {
+        self.static_force
+    }
+
+    /// `arm.naturalFrequency[1…8]` (Hz), base locked; 0 above `arm.modes`.
+    pub fn natural_frequencies_hz(&self) -> [f64; MAX_MODES] {
+        let f = self.system.bar.locked.frequencies_hz();
+        std::array::from_fn(|r| f.get(r).copied().unwrap_or(0.0))
+    }
+
+    /// Time (s) since the start.
+    pub fn time(&self) -> f64 {
+        self.solver.t()
+    }
+
+    /// Work counters of the solver since the start (or since the last failed step).
+    pub fn solver_stats(&self) -> Stats {
+        self.solver.stats()
+    }
+
+    /// Integrates over [t, t + h] with the rod force held at `rod_force`. On Err the state is
+    /// the one before the call.
+    pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), String> {
+        if !rod_force.is_finite() {
+            return Err(format!("rod.force must be finite, got {rod_force}"));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("step size must be finite and positive, got {h}"));
+        }
+        let saved = Saved::take(self);
+        self.system.rod_force = rod_force;
+        let t_end = self.solver.t() + h;
+        let result = self
+            .solver
+            .advance_to(&mut self.system, t_end)
+            .and_then(|()| self.refresh());
+        match result {
+            Ok(()) => {
+                self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
+                Ok(())
+            }
+            Err(e) => {
+                saved.restore(self)?;
+                Err(format!("arm: step at t = {} failed: {e}", saved.t))
+            }
+        }
+    }
+
+    /// Linkage and constrained response at the solver's current state.
+    fn refresh(&mut self) -> Result<(), String> {
+        let (q, z) = (self.solver.q(), self.solver.z());
+        self.linkage = self.system.linkage(q[BASE])?;
+        self.response = self.system.response(q, z)?;
+        Ok(())
+    }
+
+    /// Energy dissipated since t = 0 (J).
+    fn dissipated(&self) -> f64 {
+        self.dissipated_before + self.solver.quadratures()[0]
+    }
+
+    /// Every output at the current state, for this rod force (only the accelerations and the
+    /// clamp torque depend on it).
+    pub fn outputs(&self, rod_force: f64) -> ArmOutputs {
+        let (q, z) = (self.solver.q().as_slice(), self.solver.z().as_slice());
+        let n = q.len();
+        let r = &self.response;
+        let mut zdot = [0.0; MAX_DIM];
+        for (i, a) in zdot.iter_mut().enumerate().take(n) {
+            *a = r.acceleration(i, rod_force);
+        }
+        let l = &self.linkage;
+        let w6 = z[BASE];
+        let locked = self.system.locked_theta6.is_some();
+        let piston_acceleration = |a6: f64| {
+            if locked {
+                0.0
+            } else {
+                l.dx * a6 + l.d2x * w6 * w6
+            }
+        };
+        let (kinetic, potential) = self.system.energies(q, z, l);
+        let bar = &self.system.bar;
+        ArmOutputs {
+            piston_position: l.x,
+            piston_velocity: l.dx * w6,
+            piston_acceleration: piston_acceleration(zdot[BASE]),
+            piston_effective_mass: if locked {
+                LOCKED_EFFECTIVE_MASS
+            } else {
+                1.0 / (l.dx * r.per_newton[BASE])
+            },
+            piston_free_acceleration: piston_acceleration(r.free[BASE]),
+            base_angle: q[BASE],
+            base_angular_velocity: w6,
+            arm_angle: q[BASE] + bar.params.base_attachment_angle,
+            frame_angle: q[FRAME],
+            q: std::array::from_fn(|i| q.get(FIRST_MODE + i).copied().unwrap_or(0.0)),
+            tip_deflection: self.probes.tip_deflection(q),
+            tip_deflection_from_root: bar.tip_deflection_from_root(q),
+            tip_acceleration: self.probes.tip_acceleration(q, z, &zdot[..n]),
+            strain: self.probes.strains(q),
+            clamp_torque: -r.multiplier(0, rod_force),
+            constraint_residual: bar.constraint.residual(q),
+            energy_kinetic: kinetic,
+            energy_potential: potential,
+            energy_dissipated: self.dissipated(),
+            rod_work: self.rod_work,
+        }
+    }
+}
+
+/// What `step` needs to undo a failed call: the solver restarts from (t, q, z).
+struct Saved {
+    t: f64,
+    q: [f64; MAX_DIM],
+    z: [f64; MAX_DIM],
+    dissipated: f64,
+    rod_force: f64,
+    linkage: Linkage,
+    response: Response,
+}
+
+impl Saved {
+    fn take(arm: &FlexibleArm) -> Self {
+        let mut s = Self {
+            t: arm.solver.t(),
+            q: [0.0; MAX_DIM],
+            z: [0.0; MAX_DIM],
+            dissipated: arm.dissipated(),
+            rod_force: arm.system.rod_force,
+            linkage: arm.linkage,
+            response: arm.response,
+        };
+        let n = arm.solver.q().len();
+        s.q[..n].copy_from_slice(arm.solver.q().as_slice());
+        s.z[..n].copy_from_slice(arm.solver.z().as_slice());
+        s
+    }
+
+    /// A fresh solver at the saved state (rare: only after a failed step).
+    fn restore(&self, arm: &mut FlexibleArm) -> Result<(), String> {
+        let n = arm.solver.q().len();
+        arm.system.rod_force = self.rod_force;
+        let q = DVector::from_column_slice(&self.q[..n]);
+        let z = DVector::from_column_slice(&self.z[..n]);
+        arm.solver = GglSolver::new(&mut arm.system, self.t, q, z, arm.tolerances)?;
+        arm.dissipated_before = self.dissipated;
+        arm.linkage = self.linkage;
+        arm.response = self.response;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,361 @@
+//! The FlexibleArm as one constrained multibody system in GGL form (paper eqs. 22–25).
+//!
+//! Coordinates q = (theta6, theta, q_1..q_n) as in [`super::equations`]. The links 2–5 of the
+//! driving mechanism are reduced to theta6 by virtual work ([`super::mechanism`]), so that
+//!
+//! ```text
+//! M(q)   = M_bar(q) + J(theta6) e_0 e_0'
+//! h(q,z) = h_bar(q,z) + e_0 [ −(1/2 J' theta6dot² + V') + (F + F_stop(X, Xdot)) dX/dtheta6 ]
+//! f(q)   = root constraint (eq. 18, scalar), and theta6 − theta6_0 when `base.locked`
+//! ```
+//!
+//! with X = X(theta6), Xdot = X' theta6dot. The rod force F is an input held over each step
+//! (virtual work of eq. 5: F · delta X = F X' delta theta6). Structural damping and the
+//! end-stop losses are the only dissipation; the solver integrates their power as a quadrature.
+
+use super::equations::{BASE, FIRST_MODE};
+use super::mechanism::{
+    end_stop_dissipation, end_stop_force, end_stop_potential, validate_end_stop, Mechanism, Pose,
+    Reduced,
+};
+use super::params::MAX_MODES;
+use super::FlexibleBar;
+use crate::solvers::ggl::GglSystem;
+use nalgebra::{DMatrix, DVector, SMatrix};
+use serde::{Deserialize, Serialize};
+
+/// Largest number of coordinates, n + 2.
+pub const MAX_DIM: usize = MAX_MODES + FIRST_MODE;
+/// Largest number of constraints: the root constraint and the base lock.
+pub const MAX_CONSTRAINTS: usize = 2;
+/// Size of the padded KKT matrix (unused rows hold the identity).
+const KKT: usize = MAX_DIM + MAX_CONSTRAINTS;
+
+/// The cylinder's end stops (contract `endStop.*`, `cylinder.stroke`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EndStops {
+    /// `cylinder.stroke` (m).
+    pub stroke: f64,
+    /// `endStop.stiffness` (N/m).
+    pub stiffness: f64,
+    /// `endStop.damping` (N.s/m).
+    pub damping: f64,
+}
+
+impl EndStops {
+    /// Checks the contract parameters.
+    pub fn new(stroke: f64, stiffness: f64, damping: f64) -> Result<Self, String> {
+        validate_end_stop(stiffness, damping)?;
+        Ok(Self {
+            stroke,
+            stiffness,
+            damping,
+        })
+    }
+
+    /// Force on the piston along +X (N).
+    pub fn force(&self, x: f64, xdot: f64) -> f64 {
+        end_stop_force(x, xdot, self.stroke, self.stiffness, self.damping)
+    }
+
+    /// Stored spring energy (J).
+    pub fn potential(&self, x: f64) -> f64 {
+        end_stop_potential(x, self.stroke, self.stiffness)
+    }
+
+    /// Dissipated power (W, never negative).
+    pub fn dissipation(&self, x: f64, xdot: f64) -> f64 {
+        end_stop_dissipation(x, xdot, self.stroke, self.stiffness, self.damping)
+    }
+}
+
+/// The linkage at one theta6: piston kinematics and links 2–5 reduced to theta6.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Linkage {
+    /// theta6 (rad) this was evaluated at.
+    pub theta6: f64,
+    /// X (m).
+    pub x: f64,
+    /// dX/dtheta6 (m/rad).
+    pub dx: f64,
+    /// d2X/dtheta6^2 (m/rad2).
+    pub d2x: f64,
+    /// J(theta6) of links 2–5 (kg.m2).
+    pub j: f64,
+    /// dJ/dtheta6 (kg.m2/rad).
+    pub dj: f64,
+    /// Gravity potential V of links 2–5 (J).
+    pub v: f64,
+    /// dV/dtheta6 (N.m/rad).
+    pub dv: f64,
+}
+
+impl Linkage {
+    fn new(pose: &Pose, reduced: Reduced) -> Self {
+        Self {
+            theta6: pose.theta6,
+            x: pose.x,
+            dx: pose.dx_dtheta6,
+            d2x: pose.d2x_dtheta6,
+            j: reduced.j,
+            dj: reduced.dj_dtheta6,
+            v: reduced.v,
+            dv: reduced.dv_dtheta6,
+        }
+    }
+
+    /// Links 2–5 reduced to theta6.
+    pub fn reduced(&self) -> Reduced {
+        Reduced {
+            j: self.j,
+            dj_dtheta6: self.dj,
+            v: self.v,
+            dv_dtheta6: self.dv,
+        }
+    }
+}
+
+/// Constrained accelerations and multipliers, affine in the rod force F:
+/// zdot = free + F per_newton, lambda = lambda_free + F lambda_per_newton.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Response {
+    pub free: [f64; MAX_DIM],
+    pub per_newton: [f64; MAX_DIM],
+    pub lambda_free: [f64; MAX_CONSTRAINTS],
+    pub lambda_per_newton: [f64; MAX_CONSTRAINTS],
+}
+
+impl Response {
+    /// zdot_i at rod force F.
+    pub fn acceleration(&self, i: usize, rod_force: f64) -> f64 {
+        self.free[i] + rod_force * self.per_newton[i]
+    }
+
+    /// lambda_k at rod force F.
+    pub fn multiplier(&self, k: usize, rod_force: f64) -> f64 {
+        self.lambda_free[k] + rod_force * self.lambda_per_newton[k]
+    }
+}
+
+/// Scratch for [`ArmSystem::response`]; sized on use, not serialised.
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    mass: DMatrix<f64>,
+    h: DVector<f64>,
+    fq: DMatrix<f64>,
+    curvature: DVector<f64>,
+}
+
+/// Bar, base, mechanism and end stops with the rod force as input.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ArmSystem {
+    pub bar: FlexibleBar,
+    pub mechanism: Mechanism,
+    pub stops: EndStops,
+    /// theta6_0 (rad) when `base.locked`: the second constraint theta6 − theta6_0 = 0.
+    pub locked_theta6: Option<f64>,
+    /// F (N), held over the current step.
+    pub rod_force: f64,
+    /// The linkage at the last theta6 asked for (every stage evaluation asks twice).
+    #[serde(skip)]
+    cache: Option<Linkage>,
+    #[serde(skip)]
+    scratch: Scratch,
+}
+
+impl ArmSystem {
+    pub fn new(
+        bar: FlexibleBar,
+        mechanism: Mechanism,
+        stops: EndStops,
+        locked_theta6: Option<f64>,
+    ) -> Self {
+        Self {
+            bar,
+            mechanism,
+            stops,
+            locked_theta6,
+            rod_force: 0.0,
+            cache: None,
+            scratch: Scratch::default(),
+        }
+    }
+
+    /// Number of coordinates n + 2.
+    pub fn coordinates(&self) -> usize {
+        self.bar.equations.dim()
+    }
+
+    /// The linkage at theta6 (cached for repeated calls at the same theta6).
+    pub fn linkage(&mut self, theta6: f64) -> Result<Linkage, String> {
+        if let Some(l) = self
+            .cache
+            .filter(|l| l.theta6.to_bits() == theta6.to_bits())
+        {
+            return Ok(l);
+        }
+        let pose = self.mechanism.pose(theta6)?;
+        let l = Linkage::new(&pose, self.mechanism.reduce(&pose));
+        self.cache = Some(l);
+        Ok(l)
+    }
+
+    /// Generalised force on theta6 from links 2–5, the rod and the end stops (N.m).
+    fn base_force(&self, l: &Linkage, theta6_dot: f64) -> f64 {
+        let xdot = l.dx * theta6_dot;
+        l.reduced().generalized_force(theta6_dot)
+            + (self.rod_force + self.stops.force(l.x, xdot)) * l.dx
+    }
+
+    /// Power (W) taken out by modal damping and end stops at (q, z).
+    pub fn dissipated_power(&mut self, q: &[f64], z: &[f64]) -> f64 {
+        let structural = self.bar.equations.dissipated_power(z);
+        match self.linkage(q[BASE]) {
+            Ok(l) => structural + self.stops.dissipation(l.x, l.dx * z[BASE]),
+            Err(_) => f64::NAN,
+        }
+    }
+
+    /// Kinetic and potential energy (J) of bar, base, links 2–5 and end-stop spring, with the
+    /// linkage `l` at q's theta6.
+    pub fn energies(&self, q: &[f64], z: &[f64], l: &Linkage) -> (f64, f64) {
+        let eq = &self.bar.equations;
+        let kinetic = eq.kinetic_energy(q, z) + l.reduced().kinetic_energy(z[BASE]);
+        let potential = eq.potential_energy(q) + l.v + self.stops.potential(l.x);
+        (kinetic, potential)
+    }
+
+    /// Constrained accelerations and multipliers at (q, z) from the KKT system
+    /// [M F'; F 0] [zdot; lambda] = [h + Q; −(d(F z)/dq) z], split into the part at F = 0 and
+    /// the part per newton of rod force (Q = e_0 F X').
+    pub fn response(&mut self, q: &DVector<f64>, z: &DVector<f64>) -> Result<Response, String> {
+        let (n, m) = (self.dim(), self.constraints());
+        self.size_scratch(n, m);
+        let mut s = std::mem::take(&mut self.scratch);
+        let rod_force = std::mem::replace(&mut self.rod_force, 0.0);
+        self.mass_matrix(q, &mut s.mass);
+        self.forces(0.0, q, z, &mut s.h);
+        self.rod_force = rod_force;
+        self.constraint_jacobian(q, &mut s.fq);
+        self.constraint_curvature(q, z, &mut s.curvature);
+        let dx = self.linkage(q[BASE])?.dx;
+        let mut kkt = SMatrix::<f64, KKT, KKT>::identity();
+        let mut rhs = SMatrix::<f64, KKT, 2>::zeros();
+        for i in 0..n {
+            for j in 0..n {
+                kkt[(i, j)] = s.mass[(i, j)];
+            }
+            for k in 0..m {
+                kkt[(i, n + k)] = s.fq[(k, i)];
+                kkt[(n + k, i)] = s.fq[(k, i)];
+            }
+            rhs[(i, 0)] = s.h[i];
+        }
+        for k in 0..m {
+            kkt[(n + k, n + k)] = 0.0;
+            rhs[(n + k, 0)] = -s.curvature[k];
+        }
+        rhs[(BASE, 1)] = dx;
+        self.scratch = s;
+        let x = kkt
+            .lu()
+            .solve(&rhs)
+            .filter(|x| x.iter().all(|v| v.is_finite()))
+            .ok_or("arm: singular constraint system (KKT matrix)")?;
+        let mut r = Response::default();
+        for i in 0..n {
+            r.free[i] = x[(i, 0)];
+            r.per_newton[i] = x[(i, 1)];
+        }
+        for k in 0..m {
+            r.lambda_free[k] = x[(n + k, 0)];
+            r.lambda_per_newton[k] = x[(n + k, 1)];
+        }
+        Ok(r)
+    }
+
+    fn size_scratch(&mut self, n: usize, m: usize) {
+        let s = &mut self.scratch;
+        if s.mass.nrows() != n || s.fq.nrows() != m {
+            *s = Scratch {
+                mass: DMatrix::zeros(n, n),
+                h: DVector::zeros(n),
+                fq: DMatrix::zeros(m, n),
+                curvature: DVector::zeros(m),
+            };
+        }
+    }
+}
+
+impl GglSystem for ArmSystem {
+    fn dim(&self) -> usize {
+        self.coordinates()
+    }
+
+    fn constraints(&self) -> usize {
+        1 + usize::from(self.locked_theta6.is_some())
+    }
+
+    fn mass_matrix(&mut self, q: &DVector<f64>, m: &mut DMatrix<f64>) {
+        self.bar.equations.mass_matrix(q.as_slice(), m);
+        m[(BASE, BASE)] += self.linkage(q[BASE]).map_or(f64::NAN, |l| l.j);
+    }
+
+    fn forces(&mut self, _t: f64, q: &DVector<f64>, z: &DVector<f64>, h: &mut DVector<f64>) {
+        self.bar
+            .equations
+            .forces(q.as_slice(), z.as_slice(), h.as_mut_slice());
+        h[BASE] += match self.linkage(q[BASE]) {
+            Ok(l) => self.base_force(&l, z[BASE]),
+            Err(_) => f64::NAN,
+        };
+    }
+
+    fn constraint(&mut self, q: &DVector<f64>, f: &mut DVector<f64>) {
+        f[0] = self.bar.constraint.residual(q.as_slice());
+        if let Some(theta6) = self.locked_theta6 {
+            f[1] = q[BASE] - theta6;
+        }
+    }
+
+    fn constraint_jacobian(&mut self, q: &DVector<f64>, fq: &mut DMatrix<f64>) {
+        let mut row = [0.0; MAX_DIM];
+        let n = self.dim();
+        self.bar.constraint.gradient(q.as_slice(), &mut row[..n]);
+        for (j, v) in row[..n].iter().enumerate() {
+            fq[(0, j)] = *v;
+        }
+        if self.locked_theta6.is_some() {
+            fq.row_mut(1).fill(0.0);
+            fq[(1, BASE)] = 1.0;
+        }
+    }
+
+    fn constraint_curvature(
+        &mut self,
+        q: &DVector<f64>,
+        z: &DVector<f64>,
+        c: &mut DVector<f64>,
+    ) -> bool {
+        c[0] = self.bar.constraint.curvature(q.as_slice(), z.as_slice());
+        if self.locked_theta6.is_some() {
+            c[1] = 0.0;
+        }
+        true
+    }
+
+    /// One quadrature: the dissipated energy.
+    fn quadratures(&self) -> usize {
+        1
+    }
+
+    fn quadrature_integrands(
+        &mut self,
+        _t: f64,
+        q: &DVector<f64>,
+        z: &DVector<f64>,
+        g: &mut DVector<f64>,
+    ) {
+        g[0] = self.dissipated_power(q.as_slice(), z.as_slice());
+    }
+}
