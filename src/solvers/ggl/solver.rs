@@ -197,7 +197,7 @@ impl GglSolver {
         let mut h = self.landing_step(remaining);
         self.scale();
         for _ in 0..MAX_ATTEMPTS {
-            if !(h > MIN_STEP_RELATIVE * self.t.abs()) {
+            if h.is_nan() || h <= MIN_STEP_RELATIVE * self.t.abs() {
                 return Err(format!("step size {h:e} too small at t = {}", self.t));
             }
             self.prepare_matrices(sys, h)?;
@@ -288,7 +288,14 @@ impl GglSolver {
         for _ in 0..count {
             self.scale();
             self.prepare_matrices(sys, h)?;
-            match self.newton(sys, h) {
+            let mut outcome = self.newton(sys, h);
+            if let Newton::Failed(_) = outcome {
+                // As `step` does: retry once with a fresh Jacobian.
+                self.jac_valid = false;
+                self.prepare_matrices(sys, h)?;
+                outcome = self.newton(sys, h);
+            }
+            match outcome {
                 Newton::Converged { theta, .. } => {
                     self.integrate_quadratures(sys, h);
                     self.accept(h, false, 0.0, theta)
