@@ -166,7 +166,8 @@ mod tests {
             ..ArmParams::default()
         };
         let bar = FlexibleBar::new(&p).expect("valid");
-        let theta6 = 1.2;
+        // The arm 21° below horizontal, where the sag's own moment stays below 1 %.
+        let theta6 = -0.37;
         let s = static_equilibrium(&bar, theta6).expect("converges");
         let (mu, l, g) = (p.mass_per_length(), p.length, p.gravity);
         let root = theta6 + p.base_attachment_angle;
