@@ -36,6 +36,7 @@ mod jacobian;
 mod lu;
 mod manifold;
 mod newton;
+mod quadrature;
 mod radau;
 mod solver;
 mod step_control;
@@ -84,6 +85,20 @@ pub trait GglSystem {
         _c: &mut DVector<f64>,
     ) -> bool {
         false
+    }
+    /// Number of quadratures ∫ g(t, q, z) dt the solver integrates along the solution (default
+    /// none); see [`GglSolver::quadratures`].
+    fn quadratures(&self) -> usize {
+        0
+    }
+    /// The integrands g(t, q, z), `quadratures()` entries.
+    fn quadrature_integrands(
+        &mut self,
+        _t: f64,
+        _q: &DVector<f64>,
+        _z: &DVector<f64>,
+        _g: &mut DVector<f64>,
+    ) {
     }
 }
 

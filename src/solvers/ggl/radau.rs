@@ -12,6 +12,8 @@ use nalgebra::{Complex, Matrix2, Matrix3, Vector3};
 pub(super) struct Radau5 {
     /// Collocation nodes c_i (c_3 = 1: the last stage is the step's end point).
     pub c: [f64; 3],
+    /// Weights b_i = a_3i (stiffly accurate): the quadrature of the collocation solution.
+    pub b: [f64; 3],
     /// W = A⁻¹: stage derivatives are K_i = (1/h) Σ_j W_ij Z_j.
     pub w: Matrix3<f64>,
     /// Real T with T⁻¹ W T = diag(γ, B): decouples the 3 stages into one real and one complex system.
@@ -72,8 +74,10 @@ impl Radau5 {
         let lam = ti * w * t;
         let block = Matrix2::new(lam[(1, 1)], lam[(1, 2)], lam[(2, 1)], lam[(2, 2)]);
         let dd = error_weights(&c, &a, &w, gamma);
+        let b = [a[(2, 0)], a[(2, 1)], a[(2, 2)]];
         Self {
             c,
+            b,
             w,
             t,
             ti,

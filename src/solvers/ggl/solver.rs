@@ -45,6 +45,10 @@ pub struct GglSolver {
     pub(super) iter: IterationMatrices,
     pub(super) dense: Dense,
     pub(super) stats: Stats,
+    /// ∫ g dt since t0 of the system's quadrature integrands.
+    pub(super) quad: DVector<f64>,
+    #[serde(skip)]
+    pub(super) quad_g: DVector<f64>,
     #[serde(skip)]
     pub(super) coef: Radau5,
     #[serde(skip)]
@@ -88,6 +92,8 @@ impl GglSolver {
             iter: IterationMatrices::new(lay),
             dense: Dense::new(lay.size()),
             stats: Stats::default(),
+            quad: DVector::zeros(sys.quadratures()),
+            quad_g: DVector::zeros(sys.quadratures()),
             coef: Radau5::new(),
             ws: Work::new(lay),
         };
@@ -162,6 +168,10 @@ impl GglSolver {
     pub fn stats(&self) -> Stats {
         self.stats
     }
+    /// ∫ g(t, q, z) dt from t0 to t of the system's quadrature integrands.
+    pub fn quadratures(&self) -> &DVector<f64> {
+        &self.quad
+    }
 
     /// Scratch is not serialized: size it after deserialization.
     fn ensure_work(&mut self) {
@@ -200,6 +210,7 @@ impl GglSolver {
                 Newton::Converged { iterations, theta } => {
                     let err = self.error_estimate(sys, h);
                     if err < 1.0 {
+                        self.integrate_quadratures(sys, h);
                         let newh = self.hist.accepted(h, err, iterations, NEWTON_MAX_ITER);
                         self.accept(h, h == remaining, t_end, theta);
                         self.h = newh;
@@ -285,7 +296,10 @@ impl GglSolver {
                 outcome = self.newton(sys, h);
             }
             match outcome {
-                Newton::Converged { theta, .. } => self.accept(h, false, 0.0, theta),
+                Newton::Converged { theta, .. } => {
+                    self.integrate_quadratures(sys, h);
+                    self.accept(h, false, 0.0, theta)
+                }
                 Newton::Failed(_) => return Err(format!("Newton failed at t = {}", self.t)),
             }
         }
