@@ -17,7 +17,11 @@ fn actuator_inputs(t: f64) -> [f64; 3] {
     let phase = (t / 0.5) as usize % 4;
     let command = [1.0, 0.0, -1.0, 0.0][phase];
     let w = 2.0 * PI / 2.0;
-    [command, 0.051 + 0.035 * (w * t).sin(), 0.035 * w * (w * t).cos()]
+    [
+        command,
+        0.051 + 0.035 * (w * t).sin(),
+        0.035 * w * (w * t).cos(),
+    ]
 }
 
 struct Actuator<'a> {
@@ -58,14 +62,17 @@ fn actuator(c: &mut Criterion) {
             start.elapsed()
         })
     });
-    c.bench_function("actuator: 10 s run, prescribed motion (10 000 steps)", |b| {
-        b.iter(|| {
-            let mut a = Actuator::new(&fmu);
-            for _ in 0..10_000 {
-                a.step();
-            }
-        })
-    });
+    c.bench_function(
+        "actuator: 10 s run, prescribed motion (10 000 steps)",
+        |b| {
+            b.iter(|| {
+                let mut a = Actuator::new(&fmu);
+                for _ in 0..10_000 {
+                    a.step();
+                }
+            })
+        },
+    );
 }
 
 criterion_group! {

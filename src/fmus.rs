@@ -10,8 +10,14 @@ pub struct Fmu {
 
 /// Every FMU of the project, in packaging order.
 pub fn all() -> Vec<Fmu> {
-    vec![Fmu {
-        info: crate::actuator::fmu::info(),
-        package: "PneumaticActuator",
-    }]
+    vec![
+        Fmu {
+            info: crate::actuator::fmu::info(),
+            package: "PneumaticActuator",
+        },
+        Fmu {
+            info: crate::arm::fmu::info(),
+            package: "FlexibleArm",
+        },
+    ]
 }

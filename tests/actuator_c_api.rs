@@ -21,14 +21,29 @@ fn outputs_are_valid_in_initialization_mode() {
     assert!((i.get_real(vr(info, "rod.force")) - 250.0).abs() < 1e-9);
     assert_eq!(i.set_real(vr(info, "initial.force"), -40.0), OK);
     assert_eq!(i.set_real(vr(info, "piston.position"), 0.09), OK);
-    assert!((i.get_real(vr(info, "rod.force")) + 40.0).abs() < 1e-9, "recomputed from the values set in Initialization Mode");
+    assert!(
+        (i.get_real(vr(info, "rod.force")) + 40.0).abs() < 1e-9,
+        "recomputed from the values set in Initialization Mode"
+    );
     assert!(i.get_real(vr(info, "gas.mass")) > 0.0);
     assert_eq!(i.get_real(vr(info, "supply.mass")), 0.0);
-    assert_eq!(i.set_real(vr(info, "cylinder.bore"), 0.0), OK, "a bad parameter is accepted by fmi2SetReal ...");
+    assert_eq!(
+        i.set_real(vr(info, "cylinder.bore"), 0.0),
+        OK,
+        "a bad parameter is accepted by fmi2SetReal ..."
+    );
     let mut v = 0.0;
     let force = vr(info, "rod.force");
-    assert_eq!(unsafe { fmu.lib.fmi2GetReal(i.c, &force, 1, &mut v) }, ERROR, "... and refused when the model is built");
-    assert!(i.log.last().contains("cylinder.bore"), "the message names the parameter: {}", i.log.last());
+    assert_eq!(
+        unsafe { fmu.lib.fmi2GetReal(i.c, &force, 1, &mut v) },
+        ERROR,
+        "... and refused when the model is built"
+    );
+    assert!(
+        i.log.last().contains("cylinder.bore"),
+        "the message names the parameter: {}",
+        i.log.last()
+    );
 }
 
 #[test]
@@ -37,9 +52,19 @@ fn the_directional_derivative_of_rod_force_matches_finite_differences() {
     let fmu = fmu();
     let i = fmu.instantiate("jacobian");
     i.initialize();
-    let inputs = ["piston.velocity", "piston.effectiveMass", "piston.freeAcceleration"].map(|n| vr(info, n));
+    let inputs = [
+        "piston.velocity",
+        "piston.effectiveMass",
+        "piston.freeAcceleration",
+    ]
+    .map(|n| vr(info, n));
     let force = vr(info, "rod.force");
-    for state in [[0.02, 3.0, 0.5], [-0.05, 2.0, -1.0], [1e-6, 3.0, 0.0], [0.01, 0.0, 0.0]] {
+    for state in [
+        [0.02, 3.0, 0.5],
+        [-0.05, 2.0, -1.0],
+        [1e-6, 3.0, 0.0],
+        [0.01, 0.0, 0.0],
+    ] {
         assert_eq!(i.set_reals(&inputs, &state), OK);
         assert_eq!(i.do_step(step_time(&i), 1e-3), OK, "{}", i.log.last());
         for (k, &known) in inputs.iter().enumerate() {
@@ -47,7 +72,13 @@ fn the_directional_derivative_of_rod_force_matches_finite_differences() {
                 continue; // unconnected admittance: the force does not depend on it
             }
             let (dk, mut du) = (1.0, f64::NAN);
-            assert_eq!(unsafe { fmu.lib.fmi2GetDirectionalDerivative(i.c, &force, 1, &known, 1, &dk, &mut du) }, OK);
+            assert_eq!(
+                unsafe {
+                    fmu.lib
+                        .fmi2GetDirectionalDerivative(i.c, &force, 1, &known, 1, &dk, &mut du)
+                },
+                OK
+            );
             let d = 1e-7 * state[k].abs().max(1e-3);
             let at = |x: f64| {
                 let mut s = state;
@@ -57,14 +88,24 @@ fn the_directional_derivative_of_rod_force_matches_finite_differences() {
             };
             let fd = (at(state[k] + d) - at(state[k] - d)) / (2.0 * d);
             at(state[k]);
-            assert!((du - fd).abs() <= 1e-5 * fd.abs().max(1.0), "d rod.force / d {}: {du} vs {fd} at {state:?}", info.variables[known as usize].name);
+            assert!(
+                (du - fd).abs() <= 1e-5 * fd.abs().max(1.0),
+                "d rod.force / d {}: {du} vs {fd} at {state:?}",
+                info.variables[known as usize].name
+            );
         }
     }
 }
 
 fn step_time(i: &common::Instance) -> f64 {
     let mut t = 0.0;
-    unsafe { i.fmu.lib.fmi2GetRealStatus(i.c, fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) };
+    unsafe {
+        i.fmu.lib.fmi2GetRealStatus(
+            i.c,
+            fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime,
+            &mut t,
+        )
+    };
     t
 }
 
@@ -75,9 +116,17 @@ fn a_position_outside_the_stroke_is_refused_by_do_step() {
     let i = fmu.instantiate("range");
     i.initialize();
     let before = i.get_real(vr(info, "chamber1.pressure"));
-    assert_eq!(i.set_real(vr(info, "piston.position"), 0.5), OK, "the range depends on parameters: checked at the step");
+    assert_eq!(
+        i.set_real(vr(info, "piston.position"), 0.5),
+        OK,
+        "the range depends on parameters: checked at the step"
+    );
     assert_eq!(i.do_step(0.0, 1e-3), ERROR);
     assert!(i.log.last().contains("piston.position"), "{}", i.log.last());
     assert_eq!(i.get_real(vr(info, "chamber1.pressure")), before);
-    assert_eq!(i.set_real(vr(info, "valve.command"), 1.5), ERROR, "declared range: refused at once");
+    assert_eq!(
+        i.set_real(vr(info, "valve.command"), 1.5),
+        ERROR,
+        "declared range: refused at once"
+    );
 }

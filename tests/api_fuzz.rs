@@ -43,7 +43,17 @@ fn op(n_vars: u32) -> impl Strategy<Value = Op> {
         Just(Op::Setup),
         Just(Op::Enter),
         Just(Op::Exit),
-        (any::<bool>(), prop_oneof![Just(1e-3), Just(0.0), Just(-1.0), Just(f64::NAN), 1e-6..0.05f64]).prop_map(|(at_now, h)| Op::Step { at_now, h }),
+        (
+            any::<bool>(),
+            prop_oneof![
+                Just(1e-3),
+                Just(0.0),
+                Just(-1.0),
+                Just(f64::NAN),
+                1e-6..0.05f64
+            ]
+        )
+            .prop_map(|(at_now, h)| Op::Step { at_now, h }),
         (vr.clone(), value()).prop_map(|(vr, value)| Op::Set { vr, value }),
         vr.clone().prop_map(|vr| Op::Get { vr }),
         Just(Op::SaveState),
@@ -70,7 +80,13 @@ fn play(fmu: &Fmu, ops: &[Op]) {
             Op::Exit => i.exit_init(),
             Op::Step { at_now, h } => {
                 let mut now = 0.0;
-                unsafe { fmu.lib.fmi2GetRealStatus(i.c, sys::fmi2StatusKind_fmi2LastSuccessfulTime, &mut now) };
+                unsafe {
+                    fmu.lib.fmi2GetRealStatus(
+                        i.c,
+                        sys::fmi2StatusKind_fmi2LastSuccessfulTime,
+                        &mut now,
+                    )
+                };
                 i.do_step(if at_now { now } else { now + 0.5 }, h)
             }
             Op::Set { vr, value } => i.set_real(vr, value),
@@ -95,7 +111,10 @@ fn play(fmu: &Fmu, ops: &[Op]) {
             }
             Op::Derivative { unknown, known } => {
                 let (dk, mut du) = (1.0, f64::NAN);
-                let s = unsafe { fmu.lib.fmi2GetDirectionalDerivative(i.c, &unknown, 1, &known, 1, &dk, &mut du) };
+                let s = unsafe {
+                    fmu.lib
+                        .fmi2GetDirectionalDerivative(i.c, &unknown, 1, &known, 1, &dk, &mut du)
+                };
                 assert!(s != OK || du.is_finite());
                 s
             }

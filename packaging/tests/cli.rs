@@ -19,13 +19,25 @@ fn package(target: &Path, out: &Path, extra: &[&str]) -> Output {
 fn fake_binaries(target: &Path, with_guid: bool) {
     std::fs::create_dir_all(target.join("release")).unwrap();
     for fmu in flexarm::fmus::all() {
-        let body = if with_guid { format!("ELF...{}...", fmu.info.guid) } else { "ELF, another interface".into() };
-        std::fs::write(target.join("release").join(format!("lib{}.so", fmu.package)), body).unwrap();
+        let body = if with_guid {
+            format!("ELF...{}...", fmu.info.guid)
+        } else {
+            "ELF, another interface".into()
+        };
+        std::fs::write(
+            target
+                .join("release")
+                .join(format!("lib{}.so", fmu.package)),
+            body,
+        )
+        .unwrap();
     }
 }
 
 fn entry_names<R: std::io::Read + std::io::Seek>(zip: &zip::ZipArchive<R>) -> Vec<String> {
-    zip.file_names().map(|n| n.expect("UTF-8 entry name").into_owned()).collect()
+    zip.file_names()
+        .map(|n| n.expect("UTF-8 entry name").into_owned())
+        .collect()
 }
 
 #[test]
@@ -38,15 +50,22 @@ fn the_same_inputs_give_byte_identical_fmus() {
     assert!(package(dir.path(), &b, &[]).status.success());
     for fmu in flexarm::fmus::all() {
         let name = format!("{}.fmu", fmu.info.name);
-        let (x, y) = (std::fs::read(a.join(&name)).unwrap(), std::fs::read(b.join(&name)).unwrap());
+        let (x, y) = (
+            std::fs::read(a.join(&name)).unwrap(),
+            std::fs::read(b.join(&name)).unwrap(),
+        );
         assert_eq!(x, y, "{name} differs between two runs");
         let mut zip = zip::ZipArchive::new(std::io::Cursor::new(x)).unwrap();
         let names = entry_names(&zip);
         assert!(names.contains(&"modelDescription.xml".to_string()));
         assert!(names.contains(&format!("binaries/linux64/{}.so", fmu.info.name)));
-        assert!(names.iter().all(|n| !n.contains('\\')), "forward slashes only: {names:?}");
+        assert!(
+            names.iter().all(|n| !n.contains('\\')),
+            "forward slashes only: {names:?}"
+        );
         let mut xml = String::new();
-        std::io::Read::read_to_string(&mut zip.by_name("modelDescription.xml").unwrap(), &mut xml).unwrap();
+        std::io::Read::read_to_string(&mut zip.by_name("modelDescription.xml").unwrap(), &mut xml)
+            .unwrap();
         assert_eq!(xml, fmu.info.model_description);
     }
 }
@@ -57,7 +76,11 @@ fn a_missing_or_stale_binary_is_a_clear_error() {
     let out = dir.path().join("out");
     let missing = package(dir.path(), &out, &[]);
     assert!(!missing.status.success());
-    assert!(String::from_utf8_lossy(&missing.stderr).contains("missing"), "{}", String::from_utf8_lossy(&missing.stderr));
+    assert!(
+        String::from_utf8_lossy(&missing.stderr).contains("missing"),
+        "{}",
+        String::from_utf8_lossy(&missing.stderr)
+    );
     fake_binaries(dir.path(), false);
     let stale = package(dir.path(), &out, &[]);
     assert!(!stale.status.success());
@@ -73,9 +96,16 @@ fn binaries_of_other_platforms_are_added_and_checked() {
     std::fs::write(&dll, format!("MZ...{}", fmu.info.guid)).unwrap();
     let spec = format!("{}:win64={}", fmu.info.name, dll.display());
     let out = dir.path().join("out");
-    assert!(package(dir.path(), &out, &["--binary", &spec]).status.success());
-    let zip = zip::ZipArchive::new(std::fs::File::open(out.join(format!("{}.fmu", fmu.info.name))).unwrap()).unwrap();
+    assert!(package(dir.path(), &out, &["--binary", &spec])
+        .status
+        .success());
+    let zip = zip::ZipArchive::new(
+        std::fs::File::open(out.join(format!("{}.fmu", fmu.info.name))).unwrap(),
+    )
+    .unwrap();
     assert!(entry_names(&zip).contains(&format!("binaries/win64/{}.dll", fmu.info.name)));
     std::fs::write(&dll, "MZ, stale").unwrap();
-    assert!(!package(dir.path(), &out, &["--binary", &spec]).status.success());
+    assert!(!package(dir.path(), &out, &["--binary", &spec])
+        .status
+        .success());
 }

@@ -66,7 +66,13 @@ fn inputs(values: &Values) -> Inputs {
 
 /// The known inputs of `fmi2GetDirectionalDerivative`, in the order of
 /// [`Actuator::rod_force_partials`].
-const KNOWNS: [u32; 5] = [vr::VALVE_COMMAND, vr::PISTON_POSITION, vr::PISTON_VELOCITY, vr::PISTON_EFFECTIVE_MASS, vr::PISTON_FREE_ACCELERATION];
+const KNOWNS: [u32; 5] = [
+    vr::VALVE_COMMAND,
+    vr::PISTON_POSITION,
+    vr::PISTON_VELOCITY,
+    vr::PISTON_EFFECTIVE_MASS,
+    vr::PISTON_FREE_ACCELERATION,
+];
 
 fn write(values: &mut Values, o: &Outputs) {
     for (r, x) in [

@@ -20,7 +20,10 @@ pub fn info() -> &'static ModelInfo {
 
 /// The declared default of a parameter (the declaration is the one place defaults live).
 pub fn start(name: &str) -> f64 {
-    info().by_name(name).and_then(|v| v.start).unwrap_or_else(|| panic!("{name} is declared with a start value"))
+    info()
+        .by_name(name)
+        .and_then(|v| v.start)
+        .unwrap_or_else(|| panic!("{name} is declared with a start value"))
 }
 
 /// The bar and base parameters as set in `values`.
@@ -34,7 +37,11 @@ fn arm_params(values: &Values) -> ArmParams {
         density: p(vr::ARM_DENSITY),
         damping_ratio: p(vr::ARM_DAMPING_RATIO),
         modes: values.get_int(vr::ARM_MODES).max(0) as usize,
-        mode_family: if values.get_int(vr::ARM_MODE_FAMILY) == 2 { ModeFamily::PinnedFree } else { ModeFamily::Clamped },
+        mode_family: if values.get_int(vr::ARM_MODE_FAMILY) == 2 {
+            ModeFamily::PinnedFree
+        } else {
+            ModeFamily::Clamped
+        },
         gravity: p(vr::GRAVITY),
         base_mass: p(vr::BASE_MASS),
         base_inertia: p(vr::BASE_INERTIA),
@@ -47,7 +54,9 @@ fn arm_params(values: &Values) -> ArmParams {
 fn mechanism_params(values: &Values) -> Result<MechanismParams, String> {
     let mut m = MechanismParams::default();
     for p in MechanismParams::PARAMETERS {
-        let v = info().by_name(p.name).ok_or_else(|| format!("{} is not declared", p.name))?;
+        let v = info()
+            .by_name(p.name)
+            .ok_or_else(|| format!("{} is not declared", p.name))?;
         m.set(p.name, values.get(v.vr))?;
     }
     Ok(m)
@@ -63,7 +72,11 @@ pub fn config(values: &Values) -> Result<ArmConfig, String> {
         end_stop_damping: values.get(vr::END_STOP_DAMPING),
         gauges: vr::GAUGE_POSITION.map(|r| values.get(r)),
         initial_piston_position: values.get(vr::INITIAL_PISTON_POSITION),
-        initial_state: if values.get_int(vr::INITIAL_STATE) == 2 { InitialState::Undeformed } else { InitialState::StaticEquilibrium },
+        initial_state: if values.get_int(vr::INITIAL_STATE) == 2 {
+            InitialState::Undeformed
+        } else {
+            InitialState::StaticEquilibrium
+        },
         base_locked: values.get_bool(vr::BASE_LOCKED),
         tolerance: values.get(vr::SOLVER_RELATIVE_TOLERANCE),
     })
@@ -99,7 +112,11 @@ fn write(values: &mut Values, o: &ArmOutputs) {
     ] {
         values.set(r, x);
     }
-    for (r, x) in vr::ARM_Q.iter().zip(o.q).chain(vr::STRAIN.iter().zip(o.strain)) {
+    for (r, x) in vr::ARM_Q
+        .iter()
+        .zip(o.q)
+        .chain(vr::STRAIN.iter().zip(o.strain))
+    {
         values.set(*r, x);
     }
 }
@@ -116,7 +133,10 @@ impl Model for FlexibleArmFmu {
     fn initialize(values: &mut Values) -> Result<Self, String> {
         let arm = FlexibleArm::new(config(values)?)?;
         values.set(vr::ROD_STATIC_FORCE, arm.static_force());
-        for (r, f) in vr::ARM_NATURAL_FREQUENCY.iter().zip(arm.natural_frequencies_hz()) {
+        for (r, f) in vr::ARM_NATURAL_FREQUENCY
+            .iter()
+            .zip(arm.natural_frequencies_hz())
+        {
             values.set(*r, f);
         }
         write(values, &arm.outputs(values.get(vr::ROD_FORCE)));

@@ -13,6 +13,7 @@
 
 pub mod constraint;
 pub mod equations;
+pub mod fmu;
 pub mod initial;
 pub mod integrals;
 pub mod locked;

@@ -48,21 +48,10 @@ pub struct ArmConfig {
 }
 
 impl Default for ArmConfig {
-    /// The defaults of modelDescription/FlexibleArm.toml.
+    /// The declared defaults of `modelDescription/FlexibleArm.toml`.
     fn default() -> Self {
-        let stroke = 0.102;
-        Self {
-            arm: ArmParams::default(),
-            mechanism: MechanismParams::default(),
-            stroke,
-            end_stop_stiffness: 2.0e6,
-            end_stop_damping: 2000.0,
-            gauges: [0.05, 0.22, 0.39, 0.56, 0.73, 0.90, 1.07, 1.24],
-            initial_piston_position: stroke / 2.0,
-            initial_state: InitialState::StaticEquilibrium,
-            base_locked: false,
-            tolerance: 1e-6,
-        }
+        super::fmu::config(&crate::fmi2::Values::from_starts(super::fmu::info()))
+            .expect("the declared defaults are valid")
     }
 }
 

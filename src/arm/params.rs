@@ -49,39 +49,8 @@ pub struct ArmParams {
     pub base_attachment_angle: f64,
 }
 
-/// Default base: an aluminium block 120 mm x 60 mm x 20 mm (2700 kg/m3), pivoted at one end,
-/// the arm clamped at the other end. These sizes are our choice; the paper gives none.
-const BASE_LENGTH: f64 = 0.12;
-const BASE_WIDTH: f64 = 0.06;
-const BASE_THICKNESS: f64 = 0.02;
-const ALUMINIUM_DENSITY: f64 = 2700.0;
-
-impl Default for ArmParams {
-    fn default() -> Self {
-        let base_mass = ALUMINIUM_DENSITY * BASE_LENGTH * BASE_WIDTH * BASE_THICKNESS;
-        // Plate about an axis through its end: centroidal m (l^2 + w^2) / 12 plus m (l/2)^2.
-        let base_inertia = base_mass * (BASE_LENGTH.powi(2) + BASE_WIDTH.powi(2)) / 12.0
-            + base_mass * (BASE_LENGTH / 2.0).powi(2);
-        Self {
-            length: 1.5,
-            outer_diameter: 0.027,
-            inner_diameter: 0.022,
-            youngs_modulus: 3.0e9,
-            density: 1400.0,
-            damping_ratio: 0.01,
-            modes: 4,
-            mode_family: ModeFamily::Clamped,
-            gravity: 9.81,
-            base_mass,
-            base_inertia,
-            base_radius: BASE_LENGTH,
-            base_center_of_mass: BASE_LENGTH / 2.0,
-            // The arm continues the base radially: the mechanism's default geometry puts
-            // theta6 = 0 at mid-stroke with the arm horizontal (arm.angle = theta6 + alpha).
-            base_attachment_angle: 0.0,
-        }
-    }
-}
+// The defaults, with their sources, are the start values of `modelDescription/FlexibleArm.toml`
+// (`Default` is implemented in `fmu.rs`).
 
 impl ArmParams {
     /// Mass per unit length mu (kg/m) of the tube.

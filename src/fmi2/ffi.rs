@@ -235,7 +235,10 @@ pub unsafe fn set_debug_logging<M: Model>(
     })
 }
 
-pub unsafe fn setup_experiment<M: Model>(c: sys::fmi2Component, start_time: f64) -> sys::fmi2Status {
+pub unsafe fn setup_experiment<M: Model>(
+    c: sys::fmi2Component,
+    start_time: f64,
+) -> sys::fmi2Status {
     guarded::<M>(c, Call::SetupExperiment, |instance| {
         Ok(instance.setup_experiment(start_time)?)
     })
@@ -345,7 +348,11 @@ pub unsafe fn get_directional_derivative<M: Model>(
 
 /// What the capability flags say is not there: `canInterpolateInputs`, `maxOutputDerivativeOrder`
 /// and `canRunAsynchronuously` are false or 0.
-pub unsafe fn unsupported<M: Model>(c: sys::fmi2Component, call: Call, what: &str) -> sys::fmi2Status {
+pub unsafe fn unsupported<M: Model>(
+    c: sys::fmi2Component,
+    call: Call,
+    what: &str,
+) -> sys::fmi2Status {
     guarded::<M>(c, call, |_| {
         Err(format!("{what} is not supported (see the capability flags)").into())
     })
@@ -365,7 +372,10 @@ pub unsafe fn get_fmu_state<M: Model>(
     })
 }
 
-pub unsafe fn set_fmu_state<M: Model>(c: sys::fmi2Component, state: sys::fmi2FMUstate) -> sys::fmi2Status {
+pub unsafe fn set_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+) -> sys::fmi2Status {
     guarded::<M>(c, Call::FmuState, |instance| {
         let snapshot = instance.snapshots.get(state.cast())?.clone();
         instance.restore(&snapshot);

@@ -13,7 +13,11 @@ pub const DISCARD: sys::fmi2Status = sys::fmi2Status_fmi2Discard;
 /// Builds the workspace package's cdylib once per process and returns its path: debug for tests,
 /// release for benchmarks (the profile this code itself was built with).
 pub fn library(package: &str) -> PathBuf {
-    let profile = if cfg!(debug_assertions) { "debug" } else { "release" };
+    let profile = if cfg!(debug_assertions) {
+        "debug"
+    } else {
+        "release"
+    };
     static BUILT: OnceLock<Mutex<Vec<String>>> = OnceLock::new();
     let built = BUILT.get_or_init(Default::default);
     let mut built = built.lock().unwrap();
@@ -39,10 +43,20 @@ pub struct Log(pub Mutex<Vec<(sys::fmi2Status, String, String)>>);
 
 impl Log {
     pub fn messages(&self) -> Vec<String> {
-        self.0.lock().unwrap().iter().map(|(_, _, m)| m.clone()).collect()
+        self.0
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|(_, _, m)| m.clone())
+            .collect()
     }
     pub fn errors(&self) -> usize {
-        self.0.lock().unwrap().iter().filter(|(s, _, _)| *s == ERROR).count()
+        self.0
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|(s, _, _)| *s == ERROR)
+            .count()
     }
     pub fn last(&self) -> String {
         self.messages().last().cloned().unwrap_or_default()
@@ -52,17 +66,40 @@ impl Log {
 /// The logger callback. FMI declares it variadic; stable Rust cannot define a variadic function,
 /// and the FMUs of this project never pass variadic arguments (they format in Rust), so a
 /// five-argument function is called correctly under the C calling convention of this platform.
-unsafe extern "C" fn record(env: *mut c_void, _name: sys::fmi2String, status: sys::fmi2Status, category: sys::fmi2String, message: sys::fmi2String) {
+unsafe extern "C" fn record(
+    env: *mut c_void,
+    _name: sys::fmi2String,
+    status: sys::fmi2Status,
+    category: sys::fmi2String,
+    message: sys::fmi2String,
+) {
     let log = unsafe { &*(env as *const Log) };
     let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    log.0.lock().unwrap().push((status, text(category), text(message)));
+    log.0
+        .lock()
+        .unwrap()
+        .push((status, text(category), text(message)));
 }
 
 pub fn callbacks(log: &Log) -> sys::fmi2CallbackFunctions {
-    type Plain = unsafe extern "C" fn(*mut c_void, sys::fmi2String, sys::fmi2Status, sys::fmi2String, sys::fmi2String);
-    type Variadic = unsafe extern "C" fn(*mut c_void, sys::fmi2String, sys::fmi2Status, sys::fmi2String, sys::fmi2String, ...);
+    type Plain = unsafe extern "C" fn(
+        *mut c_void,
+        sys::fmi2String,
+        sys::fmi2Status,
+        sys::fmi2String,
+        sys::fmi2String,
+    );
+    type Variadic = unsafe extern "C" fn(
+        *mut c_void,
+        sys::fmi2String,
+        sys::fmi2Status,
+        sys::fmi2String,
+        sys::fmi2String,
+        ...
+    );
     // SAFETY: see `record`.
-    let logger: sys::fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<Plain, Variadic>(record as Plain) });
+    let logger: sys::fmi2CallbackLogger =
+        Some(unsafe { std::mem::transmute::<Plain, Variadic>(record as Plain) });
     sys::fmi2CallbackFunctions {
         logger,
         allocateMemory: None,
@@ -82,12 +119,16 @@ impl Fmu {
     pub fn load(package: &str, guid: &str) -> Fmu {
         // SAFETY: the library is this project's FMU.
         let lib = unsafe { Fmi2Binding::new(library(package)) }.expect("the FMU library loads");
-        Fmu { lib, guid: guid.to_string() }
+        Fmu {
+            lib,
+            guid: guid.to_string(),
+        }
     }
 
     /// A new instance; the `Log` and callbacks are boxed so that their addresses stay put.
     pub fn instantiate(&self, name: &str) -> Instance<'_> {
-        self.instantiate_with_guid(name, &self.guid.clone()).expect("instantiates")
+        self.instantiate_with_guid(name, &self.guid.clone())
+            .expect("instantiates")
     }
 
     pub fn instantiate_with_guid(&self, name: &str, guid: &str) -> Option<Instance<'_>> {
@@ -97,9 +138,22 @@ impl Fmu {
         let guid = CString::new(guid).unwrap();
         let resources = CString::new("file:///tmp/no%20such/resources").unwrap();
         let c = unsafe {
-            self.lib.fmi2Instantiate(name.as_ptr(), sys::fmi2Type_fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &*functions, 0, 0)
+            self.lib.fmi2Instantiate(
+                name.as_ptr(),
+                sys::fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                resources.as_ptr(),
+                &*functions,
+                0,
+                0,
+            )
         };
-        (!c.is_null()).then(|| Instance { fmu: self, c, log, _functions: functions })
+        (!c.is_null()).then(|| Instance {
+            fmu: self,
+            c,
+            log,
+            _functions: functions,
+        })
     }
 }
 
@@ -116,7 +170,10 @@ impl Instance<'_> {
     }
 
     pub fn setup(&self, start: f64) -> sys::fmi2Status {
-        unsafe { self.lib().fmi2SetupExperiment(self.c, 0, 0.0, start, 0, 0.0) }
+        unsafe {
+            self.lib()
+                .fmi2SetupExperiment(self.c, 0, 0.0, start, 0, 0.0)
+        }
     }
     pub fn enter_init(&self) -> sys::fmi2Status {
         unsafe { self.lib().fmi2EnterInitializationMode(self.c) }
@@ -134,7 +191,10 @@ impl Instance<'_> {
         unsafe { self.lib().fmi2SetReal(self.c, &vr, 1, &value) }
     }
     pub fn set_reals(&self, vrs: &[u32], values: &[f64]) -> sys::fmi2Status {
-        unsafe { self.lib().fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe {
+            self.lib()
+                .fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        }
     }
     pub fn get_real(&self, vr: u32) -> f64 {
         let mut v = f64::NAN;
@@ -144,7 +204,10 @@ impl Instance<'_> {
     }
     pub fn get_reals(&self, vrs: &[u32]) -> Vec<f64> {
         let mut v = vec![f64::NAN; vrs.len()];
-        let status = unsafe { self.lib().fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
+        let status = unsafe {
+            self.lib()
+                .fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr())
+        };
         assert_eq!(status, OK, "fmi2GetReal: {}", self.log.last());
         v
     }
@@ -164,14 +227,26 @@ impl Instance<'_> {
     }
     pub fn serialize(&self, s: sys::fmi2FMUstate) -> Vec<u8> {
         let mut size = 0usize;
-        assert_eq!(unsafe { self.lib().fmi2SerializedFMUstateSize(self.c, s, &mut size) }, OK);
+        assert_eq!(
+            unsafe { self.lib().fmi2SerializedFMUstateSize(self.c, s, &mut size) },
+            OK
+        );
         let mut bytes = vec![0u8; size];
-        assert_eq!(unsafe { self.lib().fmi2SerializeFMUstate(self.c, s, bytes.as_mut_ptr().cast(), size) }, OK);
+        assert_eq!(
+            unsafe {
+                self.lib()
+                    .fmi2SerializeFMUstate(self.c, s, bytes.as_mut_ptr().cast(), size)
+            },
+            OK
+        );
         bytes
     }
     pub fn deserialize(&self, bytes: &[u8]) -> Result<sys::fmi2FMUstate, sys::fmi2Status> {
         let mut s: sys::fmi2FMUstate = std::ptr::null_mut();
-        match unsafe { self.lib().fmi2DeSerializeFMUstate(self.c, bytes.as_ptr().cast(), bytes.len(), &mut s) } {
+        match unsafe {
+            self.lib()
+                .fmi2DeSerializeFMUstate(self.c, bytes.as_ptr().cast(), bytes.len(), &mut s)
+        } {
             OK => Ok(s),
             status => Err(status),
         }
@@ -186,5 +261,7 @@ impl Drop for Instance<'_> {
 
 /// Value reference of `name` in the generated table of the model.
 pub fn vr(info: &flexarm::fmi2::ModelInfo, name: &str) -> u32 {
-    info.by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
+    info.by_name(name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .vr
 }

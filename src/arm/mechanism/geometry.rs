@@ -32,7 +32,6 @@
 //! | 5 coupler | 0.2 kg | 0.100 m from C towards D | 6.7e-4 kg·m² (0.2 m bar) |
 
 use serde::{Deserialize, Serialize};
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// The FMU name, unit and meaning of one mechanism parameter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -81,7 +80,7 @@ impl Kind {
 
 /// Declares the parameter struct, its defaults, its FMU names and access by name in one place.
 macro_rules! mechanism_params {
-    ($( #[doc = $doc:literal] $field:ident : $name:literal, $unit:literal, $kind:ident = $default:expr; )*) => {
+    ($( #[doc = $doc:literal] $field:ident : $name:literal, $unit:literal, $kind:ident; )*) => {
         /// Geometry and link data of the driving mechanism; `Default` is the documented design.
         #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
         pub struct MechanismParams {
@@ -89,8 +88,9 @@ macro_rules! mechanism_params {
         }
 
         impl Default for MechanismParams {
+            /// The declared defaults (`modelDescription/FlexibleArm.toml`, the one place they live).
             fn default() -> Self {
-                Self { $( $field: $default, )* }
+                Self { $( $field: crate::arm::fmu::start(concat!("mechanism.", $name)), )* }
             }
         }
 
@@ -132,57 +132,57 @@ macro_rules! mechanism_params {
 
 mechanism_params! {
     /// X of the barrel's ground pin A.
-    barrel_pivot_x: "barrelPivotX", "m", Finite = -0.281;
+    barrel_pivot_x: "barrelPivotX", "m", Finite;
     /// Y of the barrel's ground pin A.
-    barrel_pivot_y: "barrelPivotY", "m", Finite = -0.320;
+    barrel_pivot_y: "barrelPivotY", "m", Finite;
     /// X of the crank's ground pin O4.
-    crank_pivot_x: "crankPivotX", "m", Finite = 0.020;
+    crank_pivot_x: "crankPivotX", "m", Finite;
     /// Y of the crank's ground pin O4.
-    crank_pivot_y: "crankPivotY", "m", Finite = -0.200;
+    crank_pivot_y: "crankPivotY", "m", Finite;
     /// Distance O–D from the base pivot to the coupler pin on the base (link 6).
-    base_pin_radius: "basePinRadius", "m", Length = 0.100;
+    base_pin_radius: "basePinRadius", "m", Length;
     /// Angle of O–D measured from the base's reference line (the one at angle θ6).
-    base_pin_angle: "basePinAngle", "rad", Finite = PI;
+    base_pin_angle: "basePinAngle", "rad", Finite;
     /// Distance O4–C from the crank pivot to the coupler pin on the crank.
-    crank_radius: "crankRadius", "m", Length = 0.120;
+    crank_radius: "crankRadius", "m", Length;
     /// Distance O4–B from the crank pivot to the rod-end pin.
-    crank_rod_radius: "crankRodRadius", "m", Length = 0.120;
+    crank_rod_radius: "crankRodRadius", "m", Length;
     /// Angle from O4–C to O4–B on the crank, counter-clockwise.
-    crank_rod_angle: "crankRodAngle", "rad", Finite = FRAC_PI_2;
+    crank_rod_angle: "crankRodAngle", "rad", Finite;
     /// Coupler length C–D (link 5).
-    coupler_length: "couplerLength", "m", Length = 0.200;
+    coupler_length: "couplerLength", "m", Length;
     /// Pin-to-pin length A–B with the piston fully retracted (X = 0).
-    retracted_length: "retractedLength", "m", Length = 0.250;
+    retracted_length: "retractedLength", "m", Length;
     /// Assembly mode of the four-bar: sign of (C − O4) × (D − C).
-    assembly_mode: "assemblyMode", "1", Sign = -1.0;
+    assembly_mode: "assemblyMode", "1", Sign;
     /// How far beyond each end of the stroke the linkage must still work (end-stop penetration).
-    stroke_margin: "strokeMargin", "m", NonNegative = 0.010;
+    stroke_margin: "strokeMargin", "m", NonNegative;
     /// Mass of the barrel (link 2).
-    barrel_mass: "barrelMass", "kg", NonNegative = 1.0;
+    barrel_mass: "barrelMass", "kg", NonNegative;
     /// Moment of inertia of the barrel about its centre of mass.
-    barrel_inertia: "barrelInertia", "kg.m2", NonNegative = 2.8e-3;
+    barrel_inertia: "barrelInertia", "kg.m2", NonNegative;
     /// Barrel centre of mass: distance from A along the cylinder axis towards B.
-    barrel_center_of_mass: "barrelCenterOfMass", "m", Finite = 0.085;
+    barrel_center_of_mass: "barrelCenterOfMass", "m", Finite;
     /// Mass of the piston and rod (link 3).
-    rod_mass: "rodMass", "kg", NonNegative = 0.35;
+    rod_mass: "rodMass", "kg", NonNegative;
     /// Moment of inertia of piston and rod about their centre of mass.
-    rod_inertia: "rodInertia", "kg.m2", NonNegative = 1.9e-3;
+    rod_inertia: "rodInertia", "kg.m2", NonNegative;
     /// Piston-and-rod centre of mass: distance from B along the axis towards A.
-    rod_center_of_mass: "rodCenterOfMass", "m", Finite = 0.14;
+    rod_center_of_mass: "rodCenterOfMass", "m", Finite;
     /// Mass of the crank (link 4).
-    crank_mass: "crankMass", "kg", NonNegative = 0.2;
+    crank_mass: "crankMass", "kg", NonNegative;
     /// Moment of inertia of the crank about its centre of mass.
-    crank_inertia: "crankInertia", "kg.m2", NonNegative = 6.0e-4;
+    crank_inertia: "crankInertia", "kg.m2", NonNegative;
     /// Crank centre of mass: distance from O4.
-    crank_center_of_mass_radius: "crankCenterOfMassRadius", "m", NonNegative = 0.0424;
+    crank_center_of_mass_radius: "crankCenterOfMassRadius", "m", NonNegative;
     /// Crank centre of mass: angle from O4–C, counter-clockwise.
-    crank_center_of_mass_angle: "crankCenterOfMassAngle", "rad", Finite = FRAC_PI_4;
+    crank_center_of_mass_angle: "crankCenterOfMassAngle", "rad", Finite;
     /// Mass of the coupler (link 5).
-    coupler_mass: "couplerMass", "kg", NonNegative = 0.2;
+    coupler_mass: "couplerMass", "kg", NonNegative;
     /// Moment of inertia of the coupler about its centre of mass.
-    coupler_inertia: "couplerInertia", "kg.m2", NonNegative = 6.7e-4;
+    coupler_inertia: "couplerInertia", "kg.m2", NonNegative;
     /// Coupler centre of mass: distance from C along C–D.
-    coupler_center_of_mass: "couplerCenterOfMass", "m", Finite = 0.100;
+    coupler_center_of_mass: "couplerCenterOfMass", "m", Finite;
 }
 
 #[cfg(test)]
