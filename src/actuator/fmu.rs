@@ -6,6 +6,7 @@ use interface::vr;
 use serde::{Deserialize, Serialize};
 
 /// Variable table, value references and GUID, generated from `modelDescription/PneumaticActuator.toml`.
+#[allow(clippy::approx_constant)] // the start values are the declared decimals, not constants
 pub mod interface {
     include!(concat!(env!("OUT_DIR"), "/PneumaticActuator.rs"));
 }
