@@ -1,0 +1,2 @@
+//! `flexarm-cosim`: runs scenarios through FMUs (placeholder until the master lands).
+fn main() {}
