@@ -13,12 +13,13 @@ elastic energy 1/2 q'Kq, gravity along -Y for arm and base, modal damping -C qdo
 Lagrange's equations for n = 2 modes. It then evaluates M(q) and h(q, z) (M zdot = h + Q) for a
 few random states and integral values and writes tests/fixtures/arm_equations.json.
 
-Run from the repository root:  python derivation/arm_lagrange.py   (needs sympy)
+Run from the repository root:  python derivation/arm_lagrange.py [OUTPUT.json]   (needs sympy)
 """
 
 import json
 import os
 import random
+import sys
 
 import sympy as sp
 
@@ -227,7 +228,8 @@ def main():
         "cases": cases,
     }
     here = os.path.dirname(os.path.abspath(__file__))
-    path = os.path.join(here, "..", "tests", "fixtures", "arm_equations.json")
+    default = os.path.join(here, "..", "tests", "fixtures", "arm_equations.json")
+    path = sys.argv[1] if len(sys.argv) > 1 else default
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w") as f:
         json.dump(out, f, indent=1)

@@ -1,0 +1,72 @@
+//! The FlexibleArm through its C API: calculated parameters and outputs in Initialization Mode,
+//! bad parameters refused with a message that names them, the locked base.
+
+mod common;
+
+use common::{vr, Fmu, ERROR, OK};
+
+fn fmu() -> Fmu {
+    Fmu::load("FlexibleArm", flexarm::arm::fmu::info().guid)
+}
+
+#[test]
+fn calculated_parameters_and_outputs_are_valid_in_initialization_mode() {
+    let info = flexarm::arm::fmu::info();
+    let fmu = fmu();
+    let i = fmu.instantiate("init");
+    assert_eq!(i.setup(0.0), OK);
+    assert_eq!(i.enter_init(), OK, "{}", i.log.last());
+    let static_force = i.get_real(vr(info, "rod.staticForce"));
+    assert!(static_force > 0.0, "the rod holds the arm up: {static_force}");
+    assert!((i.get_real(vr(info, "arm.naturalFrequency[1]")) - 3.170).abs() < 0.01);
+    assert_eq!(i.get_real(vr(info, "arm.naturalFrequency[5]")), 0.0);
+    assert!((i.get_real(vr(info, "piston.position")) - 0.051).abs() < 1e-12);
+    assert!(i.get_real(vr(info, "piston.effectiveMass")) > 0.0);
+    assert_eq!(i.set_real(vr(info, "initial.pistonPosition"), 0.07), OK);
+    assert!((i.get_real(vr(info, "piston.position")) - 0.07).abs() < 1e-12, "follows values set in Initialization Mode");
+    assert!(i.get_real(vr(info, "arm.angle")) > 0.0, "extending raises the arm");
+    assert_eq!(i.exit_init(), OK);
+}
+
+fn refused(name: &str, value: f64) {
+    let info = flexarm::arm::fmu::info();
+    let fmu = fmu();
+    let i = fmu.instantiate("bad");
+    assert_eq!(i.set_real(vr(info, name), value), OK);
+    assert_eq!(i.setup(0.0), OK);
+    assert_eq!(i.enter_init(), ERROR, "{name} = {value} must fail initialization");
+    assert!(i.log.last().contains(name), "the message names {name}: {}", i.log.last());
+}
+
+#[test]
+fn bad_parameters_fail_initialization_naming_the_parameter() {
+    refused("arm.innerDiameter", 0.03);
+    refused("arm.length", -1.0);
+    refused("mechanism.couplerLength", 0.05);
+    refused("initial.pistonPosition", 0.2);
+    let info = flexarm::arm::fmu::info();
+    let fmu = fmu();
+    let i = fmu.instantiate("modes");
+    let modes = vr(info, "arm.modes");
+    for bad in [0, 9] {
+        assert_eq!(unsafe { fmu.lib.fmi2SetInteger(i.c, &modes, 1, &bad) }, ERROR, "arm.modes = {bad}");
+    }
+}
+
+#[test]
+fn a_locked_base_does_not_move() {
+    let info = flexarm::arm::fmu::info();
+    let fmu = fmu();
+    let i = fmu.instantiate("locked");
+    let locked = vr(info, "base.locked");
+    assert_eq!(unsafe { fmu.lib.fmi2SetBoolean(i.c, &locked, 1, &1) }, OK);
+    i.initialize();
+    let base = vr(info, "base.angle");
+    let start = i.get_real(base);
+    assert_eq!(i.set_real(vr(info, "rod.force"), 500.0), OK);
+    for k in 0..100 {
+        assert_eq!(i.do_step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    assert_eq!(i.get_real(base), start);
+    assert!(i.get_real(vr(info, "piston.effectiveMass")) > 1e9);
+}
