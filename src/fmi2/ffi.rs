@@ -299,11 +299,8 @@ pub unsafe fn set<M: Model, T: Copy>(
     guarded::<M>(c, Call::Set, |instance| {
         // SAFETY: the importer passes `n` references and `n` values.
         let vrs = unsafe { slice(vr, n, "vr") }?;
-        let values: Vec<f64> = unsafe { slice(value, n, "value") }?
-            .iter()
-            .map(|&v| convert(v))
-            .collect();
-        Ok(instance.set(vrs, &values, ty)?)
+        let values = unsafe { slice(value, n, "value") }?;
+        Ok(instance.set(vrs, values, ty, convert)?)
     })
 }
 
