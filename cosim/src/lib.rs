@@ -1,2 +1,16 @@
 //! The coupled system of the paper: a co-simulation master over the FMI 2.0 C API, the
 //! monolithic reference, and the strain-gauge identification of paper III-B.
+
+pub mod error;
+pub mod fmu;
+
+pub use error::{Error, Result};
+pub mod contract;
+pub mod coupling;
+pub mod plots;
+pub mod results;
+pub mod scenario;
+
+pub use coupling::{run, run_with_progress, Fmus};
+pub use results::{Results, Stats};
+pub use scenario::{Scenario, Scheme};

@@ -1,0 +1,305 @@
+//! The master: initialization as the paper starts (at rest), then fixed macro steps under one of
+//! the schemes of `Scheme`. Every exchange goes through the FMI 2.0 C API.
+
+mod setup;
+
+use crate::contract;
+use crate::error::{Error, Result};
+use crate::fmu::{Fmu, Instance, State};
+use crate::results::{Results, Stats};
+use crate::scenario::{Iteration, Scenario, Scheme};
+use setup::{initialize, Ports};
+use std::path::Path;
+
+/// The two FMUs of the system, checked against the contract.
+#[derive(Clone)]
+pub struct Fmus {
+    pub actuator: Fmu,
+    pub arm: Fmu,
+}
+
+impl Fmus {
+    /// Opens both `.fmu` files and checks what the coupling needs.
+    pub fn open(actuator: &Path, arm: &Path) -> Result<Self> {
+        let fmus = Fmus {
+            actuator: Fmu::open(actuator)?,
+            arm: Fmu::open(arm)?,
+        };
+        contract::check(&fmus.actuator, "actuator", contract::ACTUATOR)?;
+        contract::check(&fmus.arm, "arm", contract::ARM)?;
+        Ok(fmus)
+    }
+}
+
+/// Runs `scenario` under `scheme` (which overrides the scenario's own).
+pub fn run(scenario: &Scenario, fmus: &Fmus, scheme: Scheme) -> Results {
+    run_with_progress(scenario, fmus, scheme, &mut |_| {})
+}
+
+/// `run`, calling `progress` with the simulated time after every macro step.
+pub fn run_with_progress(
+    scenario: &Scenario,
+    fmus: &Fmus,
+    scheme: Scheme,
+    progress: &mut dyn FnMut(f64),
+) -> Results {
+    let mut results = Results::default();
+    let started = std::time::Instant::now();
+    if let Err(e) = simulate(scenario, fmus, scheme, &mut results, progress) {
+        results.error = Some(e);
+    }
+    results.stats.wall_time = started.elapsed().as_secs_f64();
+    results
+}
+
+fn simulate(
+    scenario: &Scenario,
+    fmus: &Fmus,
+    scheme: Scheme,
+    results: &mut Results,
+    progress: &mut dyn FnMut(f64),
+) -> Result<()> {
+    if scheme == Scheme::Iterative {
+        require_rollback(fmus)?;
+    }
+    let (act, arm) = (
+        fmus.actuator.instantiate("actuator")?,
+        fmus.arm.instantiate("arm")?,
+    );
+    let mut master = Master::new(act, arm, scheme, scenario)?;
+    *results = Results::new(master.columns());
+    let valve = |t| scenario.valve.command(t, scenario.macro_step);
+    initialize(&master.act, &master.arm, &master.ports, valve(0.0))?;
+    master.record(0.0, valve(0.0), results)?;
+    let n = scenario.steps();
+    for i in 0..n {
+        let t = i as f64 * scenario.macro_step;
+        let h = scenario.macro_step.min(scenario.stop_time - t);
+        master.step(t, h)?;
+        master.to_actuator(valve(t + h))?;
+        master.record(t + h, valve(t + h), results)?;
+        results.stats = Stats {
+            steps: i + 1,
+            ..master.stats
+        };
+        progress(t + h);
+    }
+    master.free_states()
+}
+
+fn require_rollback(fmus: &Fmus) -> Result<()> {
+    for fmu in [&fmus.actuator, &fmus.arm] {
+        if !fmu.description().can_get_and_set_state {
+            return Err(Error::Contract(format!(
+                "{}: the iterative scheme rolls back with fmi2GetFMUstate/SetFMUstate, \
+                 but canGetAndSetFMUstate is not true",
+                fmu.label()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Both instances, the value references used every step and the saved states for rollback.
+struct Master {
+    act: Instance,
+    arm: Instance,
+    ports: Ports,
+    scheme: Scheme,
+    iteration: Iteration,
+    /// The arm's piston outputs at the start of the current step (position, velocity,
+    /// effective mass, free acceleration), as given to the actuator.
+    piston: [f64; 4],
+    saved: Option<(State, State)>,
+    act_outputs: (Vec<u32>, Vec<f64>),
+    arm_outputs: (Vec<u32>, Vec<f64>),
+    row: Vec<f64>,
+    stats: Stats,
+}
+
+impl Master {
+    fn new(act: Instance, arm: Instance, scheme: Scheme, scenario: &Scenario) -> Result<Self> {
+        setup::apply_parameters(&act, &scenario.actuator.parameters)?;
+        setup::apply_parameters(&arm, &scenario.arm.parameters)?;
+        let ports = Ports::new(&act, &arm, scheme.admittance())?;
+        let outputs = |i: &Instance| -> (Vec<u32>, Vec<f64>) {
+            let vrs: Vec<u32> = setup::real_outputs(i.fmu()).iter().map(|v| v.vr).collect();
+            let n = vrs.len();
+            (vrs, vec![0.0; n])
+        };
+        let (act_outputs, arm_outputs) = (outputs(&act), outputs(&arm));
+        let width = 2 + act_outputs.0.len() + arm_outputs.0.len();
+        Ok(Master {
+            ports,
+            scheme,
+            iteration: scenario.iteration,
+            piston: [0.0; 4],
+            saved: None,
+            act_outputs,
+            arm_outputs,
+            row: vec![0.0; width],
+            stats: Stats::default(),
+            act,
+            arm,
+        })
+    }
+
+    fn columns(&self) -> Vec<String> {
+        let named = |prefix: &str, i: &Instance| -> Vec<String> {
+            setup::real_outputs(i.fmu())
+                .iter()
+                .map(|v| format!("{prefix}.{}", v.name))
+                .collect()
+        };
+        let mut c = vec!["time".to_string(), "valve.command".to_string()];
+        c.extend(named("actuator", &self.act));
+        c.extend(named("arm", &self.arm));
+        c
+    }
+
+    /// One macro step from `t`; the actuator's inputs hold the arm's outputs at `t`.
+    fn step(&mut self, t: f64, h: f64) -> Result<()> {
+        self.stats.fmu_steps += 1;
+        match self.scheme {
+            Scheme::GaussSeidel { .. } => {
+                self.act.do_step(t, h)?;
+                self.force_to_arm()?;
+                self.arm.do_step(t, h)
+            }
+            Scheme::Jacobi { .. } => {
+                self.act.do_step(t, h)?;
+                self.arm.do_step(t, h)?;
+                self.force_to_arm().map(|_| ())
+            }
+            Scheme::Iterative => self.iterate(t, h),
+        }
+    }
+
+    /// The actuator's rod.force, as it reads now, to the arm's input.
+    fn force_to_arm(&self) -> Result<f64> {
+        let mut f = [0.0];
+        self.act.get_reals(&[self.ports.act_force], &mut f)?;
+        self.arm.set_reals(&[self.ports.arm_force], &f)?;
+        Ok(f[0])
+    }
+
+    /// The arm's piston outputs and the valve command to the actuator's inputs.
+    fn to_actuator(&mut self, command: f64) -> Result<()> {
+        self.arm
+            .get_reals(&self.ports.arm_piston, &mut self.piston)?;
+        if !self.ports.admittance {
+            self.piston[2] = 0.0;
+            self.piston[3] = 0.0;
+        }
+        self.act.set_reals(&self.ports.act_piston, &self.piston)?;
+        self.act.set_reals(&[self.ports.act_command], &[command])
+    }
+
+    /// Gauss-Seidel with admittance, repeated from the saved states at `t`. After each pass the
+    /// actuator is told the chord velocity (x(t+h) - x(t)) / h, so its volumes move as the arm's
+    /// piston did, and the free acceleration that makes its implicit friction predict the
+    /// velocity the arm reached with that force: a(t) + F / m then reproduces the arm's
+    /// response, elastic modes and all, to first order in the force change.
+    fn iterate(&mut self, t: f64, h: f64) -> Result<()> {
+        self.save()?;
+        let start = self.piston;
+        let mut inputs = start;
+        let mut last: Option<(f64, f64)> = None;
+        for k in 0..self.iteration.max_iterations {
+            if k > 0 {
+                self.restore()?;
+                self.act.set_reals(&self.ports.act_piston, &inputs)?;
+                self.stats.fmu_steps += 1;
+            }
+            self.act.do_step(t, h)?;
+            let force = self.force_to_arm()?;
+            self.arm.do_step(t, h)?;
+            let mut end = [0.0; 2];
+            self.arm.get_reals(&self.ports.arm_piston[..2], &mut end)?;
+            if let Some((f0, v0)) = last {
+                let tol = &self.iteration;
+                if (force - f0).abs() <= tol.force_tolerance
+                    && (end[1] - v0).abs() <= tol.velocity_tolerance
+                {
+                    return Ok(());
+                }
+            }
+            last = Some((force, end[1]));
+            inputs = corrected(start, end, force, h);
+        }
+        self.stats.unconverged += 1;
+        Ok(())
+    }
+
+    fn save(&mut self) -> Result<()> {
+        let (a, b) = match self.saved.take() {
+            Some((a, b)) => (Some(a), Some(b)),
+            None => (None, None),
+        };
+        let a = self.act.get_state(a)?;
+        let b = self.arm.get_state(b)?;
+        self.saved = Some((a, b));
+        Ok(())
+    }
+
+    fn restore(&self) -> Result<()> {
+        if let Some((a, b)) = &self.saved {
+            self.act.set_state(a)?;
+            self.arm.set_state(b)?;
+        }
+        Ok(())
+    }
+
+    fn free_states(&mut self) -> Result<()> {
+        if let Some((a, b)) = self.saved.take() {
+            self.act.free_state(a)?;
+            self.arm.free_state(b)?;
+        }
+        Ok(())
+    }
+
+    /// One sample: time, command, every Real output of both FMUs.
+    fn record(&mut self, t: f64, command: f64, results: &mut Results) -> Result<()> {
+        self.act
+            .get_reals(&self.act_outputs.0, &mut self.act_outputs.1)?;
+        self.arm
+            .get_reals(&self.arm_outputs.0, &mut self.arm_outputs.1)?;
+        let (a, b) = (self.act_outputs.1.len(), self.arm_outputs.1.len());
+        self.row[0] = t;
+        self.row[1] = command;
+        self.row[2..2 + a].copy_from_slice(&self.act_outputs.1);
+        self.row[2 + a..2 + a + b].copy_from_slice(&self.arm_outputs.1);
+        results.push(&self.row);
+        Ok(())
+    }
+}
+
+/// Actuator inputs for the next pass (see `Master::iterate`): position at t, chord velocity,
+/// the mass at t, and the free acceleration that reconciles the prediction with the arm.
+fn corrected(start: [f64; 4], end: [f64; 2], force: f64, h: f64) -> [f64; 4] {
+    let [x0, _, mass, _] = start;
+    let chord = (end[0] - x0) / h;
+    let free = if mass > 0.0 {
+        (end[1] - chord) / h - force / mass
+    } else {
+        0.0
+    };
+    [x0, chord, mass, free]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::corrected;
+
+    #[test]
+    fn the_correction_makes_the_friction_prediction_hit_the_arm_velocity() {
+        // The actuator predicts v1 = v0 + h (a_free + F / m) (friction.rs, solve_implicit).
+        let (h, m, force) = (1e-3, 3.0, 120.0);
+        let start = [0.05, 0.1, m, -2.0];
+        let end = [0.05 + 1.02e-4, 0.104];
+        let [x0, v0, mass, a] = corrected(start, end, force, h);
+        assert_eq!((x0, mass), (0.05, m));
+        assert!((x0 + v0 * h - end[0]).abs() < 1e-15);
+        assert!((v0 + h * (a + force / mass) - end[1]).abs() < 1e-12);
+    }
+}

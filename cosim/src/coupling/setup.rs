@@ -1,0 +1,119 @@
+//! Parameter overrides, value references of the coupling, and the initialization of the paper:
+//! the system starts at rest, the actuator's pressures holding the arm's static rod force.
+
+use crate::error::{Error, Result};
+use crate::fmu::{Fmu, Instance, VarType, Variable};
+use std::collections::BTreeMap;
+
+/// The arm's outputs that the actuator takes, in this order, under the same names.
+const PISTON: [&str; 4] = [
+    "piston.position",
+    "piston.velocity",
+    "piston.effectiveMass",
+    "piston.freeAcceleration",
+];
+
+/// Value references of the coupled variables.
+pub struct Ports {
+    pub arm_piston: [u32; 4],
+    pub act_piston: [u32; 4],
+    pub act_force: u32,
+    pub arm_force: u32,
+    pub act_command: u32,
+    /// Whether the admittance ports are connected (else the actuator gets mass 0).
+    pub admittance: bool,
+}
+
+impl Ports {
+    pub fn new(act: &Instance, arm: &Instance, admittance: bool) -> Result<Self> {
+        let four = |i: &Instance| -> Result<[u32; 4]> {
+            Ok([
+                i.vr(PISTON[0])?,
+                i.vr(PISTON[1])?,
+                i.vr(PISTON[2])?,
+                i.vr(PISTON[3])?,
+            ])
+        };
+        Ok(Ports {
+            arm_piston: four(arm)?,
+            act_piston: four(act)?,
+            act_force: act.vr("rod.force")?,
+            arm_force: arm.vr("rod.force")?,
+            act_command: act.vr("valve.command")?,
+            admittance,
+        })
+    }
+}
+
+/// Every Real output of the FMU, in the order of its model description.
+pub fn real_outputs(fmu: &Fmu) -> Vec<&Variable> {
+    fmu.description()
+        .variables
+        .iter()
+        .filter(|v| v.causality == "output" && v.kind == VarType::Real)
+        .collect()
+}
+
+/// Sets the scenario's parameter overrides, each by its declared type.
+pub fn apply_parameters(i: &Instance, parameters: &BTreeMap<String, toml::Value>) -> Result<()> {
+    for (name, value) in parameters {
+        let bad = |m: String| Error::Scenario(format!("[{}.parameters] `{name}`: {m}", i.name()));
+        let v = i
+            .fmu()
+            .description()
+            .variable(name)
+            .ok_or_else(|| bad(format!("{} has no such variable", i.fmu().label())))?;
+        if v.causality != "parameter" {
+            return Err(bad(format!("is a {}, not a parameter", v.causality)));
+        }
+        match (&v.kind, value) {
+            (VarType::Real, toml::Value::Float(x)) => i.set_real(name, *x),
+            (VarType::Real, toml::Value::Integer(n)) => i.set_real(name, *n as f64),
+            (VarType::Integer | VarType::Enumeration(_), toml::Value::Integer(n)) => {
+                let n = i32::try_from(*n).map_err(|_| bad(format!("{n} is out of range")))?;
+                i.set_integer(name, n)
+            }
+            (VarType::Enumeration(items), toml::Value::String(s)) => {
+                let Some((_, n)) = items.iter().find(|(item, _)| item == s) else {
+                    let known: Vec<&str> = items.iter().map(|(k, _)| k.as_str()).collect();
+                    return Err(bad(format!("no item {s:?}; known: {}", known.join(", "))));
+                };
+                i.set_integer(name, *n)
+            }
+            (VarType::Boolean, toml::Value::Boolean(b)) => i.set_boolean(name, *b),
+            (kind, value) => Err(bad(format!(
+                "a {} cannot be set to the {} {value}",
+                kind.name(),
+                value.type_str()
+            ))),
+        }?;
+    }
+    Ok(())
+}
+
+/// Initialization Mode as the paper starts: the arm reports its static rod force and piston
+/// position; the actuator takes them as `initial.force` and its position input, so that its
+/// pressures hold the arm at rest; inputs are exchanged before both leave Initialization Mode.
+pub fn initialize(act: &Instance, arm: &Instance, ports: &Ports, command: f64) -> Result<()> {
+    for i in [act, arm] {
+        i.setup(0.0)?;
+        i.enter_initialization()?;
+    }
+    let static_force = arm.get_real("rod.staticForce")?;
+    act.set_real("initial.force", static_force)?;
+    let mut piston = [0.0; 4];
+    arm.get_reals(&ports.arm_piston, &mut piston)?;
+    if !ports.admittance {
+        piston[2] = 0.0;
+        piston[3] = 0.0;
+    }
+    act.set_reals(&ports.act_piston, &piston)?;
+    act.set_reals(&[ports.act_command], &[command])?;
+    let mut force = [0.0];
+    act.get_reals(&[ports.act_force], &mut force)?;
+    arm.set_reals(&[ports.arm_force], &force)?;
+    for i in [act, arm] {
+        i.exit_initialization()?;
+    }
+    Ok(())
+}

@@ -1,0 +1,210 @@
+//! The parts of modelDescription.xml (FMI 2.0) that a co-simulation master needs.
+
+use crate::error::{Error, Result};
+use std::collections::HashMap;
+
+/// Base type of a scalar variable; enumerations keep their items (name, value).
+#[derive(Debug, Clone, PartialEq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    Enumeration(Vec<(String, i32)>),
+}
+
+impl VarType {
+    /// The XML element name, for messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+            VarType::Enumeration(_) => "Enumeration",
+        }
+    }
+}
+
+/// One `ScalarVariable`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub vr: u32,
+    /// `input`, `output`, `parameter`, `calculatedParameter`, `local`, `independent`.
+    pub causality: String,
+    pub kind: VarType,
+    /// The declared unit, `None` when there is none.
+    pub unit: Option<String>,
+}
+
+/// What a master needs of modelDescription.xml.
+#[derive(Debug, Clone)]
+pub struct ModelDescription {
+    pub model_name: String,
+    pub guid: String,
+    pub model_identifier: String,
+    pub can_get_and_set_state: bool,
+    pub variables: Vec<Variable>,
+    by_name: HashMap<String, usize>,
+}
+
+impl ModelDescription {
+    /// Parses the XML text; `origin` names the file in errors.
+    pub fn parse(xml: &str, origin: &str) -> Result<Self> {
+        let bad = |m: String| Error::Load(format!("{origin}: {m}"));
+        let doc = roxmltree::Document::parse(xml).map_err(|e| bad(e.to_string()))?;
+        let root = doc.root_element();
+        if root.attribute("fmiVersion") != Some("2.0") {
+            return Err(bad(format!(
+                "fmiVersion {:?}, expected \"2.0\"",
+                root.attribute("fmiVersion").unwrap_or("none")
+            )));
+        }
+        let cs = child(root, "CoSimulation")
+            .ok_or_else(|| bad("no <CoSimulation> element: not a co-simulation FMU".into()))?;
+        let enums = enumerations(root);
+        let variables = child(root, "ModelVariables")
+            .ok_or_else(|| bad("no <ModelVariables>".into()))?
+            .children()
+            .filter(|n| n.has_tag_name("ScalarVariable"))
+            .map(|n| variable(n, &enums).map_err(&bad))
+            .collect::<Result<Vec<_>>>()?;
+        let by_name = variables
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.name.clone(), i))
+            .collect();
+        Ok(ModelDescription {
+            model_name: root.attribute("modelName").unwrap_or_default().to_string(),
+            guid: required(root, "guid").map_err(&bad)?,
+            model_identifier: required(cs, "modelIdentifier").map_err(&bad)?,
+            can_get_and_set_state: cs.attribute("canGetAndSetFMUstate") == Some("true"),
+            variables,
+            by_name,
+        })
+    }
+
+    /// The variable called `name`, if declared.
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
+        self.by_name.get(name).map(|&i| &self.variables[i])
+    }
+}
+
+fn child<'a>(node: roxmltree::Node<'a, 'a>, tag: &str) -> Option<roxmltree::Node<'a, 'a>> {
+    node.children().find(|n| n.has_tag_name(tag))
+}
+
+fn required(node: roxmltree::Node, attribute: &str) -> std::result::Result<String, String> {
+    node.attribute(attribute)
+        .map(str::to_string)
+        .ok_or_else(|| format!("<{}> has no {attribute}", node.tag_name().name()))
+}
+
+/// Enumeration `SimpleType`s by name: their items.
+fn enumerations(root: roxmltree::Node) -> HashMap<String, Vec<(String, i32)>> {
+    let Some(types) = child(root, "TypeDefinitions") else {
+        return HashMap::new();
+    };
+    types
+        .children()
+        .filter(|n| n.has_tag_name("SimpleType"))
+        .filter_map(|t| {
+            let items = child(t, "Enumeration")?
+                .children()
+                .filter(|i| i.has_tag_name("Item"))
+                .filter_map(|i| {
+                    Some((
+                        i.attribute("name")?.to_string(),
+                        i.attribute("value")?.parse().ok()?,
+                    ))
+                })
+                .collect();
+            Some((t.attribute("name")?.to_string(), items))
+        })
+        .collect()
+}
+
+fn variable(
+    node: roxmltree::Node,
+    enums: &HashMap<String, Vec<(String, i32)>>,
+) -> std::result::Result<Variable, String> {
+    let name = required(node, "name")?;
+    let vr = required(node, "valueReference")?
+        .parse()
+        .map_err(|e| format!("{name}: valueReference: {e}"))?;
+    let ty = node
+        .children()
+        .find(|n| n.is_element())
+        .ok_or_else(|| format!("{name}: no type element"))?;
+    let kind = match ty.tag_name().name() {
+        "Real" => VarType::Real,
+        "Integer" => VarType::Integer,
+        "Boolean" => VarType::Boolean,
+        "String" => VarType::String,
+        "Enumeration" => {
+            let declared = ty.attribute("declaredType").unwrap_or_default();
+            VarType::Enumeration(enums.get(declared).cloned().unwrap_or_default())
+        }
+        other => return Err(format!("{name}: unknown type <{other}>")),
+    };
+    Ok(Variable {
+        causality: node.attribute("causality").unwrap_or("local").to_string(),
+        unit: ty.attribute("unit").map(str::to_string),
+        name,
+        vr,
+        kind,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const XML: &str = r#"<?xml version="1.0"?>
+<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g}">
+  <CoSimulation modelIdentifier="Mid" canGetAndSetFMUstate="true"/>
+  <TypeDefinitions><SimpleType name="E"><Enumeration>
+    <Item name="a" value="1"/><Item name="b" value="2"/></Enumeration></SimpleType></TypeDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="x" valueReference="3" causality="output"><Real unit="m"/></ScalarVariable>
+    <ScalarVariable name="e" valueReference="4" causality="parameter"><Enumeration declaredType="E" start="1"/></ScalarVariable>
+  </ModelVariables>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn reads_names_references_causalities_units_and_enumerations() {
+        let d = ModelDescription::parse(XML, "test").unwrap();
+        assert_eq!(
+            (d.guid.as_str(), d.model_identifier.as_str()),
+            ("{g}", "Mid")
+        );
+        assert!(d.can_get_and_set_state);
+        let x = d.variable("x").unwrap();
+        assert_eq!(
+            (x.vr, x.causality.as_str(), x.unit.as_deref()),
+            (3, "output", Some("m"))
+        );
+        let e = d.variable("e").unwrap();
+        assert_eq!(
+            e.kind,
+            VarType::Enumeration(vec![("a".into(), 1), ("b".into(), 2)])
+        );
+        assert!(d.variable("y").is_none());
+    }
+
+    #[test]
+    fn refuses_model_exchange_only_and_fmi3() {
+        let me = XML.replace(
+            "<CoSimulation modelIdentifier=\"Mid\" canGetAndSetFMUstate=\"true\"/>",
+            "",
+        );
+        assert!(
+            matches!(ModelDescription::parse(&me, "t"), Err(Error::Load(m)) if m.contains("CoSimulation"))
+        );
+        let v3 = XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"");
+        assert!(
+            matches!(ModelDescription::parse(&v3, "t"), Err(Error::Load(m)) if m.contains("3.0"))
+        );
+    }
+}

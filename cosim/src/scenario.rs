@@ -1,0 +1,274 @@
+//! A scenario file (TOML): valve schedule, stop time, macro step, coupling scheme, parameter
+//! overrides per FMU, output file names. `scenarios/paper.toml` is the paper's experiment.
+
+use crate::error::{Error, Result};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::str::FromStr;
+
+/// The paper's experiment (section III), built into the CLI as its default.
+pub const PAPER: &str = include_str!("../../scenarios/paper.toml");
+
+/// How the two FMUs exchange values each macro step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// Actuator first with the arm's outputs at t, then the arm with the new rod.force.
+    GaussSeidel { admittance: bool },
+    /// Both from the values at t.
+    Jacobi { admittance: bool },
+    /// Gauss-Seidel with admittance, repeated with state rollback until rod.force and
+    /// piston.velocity converge (tolerances in `Scenario::iteration`).
+    Iterative,
+}
+
+impl Scheme {
+    /// Every scheme, in the order of the README's table.
+    pub const ALL: [Scheme; 5] = [
+        Scheme::GaussSeidel { admittance: false },
+        Scheme::GaussSeidel { admittance: true },
+        Scheme::Jacobi { admittance: false },
+        Scheme::Jacobi { admittance: true },
+        Scheme::Iterative,
+    ];
+
+    /// Whether the actuator is given the arm's admittance.
+    pub fn admittance(self) -> bool {
+        match self {
+            Scheme::GaussSeidel { admittance } | Scheme::Jacobi { admittance } => admittance,
+            Scheme::Iterative => true,
+        }
+    }
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::GaussSeidel { admittance: false } => "gauss-seidel",
+            Scheme::GaussSeidel { admittance: true } => "gauss-seidel-admittance",
+            Scheme::Jacobi { admittance: false } => "jacobi",
+            Scheme::Jacobi { admittance: true } => "jacobi-admittance",
+            Scheme::Iterative => "iterative",
+        }
+    }
+}
+
+impl FromStr for Scheme {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        Scheme::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<_> = Scheme::ALL.iter().map(|k| k.name()).collect();
+                format!("unknown coupling scheme {s:?}; known: {}", names.join(", "))
+            })
+    }
+}
+
+impl<'de> Deserialize<'de> for Scheme {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        String::deserialize(d)?
+            .parse()
+            .map_err(serde::de::Error::custom)
+    }
+}
+
+/// Convergence of the iterative scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub struct Iteration {
+    /// Change of rod.force between two iterations that counts as converged, N.
+    pub force_tolerance: f64,
+    /// Change of the piston velocity at the step's end that counts as converged, m/s.
+    pub velocity_tolerance: f64,
+    /// Iterations per macro step at most (the step is accepted and counted when they run out).
+    pub max_iterations: u32,
+}
+
+impl Default for Iteration {
+    fn default() -> Self {
+        Iteration {
+            force_tolerance: 1e-3,
+            velocity_tolerance: 1e-6,
+            max_iterations: 8,
+        }
+    }
+}
+
+/// The valve command over time.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Valve {
+    /// `[time s, command]` steps, piecewise constant from each time on; 0 before the first.
+    pub schedule: Vec<[f64; 2]>,
+}
+
+impl Valve {
+    /// The command in force at `t` (a step at `t` counts within a millionth of `h`).
+    pub fn command(&self, t: f64, h: f64) -> f64 {
+        let t = t + 1e-6 * h;
+        self.schedule
+            .iter()
+            .take_while(|[ti, _]| *ti <= t)
+            .last()
+            .map_or(0.0, |[_, c]| *c)
+    }
+}
+
+/// Settings of one FMU.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FmuSettings {
+    /// Start values set after instantiation: float for Real, integer for Integer or
+    /// Enumeration, string for an Enumeration item, boolean for Boolean.
+    #[serde(default)]
+    pub parameters: BTreeMap<String, toml::Value>,
+}
+
+/// Output file names, relative to the output folder.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    pub csv: String,
+    /// The PNGs are `<plots>_<figure>.png`.
+    pub plots: String,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            csv: "flexarm.csv".into(),
+            plots: "flexarm".into(),
+        }
+    }
+}
+
+/// One experiment.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    #[serde(default)]
+    pub description: String,
+    /// s
+    pub stop_time: f64,
+    /// Communication step, s.
+    pub macro_step: f64,
+    pub scheme: Scheme,
+    #[serde(default)]
+    pub iteration: Iteration,
+    pub valve: Valve,
+    #[serde(default)]
+    pub actuator: FmuSettings,
+    #[serde(default)]
+    pub arm: FmuSettings,
+    #[serde(default)]
+    pub output: Output,
+}
+
+impl Scenario {
+    /// Parses and validates TOML text; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<Self> {
+        let s: Scenario =
+            toml::from_str(text).map_err(|e| Error::Scenario(format!("{origin}: {e}")))?;
+        s.validate()
+            .map_err(|m| Error::Scenario(format!("{origin}: {m}")))?;
+        Ok(s)
+    }
+
+    /// Reads and parses a scenario file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Io(format!("scenario {}: {e}", path.display())))?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// The paper's experiment.
+    pub fn paper() -> Self {
+        Self::parse(PAPER, "scenarios/paper.toml").expect("the shipped scenario is valid")
+    }
+
+    /// The same scenario with another macro step (validated).
+    pub fn with_macro_step(mut self, h: f64) -> Result<Self> {
+        self.macro_step = h;
+        self.validate()
+            .map_err(|m| Error::Scenario(format!("macro step {h}: {m}")))?;
+        Ok(self)
+    }
+
+    /// Number of macro steps to reach `stop_time`.
+    pub fn steps(&self) -> usize {
+        (self.stop_time / self.macro_step - 1e-9).ceil() as usize
+    }
+
+    fn validate(&self) -> std::result::Result<(), String> {
+        let positive = |v: f64, what: &str| {
+            (v.is_finite() && v > 0.0)
+                .then_some(())
+                .ok_or(format!("{what} = {v} must be finite and > 0"))
+        };
+        positive(self.stop_time, "stop_time")?;
+        positive(self.macro_step, "macro_step")?;
+        if self.macro_step > self.stop_time {
+            return Err(format!(
+                "macro_step = {} exceeds stop_time = {}",
+                self.macro_step, self.stop_time
+            ));
+        }
+        positive(self.iteration.force_tolerance, "iteration.force_tolerance")?;
+        positive(
+            self.iteration.velocity_tolerance,
+            "iteration.velocity_tolerance",
+        )?;
+        if self.iteration.max_iterations == 0 {
+            return Err("iteration.max_iterations must be at least 1".into());
+        }
+        let mut last = f64::NEG_INFINITY;
+        for (i, &[t, c]) in self.valve.schedule.iter().enumerate() {
+            if !(t.is_finite() && t >= 0.0 && t > last) {
+                return Err(format!(
+                    "valve.schedule[{i}]: time {t} must be >= 0 and after the previous step"
+                ));
+            }
+            if !(-1.0..=1.0).contains(&c) {
+                return Err(format!("valve.schedule[{i}]: command {c} is outside -1..1"));
+            }
+            last = t;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_scenario_extends_rests_retracts_rests() {
+        let s = Scenario::paper();
+        let h = s.macro_step;
+        let commands: Vec<f64> = s.valve.schedule.iter().map(|[_, c]| *c).collect();
+        assert_eq!(commands, [1.0, 0.0, -1.0, 0.0]);
+        assert_eq!(s.valve.command(0.0, h), 1.0);
+        let [t_rest, _] = s.valve.schedule[1];
+        assert_eq!(s.valve.command(t_rest - h, h), 1.0);
+        assert_eq!(s.valve.command(t_rest, h), 0.0);
+        assert_eq!(s.steps() as f64 * h, s.stop_time);
+    }
+
+    #[test]
+    fn bad_settings_are_named() {
+        let bad = PAPER.replace("macro_step = 0.001", "macro_step = -1.0");
+        let e = Scenario::parse(&bad, "x.toml").unwrap_err().to_string();
+        assert!(e.contains("x.toml") && e.contains("macro_step"), "{e}");
+        let bad = PAPER.replace("[1.5, 0.0]", "[1.5, 2.0]");
+        assert!(Scenario::parse(&bad, "x")
+            .unwrap_err()
+            .to_string()
+            .contains("outside -1..1"));
+        let bad = PAPER.replace("\"gauss-seidel-admittance\"", "\"newton\"");
+        assert!(Scenario::parse(&bad, "x")
+            .unwrap_err()
+            .to_string()
+            .contains("unknown coupling scheme"));
+    }
+}
