@@ -70,6 +70,7 @@ fn simulate(
     *results = Results::new(master.columns());
     let valve = |t| scenario.valve.command(t, scenario.macro_step);
     initialize(&master.act, &master.arm, &master.ports, valve(0.0))?;
+    master.to_actuator(valve(0.0))?;
     master.record(0.0, valve(0.0), results)?;
     let n = scenario.steps();
     for i in 0..n {

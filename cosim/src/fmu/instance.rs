@@ -143,7 +143,7 @@ impl Instance {
                 .binding()
                 .fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
         };
-        self.check(s, || format!("fmi2GetReal({vrs:?})"))
+        self.check(s, || format!("fmi2GetReal({})", self.names(vrs)))
     }
 
     /// `fmi2SetReal` of several value references.
@@ -155,7 +155,9 @@ impl Instance {
                 .binding()
                 .fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
         };
-        self.check(s, || format!("fmi2SetReal({vrs:?} = {values:?})"))
+        self.check(s, || {
+            format!("fmi2SetReal({} = {values:?})", self.names(vrs))
+        })
     }
 
     /// One real by name.
@@ -218,6 +220,17 @@ impl Instance {
         // SAFETY: the state came from `get_state` of this instance.
         let s = unsafe { self.fmu.binding().fmi2FreeFMUstate(self.c, &mut p) };
         self.check(s, || "fmi2FreeFMUstate".into())
+    }
+
+    /// Variable names of value references, for messages.
+    fn names(&self, vrs: &[u32]) -> String {
+        let vars = &self.fmu.description().variables;
+        let name = |vr: &u32| {
+            vars.iter()
+                .find(|v| v.vr == *vr && v.kind == super::VarType::Real)
+                .map_or(format!("#{vr}"), |v| v.name.clone())
+        };
+        vrs.iter().map(name).collect::<Vec<_>>().join(", ")
     }
 
     fn rename(&self, e: Error, call: impl FnOnce() -> String) -> Error {
