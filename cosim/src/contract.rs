@@ -38,7 +38,7 @@ pub fn check(fmu: &Fmu, role: &str, needs: &[(&str, &str, &str)]) -> Result<()> 
         .filter_map(|&(name, causality, unit)| {
             let expected = format!("{causality} Real in {unit}");
             let Some(v) = d.variable(name) else {
-                return Some(format!("no variable `{name}` (expected an {expected})"));
+                return Some(format!("no variable `{name}` (expected: {expected})"));
             };
             let found_unit = v.unit.as_deref().unwrap_or("no unit");
             let ok = v.causality == causality
@@ -46,7 +46,7 @@ pub fn check(fmu: &Fmu, role: &str, needs: &[(&str, &str, &str)]) -> Result<()> 
                 && v.unit.as_deref() == Some(unit);
             (!ok).then(|| {
                 format!(
-                    "`{name}` is a {} {} in {found_unit}, expected an {expected}",
+                    "`{name}` is declared {} {} in {found_unit}, expected {expected}",
                     v.causality,
                     v.kind.name()
                 )

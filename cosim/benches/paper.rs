@@ -1,0 +1,32 @@
+//! The paper's experiment (10 s at 1 ms, Gauss-Seidel with admittance) through the master and
+//! the packaged FMUs' C API: wall time per run; the real-time factor is 10 s / that.
+//! Needs dist/*.fmu (`bash scripts/build.sh`).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::path::Path;
+
+fn paper(c: &mut Criterion) {
+    let dist = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist");
+    let fmus = cosim::Fmus::open(
+        &dist.join("PneumaticActuator.fmu"),
+        &dist.join("FlexibleArm.fmu"),
+    )
+    .expect("dist/*.fmu: run scripts/build.sh first");
+    let s = cosim::Scenario::paper();
+    let mut group = c.benchmark_group("cosim");
+    group.sample_size(10);
+    for scheme in [s.scheme, cosim::Scheme::Iterative] {
+        group.bench_function(format!("paper_10s_1ms_{}", scheme.name()), |b| {
+            b.iter(|| {
+                let r = cosim::run(&s, &fmus, scheme);
+                assert!(r.error.is_none(), "{:?}", r.error);
+                let rtf = s.stop_time / r.stats.wall_time;
+                std::hint::black_box(rtf)
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, paper);
+criterion_main!(benches);
