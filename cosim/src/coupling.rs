@@ -70,14 +70,14 @@ fn simulate(
     *results = Results::new(master.columns());
     let valve = |t| scenario.valve.command(t, scenario.macro_step);
     initialize(&master.act, &master.arm, &master.ports, valve(0.0))?;
-    master.to_actuator(valve(0.0))?;
+    master.piston_to_actuator(valve(0.0))?;
     master.record(0.0, valve(0.0), results)?;
     let n = scenario.steps();
     for i in 0..n {
         let t = i as f64 * scenario.macro_step;
         let h = scenario.macro_step.min(scenario.stop_time - t);
         master.step(t, h)?;
-        master.to_actuator(valve(t + h))?;
+        master.piston_to_actuator(valve(t + h))?;
         master.record(t + h, valve(t + h), results)?;
         results.stats = Stats {
             steps: i + 1,
@@ -185,7 +185,7 @@ impl Master {
     }
 
     /// The arm's piston outputs and the valve command to the actuator's inputs.
-    fn to_actuator(&mut self, command: f64) -> Result<()> {
+    fn piston_to_actuator(&mut self, command: f64) -> Result<()> {
         self.arm
             .get_reals(&self.ports.arm_piston, &mut self.piston)?;
         if !self.ports.admittance {
