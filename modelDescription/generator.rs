@@ -95,6 +95,9 @@ const CAUSALITIES: [&str; 5] = [
 ];
 const TYPES: [&str; 4] = ["Real", "Integer", "Boolean", "Enumeration"];
 
+/// The base units of [`base_units`], in its order (also `crate::fmi2::Unit::base`'s).
+const BASE_UNITS: [&str; 5] = ["kg", "m", "s", "K", "rad"];
+
 /// SI base-unit exponents (kg, m, s, K, rad) of every unit the models use.
 fn base_units(unit: &str) -> Result<[i32; 5], String> {
     Ok(match unit {
@@ -374,15 +377,20 @@ const LOG_CATEGORIES: [(&str, &str); 3] = [
     ("logCalls", "every FMI function call (debug logging)"),
 ];
 
-fn unit_definitions(x: &mut String, vars: &[Var]) -> Result<(), String> {
+/// The distinct units of `vars`, sorted.
+fn used_units(vars: &[Var]) -> Vec<&str> {
     let mut units: Vec<&str> = vars.iter().filter_map(|v| v.unit.as_deref()).collect();
     units.sort_unstable();
     units.dedup();
+    units
+}
+
+fn unit_definitions(x: &mut String, vars: &[Var]) -> Result<(), String> {
     x.push_str("  <UnitDefinitions>\n");
-    for u in units {
+    for u in used_units(vars) {
         let e = base_units(u)?;
         let mut attrs = String::new();
-        for (name, exp) in ["kg", "m", "s", "K", "rad"].iter().zip(e) {
+        for (name, exp) in BASE_UNITS.iter().zip(e) {
             if exp != 0 {
                 let _ = write!(attrs, r#" {name}="{exp}""#);
             }
@@ -566,7 +574,7 @@ fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     );
     let _ = writeln!(
         r,
-        "use crate::fmi2::{{Causality, ModelInfo, VarType, Variability, Variable}};"
+        "use crate::fmi2::{{Causality, ModelInfo, Unit, VarType, Variability, Variable}};"
     );
     let _ = writeln!(
         r,
@@ -582,21 +590,29 @@ fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
         };
         let _ = writeln!(
             r,
-            "    Variable {{ name: {:?}, vr: {}, ty: VarType::{}, causality: Causality::{}, variability: Variability::{}, start: {}, min: {}, max: {} }},",
+            "    Variable {{ name: {:?}, vr: {}, ty: VarType::{}, causality: Causality::{}, variability: Variability::{}, unit: {:?}, start: {}, min: {}, max: {} }},",
             v.name,
             v.vr,
             v.ty,
             camel(&v.causality),
             camel(&v.variability),
+            v.unit.as_deref(),
             opt(v.start),
             opt(v.min),
             opt(v.max)
         );
     }
     r.push_str("];\n");
+    let units = used_units(vars);
+    let _ = writeln!(r, "/// Every unit the variables use, with its SI base-unit exponents.\npub static UNITS: [Unit; {}] = [", units.len());
+    for u in units {
+        let base = base_units(u).unwrap_or_default();
+        let _ = writeln!(r, "    Unit {{ name: {u:?}, base: {base:?} }},");
+    }
+    r.push_str("];\n");
     let _ = writeln!(
         r,
-        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, variables: &VARIABLES, provides_directional_derivative: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
+        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
         spec.provides_directional_derivative
     );
     r.push_str("/// Value references by name (`arm.q[3]` is `ARM_Q_3`; arrays also as `ARM_Q`).\n#[allow(dead_code)]\npub mod vr {\n");

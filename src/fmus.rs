@@ -2,10 +2,19 @@
 
 use crate::fmi2::ModelInfo;
 
+/// Whether an FMU is one of the interface contract's two, or a stand-in that shows the contract
+/// lets one model be swapped for another (packaged apart, in `dist/extra/`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    Contract,
+    SwapIn,
+}
+
 /// One FMU: its interface and the workspace package whose cdylib is its binary.
 pub struct Fmu {
     pub info: &'static ModelInfo,
     pub package: &'static str,
+    pub role: Role,
 }
 
 /// Every FMU of the project, in packaging order.
@@ -14,10 +23,17 @@ pub fn all() -> Vec<Fmu> {
         Fmu {
             info: crate::actuator::fmu::info(),
             package: "PneumaticActuator",
+            role: Role::Contract,
         },
         Fmu {
             info: crate::arm::fmu::info(),
             package: "FlexibleArm",
+            role: Role::Contract,
+        },
+        Fmu {
+            info: crate::spring_damper::info(),
+            package: "SpringDamperActuator",
+            role: Role::SwapIn,
         },
     ]
 }

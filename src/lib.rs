@@ -4,9 +4,11 @@
 //! - [`actuator`]: the pneumatic cylinder, valve and friction of paper section II-D.
 //! - [`arm`]: the flexible bar by assumed modes (II-A to II-C) and the driving linkage (II-E).
 //! - [`solvers`]: integrators, kept apart from the models.
+//! - [`spring_damper`]: a spring-damper stand-in for the actuator that honours its contract.
 
 pub mod actuator;
 pub mod arm;
 pub mod fmi2;
 pub mod fmus;
 pub mod solvers;
+pub mod spring_damper;

@@ -20,7 +20,7 @@ mod variables;
 pub use instance::Instance;
 pub use logger::Logger;
 pub use values::Values;
-pub use variables::{Causality, ModelInfo, VarType, Variability, Variable};
+pub use variables::{Causality, ModelInfo, Unit, VarType, Variability, Variable};
 
 use serde::{de::DeserializeOwned, Serialize};
 

@@ -35,10 +35,19 @@ pub struct Variable {
     pub ty: VarType,
     pub causality: Causality,
     pub variability: Variability,
+    /// Declared unit (Modelica-style string); `None` for non-Real variables.
+    pub unit: Option<&'static str>,
     /// Start value (Integer, Boolean, Enumeration as exact f64).
     pub start: Option<f64>,
     pub min: Option<f64>,
     pub max: Option<f64>,
+}
+
+/// A unit and its SI base-unit exponents (kg, m, s, K, rad), as in `UnitDefinitions`.
+#[derive(Debug)]
+pub struct Unit {
+    pub name: &'static str,
+    pub base: [i32; 5],
 }
 
 /// A model's interface as the layer needs it.
@@ -47,6 +56,8 @@ pub struct ModelInfo {
     pub name: &'static str,
     pub guid: &'static str,
     pub variables: &'static [Variable],
+    /// Every unit of `variables`, as declared in the XML's UnitDefinitions.
+    pub units: &'static [Unit],
     pub provides_directional_derivative: bool,
     /// modelDescription.xml as packaged.
     pub model_description: &'static str,
