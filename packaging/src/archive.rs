@@ -1,5 +1,5 @@
-//! The `.fmu` zip archive, written deterministically: fixed order, fixed time stamps, fixed
-//! permissions, forward slashes.
+//! The `.fmu` and `.ssp` zip archives, written deterministically: fixed order, fixed time stamps,
+//! fixed permissions, forward slashes.
 
 use flexarm::fmi2::ModelInfo;
 use std::io::Write;
@@ -7,43 +7,58 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
+/// One archive member: its path inside the zip, its bytes, whether it is executable.
+pub struct Entry {
+    pub name: String,
+    pub bytes: Vec<u8>,
+    pub executable: bool,
+}
+
+impl Entry {
+    pub fn file(name: impl Into<String>, bytes: impl Into<Vec<u8>>) -> Self {
+        Entry {
+            name: name.into(),
+            bytes: bytes.into(),
+            executable: false,
+        }
+    }
+}
+
 /// Writes `path` with the model's description, documentation and `binaries` (platform, file).
 pub fn write_fmu(
     path: &Path,
     info: &ModelInfo,
     binaries: &[(String, PathBuf)],
 ) -> Result<(), String> {
-    let mut entries: Vec<(String, Vec<u8>)> = vec![
-        (
-            "modelDescription.xml".into(),
-            info.model_description.as_bytes().to_vec(),
-        ),
-        (
-            "documentation/index.html".into(),
-            info.documentation.as_bytes().to_vec(),
-        ),
+    let mut entries = vec![
+        Entry::file("modelDescription.xml", info.model_description),
+        Entry::file("documentation/index.html", info.documentation),
     ];
     for (platform, file) in binaries {
         let bytes = read_binary(file, info)?;
         let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("so");
-        entries.push((format!("binaries/{platform}/{}.{ext}", info.name), bytes));
+        entries.push(Entry {
+            name: format!("binaries/{platform}/{}.{ext}", info.name),
+            bytes,
+            executable: true,
+        });
     }
-    entries.sort_by(|a, b| a.0.cmp(&b.0));
+    write_zip(path, entries)
+}
+
+/// Writes the zip `path` with `entries`, sorted by name.
+pub fn write_zip(path: &Path, mut entries: Vec<Entry>) -> Result<(), String> {
+    entries.sort_by(|a, b| a.name.cmp(&b.name));
     let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(file);
-    for (name, bytes) in entries {
-        let mode = if name.starts_with("binaries/") {
-            0o755
-        } else {
-            0o644
-        };
+    for entry in entries {
         let options = SimpleFileOptions::default()
             .compression_method(CompressionMethod::Deflated)
             .last_modified_time(DateTime::default())
-            .unix_permissions(mode);
-        zip.start_file(name.as_str(), options)
+            .unix_permissions(if entry.executable { 0o755 } else { 0o644 });
+        zip.start_file(entry.name.as_str(), options)
             .map_err(|e| e.to_string())?;
-        zip.write_all(&bytes).map_err(|e| e.to_string())?;
+        zip.write_all(&entry.bytes).map_err(|e| e.to_string())?;
     }
     zip.finish().map_err(|e| e.to_string())?;
     Ok(())

@@ -1,4 +1,7 @@
-//! `cargo run --release -p packaging`: builds the FMU shared libraries and writes `dist/<Model>.fmu`.
+//! `cargo run --release -p packaging`: builds the FMU shared libraries and writes `dist/<Model>.fmu`,
+//! the system file `dist/FlexibleArmSystem.ssp` (see [`ssp`]), and the swap-in FMUs that prove
+//! the contract with their system, `dist/extra/SpringDamperActuator.fmu` and
+//! `dist/extra/SpringDamperSystem.ssp` (apart, as they are not the contract's FMUs).
 //!
 //! Each `.fmu` holds `modelDescription.xml` and `documentation/index.html` as generated from the
 //! model's declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, plus any
@@ -6,8 +9,11 @@
 //! (built from another interface) and refused. The same sources give a byte-identical `.fmu`.
 
 mod archive;
+mod ssp;
 
 use clap::Parser;
+use flexarm::arm::model::{ArmConfig, FlexibleArm};
+use flexarm::fmus::{Fmu, Role};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
@@ -62,8 +68,53 @@ fn run(args: Args) -> Result<(), String> {
                 .filter(|(m, _, _)| m == name)
                 .map(|(_, p, path)| (p.clone(), path.clone())),
         );
-        let path = args.out.join(format!("{name}.fmu"));
+        let dir = folder(&args.out, fmu.role)?;
+        let path = dir.join(format!("{name}.fmu"));
         archive::write_fmu(&path, fmu.info, &binaries)?;
+        println!("packaging: wrote {}", path.display());
+    }
+    write_systems(&args.out, &fmus)
+}
+
+/// Where an FMU of `role` and its system go.
+fn folder(out: &Path, role: Role) -> Result<PathBuf, String> {
+    let dir = match role {
+        Role::Contract => out.to_path_buf(),
+        Role::SwapIn => out.join("extra"),
+    };
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    Ok(dir)
+}
+
+/// The systems: (name, actuator FMU); the arm is always the FlexibleArm.
+const SYSTEMS: [(&str, &str); 2] = [
+    ("FlexibleArmSystem", "PneumaticActuator"),
+    ("SpringDamperSystem", "SpringDamperActuator"),
+];
+
+/// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU. The actuator's `initial.force` is the arm's `rod.staticForce` at its defaults.
+fn write_systems(out: &Path, fmus: &[Fmu]) -> Result<(), String> {
+    let find = |name: &str| {
+        fmus.iter()
+            .find(|f| f.info.name == name)
+            .ok_or_else(|| format!("no FMU {name}"))
+    };
+    let arm = find("FlexibleArm")?;
+    let static_force = FlexibleArm::new(ArmConfig::default())?.static_force();
+    for (name, actuator) in SYSTEMS {
+        let actuator = find(actuator)?;
+        let system = ssp::System::new(name, actuator.info, arm.info, static_force)?;
+        let dir = folder(out, actuator.role)?;
+        let path = dir.join(format!("{name}.ssp"));
+        let arm_dir = folder(out, arm.role)?;
+        system.write(&path, |info| {
+            let dir = if info.name == arm.info.name {
+                &arm_dir
+            } else {
+                &dir
+            };
+            dir.join(format!("{}.fmu", info.name))
+        })?;
         println!("packaging: wrote {}", path.display());
     }
     Ok(())

@@ -49,7 +49,7 @@ fn the_same_inputs_give_byte_identical_fmus() {
     std::thread::sleep(std::time::Duration::from_millis(1100)); // a different wall-clock second
     assert!(package(dir.path(), &b, &[]).status.success());
     for fmu in flexarm::fmus::all() {
-        let name = format!("{}.fmu", fmu.info.name);
+        let name = fmu_path(&fmu);
         let (x, y) = (
             std::fs::read(a.join(&name)).unwrap(),
             std::fs::read(b.join(&name)).unwrap(),
@@ -68,6 +68,57 @@ fn the_same_inputs_give_byte_identical_fmus() {
             .unwrap();
         assert_eq!(xml, fmu.info.model_description);
     }
+    for (ssp, members) in SYSTEMS {
+        let (x, y) = (
+            std::fs::read(a.join(ssp)).unwrap(),
+            std::fs::read(b.join(ssp)).unwrap(),
+        );
+        assert_eq!(x, y, "{ssp} differs between two runs");
+        let mut zip = zip::ZipArchive::new(std::io::Cursor::new(x)).unwrap();
+        let mut names = entry_names(&zip);
+        names.sort();
+        let mut want = vec!["SystemStructure.ssd".to_string()];
+        want.extend(members.iter().map(|m| format!("resources/{m}.fmu")));
+        want.sort();
+        assert_eq!(names, want);
+        for (m, path) in members.iter().zip(member_paths(&members)) {
+            let mut inner = Vec::new();
+            std::io::Read::read_to_end(
+                &mut zip.by_name(&format!("resources/{m}.fmu")).unwrap(),
+                &mut inner,
+            )
+            .unwrap();
+            assert_eq!(inner, std::fs::read(a.join(path)).unwrap(), "{ssp}: {m}");
+        }
+    }
+}
+
+/// Each system file and the FMUs it holds.
+const SYSTEMS: [(&str, [&str; 2]); 2] = [
+    (
+        "FlexibleArmSystem.ssp",
+        ["PneumaticActuator", "FlexibleArm"],
+    ),
+    (
+        "extra/SpringDamperSystem.ssp",
+        ["SpringDamperActuator", "FlexibleArm"],
+    ),
+];
+
+/// Where the packaging puts an FMU: the contract's in the output folder, swap-ins in `extra/`.
+fn fmu_path(fmu: &flexarm::fmus::Fmu) -> String {
+    match fmu.role {
+        flexarm::fmus::Role::Contract => format!("{}.fmu", fmu.info.name),
+        flexarm::fmus::Role::SwapIn => format!("extra/{}.fmu", fmu.info.name),
+    }
+}
+
+fn member_paths(members: &[&str]) -> Vec<String> {
+    let all = flexarm::fmus::all();
+    members
+        .iter()
+        .map(|m| fmu_path(all.iter().find(|f| f.info.name == *m).unwrap()))
+        .collect()
 }
 
 #[test]

@@ -50,6 +50,11 @@ pub struct Unit {
     pub base: [i32; 5],
 }
 
+impl Unit {
+    /// The SI base units of [`Unit::base`], in its order (as `BaseUnit` attributes).
+    pub const BASE_NAMES: [&'static str; 5] = ["kg", "m", "s", "K", "rad"];
+}
+
 /// A model's interface as the layer needs it.
 #[derive(Debug)]
 pub struct ModelInfo {
