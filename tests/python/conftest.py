@@ -1,17 +1,30 @@
-"""Shared fixtures: the packaged FMUs in dist/ and their declared start values."""
+"""Shared fixtures: the packaged FMUs and system files in dist/, their declared start values, the
+interface contract, and the reference run of our FMPy master (master.py)."""
+import json
+import os
 import pathlib
 
 import pytest
 from fmpy import read_model_description
 
+import master
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
+# shared/ lies beside the repository (the contract and its checker); FLEXARM_SHARED overrides.
+SHARED = pathlib.Path(os.environ.get("FLEXARM_SHARED", ROOT.parent / "shared"))
+
+
+def dist_path(name):
+    """A packaged file: dist/NAME, the swap-ins in dist/extra/NAME."""
+    for path in (DIST / name, DIST / "extra" / name):
+        if path.exists():
+            return str(path)
+    raise AssertionError(f"{name} is missing from {DIST}: run `cargo run --release -p packaging` first")
 
 
 def fmu_path(name):
-    path = DIST / f"{name}.fmu"
-    assert path.exists(), f"{path} is missing: run `cargo run --release -p packaging` first"
-    return str(path)
+    return dist_path(f"{name}.fmu")
 
 
 def starts(path):
@@ -23,3 +36,21 @@ def starts(path):
 @pytest.fixture(scope="session")
 def actuator():
     return fmu_path("PneumaticActuator")
+
+
+@pytest.fixture(scope="session")
+def arm():
+    return fmu_path("FlexibleArm")
+
+
+@pytest.fixture(scope="session")
+def contract():
+    path = SHARED / "spec" / "contract.json"
+    assert path.exists(), f"{path} is missing (set FLEXARM_SHARED to the folder holding spec/)"
+    return json.loads(path.read_text())
+
+
+@pytest.fixture(scope="session")
+def reference(actuator, arm):
+    """Our Gauss-Seidel FMPy master on the scenario: the trajectories every importer is compared to."""
+    return master.run(actuator, arm)

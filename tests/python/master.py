@@ -1,0 +1,89 @@
+"""Our reference FMPy master: a Gauss-Seidel loop over `fmpy.fmi2.FMU2Slave` with the admittance
+ports, the same sequence as the Rust master's Gauss-Seidel scheme (cosim/): at each macro step
+t -> t + h the actuator gets the arm's outputs at t and the valve command, steps, and its rod.force
+(now the force over the interval) goes to the arm, which steps.
+
+Initialization (interface.md, "The system"): in Initialization Mode the arm's rod.staticForce and
+piston.position are read and set as the actuator's initial.force and piston.position, so the pair
+starts at rest. The scenario is the valve schedule +1 for 1.5 s, 0 for 1.5 s, -1 for 1.5 s, 0 up to
+6 s, with a 1 ms macro step.
+"""
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+STEP = 1e-3
+STOP = 6.0
+PHASE = 1.5
+SCHEDULE = (1.0, 0.0, -1.0, 0.0)
+PISTON = ("piston.position", "piston.velocity", "piston.effectiveMass", "piston.freeAcceleration")
+
+
+def command(t):
+    """The valve schedule at time t (phases of PHASE seconds, the last held to STOP)."""
+    return SCHEDULE[min(int(t / PHASE + 1e-9), len(SCHEDULE) - 1)]
+
+
+class Slave:
+    """An FMU2Slave with access by variable name."""
+
+    def __init__(self, path, name):
+        md = read_model_description(path)
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
+                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        self.fmu.instantiate()
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+
+    def get(self, *names):
+        return self.fmu.getReal([self.vr[n] for n in names])
+
+    def set(self, names, values):
+        self.fmu.setReal([self.vr[n] for n in names], list(values))
+
+    def free(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+
+def initialize(act, arm):
+    """The actuator starts holding the arm's static force at the arm's piston position."""
+    force, = arm.get("rod.staticForce")
+    act.set(["initial.force", "valve.command"], [force, command(0.0)])
+    act.set(PISTON, arm.get(*PISTON))
+    arm.set(["rod.force"], act.get("rod.force"))
+    return force
+
+
+def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.rod.force")):
+    """Runs the scenario; returns {"time": ..., name: ...} sampled at every communication point."""
+    act, arm = Slave(actuator_path, "actuator"), Slave(arm_path, "arm")
+    slaves = {"actuator": act, "arm": arm}
+    try:
+        initialize(act, arm)
+        act.fmu.exitInitializationMode()
+        arm.fmu.exitInitializationMode()
+        steps = int(round(stop / STEP))
+        rows = np.empty((steps + 1, len(record)))
+
+        def sample(k):
+            for j, name in enumerate(record):
+                who, var = name.split(".", 1)
+                rows[k, j] = slaves[who].get(var)[0]
+
+        sample(0)
+        for k in range(steps):
+            t = k * STEP
+            act.set(PISTON, arm.get(*PISTON))
+            act.set(["valve.command"], [command(t)])
+            act.fmu.doStep(t, STEP)
+            arm.set(["rod.force"], act.get("rod.force"))
+            arm.fmu.doStep(t, STEP)
+            sample(k + 1)
+    finally:
+        act.free()
+        arm.free()
+    out = {"time": np.arange(steps + 1) * STEP}
+    out.update({name: rows[:, j] for j, name in enumerate(record)})
+    return out
