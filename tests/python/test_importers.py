@@ -1,0 +1,258 @@
+"""The FMUs in real importers, each compared with our FMPy master (master.py, Gauss-Seidel with
+the admittance ports) on the same scenario: valve +1, 0, -1, 0 in 1.5 s phases to 6 s, 1 ms macro
+step, starting at rest.
+
+What is compared: base.angle over the whole run and at each phase end, and rod.force as its mean
+over the last 0.5 s of each phase (at the end stops the force rings with the stop's stiffness,
+so sample by sample it depends on which step the stop is hit; its mean is the force the stop
+holds; the schemes below put it within 0.2 %, bound 1 %). Each importer's numbers are printed (pytest -s) and bounded by what its scheme explains:
+- same scheme and order (fmucontainer -sequential): equal to round-off;
+- Jacobi (libcosim fixed-step, FMPy's SSP runner): the arm sees each force one step later, so
+  base.angle lags by about one step at the highest angular rate (~3 rad/s): ~3e-3 rad; bound
+  0.01 rad (0.02 rad for FMPy's SSP runner, which also starts every connection at 0); at rest at the phase ends the lag is gone: bound 1e-3 rad;
+- variable step (ECCO): only phase ends, bound 1e-3 rad.
+
+The Rust master (cosim/) belongs here too: see test_rust_master_matches_the_fmpy_loop.
+"""
+import json
+import shutil
+import subprocess
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.ssp.simulation import simulate_ssp
+from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+from fmpy.validation import validate_fmu
+
+import master
+from conftest import ROOT, dist_path, fmu_path
+
+PHASE_ENDS = [int(round(master.PHASE * (i + 1) / master.STEP)) for i in range(4)]
+WINDOW = int(round(0.5 / master.STEP))
+ALL_FMUS = ["PneumaticActuator", "FlexibleArm", "SpringDamperActuator"]
+
+
+def ssp_parameter_set(path):
+    """The .ssd's component bindings as one ParameterSet with hierarchical names
+    ("actuator.initial.force"), the form FMPy's simulate_ssp applies: it ignores the bindings
+    in the .ssd itself."""
+    out = ParameterSet(name="bindings")
+    for c in read_ssd(path).system.elements:
+        for b in c.parameterBindings:
+            for s in b.parameterValues:
+                for p in s.parameters:
+                    q = Parameter(name=f"{c.name}.{p.name}")
+                    q.type, q.value = p.type, p.value
+                    out.parameters.append(q)
+    return out
+
+
+def compare(name, reference, angle, force=None, *, whole=None, ends=1e-3, force_rel=None):
+    """Checks an importer's base.angle (and rod.force) sampled at every communication point
+    0, h, ..., 6 s (None where not sampled) against the reference; prints the numbers."""
+    ref_a, ref_f = reference["arm.base.angle"], reference["actuator.rod.force"]
+    angle = np.asarray(angle, dtype=float)
+    assert np.all(np.isfinite(angle[~np.isnan(angle)])) and not np.all(np.isnan(angle))
+    end_err = max(abs(angle[k] - ref_a[k]) for k in PHASE_ENDS)
+    line = f"{name}: phase-end |d base.angle| max {end_err:.2e} rad"
+    if whole is not None:
+        whole_err = np.nanmax(np.abs(angle - ref_a))
+        line += f", whole run {whole_err:.2e} rad"
+    if force is not None:
+        force = np.asarray(force, dtype=float)
+        assert np.all(np.isfinite(force))
+        means = [(force[k - WINDOW:k].mean(), ref_f[k - WINDOW:k].mean()) for k in PHASE_ENDS]
+        force_err = max(abs(a - b) / max(abs(b), 1.0) for a, b in means)
+        line += f", rod.force phase means rel {force_err:.2e}"
+    print(line)
+    assert end_err < ends
+    if whole is not None:
+        assert whole_err < whole
+    if force is not None:
+        assert force_err < force_rel
+
+
+# ---------------------------------------------------------------- FMPy
+
+@pytest.mark.parametrize("name", ALL_FMUS)
+def test_fmpy_validates_each_fmu(name):
+    assert validate_fmu(fmu_path(name)) == []
+
+
+def test_fmpy_ssp_runner(reference):
+    """FMPy's simulate_ssp differs from our master: it steps every FMU from t with the others'
+    values of the step before (Jacobi), every connection starts at 0 (the first step sees
+    rod.force = 0 and piston.* = 0, so the arm sags for 1 ms and the actuator sees the piston at
+    0 with no admittance), it applies no .ssd parameter bindings (we pass them as its
+    parameter_set), and its rows are stamped with the step's start time while holding the values
+    at its end. It must still run without error or NaN."""
+    path = dist_path("FlexibleArmSystem.ssp")
+    r = simulate_ssp(path, stop_time=master.STOP, step_size=master.STEP,
+                     parameter_set=ssp_parameter_set(path), input={"valveCommand": master.command})
+    n = len(reference["time"])
+    angle = np.concatenate([[reference["arm.base.angle"][0]], r["arm.base.angle"]])[:n]
+    force = np.concatenate([[reference["actuator.rod.force"][0]], r["actuator.rod.force"]])[:n]
+    assert all(np.all(np.isfinite(r[c])) for c in r.dtype.names)
+    compare("FMPy simulate_ssp", reference, angle, force, whole=0.02, force_rel=0.01)
+
+
+# ---------------------------------------------------------------- libcosim
+
+def libcosim_pair(ssp, algorithm=None):
+    """A libcosim execution of the .ssp's two FMUs with its component-to-component connections
+    and parameter bindings. Built here from the .ssd, as libcosim's own SSP loader refuses it:
+    it wants a startElement on every connection and knows no system connectors ("No such node
+    (<xmlattr>.startElement)"), so the system input valveCommand is an override manipulator."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    log_output_level(CosimLogLevel.ERROR)
+    ssd = read_ssd(ssp)
+    ex = (CosimExecution.from_step_size(step_size=int(round(master.STEP * 1e9))) if algorithm is None
+          else CosimExecution.from_algorithm(algorithm))
+    observer, override = CosimObserver.create_last_value(), CosimManipulator.create_override()
+    ex.add_observer(observer)
+    ex.add_manipulator(override)
+    index, vr = {}, {}
+    for c in ssd.system.elements:
+        path = fmu_path(c.source.split("/")[-1][:-4])
+        vr[c.name] = {v.name: v.valueReference for v in read_model_description(path).modelVariables}
+        index[c.name] = ex.add_local_slave(CosimLocalSlave(fmu_path=path, instance_name=c.name))
+        for b in c.parameterBindings:
+            for s in b.parameterValues:
+                for p in s.parameters:
+                    assert ex.real_initial_value(index[c.name], vr[c.name][p.name], float(p.value))
+    for c in ssd.system.connections:
+        if c.startElement is not None:
+            assert ex.connect_real_variables(index[c.startElement], vr[c.startElement][c.startConnector],
+                                             index[c.endElement], vr[c.endElement][c.endConnector]) == 0
+    return ex, observer, override, index, vr
+
+
+def test_libcosim_fixed_step(reference):
+    ex, obs, override, idx, vr = libcosim_pair(dist_path("FlexibleArmSystem.ssp"))
+    n = len(reference["time"])
+    angle, force = np.empty(n), np.empty(n)
+    angle[0], force[0] = reference["arm.base.angle"][0], reference["actuator.rod.force"][0]
+    for k in range(n - 1):
+        override.slave_real_values(idx["actuator"], [vr["actuator"]["valve.command"]], [master.command(k * master.STEP)])
+        assert ex.step()
+        angle[k + 1], = obs.last_real_values(idx["arm"], [vr["arm"]["base.angle"]])
+        force[k + 1], = obs.last_real_values(idx["actuator"], [vr["actuator"]["rod.force"]])
+    compare("libcosim fixed-step", reference, angle, force, whole=0.01, force_rel=0.01)
+
+
+def test_libcosim_ecco(reference):
+    """libcosim's ECCO (energy-conservation-based error control, variable step) can drive this
+    pair: the power bond is rod.force x piston.velocity on both sides; the admittance ports are
+    ordinary connections. Sampled at the phase ends only (where the valve changes)."""
+    from libcosimpy.CosimAlgorithm import CosimAlgorithm, EccoParams
+
+    algorithm = CosimAlgorithm.create_ecco_algorithm(EccoParams(
+        step_size=master.STEP, min_step_size=1e-4, max_step_size=1e-2, abs_tolerance=1e-4, rel_tolerance=1e-4))
+    ex, obs, override, idx, vr = libcosim_pair(dist_path("FlexibleArmSystem.ssp"), algorithm)
+    a, r = vr["actuator"], vr["arm"]
+    assert algorithm.add_power_bond(idx["actuator"], a["rod.force"], a["piston.velocity"],
+                                    idx["arm"], r["piston.velocity"], r["rod.force"]) == 0
+    angle = np.full(len(reference["time"]), np.nan)
+    for k, c in zip(PHASE_ENDS, master.SCHEDULE):
+        override.slave_real_values(idx["actuator"], [a["valve.command"]], [c])
+        assert ex.simulate_until(int(round(k * master.STEP * 1e9)))
+        angle[k], = obs.last_real_values(idx["arm"], [r["base.angle"]])
+    compare("libcosim ECCO", reference, angle)
+
+
+# ---------------------------------------------------------------- fmu-manipulation-toolbox
+
+def venv_tool(name):
+    return shutil.which(name) or str(ROOT / ".venv" / "bin" / name)
+
+
+@pytest.mark.parametrize("name", ALL_FMUS)
+def test_fmutool_check(name):
+    out = subprocess.run([venv_tool("fmutool"), "-input", fmu_path(name), "-check"],
+                         capture_output=True, text=True, timeout=300)
+    log = out.stdout + out.stderr
+    assert out.returncode == 0, log
+    assert "compliant with FMI-2.0" in log and "No semantic error" in log, log
+
+
+def container_description(ssp, name):
+    """fmucontainer's JSON description of the .ssp's pair: the .ssd's connections, its bindings as
+    start values (fmucontainer's own .ssp import takes the connections but not the bindings, and
+    exposes no unconnected outputs), base.angle and rod.force exposed; embedded FMUs in the
+    .ssd's order (actuator, arm) and run sequentially: the same Gauss-Seidel as our master."""
+    ssd = read_ssd(ssp)
+    files = {c.name: c.source.split("/")[-1] for c in ssd.system.elements}
+    desc = {"name": f"{name}.fmu", "step_size": master.STEP, "sequential": True,
+            "auto_link": False, "auto_input": False, "auto_output": False,
+            "fmu": list(files.values()), "input": [], "link": [], "start": [],
+            "output": [[files["arm"], "base.angle", "baseAngle"], [files["actuator"], "rod.force", "rodForce"]]}
+    for c in ssd.system.connections:
+        if c.startElement is None:
+            desc["input"].append([c.startConnector, files[c.endElement], c.endConnector])
+        else:
+            desc["link"].append([files[c.startElement], c.startConnector, files[c.endElement], c.endConnector])
+    for p in ssp_parameter_set(ssp).parameters:
+        element, var = p.name.split(".", 1)
+        desc["start"].append([files[element], var, float(p.value)])
+    return desc
+
+
+def test_fmucontainer_of_the_pair_in_fmpy(reference, tmp_path):
+    ssp = dist_path("FlexibleArmSystem.ssp")
+    with zipfile.ZipFile(ssp) as z:
+        for member in z.namelist():
+            if member.endswith(".fmu"):
+                (tmp_path / member.split("/")[-1]).write_bytes(z.read(member))
+    (tmp_path / "pair.json").write_text(json.dumps(container_description(ssp, "Pair")))
+    out = subprocess.run([venv_tool("fmucontainer"), "-container", "pair.json"], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0 and (tmp_path / "Pair.fmu").exists(), out.stdout + out.stderr
+    times = reference["time"]
+    table = np.array([(t, master.command(t)) for t in times], dtype=[("time", float), ("valveCommand", float)])
+    r = simulate_fmu(str(tmp_path / "Pair.fmu"), stop_time=master.STOP, step_size=master.STEP,
+                     output_interval=master.STEP, input=table, output=["baseAngle", "rodForce"])
+    assert len(r) == len(times)
+    compare("fmucontainer (sequential) in FMPy", reference, r["baseAngle"], r["rodForce"],
+            whole=1e-9, ends=1e-9, force_rel=1e-9)
+
+
+# ---------------------------------------------------------------- fmi-sim
+
+def fmi_sim():
+    tool = ROOT / "target" / "tools" / "bin" / "fmi-sim"
+    if not tool.exists():
+        pytest.skip(f"{tool} is missing: scripts/setup.sh installs it (cargo install fmi-sim)")
+    return str(tool)
+
+
+@pytest.mark.parametrize("name", ALL_FMUS)
+def test_fmi_sim_runs_each_fmu_alone(name, tmp_path):
+    """fmi-sim (the Rust `fmi` crate's simulator) co-simulates one FMU alone with its inputs at
+    their start values: the actuator held at mid-stroke with the valve closed, the arm with
+    rod.force = 0 (so it falls onto its end stop). It must run to the end with finite outputs."""
+    out_csv = tmp_path / f"{name}.csv"
+    run = subprocess.run([fmi_sim(), "--model", fmu_path(name), "--output-file", str(out_csv),
+                          "co-sim", "--step-size", str(master.STEP), "--stop-time", "1.0"],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    data = np.genfromtxt(out_csv, delimiter=",", names=True)
+    assert len(data) >= 100
+    for column in data.dtype.names:
+        assert np.all(np.isfinite(data[column])), column
+
+
+# ---------------------------------------------------------------- the Rust master
+
+def test_rust_master_matches_the_fmpy_loop(reference):
+    """The place for the Rust master of cosim/ (being written): run its Gauss-Seidel scheme with
+    admittance on this scenario and compare with compare(..., whole=1e-9, ends=1e-9,
+    force_rel=1e-9) -- the same scheme and order as master.py, so round-off only."""
+    pytest.skip("the Rust master (cosim/) is not wired in yet: run it here on master.SCHEDULE, "
+                "read its base.angle and rod.force per step, and call compare()")
