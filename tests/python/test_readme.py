@@ -17,7 +17,7 @@ def as_number(text):
     return {"true": 1.0, "false": 0.0}.get(text, None) if not re.match(r"^-?[\d.]", text) else float(text)
 
 
-@pytest.mark.parametrize("name", ["PneumaticActuator"])
+@pytest.mark.parametrize("name", ["PneumaticActuator", "SpringDamperActuator"])
 def test_every_parameter_is_in_the_readme_with_its_default(name):
     table = readme_defaults()
     md = read_model_description(fmu_path(name))
