@@ -14,7 +14,9 @@ holds; the schemes below put it within 0.2 %, bound 1 %). Each importer's number
 
 The Rust master (cosim/) belongs here too: see test_rust_master_matches_the_fmpy_loop.
 """
+import csv
 import json
+import math
 import shutil
 import subprocess
 import zipfile
@@ -232,20 +234,38 @@ def fmi_sim():
     return str(tool)
 
 
+# Each FMU alone, held at rest by the force of the system's binding: (FMU, what is set, the output
+# that must stay put and its value).
+AT_REST = {
+    "FlexibleArm": ("rod.force", "base.angle", 0.0),
+    "PneumaticActuator": ("initial.force", "rod.force", None),
+    "SpringDamperActuator": ("initial.force", "rod.force", None),
+}
+
+
 @pytest.mark.parametrize("name", ALL_FMUS)
-def test_fmi_sim_runs_each_fmu_alone(name, tmp_path):
-    """fmi-sim (the Rust `fmi` crate's simulator) co-simulates one FMU alone with its inputs at
-    their start values: the actuator held at mid-stroke with the valve closed, the arm with
-    rod.force = 0 (so it falls onto its end stop). It must run to the end with finite outputs."""
+def test_fmi_sim_holds_each_fmu_at_rest(name, tmp_path):
+    """fmi-sim (the Rust `fmi` crate's simulator) co-simulates one FMU alone, inputs at their
+    start values except one set with --init-values: the arm's rod.force to its rod.staticForce
+    (it must not move: |base.angle| < 1e-9 rad over 1 s), or an actuator's initial.force to the
+    same value (valve closed, piston still: rod.force must stay that force to 1e-9)."""
+    static_force = float(next(p.value for p in ssp_parameter_set(dist_path("FlexibleArmSystem.ssp")).parameters
+                              if p.name == "actuator.initial.force"))
+    setting, watched, value = AT_REST[name]
+    value = static_force if value is None else value
     out_csv = tmp_path / f"{name}.csv"
-    run = subprocess.run([fmi_sim(), "--model", fmu_path(name), "--output-file", str(out_csv),
-                          "co-sim", "--step-size", str(master.STEP), "--stop-time", "1.0"],
+    run = subprocess.run([fmi_sim(), "--model", fmu_path(name), "-o", str(out_csv), "co-simulation",
+                          "--step", str(master.STEP), "-f", "1.0", "-n", "0",
+                          "--init-values", f"{setting}={static_force!r}"],
                          capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stdout + run.stderr
-    data = np.genfromtxt(out_csv, delimiter=",", names=True)
-    assert len(data) >= 100
-    for column in data.dtype.names:
-        assert np.all(np.isfinite(data[column])), column
+    with open(out_csv, newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 1001
+    assert all(math.isfinite(float(x)) for row in rows for x in row.values())
+    drift = max(abs(float(row[watched]) - value) for row in rows)
+    print(f"fmi-sim {name}: {watched} within {drift:.1e} of {value:.6g} over 1 s")
+    assert drift < 1e-9 * max(1.0, abs(value))
 
 
 # ---------------------------------------------------------------- the Rust master
