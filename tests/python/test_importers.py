@@ -272,9 +272,30 @@ def test_fmi_sim_holds_each_fmu_at_rest(name, tmp_path):
 
 # ---------------------------------------------------------------- the Rust master
 
-def test_rust_master_matches_the_fmpy_loop(reference):
-    """The place for the Rust master of cosim/ (being written): run its Gauss-Seidel scheme with
-    admittance on this scenario and compare with compare(..., whole=1e-9, ends=1e-9,
-    force_rel=1e-9) -- the same scheme and order as master.py, so round-off only."""
-    pytest.skip("the Rust master (cosim/) is not wired in yet: run it here on master.SCHEDULE, "
-                "read its base.angle and rod.force per step, and call compare()")
+def test_rust_master_matches_the_fmpy_loop(reference, tmp_path):
+    """The Rust master of cosim/ (flexarm-cosim) with Gauss-Seidel and the admittance ports on
+    this scenario: the same scheme and order as master.py, so base.angle agrees bit for bit.
+    rod.force depends directly on the admittance inputs (its friction is solved against them), and
+    the two masters sample it at a different point of the exchange (before and after the next
+    inputs are set), so its phase means agree to the size of the friction's change over a step."""
+    schedule = [[master.PHASE * i, c] for i, c in enumerate(master.SCHEDULE)]
+    scenario = tmp_path / "importers.toml"
+    scenario.write_text(f"""description = "the importer comparison scenario"
+stop_time = {master.STOP}
+macro_step = {master.STEP}
+scheme = "gauss-seidel-admittance"
+[valve]
+schedule = {schedule}
+[output]
+csv = "rust.csv"
+plots = "rust"
+""")
+    subprocess.run(["cargo", "run", "--release", "--locked", "-q", "-p", "cosim", "--bin", "flexarm-cosim", "--",
+                    "run", str(scenario), "--actuator", fmu_path("PneumaticActuator"), "--arm", fmu_path("FlexibleArm"),
+                    "--out", str(tmp_path), "--no-plots"], check=True, cwd=ROOT, capture_output=True)
+    with open(tmp_path / "rust.csv") as f:
+        rows = list(csv.DictReader(f))
+    angle = [float(r["arm.base.angle"]) for r in rows]
+    force = [float(r["actuator.rod.force"]) for r in rows]
+    assert len(angle) == len(reference["arm.base.angle"])
+    compare("Rust master", reference, angle, force, whole=1e-12, ends=1e-12, force_rel=1e-3)
