@@ -24,49 +24,74 @@ fn actuator_inputs(t: f64) -> [f64; 3] {
     ]
 }
 
-struct Actuator<'a> {
+/// An initialized instance stepped by 1 ms with inputs that are a function of time.
+struct Run<'a, const N: usize> {
     i: Instance<'a>,
-    inputs: [u32; 3],
+    inputs: [u32; N],
+    at: Box<dyn Fn(f64) -> [f64; N] + 'a>,
     t: f64,
 }
 
-impl<'a> Actuator<'a> {
-    fn new(fmu: &'a Fmu) -> Self {
-        let info = flexarm::actuator::fmu::info();
-        let inputs = ["valve.command", "piston.position", "piston.velocity"].map(|n| vr(info, n));
-        let i = fmu.instantiate("bench");
-        i.initialize();
-        Actuator { i, inputs, t: 0.0 }
-    }
-
+impl<const N: usize> Run<'_, N> {
     fn step(&mut self) {
-        assert_eq!(self.i.set_reals(&self.inputs, &actuator_inputs(self.t)), OK);
+        assert_eq!(self.i.set_reals(&self.inputs, &(self.at)(self.t)), OK);
         assert_eq!(self.i.do_step(self.t, H), OK, "{}", self.i.log.last());
         self.t += H;
+    }
+}
+
+/// Simulated time after which a run starts again from its initial state (s).
+const RESTART: f64 = 10.0;
+
+/// One 1 ms `fmi2DoStep` of the runs `new` makes, restarted every `RESTART` s of simulated time
+/// (the restarts are not timed).
+fn per_step<'a, const N: usize>(c: &mut Criterion, name: &str, new: impl Fn() -> Run<'a, N>) {
+    c.bench_function(name, |b| {
+        let mut run = new();
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            let mut left = iters;
+            while left > 0 {
+                if run.t > RESTART {
+                    run = new();
+                }
+                let chunk = left.min(((RESTART - run.t) / H).ceil().max(1.0) as u64);
+                let start = Instant::now();
+                for _ in 0..chunk {
+                    run.step();
+                }
+                elapsed += start.elapsed();
+                left -= chunk;
+            }
+            elapsed
+        })
+    });
+}
+
+fn new_actuator(fmu: &Fmu) -> Run<'_, 3> {
+    let info = flexarm::actuator::fmu::info();
+    let inputs = ["valve.command", "piston.position", "piston.velocity"].map(|n| vr(info, n));
+    let i = fmu.instantiate("bench");
+    i.initialize();
+    Run {
+        i,
+        inputs,
+        at: Box::new(actuator_inputs),
+        t: 0.0,
     }
 }
 
 fn actuator(c: &mut Criterion) {
     let info = flexarm::actuator::fmu::info();
     let fmu = Fmu::load("PneumaticActuator", info.guid);
-    c.bench_function("actuator: one 1 ms fmi2DoStep, valve switching", |b| {
-        let mut a = Actuator::new(&fmu);
-        b.iter_custom(|iters| {
-            let start = Instant::now();
-            for _ in 0..iters {
-                if a.t > 10.0 {
-                    a = Actuator::new(&fmu);
-                }
-                a.step();
-            }
-            start.elapsed()
-        })
+    per_step(c, "actuator: one 1 ms fmi2DoStep, valve switching", || {
+        new_actuator(&fmu)
     });
     c.bench_function(
         "actuator: 10 s run, prescribed motion (10 000 steps)",
         |b| {
             b.iter(|| {
-                let mut a = Actuator::new(&fmu);
+                let mut a = new_actuator(&fmu);
                 for _ in 0..10_000 {
                     a.step();
                 }
@@ -75,9 +100,41 @@ fn actuator(c: &mut Criterion) {
     );
 }
 
+/// Amplitude (N) and frequency (Hz) of the rod force about `rod.staticForce` that swings the
+/// arm over most of the stroke (X from 10 to 96 mm at 4 modes) without reaching the end stops
+/// (40 N, or 20 N at this frequency, near the swing's resonance, hit them).
+const SWING_FORCE: f64 = 10.0;
+const SWING_HZ: f64 = 1.0;
+
+/// A FlexibleArm with `modes` assumed modes, at rest, driven by the swinging rod force.
+fn new_arm(fmu: &Fmu, modes: i32) -> Run<'_, 1> {
+    let info = flexarm::arm::fmu::info();
+    let i = fmu.instantiate("bench");
+    assert_eq!(i.setup(0.0), OK);
+    assert_eq!(i.enter_init(), OK, "{}", i.log.last());
+    assert_eq!(i.set_integer(vr(info, "arm.modes"), modes), OK);
+    assert_eq!(i.exit_init(), OK, "{}", i.log.last());
+    let rest = i.get_real(vr(info, "rod.staticForce"));
+    Run {
+        i,
+        inputs: [vr(info, "rod.force")],
+        at: Box::new(move |t| [rest + SWING_FORCE * (2.0 * PI * SWING_HZ * t).sin()]),
+        t: 0.0,
+    }
+}
+
+fn arm(c: &mut Criterion) {
+    let info = flexarm::arm::fmu::info();
+    let fmu = Fmu::load("FlexibleArm", info.guid);
+    for modes in [1, 4, 8] {
+        let name = format!("arm: one 1 ms fmi2DoStep, {modes} modes, swinging");
+        per_step(c, &name, || new_arm(&fmu, modes));
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().measurement_time(Duration::from_secs(5)).sample_size(20);
-    targets = actuator
+    targets = actuator, arm
 }
 criterion_main!(benches);

@@ -196,6 +196,9 @@ impl Instance<'_> {
                 .fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
         }
     }
+    pub fn set_integer(&self, vr: u32, value: i32) -> sys::fmi2Status {
+        unsafe { self.lib().fmi2SetInteger(self.c, &vr, 1, &value) }
+    }
     pub fn get_real(&self, vr: u32) -> f64 {
         let mut v = f64::NAN;
         let status = unsafe { self.lib().fmi2GetReal(self.c, &vr, 1, &mut v) };
