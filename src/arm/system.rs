@@ -210,6 +210,10 @@ impl ArmSystem {
     /// Power (W) taken out by modal damping and end stops at (q, z).
     pub fn dissipated_power(&mut self, q: &[f64], z: &[f64]) -> f64 {
         let structural = self.bar.equations.dissipated_power(z);
+        let (lo, hi) = self.mechanism.contact_free_range();
+        if lo < q[BASE] && q[BASE] < hi {
+            return structural;
+        }
         match self.linkage(q[BASE]) {
             Ok(l) => structural + self.stops.dissipation(l.x, l.dx * z[BASE]),
             Err(_) => f64::NAN,
@@ -233,8 +237,7 @@ impl ArmSystem {
         self.size_scratch(n, m);
         let mut s = std::mem::take(&mut self.scratch);
         let rod_force = std::mem::replace(&mut self.rod_force, 0.0);
-        self.mass_matrix(q, &mut s.mass);
-        self.forces(0.0, q, z, &mut s.h);
+        self.mass_and_forces(0.0, q, z, &mut s.mass, &mut s.h);
         self.rod_force = rod_force;
         self.constraint_jacobian(q, &mut s.fq);
         self.constraint_curvature(q, z, &mut s.curvature);
@@ -309,6 +312,26 @@ impl GglSystem for ArmSystem {
             Ok(l) => self.base_force(&l, z[BASE]),
             Err(_) => f64::NAN,
         };
+    }
+
+    /// One pass over the bar's configuration terms and one linkage pose for both.
+    fn mass_and_forces(
+        &mut self,
+        _t: f64,
+        q: &DVector<f64>,
+        z: &DVector<f64>,
+        m: &mut DMatrix<f64>,
+        h: &mut DVector<f64>,
+    ) {
+        self.bar
+            .equations
+            .evaluate(q.as_slice(), z.as_slice(), m, h.as_mut_slice());
+        let (j, base) = match self.linkage(q[BASE]) {
+            Ok(l) => (l.j, self.base_force(&l, z[BASE])),
+            Err(_) => (f64::NAN, f64::NAN),
+        };
+        m[(BASE, BASE)] += j;
+        h[BASE] += base;
     }
 
     fn constraint(&mut self, q: &DVector<f64>, f: &mut DVector<f64>) {

@@ -1,23 +1,16 @@
 //! Position, velocity and acceleration analysis of the six-bar (paper II-E, Raven's method).
 //!
 //! Loop closure of the four-bar ground–4–5–6, written with θ6 as the input:
-//! `r_D e(θ6 + α_D) = O4 + r_C e(θ4) + l5 e(θ5)`, two equations for θ4 and θ5, solved by Newton's
-//! method. The slider-crank loop `A + (l_ret + X) e(θ2) = B(θ4)` is then explicit: X and θ2 are
-//! the length and direction of B − A. Differentiating the four-bar loop once and twice gives
-//! two 2×2 linear systems with the same matrix `[r_C e⊥(θ4), l5 e⊥(θ5)]` as Newton's method.
+//! `r_D e(θ6 + α_D) = O4 + r_C e(θ4) + l5 e(θ5)`, two equations for θ4 and θ5, solved in closed
+//! form (C is where the circles of radius r_C about O4 and l5 about D meet). The slider-crank
+//! loop `A + (l_ret + X) e(θ2) = B(θ4)` is then explicit: X and θ2 are the length and direction
+//! of B − A. Differentiating the four-bar loop once and twice gives two 2×2 linear systems with
+//! the matrix `[r_C e⊥(θ4), l5 e⊥(θ5)]`.
 
 use super::geometry::MechanismParams;
 use super::jet::{acute_angle, cross, unit, unit_perp, Jet, PointJet};
 use nalgebra::Vector2;
-use serde::{Deserialize, Serialize};
 
-/// Newton stops after a step smaller than this (rad): by quadratic convergence the error left
-/// is then of order its square, far below round-off.
-const STEP_TOLERANCE: f64 = 1e-9;
-/// A converged solution must close the loop to this (m); the geometry is sub-metre.
-const RESIDUAL_TOLERANCE: f64 = 1e-12;
-/// Newton iterations before giving up (a warm start converges in two or three).
-const MAX_ITERATIONS: usize = 30;
 /// |sin(θ5 − θ4)| below this is a toggle position of the four-bar: θ6 cannot move on.
 const TOGGLE_SINE: f64 = 1e-6;
 
@@ -64,37 +57,6 @@ impl Pose {
     }
 }
 
-/// A solved four-bar configuration with its rates, to predict the next Newton start.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct WarmStart {
-    pub theta6: f64,
-    pub theta4: f64,
-    pub theta5: f64,
-    pub dtheta4: f64,
-    pub dtheta5: f64,
-}
-
-impl WarmStart {
-    pub fn from_pose(pose: &Pose) -> Self {
-        Self {
-            theta6: pose.theta6,
-            theta4: pose.theta4.value,
-            theta5: pose.theta5.value,
-            dtheta4: pose.theta4.d1,
-            dtheta5: pose.theta5.d1,
-        }
-    }
-
-    /// First-order prediction of (θ4, θ5) at another θ6.
-    pub fn predict(&self, theta6: f64) -> (f64, f64) {
-        let step = theta6 - self.theta6;
-        (
-            self.theta4 + self.dtheta4 * step,
-            self.theta5 + self.dtheta5 * step,
-        )
-    }
-}
-
 fn crank_pivot(p: &MechanismParams) -> Vector2<f64> {
     Vector2::new(p.crank_pivot_x, p.crank_pivot_y)
 }
@@ -123,46 +85,19 @@ fn residual(p: &MechanismParams, d: &Vector2<f64>, theta4: f64, theta5: f64) -> 
 }
 
 /// Checks that the four-bar is away from a toggle and in the chosen assembly mode.
-fn check_branch(p: &MechanismParams, theta4: f64, theta5: f64) -> Result<(), String> {
+pub fn check_branch(p: &MechanismParams, theta4: f64, theta5: f64) -> Result<(), String> {
     let sine = (theta5 - theta4).sin();
     if sine.abs() < TOGGLE_SINE {
         return Err("the four-bar is at a toggle position (coupler along the crank)".into());
     }
     if sine.signum() != p.assembly_mode {
-        return Err("Newton's method jumped to the other assembly mode of the four-bar".into());
+        return Err("the four-bar is in the other assembly mode".into());
     }
     Ok(())
 }
 
-/// Newton's method on the four-bar loop closure for (θ4, θ5) at θ6, from `guess`.
-pub fn solve_four_bar(
-    p: &MechanismParams,
-    theta6: f64,
-    guess: (f64, f64),
-) -> Result<(f64, f64), String> {
-    let d = base_pin(p, theta6).p;
-    let (mut theta4, mut theta5) = guess;
-    for _ in 0..MAX_ITERATIONS {
-        check_branch(p, theta4, theta5)?;
-        let m4 = p.crank_radius * unit_perp(theta4);
-        let m5 = p.coupler_length * unit_perp(theta5);
-        let (step4, step5) = solve2(&m4, &m5, &residual(p, &d, theta4, theta5));
-        theta4 += step4;
-        theta5 += step5;
-        if step4.hypot(step5) <= STEP_TOLERANCE {
-            check_branch(p, theta4, theta5)?;
-            if residual(p, &d, theta4, theta5).norm() <= RESIDUAL_TOLERANCE {
-                return Ok((theta4, theta5));
-            }
-        }
-    }
-    Err(format!(
-        "the four-bar loop closure did not converge at theta6 = {theta6} rad"
-    ))
-}
-
-/// Closed-form assembly of the four-bar at θ6 (intersection of the circles about O4 and D),
-/// used once to find the reference configuration in the chosen assembly mode.
+/// Closed-form assembly of the four-bar at θ6 (intersection of the circles about O4 and D) in
+/// the chosen assembly mode.
 pub fn assemble_four_bar(p: &MechanismParams, theta6: f64) -> Result<(f64, f64), String> {
     let d = base_pin(p, theta6).p;
     let w = d - crank_pivot(p);

@@ -24,29 +24,29 @@ pub use geometry::{MechanismParams, ParameterInfo};
 pub use jet::Jet;
 pub use kinematics::Pose;
 
-use kinematics::{assemble_four_bar, pose_at, solve_four_bar, WarmStart};
+use kinematics::{assemble_four_bar, check_branch, pose_at};
 use serde::{Deserialize, Serialize};
-use std::cell::Cell;
 
 /// Standard gravity (m/s²), the default until [`Mechanism::with_gravity`] sets the arm's.
 pub const STANDARD_GRAVITY: f64 = 9.81;
 /// θ6 of the reference configuration: the arm horizontal, the design's mid-stroke.
 const REFERENCE_THETA6: f64 = 0.0;
-/// Largest θ6 step (rad) when continuing the solution from the reference configuration.
-const CONTINUATION_STEP: f64 = 0.05;
-/// No θ6 farther than this (rad) from the reference is searched for: a rocker linkage cannot
-/// turn the base by half a revolution.
-const MAX_CONTINUATION_SPAN: f64 = std::f64::consts::PI;
+/// No θ6 farther than this (rad) from the reference has a pose: a rocker linkage cannot turn
+/// the base by half a revolution.
+const MAX_SPAN: f64 = std::f64::consts::PI;
 /// Points at which `new` checks the linkage over the stroke and its margins.
 const SCAN_POINTS: usize = 64;
 /// Tolerance (m) on X when inverting X(θ6).
 const POSITION_TOLERANCE: f64 = 1e-13;
 /// Largest Newton step in θ6 (rad) when inverting X(θ6).
 const MAX_THETA6_STEP: f64 = 0.2;
+/// Distance (m) inside each end of the stroke that bounds [`Mechanism::contact_free_range`]:
+/// far above the inversion's tolerance, so X(θ6) is surely inside the stroke there.
+const CONTACT_GUARD: f64 = 1e-6;
 /// Newton iterations when inverting X(θ6).
 const MAX_INVERSE_ITERATIONS: usize = 50;
 
-/// The mechanism with its parameters and the warm start of its loop-closure solver.
+/// The mechanism with its parameters.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Mechanism {
     params: MechanismParams,
@@ -54,14 +54,15 @@ pub struct Mechanism {
     gravity: f64,
     /// θ6 at X = −margin and at X = stroke + margin.
     theta6_range: (f64, f64),
-    reference: WarmStart,
-    warm: Cell<WarmStart>,
+    /// θ6 at X = `CONTACT_GUARD` and at X = stroke − `CONTACT_GUARD`.
+    contact_free: (f64, f64),
 }
 
 impl Mechanism {
     /// Builds the mechanism and checks that it assembles, without a toggle and with the rod
     /// extending as θ6 grows, over the whole stroke plus `mechanism.strokeMargin` at each end.
-    /// The reference configuration, where the solver starts, is θ6 = 0 (the arm level).
+    /// The reference configuration, where the inversion of X(θ6) starts, is θ6 = 0 (the arm
+    /// level).
     pub fn new(params: MechanismParams, stroke: f64) -> Result<Self, String> {
         params.validate()?;
         if !(stroke.is_finite() && stroke > 0.0) {
@@ -69,16 +70,13 @@ impl Mechanism {
                 "cylinder.stroke must be finite and positive, got {stroke}"
             ));
         }
-        let (theta4, theta5) = assemble_four_bar(&params, REFERENCE_THETA6)?;
-        let reference = WarmStart::from_pose(&pose_at(&params, REFERENCE_THETA6, theta4, theta5));
         let margin = params.stroke_margin;
         let mut mechanism = Self {
             params,
             stroke,
             gravity: STANDARD_GRAVITY,
             theta6_range: (REFERENCE_THETA6, REFERENCE_THETA6),
-            reference,
-            warm: Cell::new(reference),
+            contact_free: (REFERENCE_THETA6, REFERENCE_THETA6),
         };
         mechanism.check_extends_upward(&mechanism.pose(REFERENCE_THETA6)?)?;
         let reach = |x: f64| {
@@ -87,9 +85,9 @@ impl Mechanism {
             })
         };
         let range = (reach(-margin)?, reach(stroke + margin)?);
-        mechanism.theta6_range = range;
         mechanism.scan(range)?;
-        mechanism.warm.set(reference);
+        mechanism.contact_free = (reach(CONTACT_GUARD)?, reach(stroke - CONTACT_GUARD)?);
+        mechanism.theta6_range = range;
         Ok(mechanism)
     }
 
@@ -121,18 +119,27 @@ impl Mechanism {
         self.theta6_range
     }
 
-    /// Piston position and its first two derivatives with respect to θ6, by loop closure
-    /// (Newton, warm-started from the previous call, else continued from the reference pose).
+    /// θ6 interval strictly inside which the piston touches neither end stop (X rises with θ6
+    /// over the working range, which `new` checks): there the stops need no pose.
+    pub fn contact_free_range(&self) -> (f64, f64) {
+        self.contact_free
+    }
+
+    /// Piston position and its first two derivatives with respect to θ6, by loop closure in
+    /// closed form (the crank pin C where the circles about O4 and D meet, on the side of the
+    /// chosen assembly mode): no iteration, so every θ6 costs the same few operations.
     pub fn pose(&self, theta6: f64) -> Result<Pose, String> {
         if !theta6.is_finite() {
             return Err(format!("mechanism: theta6 must be finite, got {theta6}"));
         }
-        let warm = self.warm.get();
-        let (theta4, theta5) = solve_four_bar(&self.params, theta6, warm.predict(theta6))
-            .or_else(|_| self.continue_from_reference(theta6))?;
-        let pose = pose_at(&self.params, theta6, theta4, theta5);
-        self.warm.set(WarmStart::from_pose(&pose));
-        Ok(pose)
+        if (theta6 - REFERENCE_THETA6).abs() > MAX_SPAN {
+            return Err(format!(
+                "mechanism: theta6 = {theta6} rad is beyond any position the linkage can reach"
+            ));
+        }
+        let (theta4, theta5) = assemble_four_bar(&self.params, theta6)?;
+        check_branch(&self.params, theta4, theta5)?;
+        Ok(pose_at(&self.params, theta6, theta4, theta5))
     }
 
     /// θ6 at which the piston is at `x` (Newton on X(θ6)), for initialisation.
@@ -142,7 +149,7 @@ impl Mechanism {
                 "mechanism: piston position must be finite, got {x}"
             ));
         }
-        let mut theta6 = self.warm.get().theta6;
+        let mut theta6 = REFERENCE_THETA6;
         for _ in 0..MAX_INVERSE_ITERATIONS {
             let pose = self.pose(theta6)?;
             let error = pose.x - x;
@@ -156,30 +163,6 @@ impl Mechanism {
         Err(format!(
             "mechanism: no theta6 found for piston position {x} m"
         ))
-    }
-
-    /// Follows the solution from the reference configuration to θ6 in small steps.
-    fn continue_from_reference(&self, theta6: f64) -> Result<(f64, f64), String> {
-        let span = theta6 - self.reference.theta6;
-        if span.abs() > MAX_CONTINUATION_SPAN {
-            return Err(format!(
-                "mechanism: theta6 = {theta6} rad is beyond any position the linkage can reach"
-            ));
-        }
-        // A whole number from 1 to MAX_CONTINUATION_SPAN / CONTINUATION_STEP.
-        let steps = (span.abs() / CONTINUATION_STEP).ceil().max(1.0);
-        let mut state = self.reference;
-        for i in 1..=(steps as usize) {
-            let t = self.reference.theta6 + span * (i as f64 / steps);
-            let (theta4, theta5) = solve_four_bar(&self.params, t, state.predict(t)).map_err(|e| {
-                format!(
-                    "mechanism cannot assemble at theta6 = {t:.4} rad (check mechanism.couplerLength, \
-                     mechanism.crankRadius, mechanism.basePinRadius, mechanism.crankPivotX/Y): {e}"
-                )
-            })?;
-            state = WarmStart::from_pose(&pose_at(&self.params, t, theta4, theta5));
-        }
-        Ok((state.theta4, state.theta5))
     }
 
     /// Extending the rod must raise the arm: dX/dθ6 > 0.

@@ -89,10 +89,10 @@ impl Point {
         out: &mut DVector<f64>,
     ) {
         let (n, m) = (self.q.len(), self.l1.len());
-        sys.mass_matrix(&self.q, &mut self.mass);
         if with_forces {
-            sys.forces(t, &self.q, &self.z, &mut self.h);
+            sys.mass_and_forces(t, &self.q, &self.z, &mut self.mass, &mut self.h);
         } else {
+            sys.mass_matrix(&self.q, &mut self.mass);
             self.h.fill(0.0);
         }
         sys.constraint(&self.q, &mut self.f);

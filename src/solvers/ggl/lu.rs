@@ -23,31 +23,43 @@ impl DenseLu {
     }
 
     /// Overwrites `a` with its LU factors. Fails on a zero or non-finite pivot.
+    ///
+    /// Works on the column-major storage directly (contiguous column updates the compiler can
+    /// vectorize) and skips the updates with a zero multiplier: the iteration matrices are
+    /// largely zero (constraint rows, multiplier columns, the off-diagonal mass blocks).
     pub fn factor(&mut self, what: &str) -> Result<(), String> {
         let n = self.a.nrows();
+        let a = self.a.as_mut_slice();
         for k in 0..n {
+            let col = &a[k * n..(k + 1) * n];
             let mut p = k;
             for i in k + 1..n {
-                if self.a[(i, k)].abs() > self.a[(p, k)].abs() {
+                if col[i].abs() > col[p].abs() {
                     p = i;
                 }
             }
-            let pivot = self.a[(p, k)];
+            let pivot = col[p];
             if pivot == 0.0 || !pivot.is_finite() {
                 return Err(format!("{what} is singular or not finite (column {k})"));
             }
             self.piv[k] = p;
             if p != k {
-                self.a.swap_rows(k, p);
+                for j in 0..n {
+                    a.swap(j * n + k, j * n + p);
+                }
             }
             let inv = 1.0 / pivot;
-            for i in k + 1..n {
-                self.a[(i, k)] *= inv;
-            }
-            for j in k + 1..n {
-                let akj = self.a[(k, j)];
-                for i in k + 1..n {
-                    self.a[(i, j)] -= self.a[(i, k)] * akj;
+            a[k * n + k + 1..(k + 1) * n]
+                .iter_mut()
+                .for_each(|l| *l *= inv);
+            let (left, right) = a.split_at_mut((k + 1) * n);
+            let lower = &left[k * n + k + 1..];
+            for col_j in right.chunks_exact_mut(n) {
+                let akj = col_j[k];
+                if akj != 0.0 {
+                    for (x, l) in col_j[k + 1..].iter_mut().zip(lower) {
+                        *x -= l * akj;
+                    }
                 }
             }
         }
@@ -57,20 +69,28 @@ impl DenseLu {
     /// Solves A x = b in place (b becomes x).
     pub fn solve(&self, b: &mut DVector<f64>) {
         let n = self.a.nrows();
-        for k in 0..n {
-            b.swap_rows(k, self.piv[k]);
+        let a = self.a.as_slice();
+        let b = b.as_mut_slice();
+        for (k, &p) in self.piv.iter().enumerate() {
+            b.swap(k, p);
         }
         for k in 0..n {
             let bk = b[k];
-            for i in k + 1..n {
-                b[i] -= self.a[(i, k)] * bk;
+            if bk != 0.0 {
+                let lower = &a[k * n + k + 1..(k + 1) * n];
+                for (bi, l) in b[k + 1..].iter_mut().zip(lower) {
+                    *bi -= l * bk;
+                }
             }
         }
         for k in (0..n).rev() {
-            b[k] /= self.a[(k, k)];
+            b[k] /= a[k * n + k];
             let bk = b[k];
-            for i in 0..k {
-                b[i] -= self.a[(i, k)] * bk;
+            if bk != 0.0 {
+                let upper = &a[k * n..k * n + k];
+                for (bi, u) in b[..k].iter_mut().zip(upper) {
+                    *bi -= u * bk;
+                }
             }
         }
     }

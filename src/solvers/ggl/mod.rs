@@ -60,6 +60,20 @@ pub trait GglSystem {
     fn mass_matrix(&mut self, q: &DVector<f64>, m: &mut DMatrix<f64>);
     /// h(t, q, z): applied, elastic, damping and velocity-dependent inertial forces.
     fn forces(&mut self, t: f64, q: &DVector<f64>, z: &DVector<f64>, h: &mut DVector<f64>);
+    /// M(q) and h(t, q, z) at one point (what every stage evaluation needs). The default calls
+    /// `mass_matrix` and `forces`; a system whose two share work (trigonometry, kinematics)
+    /// evaluates them together.
+    fn mass_and_forces(
+        &mut self,
+        t: f64,
+        q: &DVector<f64>,
+        z: &DVector<f64>,
+        m: &mut DMatrix<f64>,
+        h: &mut DVector<f64>,
+    ) {
+        self.mass_matrix(q, m);
+        self.forces(t, q, z, h);
+    }
     /// f(q), m entries (paper eq. 24).
     fn constraint(&mut self, q: &DVector<f64>, f: &mut DVector<f64>);
     /// F(q) = ∂f/∂q, m x n.
