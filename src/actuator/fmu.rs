@@ -122,10 +122,9 @@ impl Model for PneumaticActuator {
     fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), String> {
         let input = inputs(values);
         self.0.check_inputs(&input)?;
-        let mut next = self.0.clone();
-        next.step(&input, h)?;
-        write(values, &next.outputs(&input));
-        self.0 = next;
+        // Actuator::step leaves the state as it was when it fails.
+        self.0.step(&input, h)?;
+        write(values, &self.0.outputs(&input));
         Ok(())
     }
 

@@ -150,11 +150,10 @@ impl Model for FlexibleArmFmu {
     }
 
     fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), String> {
+        // FlexibleArm::step leaves the arm as it was when it fails.
         let force = values.get(vr::ROD_FORCE);
-        let mut next = self.0.clone();
-        next.step(force, h)?;
-        write(values, &next.outputs(force));
-        self.0 = next;
+        self.0.step(force, h)?;
+        write(values, &self.0.outputs(force));
         Ok(())
     }
 }
