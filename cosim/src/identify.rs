@@ -67,7 +67,8 @@ impl StrainIdentification {
         });
         let svd = g.svd(true, true);
         let (max, min) = (svd.singular_values.max(), svd.singular_values.min());
-        if !(min > MIN_SINGULAR_RATIO * max) {
+        // NaN singular values fail this test too.
+        if min.is_nan() || min <= MIN_SINGULAR_RATIO * max {
             return Err(format!(
                 "the gauge positions cannot separate {n} modes (singular values of G from {max:e} down to {min:e})"
             ));

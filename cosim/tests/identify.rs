@@ -57,7 +57,6 @@ fn noisy(o: &ArmOutputs, rng: &mut XorShiftRng) -> [f64; GAUGES] {
 fn identified_modes_and_tip_match_the_arm() {
     let series = released_arm_vibration();
     let ident = StrainIdentification::with_defaults(ArmConfig::default().arm.modes).expect("G");
-    let n = ident.modes();
     let predicted = ident.noise_gain(NOISE);
     let mut rng = XorShiftRng::seed_from_u64(48);
     let identified: Vec<_> = series
@@ -65,7 +64,7 @@ fn identified_modes_and_tip_match_the_arm() {
         .map(|o| ident.identify(&noisy(o, &mut rng)))
         .collect();
     println!("condition number of G: {:.1}", ident.condition_number());
-    for r in 0..n {
+    for (r, predicted) in predicted.iter().enumerate() {
         let err = rms(series
             .iter()
             .zip(&identified)
@@ -75,9 +74,9 @@ fn identified_modes_and_tip_match_the_arm() {
             "q[{}]: RMS {size:.3e} m, error {err:.3e} m (relative {:.2e}), predicted {:.3e} m",
             r + 1,
             err / size,
-            predicted[r]
+            predicted
         );
-        assert!((err / predicted[r] - 1.0).abs() < 0.15, "mode {}", r + 1);
+        assert!((err / predicted - 1.0).abs() < 0.15, "mode {}", r + 1);
     }
     // The dominant modes are recovered to a small relative error.
     for r in 0..2 {
