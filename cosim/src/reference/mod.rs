@@ -43,6 +43,13 @@ const TIME_SLACK: f64 = 1e-9;
 /// last entry at or before t holds, 0 (closed) before the first. `tolerance` is the solver's
 /// relative tolerance (absolute: 1e-3 of it in rad, m, rad/s, m/s, bar). The actuator's
 /// `initial.force` is replaced by the arm's `rod.staticForce`.
+///
+/// Cost (release, 2-core machine): the 10 s paper-like cycle (+1, 0, -1 for 1.5 s each, then
+/// 0) takes 0.4 s wall at tolerance 1e-6 (about 15 000 Radau steps). Use tolerances of 1e-5 or
+/// tighter: at 1e-4 the solver stalls at microsecond steps with a Newton failure per step
+/// (measured with the base locked too, so it is the gas side: the port and cushion volumes
+/// joined by the open cushion gap form a microsecond-stiff pair whose orifice law is strongly
+/// nonlinear, and the loose Newton tolerance does not converge on it).
 pub fn run_reference(
     schedule: &[(f64, f64)],
     stop: f64,
