@@ -7,7 +7,9 @@ pub mod fmu;
 pub use error::{Error, Result};
 pub mod contract;
 pub mod coupling;
+pub mod identify;
 pub mod plots;
+pub mod reference;
 pub mod results;
 pub mod scenario;
 
