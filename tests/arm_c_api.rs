@@ -17,14 +17,23 @@ fn calculated_parameters_and_outputs_are_valid_in_initialization_mode() {
     assert_eq!(i.setup(0.0), OK);
     assert_eq!(i.enter_init(), OK, "{}", i.log.last());
     let static_force = i.get_real(vr(info, "rod.staticForce"));
-    assert!(static_force > 0.0, "the rod holds the arm up: {static_force}");
+    assert!(
+        static_force > 0.0,
+        "the rod holds the arm up: {static_force}"
+    );
     assert!((i.get_real(vr(info, "arm.naturalFrequency[1]")) - 3.170).abs() < 0.01);
     assert_eq!(i.get_real(vr(info, "arm.naturalFrequency[5]")), 0.0);
     assert!((i.get_real(vr(info, "piston.position")) - 0.051).abs() < 1e-12);
     assert!(i.get_real(vr(info, "piston.effectiveMass")) > 0.0);
     assert_eq!(i.set_real(vr(info, "initial.pistonPosition"), 0.07), OK);
-    assert!((i.get_real(vr(info, "piston.position")) - 0.07).abs() < 1e-12, "follows values set in Initialization Mode");
-    assert!(i.get_real(vr(info, "arm.angle")) > 0.0, "extending raises the arm");
+    assert!(
+        (i.get_real(vr(info, "piston.position")) - 0.07).abs() < 1e-12,
+        "follows values set in Initialization Mode"
+    );
+    assert!(
+        i.get_real(vr(info, "arm.angle")) > 0.0,
+        "extending raises the arm"
+    );
     assert_eq!(i.exit_init(), OK);
 }
 
@@ -34,8 +43,16 @@ fn refused(name: &str, value: f64) {
     let i = fmu.instantiate("bad");
     assert_eq!(i.set_real(vr(info, name), value), OK);
     assert_eq!(i.setup(0.0), OK);
-    assert_eq!(i.enter_init(), ERROR, "{name} = {value} must fail initialization");
-    assert!(i.log.last().contains(name), "the message names {name}: {}", i.log.last());
+    assert_eq!(
+        i.enter_init(),
+        ERROR,
+        "{name} = {value} must fail initialization"
+    );
+    assert!(
+        i.log.last().contains(name),
+        "the message names {name}: {}",
+        i.log.last()
+    );
 }
 
 #[test]
@@ -49,7 +66,11 @@ fn bad_parameters_fail_initialization_naming_the_parameter() {
     let i = fmu.instantiate("modes");
     let modes = vr(info, "arm.modes");
     for bad in [0, 9] {
-        assert_eq!(unsafe { fmu.lib.fmi2SetInteger(i.c, &modes, 1, &bad) }, ERROR, "arm.modes = {bad}");
+        assert_eq!(
+            unsafe { fmu.lib.fmi2SetInteger(i.c, &modes, 1, &bad) },
+            ERROR,
+            "arm.modes = {bad}"
+        );
     }
 }
 

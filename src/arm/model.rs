@@ -100,22 +100,32 @@ pub struct FlexibleArm {
     rod_work: f64,
 }
 
+/// Bar, mechanism and end stops from the configuration, with θ6 held at the initial piston
+/// position when `base.locked`: the constrained system both the FMU and the monolithic
+/// reference integrate.
+pub fn assemble(config: &ArmConfig) -> Result<ArmSystem, String> {
+    let bar = FlexibleBar::new(&config.arm)?;
+    let mechanism = Mechanism::new(config.mechanism.clone(), config.stroke)?
+        .with_gravity(config.arm.gravity)?;
+    let stops = EndStops::new(
+        config.stroke,
+        config.end_stop_stiffness,
+        config.end_stop_damping,
+    )?;
+    let locked = match config.base_locked {
+        true => Some(mechanism.theta6_at(config.initial_piston_position)?),
+        false => None,
+    };
+    Ok(ArmSystem::new(bar, mechanism, stops, locked))
+}
+
 impl FlexibleArm {
     /// Validates every parameter and sets up the initial state at t = 0.
     pub fn new(config: ArmConfig) -> Result<Self, String> {
-        let bar = FlexibleBar::new(&config.arm)?;
-        let mechanism = Mechanism::new(config.mechanism.clone(), config.stroke)?
-            .with_gravity(config.arm.gravity)?;
-        let stops = EndStops::new(
-            config.stroke,
-            config.end_stop_stiffness,
-            config.end_stop_damping,
-        )?;
+        let mut system = assemble(&config)?;
         config.validate()?;
-        let theta6_0 = mechanism.theta6_at(config.initial_piston_position)?;
-        let locked = config.base_locked.then_some(theta6_0);
-        let probes = Probes::new(&bar, &config.gauges);
-        let mut system = ArmSystem::new(bar, mechanism, stops, locked);
+        let theta6_0 = system.mechanism.theta6_at(config.initial_piston_position)?;
+        let probes = Probes::new(&system.bar, &config.gauges);
         let initial = start(&mut system, theta6_0, config.initial_state)?;
         let tolerances = Tolerances {
             rtol: config.tolerance,

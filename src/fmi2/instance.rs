@@ -182,7 +182,13 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2Set…`: all values are checked before any is stored, so a rejected call changes nothing.
-    pub fn set<T: Copy>(&mut self, vrs: &[u32], values: &[T], ty: VarType, convert: fn(T) -> f64) -> Result<(), String> {
+    pub fn set<T: Copy>(
+        &mut self,
+        vrs: &[u32],
+        values: &[T],
+        ty: VarType,
+        convert: fn(T) -> f64,
+    ) -> Result<(), String> {
         let phase = match self.core.state {
             State::Instantiated | State::InitializationMode => SetPhase::BeforeStart,
             _ => SetPhase::Running,
@@ -190,7 +196,10 @@ impl<M: Model> Instance<M> {
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = self.variable(vr, ty)?;
             if !v.settable(phase) {
-                return Err(format!("{} ({:?}, {:?}) cannot be set now", v.name, v.causality, v.variability));
+                return Err(format!(
+                    "{} ({:?}, {:?}) cannot be set now",
+                    v.name, v.causality, v.variability
+                ));
             }
             let value = convert(value);
             v.check(value)?;

@@ -22,11 +22,8 @@ use flexarm::actuator::chambers::{EXHAUST, P1A, P1C, P2A, P2C, STATES, SUPPLY};
 use flexarm::actuator::{Actuator, ActuatorParams, Inputs};
 use flexarm::arm::equations::{BASE, FIRST_MODE};
 use flexarm::arm::initial::start;
-use flexarm::arm::mechanism::Mechanism;
 use flexarm::arm::model::{ArmConfig, FlexibleArm};
 use flexarm::arm::outputs::Probes;
-use flexarm::arm::system::{ArmSystem, EndStops};
-use flexarm::arm::FlexibleBar;
 use flexarm::solvers::ggl::{GglSolver, Tolerances};
 pub use series::{ReferenceResults, ReferenceSample, COLUMNS};
 
@@ -132,7 +129,7 @@ impl Run {
     ) -> Result<Self, String> {
         // The FlexibleArm validates the configuration exactly as the FMU does.
         let static_force = FlexibleArm::new(config.clone())?.static_force();
-        let arm = arm_system(&config)?;
+        let arm = flexarm::arm::model::assemble(&config)?;
         let theta6_0 = arm.mechanism.theta6_at(config.initial_piston_position)?;
         let mut arm = arm;
         let initial = start(&mut arm, theta6_0, config.initial_state)?;
@@ -213,24 +210,6 @@ impl Run {
             friction_work: quad[Q_FRICTION_WORK],
         }
     }
-}
-
-/// Bar, mechanism and end stops from the configuration, as the FlexibleArm assembles them.
-fn arm_system(config: &ArmConfig) -> Result<ArmSystem, String> {
-    let bar = FlexibleBar::new(&config.arm)?;
-    let mechanism = Mechanism::new(config.mechanism.clone(), config.stroke)?
-        .with_gravity(config.arm.gravity)?;
-    let stops = EndStops::new(
-        config.stroke,
-        config.end_stop_stiffness,
-        config.end_stop_damping,
-    )?;
-    let mut arm = ArmSystem::new(bar, mechanism, stops, None);
-    if config.base_locked {
-        let theta6_0 = arm.mechanism.theta6_at(config.initial_piston_position)?;
-        arm.locked_theta6 = Some(theta6_0);
-    }
-    Ok(arm)
 }
 
 /// The actuator's own initial pressures at rest at `x0` (its validation included), Pa.
