@@ -1,8 +1,8 @@
-//! `flexarm-cosim run [SCENARIO] --actuator A.fmu --arm B.fmu --out DIR`: co-simulates any FMU
-//! pair that honours the contract, writes the results CSV and the paper's four figures.
+//! `flexarm-cosim`: co-simulates any FMU pair that honours the contract (`run`), identifies the
+//! modal coordinates from strain-gauge records (`identify`).
 
 use clap::{Parser, Subcommand};
-use cosim::{plots, Error, Fmus, Results, Scenario, Scheme};
+use cosim::{identify, plots, Error, Fmus, Results, Scenario, Scheme};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -17,18 +17,25 @@ struct Cli {
     command: Command,
 }
 
+/// The two FMUs, as every FMU-driving subcommand takes them.
+#[derive(clap::Args)]
+struct FmuPaths {
+    /// The PneumaticActuator FMU (or any FMU honouring its contract).
+    #[arg(long, default_value = "dist/PneumaticActuator.fmu")]
+    actuator: PathBuf,
+    /// The FlexibleArm FMU (or any FMU honouring its contract).
+    #[arg(long, default_value = "dist/FlexibleArm.fmu")]
+    arm: PathBuf,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Runs a scenario through the two FMUs.
     Run {
         /// Scenario file (TOML); default: the paper's experiment (scenarios/paper.toml).
         scenario: Option<PathBuf>,
-        /// The PneumaticActuator FMU (or any FMU honouring its contract).
-        #[arg(long, default_value = "dist/PneumaticActuator.fmu")]
-        actuator: PathBuf,
-        /// The FlexibleArm FMU (or any FMU honouring its contract).
-        #[arg(long, default_value = "dist/FlexibleArm.fmu")]
-        arm: PathBuf,
+        #[command(flatten)]
+        fmus: FmuPaths,
         /// Output folder for the CSV and the PNGs.
         #[arg(long, default_value = "dist")]
         out: PathBuf,
@@ -43,41 +50,34 @@ enum Command {
         #[arg(long)]
         no_plots: bool,
     },
+    /// Identifies q_r(t) from the eight strain channels by least squares (paper eq. 48) and
+    /// rebuilds the tip vibration (eq. 2).
+    Identify {
+        /// CSV with a `time` column and `strain[1]` … `strain[8]` (other columns ignored).
+        input: PathBuf,
+        /// Output CSV: time, q[1] … q[n], tip.deflection.
+        #[arg(long)]
+        out: PathBuf,
+        /// Number of modes n identified (at most 8, the number of gauges).
+        #[arg(long, default_value_t = 4)]
+        modes: usize,
+    },
 }
 
 fn main() -> ExitCode {
-    let Command::Run {
-        scenario,
-        actuator,
-        arm,
-        out,
-        scheme,
-        step,
-        no_plots,
-    } = Cli::parse().command;
-    let outcome = (|| -> Result<(), Error> {
-        let mut scenario = match &scenario {
-            Some(path) => Scenario::from_file(path)?,
-            None => Scenario::paper(),
-        };
-        if let Some(h) = step {
-            scenario = scenario.with_macro_step(h)?;
+    let outcome = match Cli::parse().command {
+        Command::Run {
+            scenario,
+            fmus,
+            out,
+            scheme,
+            step,
+            no_plots,
+        } => run(scenario.as_deref(), &fmus, &out, scheme, step, !no_plots),
+        Command::Identify { input, out, modes } => {
+            identify::identify_csv(&input, &out, modes).map_err(Error::Io)
         }
-        let scheme = scheme.unwrap_or(scenario.scheme);
-        for (what, path) in [("actuator", &actuator), ("arm", &arm)] {
-            if !path.is_file() {
-                return Err(Error::Io(format!(
-                    "{what} FMU {} not found (build it with `bash scripts/build.sh`)",
-                    path.display()
-                )));
-            }
-        }
-        let fmus = Fmus::open(&actuator, &arm)?;
-        std::fs::create_dir_all(&out).map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
-        let results = simulate(&scenario, &fmus, scheme);
-        save(&results, &scenario, &out, !no_plots)?;
-        results.error.map_or(Ok(()), Err)
-    })();
+    };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -85,6 +85,45 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The scenario file, or the paper's experiment.
+fn load_scenario(path: Option<&Path>) -> Result<Scenario, Error> {
+    path.map_or_else(|| Ok(Scenario::paper()), Scenario::from_file)
+}
+
+/// Both FMUs, with a hint to build them when one is missing.
+fn open_fmus(paths: &FmuPaths) -> Result<Fmus, Error> {
+    for (what, path) in [("actuator", &paths.actuator), ("arm", &paths.arm)] {
+        if !path.is_file() {
+            return Err(Error::Io(format!(
+                "{what} FMU {} not found (build it with `bash scripts/build.sh`)",
+                path.display()
+            )));
+        }
+    }
+    Fmus::open(&paths.actuator, &paths.arm)
+}
+
+/// `run`: one co-simulation, its CSV and figures.
+fn run(
+    scenario: Option<&Path>,
+    paths: &FmuPaths,
+    out: &Path,
+    scheme: Option<Scheme>,
+    step: Option<f64>,
+    figures: bool,
+) -> Result<(), Error> {
+    let mut scenario = load_scenario(scenario)?;
+    if let Some(h) = step {
+        scenario = scenario.with_macro_step(h)?;
+    }
+    let scheme = scheme.unwrap_or(scenario.scheme);
+    let fmus = open_fmus(paths)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+    let results = simulate(&scenario, &fmus, scheme);
+    save(&results, &scenario, out, figures)?;
+    results.error.map_or(Ok(()), Err)
 }
 
 fn simulate(scenario: &Scenario, fmus: &Fmus, scheme: Scheme) -> Results {
