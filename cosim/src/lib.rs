@@ -5,6 +5,7 @@ pub mod error;
 pub mod fmu;
 
 pub use error::{Error, Result};
+pub mod accuracy;
 pub mod contract;
 pub mod coupling;
 pub mod identify;

@@ -1,8 +1,9 @@
 //! `flexarm-cosim`: co-simulates any FMU pair that honours the contract (`run`), identifies the
-//! modal coordinates from strain-gauge records (`identify`).
+//! modal coordinates from strain-gauge records (`identify`), and tabulates the coupling error
+//! of every scheme against the monolithic reference (`coupling-error`).
 
 use clap::{Parser, Subcommand};
-use cosim::{identify, plots, Error, Fmus, Results, Scenario, Scheme};
+use cosim::{accuracy, identify, plots, Error, Fmus, Results, Scenario, Scheme};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -62,6 +63,17 @@ enum Command {
         #[arg(long, default_value_t = 4)]
         modes: usize,
     },
+    /// Runs every scheme at macro steps 0.1 to 10 ms and tabulates the error against the
+    /// monolithic reference (markdown).
+    CouplingError {
+        /// Scenario file (TOML); default: the paper's experiment.
+        scenario: Option<PathBuf>,
+        #[command(flatten)]
+        fmus: FmuPaths,
+        /// Write the table here (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -77,6 +89,11 @@ fn main() -> ExitCode {
         Command::Identify { input, out, modes } => {
             identify::identify_csv(&input, &out, modes).map_err(Error::Io)
         }
+        Command::CouplingError {
+            scenario,
+            fmus,
+            out,
+        } => coupling_error(scenario.as_deref(), &fmus, out.as_deref()),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -124,6 +141,45 @@ fn run(
     let results = simulate(&scenario, &fmus, scheme);
     save(&results, &scenario, out, figures)?;
     results.error.map_or(Ok(()), Err)
+}
+
+/// `coupling-error`: every scheme at every macro step of [`accuracy::MACRO_STEPS`] against
+/// the reference, as a markdown table.
+fn coupling_error(
+    scenario: Option<&Path>,
+    paths: &FmuPaths,
+    out: Option<&Path>,
+) -> Result<(), Error> {
+    let scenario = load_scenario(scenario)?;
+    let fmus = open_fmus(paths)?;
+    let clock = std::time::Instant::now();
+    let reference = accuracy::reference_for(&scenario)?;
+    eprintln!(
+        "flexarm-cosim: reference in {:.2} s wall",
+        clock.elapsed().as_secs_f64()
+    );
+    let mut rows = Vec::new();
+    for h in accuracy::MACRO_STEPS {
+        for scheme in Scheme::ALL {
+            let row = accuracy::compare(&scenario, &fmus, scheme, h, &reference)?;
+            eprintln!(
+                "flexarm-cosim: {} at {} ms: {:.2} s wall",
+                scheme.name(),
+                h * 1e3,
+                row.wall_time
+            );
+            rows.push(row);
+        }
+    }
+    let table = accuracy::table(&rows, &reference);
+    match out {
+        Some(path) => std::fs::write(path, table)
+            .map_err(|e| Error::Io(format!("cannot write {}: {e}", path.display()))),
+        None => {
+            print!("{table}");
+            Ok(())
+        }
+    }
 }
 
 fn simulate(scenario: &Scenario, fmus: &Fmus, scheme: Scheme) -> Results {

@@ -1,0 +1,208 @@
+//! The coupling error: each scheme at several macro steps against the monolithic reference
+//! (one Radau solver over arm and pneumatics), matched sample by sample in time. The reference
+//! differs from a co-simulation only by the coupling, so this is the error the splitting costs.
+
+use crate::reference::{run_reference, ReferenceResults, ReferenceSample};
+use crate::{run, Error, Fmus, Results, Scenario, Scheme};
+use flexarm::actuator::ActuatorParams;
+use flexarm::arm::model::ArmConfig;
+
+/// Macro steps tabulated (s): 0.1 ms to 10 ms.
+pub const MACRO_STEPS: [f64; 7] = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2];
+/// Relative tolerance of the reference (looser ones stall the Radau solver on the gas side).
+pub const REFERENCE_TOLERANCE: f64 = 1e-6;
+/// Output interval of the reference (s): divides every macro step, so every communication
+/// point has a reference sample at the same time.
+pub const REFERENCE_INTERVAL: f64 = 1e-4;
+/// Two times closer than this fraction of the reference interval are one time.
+const TIME_MATCH: f64 = 1e-6;
+/// m to mm.
+const MM: f64 = 1e3;
+
+/// Max absolute deviation of one run from the reference over the samples it produced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Deviation {
+    /// `base.angle` (rad).
+    pub base_angle: f64,
+    /// `rod.force` (N).
+    pub rod_force: f64,
+    /// `tip.deflection` (m).
+    pub tip_deflection: f64,
+    /// Steps at which the actuator's friction force changes sign and changes back at the next
+    /// one while the valve is closed (chatter at rest).
+    pub chatter: usize,
+}
+
+/// One scheme at one macro step.
+#[derive(Debug, Clone)]
+pub struct Row {
+    pub scheme: Scheme,
+    /// s
+    pub macro_step: f64,
+    pub deviation: Deviation,
+    /// The error that stopped the run and the time it got to, if it failed.
+    pub failure: Option<(String, f64)>,
+    /// Wall time of the co-simulation's time loop (s).
+    pub wall_time: f64,
+    /// Steps of the iterative scheme that hit its pass limit.
+    pub unconverged: usize,
+}
+
+/// The reference run of a scenario: its schedule, stop time and actuator parameters
+/// (`supply.pressure` only: the reference takes no other overrides, so others are refused).
+pub fn reference_for(scenario: &Scenario) -> Result<ReferenceResults, Error> {
+    let mut actuator = ActuatorParams::default();
+    for (name, value) in &scenario.actuator.parameters {
+        match (name.as_str(), value.as_float()) {
+            ("supply.pressure", Some(p)) => actuator.supply_pressure = p,
+            _ => {
+                return Err(Error::Scenario(format!(
+                    "[actuator.parameters] `{name}`: the reference comparison supports only a float supply.pressure"
+                )))
+            }
+        }
+    }
+    if let Some(name) = scenario.arm.parameters.keys().next() {
+        return Err(Error::Scenario(format!(
+            "[arm.parameters] `{name}`: the reference comparison runs the default arm only"
+        )));
+    }
+    let schedule: Vec<(f64, f64)> = scenario
+        .valve
+        .schedule
+        .iter()
+        .map(|[t, c]| (*t, *c))
+        .collect();
+    run_reference(
+        &schedule,
+        scenario.stop_time,
+        REFERENCE_INTERVAL,
+        actuator,
+        ArmConfig::default(),
+        REFERENCE_TOLERANCE,
+    )
+    .map_err(|e| Error::Scenario(format!("reference run: {e}")))
+}
+
+/// The reference sample at time `t`, which must lie on the reference's output grid.
+fn sample_at(reference: &ReferenceResults, t: f64) -> Result<&ReferenceSample, Error> {
+    let k = (t / REFERENCE_INTERVAL).round() as usize;
+    reference
+        .samples
+        .get(k)
+        .filter(|s| (s.time - t).abs() <= TIME_MATCH * REFERENCE_INTERVAL)
+        .ok_or_else(|| {
+            Error::Scenario(format!(
+                "no reference sample at t = {t} s (macro steps must be multiples of {REFERENCE_INTERVAL} s)"
+            ))
+        })
+}
+
+/// Chatter count of `friction` over the samples where `valve` is 0.
+fn chatter_at_rest(friction: &[f64], valve: &[f64]) -> usize {
+    (0..friction.len().saturating_sub(2))
+        .filter(|&k| valve[k..k + 3].iter().all(|&c| c == 0.0))
+        .filter(|&k| friction[k] * friction[k + 1] < 0.0 && friction[k + 1] * friction[k + 2] < 0.0)
+        .count()
+}
+
+/// Max deviations of a (possibly partial) run from the reference.
+pub fn deviation(results: &Results, reference: &ReferenceResults) -> Result<Deviation, Error> {
+    let time = results.require("time")?;
+    let angle = results.require("arm.base.angle")?;
+    let force = results.require("actuator.rod.force")?;
+    let tip = results.require("arm.tip.deflection")?;
+    let mut d = Deviation {
+        base_angle: 0.0,
+        rod_force: 0.0,
+        tip_deflection: 0.0,
+        chatter: chatter_at_rest(
+            results.require("actuator.friction.force")?,
+            results.require("valve.command")?,
+        ),
+    };
+    for (k, &t) in time.iter().enumerate() {
+        let s = sample_at(reference, t)?;
+        d.base_angle = d.base_angle.max((angle[k] - s.base_angle).abs());
+        d.rod_force = d.rod_force.max((force[k] - s.rod_force).abs());
+        d.tip_deflection = d.tip_deflection.max((tip[k] - s.tip_deflection).abs());
+    }
+    Ok(d)
+}
+
+/// Max minus min of one quantity over the reference.
+pub fn range(reference: &ReferenceResults, f: impl Fn(&ReferenceSample) -> f64) -> f64 {
+    let (lo, hi) = reference
+        .samples
+        .iter()
+        .map(f)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    hi - lo
+}
+
+/// Runs `scheme` at macro step `h` and compares it with the reference.
+pub fn compare(
+    scenario: &Scenario,
+    fmus: &Fmus,
+    scheme: Scheme,
+    h: f64,
+    reference: &ReferenceResults,
+) -> Result<Row, Error> {
+    let scenario = scenario.clone().with_macro_step(h)?;
+    let results = run(&scenario, fmus, scheme);
+    let reached = results
+        .column("time")
+        .and_then(|t| t.last().copied())
+        .unwrap_or(0.0);
+    Ok(Row {
+        scheme,
+        macro_step: h,
+        deviation: deviation(&results, reference)?,
+        failure: results.error.map(|e| (e.to_string(), reached)),
+        wall_time: results.stats.wall_time,
+        unconverged: results.stats.unconverged,
+    })
+}
+
+/// The markdown table: one line per row, errors also relative to the reference's swing of
+/// `base.angle` and range of `rod.force`.
+pub fn table(rows: &[Row], reference: &ReferenceResults) -> String {
+    let swing = range(reference, |s| s.base_angle);
+    let force_range = range(reference, |s| s.rod_force);
+    let mut out = format!(
+        "| scheme | macro step | base.angle (% of {:.1}° swing) | rod.force (% of {:.0} N range) | tip.deflection | chatter at rest | wall time | outcome |\n|---|---|---|---|---|---|---|---|\n",
+        swing.to_degrees(),
+        force_range
+    );
+    for r in rows {
+        let d = r.deviation;
+        let errors = match &r.failure {
+            // The deviations of a diverged run up to its failure say nothing more.
+            Some(_) => "— | — | — | —".to_string(),
+            None => format!(
+                "{:.3}° ({:.2} %) | {:.1} N ({:.2} %) | {:.2} mm | {}",
+                d.base_angle.to_degrees(),
+                100.0 * d.base_angle / swing,
+                d.rod_force,
+                100.0 * d.rod_force / force_range,
+                d.tip_deflection * MM,
+                d.chatter
+            ),
+        };
+        let outcome = match &r.failure {
+            Some((message, t)) => format!("failed at t = {t:.3} s: {message}"),
+            None if r.unconverged > 0 => format!("ok, {} steps not converged", r.unconverged),
+            None => "ok".to_string(),
+        };
+        out.push_str(&format!(
+            "| {} | {} ms | {errors} | {:.2} s | {} |\n",
+            r.scheme.name(),
+            r.macro_step * 1e3,
+            r.wall_time,
+            outcome.replace('|', "\\|")
+        ));
+    }
+    out
+}
