@@ -1,8 +1,9 @@
-//! `flexarm-cosim run [SCENARIO] --actuator A.fmu --arm B.fmu --out DIR`: co-simulates any FMU
-//! pair that honours the contract, writes the results CSV and the paper's four figures.
+//! `flexarm-cosim`: co-simulates any FMU pair that honours the contract (`run`), identifies the
+//! modal coordinates from strain-gauge records (`identify`), and tabulates the coupling error
+//! of every scheme against the monolithic reference (`coupling-error`).
 
 use clap::{Parser, Subcommand};
-use cosim::{plots, Error, Fmus, Results, Scenario, Scheme};
+use cosim::{accuracy, identify, plots, Error, Fmus, Results, Scenario, Scheme};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -17,18 +18,25 @@ struct Cli {
     command: Command,
 }
 
+/// The two FMUs, as every FMU-driving subcommand takes them.
+#[derive(clap::Args)]
+struct FmuPaths {
+    /// The PneumaticActuator FMU (or any FMU honouring its contract).
+    #[arg(long, default_value = "dist/PneumaticActuator.fmu")]
+    actuator: PathBuf,
+    /// The FlexibleArm FMU (or any FMU honouring its contract).
+    #[arg(long, default_value = "dist/FlexibleArm.fmu")]
+    arm: PathBuf,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Runs a scenario through the two FMUs.
     Run {
         /// Scenario file (TOML); default: the paper's experiment (scenarios/paper.toml).
         scenario: Option<PathBuf>,
-        /// The PneumaticActuator FMU (or any FMU honouring its contract).
-        #[arg(long, default_value = "dist/PneumaticActuator.fmu")]
-        actuator: PathBuf,
-        /// The FlexibleArm FMU (or any FMU honouring its contract).
-        #[arg(long, default_value = "dist/FlexibleArm.fmu")]
-        arm: PathBuf,
+        #[command(flatten)]
+        fmus: FmuPaths,
         /// Output folder for the CSV and the PNGs.
         #[arg(long, default_value = "dist")]
         out: PathBuf,
@@ -43,46 +51,133 @@ enum Command {
         #[arg(long)]
         no_plots: bool,
     },
+    /// Identifies q_r(t) from the eight strain channels by least squares (paper eq. 48) and
+    /// rebuilds the tip vibration (eq. 2).
+    Identify {
+        /// CSV with a `time` column and `strain[1]` … `strain[8]` (other columns ignored).
+        input: PathBuf,
+        /// Output CSV: time, q[1] … q[n], tip.deflection.
+        #[arg(long)]
+        out: PathBuf,
+        /// Number of modes n identified (at most 8, the number of gauges).
+        #[arg(long, default_value_t = 4)]
+        modes: usize,
+    },
+    /// Runs every scheme at macro steps 0.1 to 10 ms and tabulates the error against the
+    /// monolithic reference (markdown).
+    CouplingError {
+        /// Scenario file (TOML); default: the paper's experiment.
+        scenario: Option<PathBuf>,
+        #[command(flatten)]
+        fmus: FmuPaths,
+        /// Write the table here (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
-    let Command::Run {
-        scenario,
-        actuator,
-        arm,
-        out,
-        scheme,
-        step,
-        no_plots,
-    } = Cli::parse().command;
-    let outcome = (|| -> Result<(), Error> {
-        let mut scenario = match &scenario {
-            Some(path) => Scenario::from_file(path)?,
-            None => Scenario::paper(),
-        };
-        if let Some(h) = step {
-            scenario = scenario.with_macro_step(h)?;
+    let outcome = match Cli::parse().command {
+        Command::Run {
+            scenario,
+            fmus,
+            out,
+            scheme,
+            step,
+            no_plots,
+        } => run(scenario.as_deref(), &fmus, &out, scheme, step, !no_plots),
+        Command::Identify { input, out, modes } => {
+            identify::identify_csv(&input, &out, modes).map_err(Error::Io)
         }
-        let scheme = scheme.unwrap_or(scenario.scheme);
-        for (what, path) in [("actuator", &actuator), ("arm", &arm)] {
-            if !path.is_file() {
-                return Err(Error::Io(format!(
-                    "{what} FMU {} not found (build it with `bash scripts/build.sh`)",
-                    path.display()
-                )));
-            }
-        }
-        let fmus = Fmus::open(&actuator, &arm)?;
-        std::fs::create_dir_all(&out).map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
-        let results = simulate(&scenario, &fmus, scheme);
-        save(&results, &scenario, &out, !no_plots)?;
-        results.error.map_or(Ok(()), Err)
-    })();
+        Command::CouplingError {
+            scenario,
+            fmus,
+            out,
+        } => coupling_error(scenario.as_deref(), &fmus, out.as_deref()),
+    };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("flexarm-cosim: error: {e}");
             ExitCode::FAILURE
+        }
+    }
+}
+
+/// The scenario file, or the paper's experiment.
+fn load_scenario(path: Option<&Path>) -> Result<Scenario, Error> {
+    path.map_or_else(|| Ok(Scenario::paper()), Scenario::from_file)
+}
+
+/// Both FMUs, with a hint to build them when one is missing.
+fn open_fmus(paths: &FmuPaths) -> Result<Fmus, Error> {
+    for (what, path) in [("actuator", &paths.actuator), ("arm", &paths.arm)] {
+        if !path.is_file() {
+            return Err(Error::Io(format!(
+                "{what} FMU {} not found (build it with `bash scripts/build.sh`)",
+                path.display()
+            )));
+        }
+    }
+    Fmus::open(&paths.actuator, &paths.arm)
+}
+
+/// `run`: one co-simulation, its CSV and figures.
+fn run(
+    scenario: Option<&Path>,
+    paths: &FmuPaths,
+    out: &Path,
+    scheme: Option<Scheme>,
+    step: Option<f64>,
+    figures: bool,
+) -> Result<(), Error> {
+    let mut scenario = load_scenario(scenario)?;
+    if let Some(h) = step {
+        scenario = scenario.with_macro_step(h)?;
+    }
+    let scheme = scheme.unwrap_or(scenario.scheme);
+    let fmus = open_fmus(paths)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+    let results = simulate(&scenario, &fmus, scheme);
+    save(&results, &scenario, out, figures)?;
+    results.error.map_or(Ok(()), Err)
+}
+
+/// `coupling-error`: every scheme at every macro step of [`accuracy::MACRO_STEPS`] against
+/// the reference, as a markdown table.
+fn coupling_error(
+    scenario: Option<&Path>,
+    paths: &FmuPaths,
+    out: Option<&Path>,
+) -> Result<(), Error> {
+    let scenario = load_scenario(scenario)?;
+    let fmus = open_fmus(paths)?;
+    let clock = std::time::Instant::now();
+    let reference = accuracy::reference_for(&scenario)?;
+    eprintln!(
+        "flexarm-cosim: reference in {:.2} s wall",
+        clock.elapsed().as_secs_f64()
+    );
+    let mut rows = Vec::new();
+    for h in accuracy::MACRO_STEPS {
+        for scheme in Scheme::ALL {
+            let row = accuracy::compare(&scenario, &fmus, scheme, h, &reference)?;
+            eprintln!(
+                "flexarm-cosim: {} at {} ms: {:.2} s wall",
+                scheme.name(),
+                h * 1e3,
+                row.wall_time
+            );
+            rows.push(row);
+        }
+    }
+    let table = accuracy::table(&rows, &reference);
+    match out {
+        Some(path) => std::fs::write(path, table)
+            .map_err(|e| Error::Io(format!("cannot write {}: {e}", path.display()))),
+        None => {
+            print!("{table}");
+            Ok(())
         }
     }
 }
