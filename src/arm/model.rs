@@ -191,9 +191,8 @@ impl FlexibleArm {
 
     /// Linkage and constrained response at the solver's current state.
     fn refresh(&mut self) -> Result<(), String> {
-        let (q, z) = (self.solver.q(), self.solver.z());
-        self.linkage = self.system.linkage(q[BASE])?;
-        self.response = self.system.response(q, z)?;
+        self.linkage = self.system.linkage(self.solver.q()[BASE])?;
+        self.response = self.system.response(&mut self.solver)?;
         Ok(())
     }
 

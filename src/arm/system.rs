@@ -20,16 +20,14 @@ use super::mechanism::{
 };
 use super::params::MAX_MODES;
 use super::FlexibleBar;
-use crate::solvers::ggl::GglSystem;
-use nalgebra::{DMatrix, DVector, SMatrix};
+use crate::solvers::ggl::{GglSolver, GglSystem};
+use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 /// Largest number of coordinates, n + 2.
 pub const MAX_DIM: usize = MAX_MODES + FIRST_MODE;
 /// Largest number of constraints: the root constraint and the base lock.
 pub const MAX_CONSTRAINTS: usize = 2;
-/// Size of the padded KKT matrix (unused rows hold the identity).
-const KKT: usize = MAX_DIM + MAX_CONSTRAINTS;
 
 /// The cylinder's end stops (contract `endStop.*`, `cylinder.stroke`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -140,10 +138,10 @@ impl Response {
 /// Scratch for [`ArmSystem::response`]; sized on use, not serialised.
 #[derive(Clone, Debug, Default)]
 struct Scratch {
-    mass: DMatrix<f64>,
-    h: DVector<f64>,
-    fq: DMatrix<f64>,
-    curvature: DVector<f64>,
+    /// The generalized force of one newton of rod force, e_0 X'.
+    g: DVector<f64>,
+    acc: DVector<f64>,
+    mult: DVector<f64>,
 }
 
 /// Bar, base, mechanism and end stops with the rod force as input.
@@ -229,64 +227,37 @@ impl ArmSystem {
         (kinetic, potential)
     }
 
-    /// Constrained accelerations and multipliers at (q, z) from the KKT system
-    /// [M F'; F 0] [zdot; lambda] = [h + Q; −(d(F z)/dq) z], split into the part at F = 0 and
-    /// the part per newton of rod force (Q = e_0 F X').
-    pub fn response(&mut self, q: &DVector<f64>, z: &DVector<f64>) -> Result<Response, String> {
+    /// Constrained accelerations and multipliers at the solver's state, split into the part at
+    /// F = 0 and the part per newton of rod force (Q = e_0 F X'): the KKT system
+    /// [M F'; F 0] [zdot; lambda] = [h + Q; −(d(F z)/dq) z] is linear in F, the solver has
+    /// solved it at the present rod force (zdot, lambda1), and the part per newton reuses its
+    /// factors.
+    pub fn response(&mut self, solver: &mut GglSolver) -> Result<Response, String> {
         let (n, m) = (self.dim(), self.constraints());
-        self.size_scratch(n, m);
+        let dx = self.linkage(solver.q()[BASE])?.dx;
         let mut s = std::mem::take(&mut self.scratch);
-        let rod_force = std::mem::replace(&mut self.rod_force, 0.0);
-        self.mass_and_forces(0.0, q, z, &mut s.mass, &mut s.h);
-        self.rod_force = rod_force;
-        self.constraint_jacobian(q, &mut s.fq);
-        self.constraint_curvature(q, z, &mut s.curvature);
-        let dx = self.linkage(q[BASE])?.dx;
-        let mut kkt = SMatrix::<f64, KKT, KKT>::identity();
-        let mut rhs = SMatrix::<f64, KKT, 2>::zeros();
-        for i in 0..n {
-            for j in 0..n {
-                kkt[(i, j)] = s.mass[(i, j)];
-            }
-            for k in 0..m {
-                kkt[(i, n + k)] = s.fq[(k, i)];
-                kkt[(n + k, i)] = s.fq[(k, i)];
-            }
-            rhs[(i, 0)] = s.h[i];
-        }
-        for k in 0..m {
-            kkt[(n + k, n + k)] = 0.0;
-            rhs[(n + k, 0)] = -s.curvature[k];
-        }
-        rhs[(BASE, 1)] = dx;
-        self.scratch = s;
-        let x = kkt
-            .lu()
-            .solve(&rhs)
-            .filter(|x| x.iter().all(|v| v.is_finite()))
-            .ok_or("arm: singular constraint system (KKT matrix)")?;
-        let mut r = Response::default();
-        for i in 0..n {
-            r.free[i] = x[(i, 0)];
-            r.per_newton[i] = x[(i, 1)];
-        }
-        for k in 0..m {
-            r.lambda_free[k] = x[(n + k, 0)];
-            r.lambda_per_newton[k] = x[(n + k, 1)];
-        }
-        Ok(r)
-    }
-
-    fn size_scratch(&mut self, n: usize, m: usize) {
-        let s = &mut self.scratch;
-        if s.mass.nrows() != n || s.fq.nrows() != m {
-            *s = Scratch {
-                mass: DMatrix::zeros(n, n),
-                h: DVector::zeros(n),
-                fq: DMatrix::zeros(m, n),
-                curvature: DVector::zeros(m),
+        if s.g.len() != n || s.mult.len() != m {
+            s = Scratch {
+                g: DVector::zeros(n),
+                acc: DVector::zeros(n),
+                mult: DVector::zeros(m),
             };
         }
+        s.g.fill(0.0);
+        s.g[BASE] = dx;
+        let solved = solver.constrained_response(self, &s.g, &mut s.acc, &mut s.mult);
+        let f = self.rod_force;
+        let mut r = Response::default();
+        for i in 0..n {
+            r.per_newton[i] = s.acc[i];
+            r.free[i] = solver.zdot()[i] - f * s.acc[i];
+        }
+        for k in 0..m {
+            r.lambda_per_newton[k] = s.mult[k];
+            r.lambda_free[k] = solver.lambda1()[k] - f * s.mult[k];
+        }
+        self.scratch = s;
+        solved.map(|()| r)
     }
 }
 

@@ -101,9 +101,53 @@ impl GglSolver {
     /// M(q), F(q) into the point scratch, and the Schur factors made from them.
     fn factor_at_q<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
         let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &self.s);
+        w.factored = false;
         sys.mass_matrix(&s.q, &mut p.mass);
         sys.constraint_jacobian(&s.q, &mut p.fq);
-        factor_schur(w, &p.mass, &p.fq)
+        factor_schur(w, &p.mass, &p.fq)?;
+        w.factored = true;
+        Ok(())
+    }
+
+    /// The constrained response to a generalized force g at the current state: a = M⁻¹(g − Fᵀμ)
+    /// with F a = 0, i.e. S μ = F M⁻¹ g (the KKT system of `kkt` with g for h and no curvature
+    /// term). Reuses the factors of the last projection, so a caller that splits ż into parts
+    /// (per unit of an input force) pays two triangular solves instead of a new KKT system.
+    pub fn constrained_response<S: GglSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        g: &DVector<f64>,
+        acc: &mut DVector<f64>,
+        mult: &mut DVector<f64>,
+    ) -> Result<(), String> {
+        let (n, m) = (self.lay.n, self.lay.m);
+        if g.len() != n || acc.len() != n || mult.len() != m {
+            return Err(format!(
+                "constrained response: g, acc, mult have {}, {}, {} entries, the system {n}, {n}, {m}",
+                g.len(),
+                acc.len(),
+                mult.len()
+            ));
+        }
+        self.ensure_work();
+        if !self.ws.man.factored {
+            self.factor_at_q(sys)?;
+        }
+        let w = &mut self.ws.man;
+        acc.copy_from(g);
+        w.lu_m.solve(acc);
+        // F M⁻¹ g = Yᵀ g: M is symmetric.
+        mult.gemv_tr(1.0, &w.y, g, 0.0);
+        w.lu_s.solve(mult);
+        acc.gemv(-1.0, &w.y, mult, 1.0);
+        if acc.iter().chain(mult.iter()).all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(format!(
+                "constrained response is not finite at t = {}",
+                self.t
+            ))
+        }
     }
 
     /// The KKT system by its Schur complement, with M and F factored at the current q:

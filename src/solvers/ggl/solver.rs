@@ -174,7 +174,7 @@ impl GglSolver {
     }
 
     /// Scratch is not serialized: size it after deserialization.
-    fn ensure_work(&mut self) {
+    pub(super) fn ensure_work(&mut self) {
         if self.ws.lay != self.lay {
             self.ws = Work::new(self.lay);
         }
@@ -270,6 +270,7 @@ impl GglSolver {
         self.s.z += z3.rows(n, n);
         self.s.lambda1 += z3.rows(2 * n, m);
         self.s.lambda2 += z3.rows(2 * n + m, m);
+        self.ws.man.factored = false;
         self.t = if last { t_end } else { self.t + h };
         self.stats.steps += 1;
         self.jac_current = false;

@@ -40,6 +40,8 @@ pub(super) struct ManifoldWork {
     pub qs: DVector<f64>,
     pub vm: DVector<f64>,
     pub fq2: DMatrix<f64>,
+    /// `lu_m`, `y` and `lu_s` hold the factors at the solver's current state.
+    pub factored: bool,
 }
 
 impl Work {
@@ -53,6 +55,7 @@ impl Work {
             qs: DVector::zeros(n),
             vm: DVector::zeros(m),
             fq2: DMatrix::zeros(m, n),
+            factored: false,
         };
         Self {
             lay,

@@ -140,3 +140,28 @@ fn velocity_correction_shrinks_with_the_tolerance() {
     // Observed ∝ tol^(1/2) (λ2 is an index-2 variable, of stage order 3 in h).
     assert!(tight < loose / 30.0, "λ2 {loose:e} -> {tight:e}");
 }
+
+#[test]
+fn constrained_response_is_the_tangential_part_of_the_force() {
+    // A point mass on a circle: a force g accelerates it by its tangential part / m, the rod
+    // (F = 2qᵀ) takes the radial part, Fᵀμ = (g·u) u with u = q / L.
+    let mut sys = pendulum(true);
+    let tol = Tolerances {
+        rtol: 1e-8,
+        atol: 1e-8,
+    };
+    let mut s = start(&mut sys, tol);
+    s.advance_to(&mut sys, 0.3).expect("step");
+    let g = DVector::from_vec(vec![1.5, -0.7]);
+    let (mut acc, mut mult) = (DVector::zeros(2), DVector::zeros(1));
+    s.constrained_response(&mut sys, &g, &mut acc, &mut mult)
+        .expect("response");
+    let u = s.q() / LENGTH;
+    let radial = g.dot(&u);
+    let tangential = (&g - &u * radial) / MASS;
+    assert!((&acc - &tangential).amax() < 1e-12, "{acc} vs {tangential}");
+    assert!((mult[0] - radial / (2.0 * LENGTH)).abs() < 1e-12);
+    assert!(s
+        .constrained_response(&mut sys, &g, &mut DVector::zeros(3), &mut mult)
+        .is_err());
+}
