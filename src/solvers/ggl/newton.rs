@@ -1,7 +1,8 @@
 //! One Radau IIA step: the simplified Newton iteration on the stage equations, decoupled by
-//! the eigen-transformation of A⁻¹ into one real and one complex (here: real 2N) linear system
-//! (HW IV.8, eqs. 8.16-8.18), and the embedded error estimate (eqs. 8.19-8.20).
+//! the eigen-transformation of A⁻¹ into one real and one complex linear system (HW IV.8,
+//! eqs. 8.16-8.18), and the embedded error estimate (eqs. 8.19-8.20).
 
+use super::complex_lu::ComplexLu;
 use super::eval::Layout;
 use super::jacobian::Jacobian;
 use super::lu::DenseLu;
@@ -30,11 +31,12 @@ pub(super) const THETA_REUSE: f64 = 0.1;
 /// Relative step change up to which the factored iteration matrices are reused as they are.
 const LU_REUSE_TOLERANCE: f64 = 1e-9;
 
-/// Factored E1 = γ/h B - J and E2 = [[α/h B - J, -β/h B], [β/h B, α/h B - J]].
+/// Factored E1 = γ/h B - J and E2 = (α + iβ)/h B - J (the complex pair; its real 2N form
+/// [[α/h B - J, -β/h B], [β/h B, α/h B - J]] would cost twice as much to factor).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct IterationMatrices {
     e1: DenseLu,
-    e2: DenseLu,
+    e2: ComplexLu,
     /// Step the factors were made for.
     pub h: f64,
     pub valid: bool,
@@ -55,7 +57,7 @@ impl IterationMatrices {
         let size = lay.size();
         Self {
             e1: DenseLu::new(size),
-            e2: DenseLu::new(2 * size),
+            e2: ComplexLu::new(size),
             h: 0.0,
             valid: false,
         }
@@ -68,28 +70,19 @@ impl IterationMatrices {
 
     pub fn factor(&mut self, jac: &Jacobian, r: &Radau5, h: f64) -> Result<(), String> {
         self.valid = false;
-        let size = jac.jac.nrows();
         let n = jac.mass.nrows();
+        let (alpha, beta) = (r.block[(0, 0)], r.block[(1, 0)]);
         self.e1.a.copy_from(&jac.jac);
         self.e1.a.neg_mut();
-        for (bi, bj) in [(0, 0), (1, 1), (0, 1), (1, 0)] {
-            let mut blk = self.e2.a.view_mut((bi * size, bj * size), (size, size));
-            if bi == bj {
-                blk.copy_from(&jac.jac);
-                blk.neg_mut();
-            } else {
-                blk.fill(0.0);
-            }
-        }
-        for i in 0..n {
+        self.e2.re.copy_from(&self.e1.a);
+        self.e2.im.fill(0.0);
+        for d in [0, n] {
             for j in 0..n {
-                let mij = jac.mass[(i, j)] / h;
-                for d in [0, n] {
+                for i in 0..n {
+                    let mij = jac.mass[(i, j)] / h;
                     self.e1.a[(d + i, d + j)] += r.gamma * mij;
-                    for (bi, bj) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-                        self.e2.a[(bi * size + d + i, bj * size + d + j)] +=
-                            r.block[(bi, bj)] * mij;
-                    }
+                    self.e2.re[(d + i, d + j)] += alpha * mij;
+                    self.e2.im[(d + i, d + j)] = beta * mij;
                 }
             }
         }
@@ -142,14 +135,14 @@ impl GglSolver {
             let tr = |row: usize| ti[(row, 0)] * p[0] + ti[(row, 1)] * p[1] + ti[(row, 2)] * p[2];
             ws.r1[e] = tr(0);
             ws.r2[e] = tr(1);
-            ws.r2[size + e] = tr(2);
+            ws.r2i[e] = tr(2);
         }
-        self.iter.e1.solve(&mut self.ws.r1);
-        self.iter.e2.solve(&mut self.ws.r2);
         let ws = &mut self.ws;
+        self.iter.e1.solve(&mut ws.r1);
+        self.iter.e2.solve(&mut ws.r2, &mut ws.r2i);
         let mut sum = 0.0;
         for e in 0..size {
-            let dw = [ws.r1[e], ws.r2[e], ws.r2[size + e]];
+            let dw = [ws.r1[e], ws.r2[e], ws.r2i[e]];
             for i in 0..3 {
                 let dz = t[(i, 0)] * dw[0] + t[(i, 1)] * dw[1] + t[(i, 2)] * dw[2];
                 ws.psi[i][e] = dz;

@@ -17,9 +17,10 @@ pub(super) struct Work {
     pub psi: [DVector<f64>; 3],
     /// A stage derivative guess (differential part).
     pub k: DVector<f64>,
-    /// Right-hand sides of the real (size N) and complex-pair (2N) systems.
+    /// Right-hand sides of the real system and, real and imaginary parts, of the complex one.
     pub r1: DVector<f64>,
     pub r2: DVector<f64>,
+    pub r2i: DVector<f64>,
     /// Error estimate.
     pub err: DVector<f64>,
     /// atol + rtol |y0| over the differential entries.
@@ -65,7 +66,8 @@ impl Work {
             psi: std::array::from_fn(|_| DVector::zeros(size)),
             k: DVector::zeros(lay.nd()),
             r1: DVector::zeros(size),
-            r2: DVector::zeros(2 * size),
+            r2: DVector::zeros(size),
+            r2i: DVector::zeros(size),
             err: DVector::zeros(size),
             scal: DVector::zeros(lay.nd()),
             man,
