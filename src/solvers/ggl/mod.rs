@@ -23,11 +23,12 @@
 //!
 //! Implementation after RADAU5 (Hairer & Wanner, sect. IV.8): simplified Newton on the stage
 //! equations decoupled by the eigen-transformation of A⁻¹ into one real and one complex
-//! system (factored in complex arithmetic), iteration matrices reused across steps while Newton contracts well, the embedded
-//! error estimate with the multipliers left out of the error test, the predictive (Gustafsson)
-//! step-size controller. The time-dependent mass matrix B(q) = diag(M, M, 0, 0) enters the
-//! residuals exactly and the iteration matrix frozen. After each call the state is projected
-//! onto f = 0, F z = 0 and λ1, ż are recomputed from the KKT system (see `manifold`).
+//! system (the latter factored in complex arithmetic), iteration matrices reused across steps
+//! while Newton contracts well, the embedded error estimate with the multipliers left out of
+//! the error test, the predictive (Gustafsson) step-size controller. The time-dependent mass
+//! matrix B(q) = diag(M, M, 0, 0) enters the residuals exactly and the iteration matrix frozen.
+//! After each call the state is projected onto f = 0, F z = 0 and λ1, ż are recomputed from the
+//! KKT system (see `manifold`).
 //! No allocation happens inside `advance_to` (all work space is sized at construction).
 
 mod complex_lu;
