@@ -88,6 +88,18 @@ impl Point {
         with_forces: bool,
         out: &mut DVector<f64>,
     ) {
+        self.phi(sys, t, with_forces, out);
+        subtract_inertia(&self.mass, k, out);
+    }
+
+    /// φ(t, y) into `out`; M(q), F(q), f(q) and h stay in the point.
+    pub fn phi<S: GglSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        with_forces: bool,
+        out: &mut DVector<f64>,
+    ) {
         let (n, m) = (self.q.len(), self.l1.len());
         if with_forces {
             sys.mass_and_forces(t, &self.q, &self.z, &mut self.mass, &mut self.h);
@@ -98,21 +110,27 @@ impl Point {
         sys.constraint(&self.q, &mut self.f);
         sys.constraint_jacobian(&self.q, &mut self.fq);
         {
-            // Paper eq. 22: M z - Fᵀ λ2 - M k_q
+            // Paper eq. 22: M z - Fᵀ λ2
             let mut o = out.rows_mut(0, n);
             o.gemv(1.0, &self.mass, &self.z, 0.0);
-            o.gemv(-1.0, &self.mass, &k.rows(0, n), 1.0);
             o.gemv_tr(-1.0, &self.fq, &self.l2, 1.0);
         }
         {
-            // Paper eq. 23: h - Fᵀ λ1 - M k_z
+            // Paper eq. 23: h - Fᵀ λ1
             let mut o = out.rows_mut(n, n);
             o.copy_from(&self.h);
-            o.gemv(-1.0, &self.mass, &k.rows(n, n), 1.0);
             o.gemv_tr(-1.0, &self.fq, &self.l1, 1.0);
         }
         // Paper eqs. 24 and 25 (printed as Fᵀ z; F z is meant: F is m x n).
         out.rows_mut(2 * n, m).copy_from(&self.f);
         out.rows_mut(2 * n + m, m).gemv(1.0, &self.fq, &self.z, 0.0);
+    }
+}
+
+/// out -= B(q) k, i.e. M k_q and M k_z off the q and z rows.
+pub(super) fn subtract_inertia(mass: &DMatrix<f64>, k: &DVector<f64>, out: &mut DVector<f64>) {
+    let n = mass.nrows();
+    for d in [0, n] {
+        out.rows_mut(d, n).gemv(-1.0, mass, &k.rows(d, n), 1.0);
     }
 }

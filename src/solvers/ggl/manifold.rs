@@ -46,6 +46,16 @@ fn factor_schur(
         .factor("constraint Schur complement F M⁻¹ Fᵀ (redundant constraints?)")
 }
 
+/// The constrained response to g (in `acc` on entry) with the factors in `w`:
+/// S μ = F M⁻¹ g, a = M⁻¹(g − Fᵀμ) into `acc`, μ into `mult`.
+pub(super) fn respond(w: &mut ManifoldWork, acc: &mut DVector<f64>, mult: &mut DVector<f64>) {
+    // F M⁻¹ g = Yᵀ g: M is symmetric.
+    mult.gemv_tr(1.0, &w.y, acc, 0.0);
+    w.lu_m.solve(acc);
+    w.lu_s.solve(mult);
+    acc.gemv(-1.0, &w.y, mult, 1.0);
+}
+
 /// x -= Y S⁻¹ r, with r in `w.vm` (overwritten by S⁻¹ r).
 fn correct(w: &mut ManifoldWork, x: &mut DVector<f64>) {
     w.lu_s.solve(&mut w.vm);
@@ -99,7 +109,7 @@ impl GglSolver {
     }
 
     /// M(q), F(q) into the point scratch, and the Schur factors made from them.
-    fn factor_at_q<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+    pub(super) fn factor_at_q<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
         let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &self.s);
         w.factored = false;
         sys.mass_matrix(&s.q, &mut p.mass);
@@ -133,13 +143,8 @@ impl GglSolver {
         if !self.ws.man.factored {
             self.factor_at_q(sys)?;
         }
-        let w = &mut self.ws.man;
         acc.copy_from(g);
-        w.lu_m.solve(acc);
-        // F M⁻¹ g = Yᵀ g: M is symmetric.
-        mult.gemv_tr(1.0, &w.y, g, 0.0);
-        w.lu_s.solve(mult);
-        acc.gemv(-1.0, &w.y, mult, 1.0);
+        respond(&mut self.ws.man, acc, mult);
         if acc.iter().chain(mult.iter()).all(|v| v.is_finite()) {
             Ok(())
         } else {
@@ -156,6 +161,8 @@ impl GglSolver {
         let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &mut self.s);
         curvature(sys, &s.q, &s.z, w);
         sys.forces(self.t, &s.q, &s.z, &mut p.h);
+        self.settled_forces.copy_from(&p.h);
+        self.settled = true;
         w.vn.copy_from(&p.h);
         w.lu_m.solve(&mut w.vn);
         w.vm.gemv(1.0, &p.fq, &w.vn, 1.0);

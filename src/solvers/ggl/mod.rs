@@ -41,6 +41,7 @@ mod newton;
 mod quadrature;
 mod radau;
 mod solver;
+mod start;
 mod step_control;
 mod work;
 

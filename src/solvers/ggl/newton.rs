@@ -3,7 +3,7 @@
 //! eqs. 8.16-8.18), and the embedded error estimate (eqs. 8.19-8.20).
 
 use super::complex_lu::ComplexLu;
-use super::eval::Layout;
+use super::eval::{subtract_inertia, Layout};
 use super::jacobian::Jacobian;
 use super::lu::DenseLu;
 use super::radau::Radau5;
@@ -159,6 +159,9 @@ impl GglSolver {
     pub(super) fn newton<S: GglSystem + ?Sized>(&mut self, sys: &mut S, h: f64) -> Newton {
         if self.dense.valid {
             self.dense.predict(&self.coef, h, &mut self.ws.zs);
+            if self.ws.start.jump {
+                self.add_input_jump(h);
+            }
         } else {
             self.ws.zs.iter_mut().for_each(|z| z.fill(0.0));
         }
@@ -206,7 +209,7 @@ impl GglSolver {
     }
 
     /// Scaled norm of E1⁻¹ (φ(y0) + B(q0) Σ d_i Z_i / h) (HW IV.8 eq. 8.20, written for the
-    /// mass-matrix form), refined once by ψ at y0 + err after a rejection (eq. 8.22).
+    /// mass-matrix form; φ(y0), M(q0) from the step's start), refined once by ψ at y0 + err after a rejection (eq. 8.22).
     pub(super) fn error_estimate<S: GglSystem + ?Sized>(&mut self, sys: &mut S, h: f64) -> f64 {
         let nd = self.ws.lay.nd();
         let dd = self.coef.dd;
@@ -214,8 +217,8 @@ impl GglSolver {
         for d in 0..nd {
             ws.k[d] = -(dd[0] * ws.zs[0][d] + dd[1] * ws.zs[1][d] + dd[2] * ws.zs[2][d]) / h;
         }
-        ws.p.set(&self.s, None);
-        ws.p.psi(sys, self.t, &ws.k, true, &mut ws.err);
+        ws.err.copy_from(&ws.start.phi);
+        subtract_inertia(&ws.start.mass, &ws.k, &mut ws.err);
         self.iter.e1.solve(&mut ws.err);
         let mut err = rms(&ws.err, &ws.scal);
         if err >= 1.0 && (self.hist.first || self.hist.reject_last) {

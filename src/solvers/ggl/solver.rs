@@ -45,6 +45,10 @@ pub struct GglSolver {
     pub(super) iter: IterationMatrices,
     pub(super) dense: Dense,
     pub(super) stats: Stats,
+    /// h(t, q, z) as the last consistent-acceleration solve saw it, with the inputs of then;
+    /// valid while `settled` (until a step moves the state): the reference for input jumps.
+    pub(super) settled_forces: DVector<f64>,
+    pub(super) settled: bool,
     /// ∫ g dt since t0 of the system's quadrature integrands.
     pub(super) quad: DVector<f64>,
     #[serde(skip)]
@@ -92,6 +96,8 @@ impl GglSolver {
             iter: IterationMatrices::new(lay),
             dense: Dense::new(lay.size()),
             stats: Stats::default(),
+            settled_forces: DVector::zeros(lay.n),
+            settled: false,
             quad: DVector::zeros(sys.quadratures()),
             quad_g: DVector::zeros(sys.quadratures()),
             coef: Radau5::new(),
@@ -196,6 +202,7 @@ impl GglSolver {
         let remaining = t_end - self.t;
         let mut h = self.landing_step(remaining);
         self.scale();
+        self.evaluate_start(sys)?;
         for _ in 0..MAX_ATTEMPTS {
             if h.is_nan() || h <= MIN_STEP_RELATIVE * self.t.abs() {
                 return Err(format!("step size {h:e} too small at t = {}", self.t));
@@ -271,6 +278,7 @@ impl GglSolver {
         self.s.lambda1 += z3.rows(2 * n, m);
         self.s.lambda2 += z3.rows(2 * n + m, m);
         self.ws.man.factored = false;
+        self.settled = false;
         self.t = if last { t_end } else { self.t + h };
         self.stats.steps += 1;
         self.jac_current = false;
@@ -288,6 +296,7 @@ impl GglSolver {
         self.ensure_work();
         for _ in 0..count {
             self.scale();
+            self.evaluate_start(sys)?;
             self.prepare_matrices(sys, h)?;
             let mut outcome = self.newton(sys, h);
             if let Newton::Failed(_) = outcome {

@@ -4,6 +4,7 @@
 use super::eval::{Layout, Point};
 use super::jacobian::FdWork;
 use super::lu::DenseLu;
+use super::start::StepStart;
 use nalgebra::{DMatrix, DVector};
 
 #[derive(Clone, Debug)]
@@ -26,6 +27,7 @@ pub(super) struct Work {
     /// atol + rtol |y0| over the differential entries.
     pub scal: DVector<f64>,
     pub man: ManifoldWork,
+    pub start: StepStart,
 }
 
 /// Scratch for projection and consistent accelerations.
@@ -71,6 +73,7 @@ impl Work {
             err: DVector::zeros(size),
             scal: DVector::zeros(lay.nd()),
             man,
+            start: StepStart::new(lay),
         }
     }
 }

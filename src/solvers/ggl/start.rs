@@ -1,0 +1,89 @@
+//! The start point y0 of a step, evaluated once per step (not once per attempt): φ(t, y0) and
+//! M(q0) serve the error estimate of every attempt.
+//!
+//! At the first step of a call they also correct the Newton starting guess for inputs the
+//! caller changed since the last call. The collocation polynomial that predicts the stage
+//! values was made under the old inputs; a jump of the applied forces by Δh changes the
+//! accelerations at once by the constrained response Δż = M⁻¹(Δh - Fᵀ Δλ1), F Δż = 0 (the
+//! KKT system of `manifold` with Δh for h), which the extrapolation cannot know. Left in, it
+//! costs the first step of every call about two extra Newton iterations; added to the
+//! prediction as Δq = τ²/2 Δż, Δz = τ Δż, Δλ1 (τ = c_i h), it costs two triangular solves
+//! with the factors `settle` left behind.
+
+use super::eval::Layout;
+use super::manifold::respond;
+use super::solver::GglSolver;
+use super::GglSystem;
+use nalgebra::{DMatrix, DVector};
+
+/// Scratch for the step's start point.
+#[derive(Clone, Debug)]
+pub(super) struct StepStart {
+    /// φ(t, y0).
+    pub phi: DVector<f64>,
+    /// M(q0).
+    pub mass: DMatrix<f64>,
+    /// Δh, then the response Δż to it, and Δλ1.
+    pub dzdot: DVector<f64>,
+    pub dlambda1: DVector<f64>,
+    /// The inputs' jump was measured for the present step: `dzdot`, `dlambda1` hold.
+    pub jump: bool,
+}
+
+impl StepStart {
+    pub fn new(lay: Layout) -> Self {
+        Self {
+            phi: DVector::zeros(lay.size()),
+            mass: DMatrix::zeros(lay.n, lay.n),
+            dzdot: DVector::zeros(lay.n),
+            dlambda1: DVector::zeros(lay.m),
+            jump: false,
+        }
+    }
+}
+
+impl GglSolver {
+    /// φ(t, y0), M(q0), and the response to changed inputs while the state is the settled one.
+    pub(super) fn evaluate_start<S: GglSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+    ) -> Result<(), String> {
+        self.ws.start.jump = false;
+        if self.settled && !self.ws.man.factored {
+            // After deserialization: the factors are scratch, the same ones are made again.
+            self.factor_at_q(sys)?;
+        }
+        let ws = &mut self.ws;
+        let st = &mut ws.start;
+        ws.p.set(&self.s, None);
+        ws.p.phi(sys, self.t, true, &mut st.phi);
+        st.mass.copy_from(&ws.p.mass);
+        if self.settled {
+            st.dzdot.copy_from(&ws.p.h);
+            st.dzdot -= &self.settled_forces;
+            respond(&mut ws.man, &mut st.dzdot, &mut st.dlambda1);
+            st.jump = st
+                .dzdot
+                .iter()
+                .chain(st.dlambda1.iter())
+                .all(|v| v.is_finite());
+        }
+        Ok(())
+    }
+
+    /// Adds the response to the inputs' jump to the predicted stage increments of a step h.
+    pub(super) fn add_input_jump(&mut self, h: f64) {
+        let (n, m) = (self.lay.n, self.lay.m);
+        let st = &self.ws.start;
+        for (zi, ci) in self.ws.zs.iter_mut().zip(self.coef.c) {
+            let tau = ci * h;
+            for j in 0..n {
+                zi[j] += 0.5 * tau * tau * st.dzdot[j];
+                zi[n + j] += tau * st.dzdot[j];
+            }
+            for j in 0..m {
+                zi[2 * n + j] += st.dlambda1[j];
+            }
+        }
+    }
+}
