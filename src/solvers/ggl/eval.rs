@@ -127,10 +127,17 @@ impl Point {
     }
 }
 
-/// out -= B(q) k, i.e. M k_q and M k_z off the q and z rows.
+/// out -= B(q) k, i.e. M k_q and M k_z off the q and z rows, in one pass over M's columns
+/// (nalgebra's `gemv` on views costs more than the n² products at these sizes).
 pub(super) fn subtract_inertia(mass: &DMatrix<f64>, k: &DVector<f64>, out: &mut DVector<f64>) {
     let n = mass.nrows();
-    for d in [0, n] {
-        out.rows_mut(d, n).gemv(-1.0, mass, &k.rows(d, n), 1.0);
+    let (kq, kz) = k.as_slice().split_at(n);
+    let (oq, rest) = out.as_mut_slice().split_at_mut(n);
+    let oz = &mut rest[..n];
+    for ((col, &a), &b) in mass.as_slice().chunks_exact(n).zip(kq).zip(kz) {
+        for ((yq, yz), &mij) in oq.iter_mut().zip(oz.iter_mut()).zip(col) {
+            *yq -= mij * a;
+            *yz -= mij * b;
+        }
     }
 }
