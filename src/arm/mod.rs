@@ -8,6 +8,7 @@
 //! - [`locked`]: natural frequencies and modal damping with the base locked.
 //! - [`statics`]: static equilibrium under gravity with the base locked.
 //! - [`mechanism`]: the driving six-bar linkage (II-E).
+//! - [`linkage`]: the linkage as functions of theta6, tabulated for speed.
 //! - [`system`]: bar, base, mechanism and end stops as one GGL system (eqs. 22–25).
 //! - [`initial`], [`outputs`], [`model`]: the FlexibleArm model, its start and its outputs.
 
@@ -16,6 +17,7 @@ pub mod equations;
 pub mod fmu;
 pub mod initial;
 pub mod integrals;
+pub mod linkage;
 pub mod locked;
 pub mod mechanism;
 pub mod model;

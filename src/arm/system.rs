@@ -14,9 +14,10 @@
 //! end-stop losses are the only dissipation; the solver integrates their power as a quadrature.
 
 use super::equations::{BASE, FIRST_MODE};
+pub use super::linkage::Linkage;
+use super::linkage::LinkageTable;
 use super::mechanism::{
-    end_stop_dissipation, end_stop_force, end_stop_potential, validate_end_stop, Mechanism, Pose,
-    Reduced,
+    end_stop_dissipation, end_stop_force, end_stop_potential, validate_end_stop, Mechanism,
 };
 use super::params::MAX_MODES;
 use super::FlexibleBar;
@@ -67,52 +68,6 @@ impl EndStops {
     }
 }
 
-/// The linkage at one theta6: piston kinematics and links 2–5 reduced to theta6.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Linkage {
-    /// theta6 (rad) this was evaluated at.
-    pub theta6: f64,
-    /// X (m).
-    pub x: f64,
-    /// dX/dtheta6 (m/rad).
-    pub dx: f64,
-    /// d2X/dtheta6^2 (m/rad2).
-    pub d2x: f64,
-    /// J(theta6) of links 2–5 (kg.m2).
-    pub j: f64,
-    /// dJ/dtheta6 (kg.m2/rad).
-    pub dj: f64,
-    /// Gravity potential V of links 2–5 (J).
-    pub v: f64,
-    /// dV/dtheta6 (N.m/rad).
-    pub dv: f64,
-}
-
-impl Linkage {
-    fn new(pose: &Pose, reduced: Reduced) -> Self {
-        Self {
-            theta6: pose.theta6,
-            x: pose.x,
-            dx: pose.dx_dtheta6,
-            d2x: pose.d2x_dtheta6,
-            j: reduced.j,
-            dj: reduced.dj_dtheta6,
-            v: reduced.v,
-            dv: reduced.dv_dtheta6,
-        }
-    }
-
-    /// Links 2–5 reduced to theta6.
-    pub fn reduced(&self) -> Reduced {
-        Reduced {
-            j: self.j,
-            dj_dtheta6: self.dj,
-            v: self.v,
-            dv_dtheta6: self.dv,
-        }
-    }
-}
-
 /// Constrained accelerations and multipliers, affine in the rod force F:
 /// zdot = free + F per_newton, lambda = lambda_free + F lambda_per_newton.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -152,6 +107,8 @@ pub struct ArmSystem {
     pub stops: EndStops,
     /// theta6_0 (rad) when `base.locked`: the second constraint theta6 − theta6_0 = 0.
     pub locked_theta6: Option<f64>,
+    /// The linkage tabulated over its working range (None: the closed form everywhere).
+    table: Option<LinkageTable>,
     /// F (N), held over the current step.
     pub rod_force: f64,
     /// The linkage at the last theta6 asked for (every stage evaluation asks twice).
@@ -169,6 +126,7 @@ impl ArmSystem {
         locked_theta6: Option<f64>,
     ) -> Self {
         Self {
+            table: LinkageTable::new(&mechanism),
             bar,
             mechanism,
             stops,
@@ -184,7 +142,8 @@ impl ArmSystem {
         self.bar.equations.dim()
     }
 
-    /// The linkage at theta6 (cached for repeated calls at the same theta6).
+    /// The linkage at theta6: from the table where it has one, else by the closed form (cached
+    /// for repeated calls at the same theta6).
     pub fn linkage(&mut self, theta6: f64) -> Result<Linkage, String> {
         if let Some(l) = self
             .cache
@@ -192,8 +151,11 @@ impl ArmSystem {
         {
             return Ok(l);
         }
-        let pose = self.mechanism.pose(theta6)?;
-        let l = Linkage::new(&pose, self.mechanism.reduce(&pose));
+        let tabulated = self.table.as_ref().and_then(|t| t.linkage(theta6));
+        let l = match tabulated {
+            Some(l) => l,
+            None => Linkage::exact(&self.mechanism, theta6)?,
+        };
         self.cache = Some(l);
         Ok(l)
     }

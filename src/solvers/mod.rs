@@ -4,7 +4,9 @@
 //! - [`trbdf2`]: TR-BDF2, an L-stable, stiffly accurate ESDIRK of order 2 with an embedded
 //!   order-3 error estimate and step control, for stiff systems of a few states.
 //! - [`ggl`]: Radau IIA for index-2 DAEs in the Gear-Gupta-Leimkuhler form (the arm).
+//! - [`chebyshev`]: piecewise Chebyshev interpolation with derivatives (the arm's linkage).
 
+pub mod chebyshev;
 pub mod ggl;
 pub mod ode;
 pub mod trbdf2;

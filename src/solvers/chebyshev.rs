@@ -1,0 +1,212 @@
+//! Piecewise Chebyshev interpolation of smooth functions of one variable, evaluated with the
+//! interpolant's own first and second derivatives.
+//!
+//! On each of `pieces` equal sub-intervals every function is interpolated at the Chebyshev
+//! points of the first kind by a polynomial of degree `degree` (Trefethen, *Approximation Theory
+//! and Approximation Practice*, SIAM 2013, ch. 3–8: for a function analytic near the interval
+//! the error falls geometrically with the degree). The derivatives come from differentiating
+//! the series term by term, so a value and its derivative are exactly consistent: a potential
+//! and the force taken from it conserve energy to round-off.
+
+use serde::{Deserialize, Serialize};
+
+/// Value, first and second derivative of one function at one point.
+pub type Jet2 = [f64; 3];
+
+/// Several smooth functions of x on [lo, hi], interpolated piece by piece.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Chebyshev {
+    lo: f64,
+    hi: f64,
+    pieces: usize,
+    degree: usize,
+    functions: usize,
+    /// Series coefficients, `[piece][function][k]`, k = 0..=degree.
+    coef: Vec<f64>,
+}
+
+impl Chebyshev {
+    /// Interpolates the `functions` values that `f(x, out)` writes at x. Fails when `f` does,
+    /// or on an empty interval or zero sizes.
+    pub fn fit(
+        (lo, hi): (f64, f64),
+        pieces: usize,
+        degree: usize,
+        functions: usize,
+        mut f: impl FnMut(f64, &mut [f64]) -> Result<(), String>,
+    ) -> Result<Self, String> {
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) || pieces == 0 || functions == 0 {
+            return Err(format!(
+                "Chebyshev: need lo < hi and at least one piece and function, got [{lo}, {hi}], \
+                 {pieces} pieces, {functions} functions"
+            ));
+        }
+        let nodes = degree + 1;
+        let mut table = Self {
+            lo,
+            hi,
+            pieces,
+            degree,
+            functions,
+            coef: vec![0.0; pieces * functions * nodes],
+        };
+        let mut values = vec![0.0; functions * nodes];
+        let mut out = vec![0.0; functions];
+        for piece in 0..pieces {
+            for j in 0..nodes {
+                f(table.point(piece, node(j, nodes)), &mut out)?;
+                for (i, v) in out.iter().enumerate() {
+                    values[i * nodes + j] = *v;
+                }
+            }
+            let start = piece * functions * nodes;
+            for (i, series) in table.coef[start..start + functions * nodes]
+                .chunks_exact_mut(nodes)
+                .enumerate()
+            {
+                transform(&values[i * nodes..(i + 1) * nodes], series);
+            }
+        }
+        Ok(table)
+    }
+
+    /// The interval the table covers.
+    pub fn interval(&self) -> (f64, f64) {
+        (self.lo, self.hi)
+    }
+
+    /// x in piece `piece` at local coordinate s ∈ [−1, 1].
+    fn point(&self, piece: usize, s: f64) -> f64 {
+        let width = (self.hi - self.lo) / self.pieces as f64;
+        self.lo + width * (piece as f64 + 0.5 * (s + 1.0))
+    }
+
+    /// Value, first and second derivative of every function at x, into `out` (one [`Jet2`] per
+    /// function); false, with `out` untouched, when x is outside the table.
+    pub fn eval(&self, x: f64, out: &mut [Jet2]) -> bool {
+        if !(self.lo..=self.hi).contains(&x) || out.len() != self.functions {
+            return false;
+        }
+        let width = (self.hi - self.lo) / self.pieces as f64;
+        let piece = (((x - self.lo) / width) as usize).min(self.pieces - 1);
+        let s = 2.0 * (x - self.lo) / width - 2.0 * piece as f64 - 1.0;
+        let nodes = self.degree + 1;
+        let start = piece * self.functions * nodes;
+        let series = self.coef[start..start + self.functions * nodes].chunks_exact(nodes);
+        let ds = 2.0 / width;
+        for (o, c) in out.iter_mut().zip(series) {
+            let [v, d1, d2] = series_jet(c, s);
+            *o = [v, d1 * ds, d2 * ds * ds];
+        }
+        true
+    }
+}
+
+/// Chebyshev point j of n (first kind) on [−1, 1].
+fn node(j: usize, n: usize) -> f64 {
+    (std::f64::consts::PI * (j as f64 + 0.5) / n as f64).cos()
+}
+
+/// Series coefficients c_k of the interpolant through `values` at the n first-kind points:
+/// c_k = (2/n) Σ_j f_j cos(π k (j + ½) / n), with c_0 halved (a discrete cosine transform).
+fn transform(values: &[f64], coef: &mut [f64]) {
+    let n = values.len();
+    for (k, c) in coef.iter_mut().enumerate() {
+        let sum: f64 = values
+            .iter()
+            .enumerate()
+            .map(|(j, f)| f * (std::f64::consts::PI * k as f64 * (j as f64 + 0.5) / n as f64).cos())
+            .sum();
+        *c = sum * if k == 0 { 1.0 } else { 2.0 } / n as f64;
+    }
+}
+
+/// Σ c_k T_k(s) and its first two derivatives in s, by the three-term recurrences of T_k,
+/// T_k' and T_k'' (T_{k+1} = 2s T_k − T_{k−1}, differentiated once and twice).
+fn series_jet(c: &[f64], s: f64) -> Jet2 {
+    let (mut t0, mut t1) = (1.0, s);
+    let (mut d0, mut d1) = (0.0, 1.0);
+    let (mut e0, mut e1) = (0.0, 0.0);
+    let mut acc = [c[0], 0.0, 0.0];
+    for &ck in &c[1..] {
+        acc[0] += ck * t1;
+        acc[1] += ck * d1;
+        acc[2] += ck * e1;
+        let t2 = 2.0 * s * t1 - t0;
+        let d2 = 2.0 * t1 + 2.0 * s * d1 - d0;
+        let e2 = 4.0 * d1 + 2.0 * s * e1 - e0;
+        (t0, t1, d0, d1, e0, e1) = (t1, t2, d1, d2, e1, e2);
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// e^x sin(3x) and its derivatives: analytic, so the interpolant converges geometrically.
+    fn truth(x: f64) -> Jet2 {
+        let (s, c, e) = ((3.0 * x).sin(), (3.0 * x).cos(), x.exp());
+        [e * s, e * (s + 3.0 * c), e * (-8.0 * s + 6.0 * c)]
+    }
+
+    fn fitted(pieces: usize, degree: usize) -> Chebyshev {
+        Chebyshev::fit((-0.7, 1.3), pieces, degree, 2, |x, out| {
+            out[0] = truth(x)[0];
+            out[1] = x * x;
+            Ok(())
+        })
+        .expect("fits")
+    }
+
+    /// Largest error of value, first and second derivative over a fine grid.
+    fn worst(t: &Chebyshev) -> Jet2 {
+        let mut err = [0.0_f64; 3];
+        let mut out = [[0.0; 3]; 2];
+        for i in 0..=1000 {
+            let x = -0.7 + 2.0 * i as f64 / 1000.0;
+            assert!(t.eval(x, &mut out));
+            for (e, (a, b)) in err.iter_mut().zip(out[0].iter().zip(truth(x))) {
+                *e = e.max((a - b).abs());
+            }
+            let square = [x * x, 2.0 * x, 2.0];
+            for ((a, b), tol) in out[1].iter().zip(square).zip([1e-13, 1e-11, 1e-9]) {
+                assert!(
+                    (a - b).abs() < tol,
+                    "x² is reproduced to round-off: {a} vs {b}"
+                );
+            }
+        }
+        err
+    }
+
+    #[test]
+    fn values_and_derivatives_converge_to_an_analytic_function() {
+        let coarse = worst(&fitted(2, 8));
+        let fine = worst(&fitted(4, 14));
+        assert!(
+            fine[0] < 1e-13 && fine[1] < 1e-11 && fine[2] < 1e-9,
+            "{fine:?}"
+        );
+        for (c, f) in coarse.iter().zip(fine) {
+            assert!(f < 1e-3 * c, "refinement gains: {coarse:?} → {fine:?}");
+        }
+    }
+
+    #[test]
+    fn outside_the_interval_nothing_is_returned() {
+        let t = fitted(3, 6);
+        let mut out = [[7.0; 3]; 2];
+        assert!(!t.eval(1.3 + 1e-9, &mut out) && !t.eval(f64::NAN, &mut out));
+        assert!(out.iter().flatten().all(|v| *v == 7.0));
+        assert!(t.eval(1.3, &mut out) && t.eval(-0.7, &mut out));
+    }
+
+    #[test]
+    fn bad_intervals_and_failing_functions_are_errors() {
+        assert!(Chebyshev::fit((1.0, 1.0), 1, 4, 1, |_, _| Ok(())).is_err());
+        assert!(Chebyshev::fit((0.0, 1.0), 0, 4, 1, |_, _| Ok(())).is_err());
+        let e = Chebyshev::fit((0.0, 1.0), 2, 4, 1, |_, _| Err("no pose".into()));
+        assert_eq!(e.unwrap_err(), "no pose");
+    }
+}
