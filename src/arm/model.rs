@@ -17,8 +17,9 @@ use serde::{Deserialize, Serialize};
 /// infinite; a finite stand-in keeps the actuator's implicit friction solve well defined and
 /// makes its velocity change per step vanish (1e12 kg against a few kg when free).
 pub const LOCKED_EFFECTIVE_MASS: f64 = 1e12;
-/// Absolute tolerance per unit of relative tolerance, in the state's units (rad, m, rad/s,
-/// m/s): 1e-3 is the smallest size of interest of q_r (mm) and of the angles (mrad).
+/// Absolute tolerance per unit of relative tolerance, in the coordinates' units (rad, m): 1e-3
+/// is the smallest size of interest of q_r (mm) and of the angles (mrad). The velocities' are
+/// this times their frequencies ([`ArmSystem`]'s `velocity_scales`).
 const ABSOLUTE_SCALE: f64 = 1e-3;
 
 /// Everything that defines a FlexibleArm (contract parameters plus the solver tolerance).
@@ -43,7 +44,7 @@ pub struct ArmConfig {
     /// `base.locked`.
     pub base_locked: bool,
     /// Relative tolerance of the Radau solver (the FMU's `fmi2SetupExperiment` tolerance);
-    /// the absolute tolerance is 1e-3 of it in rad, m, rad/s and m/s. Default 1e-6.
+    /// the absolute tolerance is 1e-3 of it in rad and m (see `ABSOLUTE_SCALE`). Default 1e-6.
     pub tolerance: f64,
 }
 

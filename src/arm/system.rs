@@ -29,6 +29,8 @@ use serde::{Deserialize, Serialize};
 pub const MAX_DIM: usize = MAX_MODES + FIRST_MODE;
 /// Largest number of constraints: the root constraint and the base lock.
 pub const MAX_CONSTRAINTS: usize = 2;
+/// Velocity scale of the rigid angles (1/s): their absolute tolerance in rad/s is that in rad.
+const RIGID_VELOCITY_SCALE: f64 = 1.0;
 
 /// The cylinder's end stops (contract `endStop.*`, `cylinder.stroke`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -298,6 +300,17 @@ impl GglSystem for ArmSystem {
             c[1] = 0.0;
         }
         true
+    }
+
+    /// 1/s for the angles theta6 and theta; for q_r the assumed mode's own frequency
+    /// sqrt(K_rr / M_rr) (rad/s), so that a mode's velocity error counts as much as its
+    /// displacement error (equal shares of its energy) rather than ω_r times more.
+    fn velocity_scales(&self, scales: &mut [f64]) {
+        let c = self.bar.equations.coefficients();
+        scales[..FIRST_MODE].fill(RIGID_VELOCITY_SCALE);
+        for (r, w) in scales[FIRST_MODE..].iter_mut().enumerate() {
+            *w = (c.k[(r, r)] / c.m[(r, r)]).sqrt();
+        }
     }
 
     /// One quadrature: the dissipated energy.

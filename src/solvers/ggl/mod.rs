@@ -102,6 +102,12 @@ pub trait GglSystem {
     ) -> bool {
         false
     }
+    /// Frequencies ω_i (1/s, positive) that turn the absolute tolerance of q_i into that of
+    /// z_i: the error of z_i is weighed against atol ω_i, so a coordinate oscillating at ω_i
+    /// counts errors in position and velocity alike (as its energy does). Default: 1 for all.
+    fn velocity_scales(&self, scales: &mut [f64]) {
+        scales.fill(1.0);
+    }
     /// Number of quadratures ∫ g(t, q, z) dt the solver integrates along the solution (default
     /// none); see [`GglSolver::quadratures`].
     fn quadratures(&self) -> usize {
@@ -118,8 +124,9 @@ pub trait GglSystem {
     }
 }
 
-/// Error tolerances for q and z: the local error of entry i is held below atol + rtol |y_i|
-/// (in the scaled RMS norm). The multipliers are not error-controlled.
+/// Error tolerances for q and z: the local error of q_i is held below atol + rtol |q_i|, that of
+/// z_i below atol ω_i + rtol |z_i| with the system's [`GglSystem::velocity_scales`] ω_i (in the
+/// scaled RMS norm). The multipliers are not error-controlled.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Tolerances {
     pub rtol: f64,

@@ -28,6 +28,8 @@ const MIN_STEP_RELATIVE: f64 = 10.0 * f64::EPSILON;
 pub struct GglSolver {
     pub(super) lay: Layout,
     pub(super) tol: Tolerances,
+    /// The system's velocity scales ω_i (1/s): z_i's absolute tolerance is atol ω_i.
+    pub(super) velocity_scales: DVector<f64>,
     pub(super) internal: Internal,
     pub(super) t: f64,
     pub(super) s: State,
@@ -71,6 +73,13 @@ impl GglSolver {
             m: sys.constraints(),
         };
         validate(lay, t0, &q0, &z0, tol)?;
+        let mut velocity_scales = DVector::zeros(lay.n);
+        sys.velocity_scales(velocity_scales.as_mut_slice());
+        if !velocity_scales.iter().all(|w| w.is_finite() && *w > 0.0) {
+            return Err(format!(
+                "velocity scales must be finite and positive, got {velocity_scales:?}"
+            ));
+        }
         let s = State {
             q: q0,
             z: z0,
@@ -80,6 +89,7 @@ impl GglSolver {
         let mut solver = Self {
             lay,
             tol,
+            velocity_scales,
             internal: Internal::new(tol),
             t: t0,
             s,
@@ -307,13 +317,13 @@ impl GglSolver {
         self.settle(sys)
     }
 
-    /// Error weights atol + rtol |y0| over q and z.
+    /// Error weights atol + rtol |q0| over q, atol ω + rtol |z0| over z.
     fn scale(&mut self) {
         let n = self.lay.n;
         let Internal { rtol, atol, .. } = self.internal;
         for i in 0..n {
             self.ws.scal[i] = atol + rtol * self.s.q[i].abs();
-            self.ws.scal[n + i] = atol + rtol * self.s.z[i].abs();
+            self.ws.scal[n + i] = atol * self.velocity_scales[i] + rtol * self.s.z[i].abs();
         }
     }
 }

@@ -4,6 +4,7 @@
 mod linear;
 mod pendulum;
 mod perf;
+mod scales;
 mod snapshot;
 mod stiff;
 
