@@ -134,6 +134,7 @@ impl FlexibleArm {
         };
         let q0 = DVector::from_vec(initial.q);
         let z0 = DVector::zeros(q0.len());
+        system.set_contact_frequency(&q0);
         let solver = GglSolver::new(&mut system, 0.0, q0, z0, tolerances)?;
         let mut arm = Self {
             system,

@@ -29,7 +29,8 @@ use serde::{Deserialize, Serialize};
 pub const MAX_DIM: usize = MAX_MODES + FIRST_MODE;
 /// Largest number of constraints: the root constraint and the base lock.
 pub const MAX_CONSTRAINTS: usize = 2;
-/// Velocity scale of the rigid angles (1/s): their absolute tolerance in rad/s is that in rad.
+/// Smallest velocity scale of the angles (1/s): their absolute tolerance in rad/s is at least
+/// that in rad (the base locked, or stops so soft that nothing is faster).
 const RIGID_VELOCITY_SCALE: f64 = 1.0;
 
 /// The cylinder's end stops (contract `endStop.*`, `cylinder.stroke`).
@@ -113,6 +114,8 @@ pub struct ArmSystem {
     table: Option<LinkageTable>,
     /// F (N), held over the current step.
     pub rod_force: f64,
+    /// See [`ArmSystem::contact_frequency`].
+    contact_frequency: f64,
     /// The linkage at the last theta6 asked for (every stage evaluation asks twice).
     #[serde(skip)]
     cache: Option<Linkage>,
@@ -134,6 +137,7 @@ impl ArmSystem {
             stops,
             locked_theta6,
             rod_force: 0.0,
+            contact_frequency: 0.0,
             cache: None,
             scratch: Scratch::default(),
         }
@@ -189,6 +193,37 @@ impl ArmSystem {
         let kinetic = eq.kinetic_energy(q, z) + l.reduced().kinetic_energy(z[BASE]);
         let potential = eq.potential_energy(q) + l.v + self.stops.potential(l.x);
         (kinetic, potential)
+    }
+
+    /// Sets [`ArmSystem::contact_frequency`] from the piston's effective mass at q.
+    pub fn set_contact_frequency(&mut self, q: &DVector<f64>) {
+        let mobility = self.piston_mobility(q).unwrap_or(0.0).max(0.0);
+        self.contact_frequency = (self.stops.stiffness * mobility).sqrt();
+    }
+
+    /// sqrt(k_stop / m_eff) (rad/s): the piston ringing on an end stop, with the effective mass
+    /// at the configuration given to [`ArmSystem::set_contact_frequency`] (0 before, and with
+    /// the base locked).
+    pub fn contact_frequency(&self) -> f64 {
+        self.contact_frequency
+    }
+
+    /// 1 / m_eff: the piston's acceleration per newton along X at rest at q, g'P g with
+    /// g = e_0 X' and the constrained inverse mass P = M⁻¹ − M⁻¹F'(F M⁻¹F')⁻¹F M⁻¹. None when
+    /// M or F M⁻¹F' is not positive definite or the linkage has no pose.
+    pub fn piston_mobility(&mut self, q: &DVector<f64>) -> Option<f64> {
+        let (n, m) = (self.dim(), self.constraints());
+        let mut mass = DMatrix::zeros(n, n);
+        self.mass_matrix(q, &mut mass);
+        let mut fq = DMatrix::zeros(m, n);
+        self.constraint_jacobian(q, &mut fq);
+        let mut g = DVector::zeros(n);
+        g[BASE] = self.linkage(q[BASE]).ok()?.dx;
+        let chol = mass.cholesky()?;
+        let (mg, mf) = (chol.solve(&g), chol.solve(&fq.transpose()));
+        let fg = &fq * &mg;
+        let correction = (&fq * mf).cholesky()?.solve(&fg);
+        Some(g.dot(&mg) - fg.dot(&correction))
     }
 
     /// Constrained accelerations and multipliers at the solver's state, split into the part at
@@ -302,12 +337,20 @@ impl GglSystem for ArmSystem {
         true
     }
 
-    /// 1/s for the angles theta6 and theta; for q_r the assumed mode's own frequency
-    /// sqrt(K_rr / M_rr) (rad/s), so that a mode's velocity error counts as much as its
-    /// displacement error (equal shares of its energy) rather than ω_r times more.
-    fn velocity_scales(&self, scales: &mut [f64]) {
+    /// For q_r the assumed mode's own frequency sqrt(K_rr / M_rr). For the angles theta6 and
+    /// theta (tied by the root constraint) 1/s while the piston is free, and while it is on an
+    /// end stop the frequency at which it rings there, [`ArmSystem::contact_frequency`]. So that
+    /// a velocity error counts as much as the displacement error of the same energy rather than
+    /// ω times more (with 1/s the angles' velocities set every step on a stop).
+    fn velocity_scales(&mut self, q: &DVector<f64>, scales: &mut [f64]) {
+        let (lo, hi) = self.mechanism.contact_free_range();
+        let on_stop = !(lo < q[BASE] && q[BASE] < hi);
+        let angles = match on_stop {
+            true => self.contact_frequency.max(RIGID_VELOCITY_SCALE),
+            false => RIGID_VELOCITY_SCALE,
+        };
+        scales[..FIRST_MODE].fill(angles);
         let c = self.bar.equations.coefficients();
-        scales[..FIRST_MODE].fill(RIGID_VELOCITY_SCALE);
         for (r, w) in scales[FIRST_MODE..].iter_mut().enumerate() {
             *w = (c.k[(r, r)] / c.m[(r, r)]).sqrt();
         }

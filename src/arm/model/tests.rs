@@ -423,3 +423,25 @@ fn step_cost_is_printed() {
         );
     }
 }
+
+/// The contact frequency that weighs the angles' velocity errors on a stop is sqrt(k / m_eff)
+/// with the effective mass `piston.effectiveMass` reports (computed from the solver's KKT
+/// factors, the frequency by a Cholesky factorization of its own).
+#[test]
+fn contact_frequency_uses_the_effective_mass_at_the_piston() {
+    let arm = arm_with(|_| {});
+    let m_eff = arm.outputs(arm.static_force()).piston_effective_mass;
+    let k = ArmConfig::default().end_stop_stiffness;
+    let expected = (k / m_eff).sqrt();
+    let got = arm.system.contact_frequency();
+    println!("contact frequency {got:.2} rad/s, m_eff {m_eff:.4} kg");
+    assert!(
+        (got - expected).abs() < 1e-9 * expected,
+        "{got} vs {expected}"
+    );
+    let locked = arm_with(|c| c.base_locked = true);
+    assert!(
+        locked.system.contact_frequency() < 1e-3,
+        "nothing rings with the base locked"
+    );
+}

@@ -104,8 +104,9 @@ pub trait GglSystem {
     }
     /// Frequencies ω_i (1/s, positive) that turn the absolute tolerance of q_i into that of
     /// z_i: the error of z_i is weighed against atol ω_i, so a coordinate oscillating at ω_i
-    /// counts errors in position and velocity alike (as its energy does). Default: 1 for all.
-    fn velocity_scales(&self, scales: &mut [f64]) {
+    /// counts errors in position and velocity alike (as its energy does). Asked at the start
+    /// of every step, at its q. Default: 1 for all.
+    fn velocity_scales(&mut self, _q: &DVector<f64>, scales: &mut [f64]) {
         scales.fill(1.0);
     }
     /// Number of quadratures ∫ g(t, q, z) dt the solver integrates along the solution (default

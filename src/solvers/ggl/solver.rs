@@ -28,8 +28,6 @@ const MIN_STEP_RELATIVE: f64 = 10.0 * f64::EPSILON;
 pub struct GglSolver {
     pub(super) lay: Layout,
     pub(super) tol: Tolerances,
-    /// The system's velocity scales ω_i (1/s): z_i's absolute tolerance is atol ω_i.
-    pub(super) velocity_scales: DVector<f64>,
     pub(super) internal: Internal,
     pub(super) t: f64,
     pub(super) s: State,
@@ -73,13 +71,6 @@ impl GglSolver {
             m: sys.constraints(),
         };
         validate(lay, t0, &q0, &z0, tol)?;
-        let mut velocity_scales = DVector::zeros(lay.n);
-        sys.velocity_scales(velocity_scales.as_mut_slice());
-        if !velocity_scales.iter().all(|w| w.is_finite() && *w > 0.0) {
-            return Err(format!(
-                "velocity scales must be finite and positive, got {velocity_scales:?}"
-            ));
-        }
         let s = State {
             q: q0,
             z: z0,
@@ -89,7 +80,6 @@ impl GglSolver {
         let mut solver = Self {
             lay,
             tol,
-            velocity_scales,
             internal: Internal::new(tol),
             t: t0,
             s,
@@ -205,7 +195,7 @@ impl GglSolver {
     fn step<S: GglSystem + ?Sized>(&mut self, sys: &mut S, t_end: f64) -> Result<(), String> {
         let remaining = t_end - self.t;
         let mut h = self.landing_step(remaining);
-        self.scale();
+        self.scale(sys)?;
         for _ in 0..MAX_ATTEMPTS {
             if h.is_nan() || h <= MIN_STEP_RELATIVE * self.t.abs() {
                 return Err(format!("step size {h:e} too small at t = {}", self.t));
@@ -297,7 +287,7 @@ impl GglSolver {
     ) -> Result<(), String> {
         self.ensure_work();
         for _ in 0..count {
-            self.scale();
+            self.scale(sys)?;
             self.prepare_matrices(sys, h)?;
             let mut outcome = self.newton(sys, h);
             if let Newton::Failed(_) = outcome {
@@ -317,14 +307,24 @@ impl GglSolver {
         self.settle(sys)
     }
 
-    /// Error weights atol + rtol |q0| over q, atol ω + rtol |z0| over z.
-    fn scale(&mut self) {
+    /// Error weights atol + rtol |q0| over q, atol ω + rtol |z0| over z with the system's
+    /// velocity scales ω at q0.
+    fn scale<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
         let n = self.lay.n;
         let Internal { rtol, atol, .. } = self.internal;
+        let omega = &mut self.ws.velocity_scales;
+        sys.velocity_scales(&self.s.q, omega.as_mut_slice());
+        if !omega.iter().all(|w| w.is_finite() && *w > 0.0) {
+            return Err(format!(
+                "velocity scales must be finite and positive, got {:?}",
+                omega.as_slice()
+            ));
+        }
         for i in 0..n {
             self.ws.scal[i] = atol + rtol * self.s.q[i].abs();
-            self.ws.scal[n + i] = atol * self.velocity_scales[i] + rtol * self.s.z[i].abs();
+            self.ws.scal[n + i] = atol * omega[i] + rtol * self.s.z[i].abs();
         }
+        Ok(())
     }
 }
 

@@ -25,6 +25,8 @@ pub(super) struct Work {
     pub err: DVector<f64>,
     /// atol + rtol |y0| over the differential entries.
     pub scal: DVector<f64>,
+    /// The system's velocity scales ω at y0 (n entries).
+    pub velocity_scales: DVector<f64>,
     pub man: ManifoldWork,
 }
 
@@ -70,6 +72,7 @@ impl Work {
             r2i: DVector::zeros(size),
             err: DVector::zeros(size),
             scal: DVector::zeros(lay.nd()),
+            velocity_scales: DVector::zeros(lay.n),
             man,
         }
     }

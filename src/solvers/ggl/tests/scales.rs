@@ -30,7 +30,7 @@ impl GglSystem for Scaled {
     fn constraint_jacobian(&mut self, q: &DVector<f64>, fq: &mut DMatrix<f64>) {
         self.springs.constraint_jacobian(q, fq)
     }
-    fn velocity_scales(&self, scales: &mut [f64]) {
+    fn velocity_scales(&mut self, _q: &DVector<f64>, scales: &mut [f64]) {
         scales.fill(self.scale);
     }
 }
@@ -105,7 +105,9 @@ fn scales_that_are_not_positive_are_refused() {
         };
         let q0 = DVector::from_vec(vec![0.2, 0.0]);
         let z0 = DVector::zeros(2);
-        let err = GglSolver::new(&mut sys, 0.0, q0, z0, TOL).unwrap_err();
+        let mut s = GglSolver::new(&mut sys, 0.0, q0, z0, TOL).expect("consistent start");
+        let err = s.advance_to(&mut sys, 0.1).unwrap_err();
         assert!(err.contains("velocity scales"), "{err}");
+        assert_eq!(s.t(), 0.0, "no step was taken");
     }
 }
