@@ -14,9 +14,10 @@
 //! end-stop losses are the only dissipation; the solver integrates their power as a quadrature.
 
 use super::equations::{BASE, FIRST_MODE};
+pub use super::linkage::Linkage;
+use super::linkage::LinkageTable;
 use super::mechanism::{
-    end_stop_dissipation, end_stop_force, end_stop_potential, validate_end_stop, Mechanism, Pose,
-    Reduced,
+    end_stop_dissipation, end_stop_force, end_stop_potential, validate_end_stop, Mechanism,
 };
 use super::params::MAX_MODES;
 use super::FlexibleBar;
@@ -28,6 +29,9 @@ use serde::{Deserialize, Serialize};
 pub const MAX_DIM: usize = MAX_MODES + FIRST_MODE;
 /// Largest number of constraints: the root constraint and the base lock.
 pub const MAX_CONSTRAINTS: usize = 2;
+/// Smallest velocity scale of the angles (1/s): their absolute tolerance in rad/s is at least
+/// that in rad (the base locked, or stops so soft that nothing is faster).
+const RIGID_VELOCITY_SCALE: f64 = 1.0;
 
 /// The cylinder's end stops (contract `endStop.*`, `cylinder.stroke`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -64,52 +68,6 @@ impl EndStops {
     /// Dissipated power (W, never negative).
     pub fn dissipation(&self, x: f64, xdot: f64) -> f64 {
         end_stop_dissipation(x, xdot, self.stroke, self.stiffness, self.damping)
-    }
-}
-
-/// The linkage at one theta6: piston kinematics and links 2–5 reduced to theta6.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Linkage {
-    /// theta6 (rad) this was evaluated at.
-    pub theta6: f64,
-    /// X (m).
-    pub x: f64,
-    /// dX/dtheta6 (m/rad).
-    pub dx: f64,
-    /// d2X/dtheta6^2 (m/rad2).
-    pub d2x: f64,
-    /// J(theta6) of links 2–5 (kg.m2).
-    pub j: f64,
-    /// dJ/dtheta6 (kg.m2/rad).
-    pub dj: f64,
-    /// Gravity potential V of links 2–5 (J).
-    pub v: f64,
-    /// dV/dtheta6 (N.m/rad).
-    pub dv: f64,
-}
-
-impl Linkage {
-    fn new(pose: &Pose, reduced: Reduced) -> Self {
-        Self {
-            theta6: pose.theta6,
-            x: pose.x,
-            dx: pose.dx_dtheta6,
-            d2x: pose.d2x_dtheta6,
-            j: reduced.j,
-            dj: reduced.dj_dtheta6,
-            v: reduced.v,
-            dv: reduced.dv_dtheta6,
-        }
-    }
-
-    /// Links 2–5 reduced to theta6.
-    pub fn reduced(&self) -> Reduced {
-        Reduced {
-            j: self.j,
-            dj_dtheta6: self.dj,
-            v: self.v,
-            dv_dtheta6: self.dv,
-        }
     }
 }
 
@@ -152,8 +110,12 @@ pub struct ArmSystem {
     pub stops: EndStops,
     /// theta6_0 (rad) when `base.locked`: the second constraint theta6 − theta6_0 = 0.
     pub locked_theta6: Option<f64>,
+    /// The linkage tabulated over its working range (None: the closed form everywhere).
+    table: Option<LinkageTable>,
     /// F (N), held over the current step.
     pub rod_force: f64,
+    /// See [`ArmSystem::contact_frequency`].
+    contact_frequency: f64,
     /// The linkage at the last theta6 asked for (every stage evaluation asks twice).
     #[serde(skip)]
     cache: Option<Linkage>,
@@ -169,11 +131,13 @@ impl ArmSystem {
         locked_theta6: Option<f64>,
     ) -> Self {
         Self {
+            table: LinkageTable::new(&mechanism),
             bar,
             mechanism,
             stops,
             locked_theta6,
             rod_force: 0.0,
+            contact_frequency: 0.0,
             cache: None,
             scratch: Scratch::default(),
         }
@@ -184,7 +148,8 @@ impl ArmSystem {
         self.bar.equations.dim()
     }
 
-    /// The linkage at theta6 (cached for repeated calls at the same theta6).
+    /// The linkage at theta6: from the table where it has one, else by the closed form (cached
+    /// for repeated calls at the same theta6).
     pub fn linkage(&mut self, theta6: f64) -> Result<Linkage, String> {
         if let Some(l) = self
             .cache
@@ -192,8 +157,11 @@ impl ArmSystem {
         {
             return Ok(l);
         }
-        let pose = self.mechanism.pose(theta6)?;
-        let l = Linkage::new(&pose, self.mechanism.reduce(&pose));
+        let tabulated = self.table.as_ref().and_then(|t| t.linkage(theta6));
+        let l = match tabulated {
+            Some(l) => l,
+            None => Linkage::exact(&self.mechanism, theta6)?,
+        };
         self.cache = Some(l);
         Ok(l)
     }
@@ -225,6 +193,37 @@ impl ArmSystem {
         let kinetic = eq.kinetic_energy(q, z) + l.reduced().kinetic_energy(z[BASE]);
         let potential = eq.potential_energy(q) + l.v + self.stops.potential(l.x);
         (kinetic, potential)
+    }
+
+    /// Sets [`ArmSystem::contact_frequency`] from the piston's effective mass at q.
+    pub fn set_contact_frequency(&mut self, q: &DVector<f64>) {
+        let mobility = self.piston_mobility(q).unwrap_or(0.0).max(0.0);
+        self.contact_frequency = (self.stops.stiffness * mobility).sqrt();
+    }
+
+    /// sqrt(k_stop / m_eff) (rad/s): the piston ringing on an end stop, with the effective mass
+    /// at the configuration given to [`ArmSystem::set_contact_frequency`] (0 before, and with
+    /// the base locked).
+    pub fn contact_frequency(&self) -> f64 {
+        self.contact_frequency
+    }
+
+    /// 1 / m_eff: the piston's acceleration per newton along X at rest at q, g'P g with
+    /// g = e_0 X' and the constrained inverse mass P = M⁻¹ − M⁻¹F'(F M⁻¹F')⁻¹F M⁻¹. None when
+    /// M or F M⁻¹F' is not positive definite or the linkage has no pose.
+    pub fn piston_mobility(&mut self, q: &DVector<f64>) -> Option<f64> {
+        let (n, m) = (self.dim(), self.constraints());
+        let mut mass = DMatrix::zeros(n, n);
+        self.mass_matrix(q, &mut mass);
+        let mut fq = DMatrix::zeros(m, n);
+        self.constraint_jacobian(q, &mut fq);
+        let mut g = DVector::zeros(n);
+        g[BASE] = self.linkage(q[BASE]).ok()?.dx;
+        let chol = mass.cholesky()?;
+        let (mg, mf) = (chol.solve(&g), chol.solve(&fq.transpose()));
+        let fg = &fq * &mg;
+        let correction = (&fq * mf).cholesky()?.solve(&fg);
+        Some(g.dot(&mg) - fg.dot(&correction))
     }
 
     /// Constrained accelerations and multipliers at the solver's state, split into the part at
@@ -336,6 +335,25 @@ impl GglSystem for ArmSystem {
             c[1] = 0.0;
         }
         true
+    }
+
+    /// For q_r the assumed mode's own frequency sqrt(K_rr / M_rr). For the angles theta6 and
+    /// theta (tied by the root constraint) 1/s while the piston is free, and while it is on an
+    /// end stop the frequency at which it rings there, [`ArmSystem::contact_frequency`]. So that
+    /// a velocity error counts as much as the displacement error of the same energy rather than
+    /// ω times more (with 1/s the angles' velocities set every step on a stop).
+    fn velocity_scales(&mut self, q: &DVector<f64>, scales: &mut [f64]) {
+        let (lo, hi) = self.mechanism.contact_free_range();
+        let on_stop = !(lo < q[BASE] && q[BASE] < hi);
+        let angles = match on_stop {
+            true => self.contact_frequency.max(RIGID_VELOCITY_SCALE),
+            false => RIGID_VELOCITY_SCALE,
+        };
+        scales[..FIRST_MODE].fill(angles);
+        let c = self.bar.equations.coefficients();
+        for (r, w) in scales[FIRST_MODE..].iter_mut().enumerate() {
+            *w = (c.k[(r, r)] / c.m[(r, r)]).sqrt();
+        }
     }
 
     /// One quadrature: the dissipated energy.

@@ -201,7 +201,7 @@ impl GglSolver {
     fn step<S: GglSystem + ?Sized>(&mut self, sys: &mut S, t_end: f64) -> Result<(), String> {
         let remaining = t_end - self.t;
         let mut h = self.landing_step(remaining);
-        self.scale();
+        self.scale(sys)?;
         self.evaluate_start(sys)?;
         for _ in 0..MAX_ATTEMPTS {
             if h.is_nan() || h <= MIN_STEP_RELATIVE * self.t.abs() {
@@ -295,7 +295,7 @@ impl GglSolver {
     ) -> Result<(), String> {
         self.ensure_work();
         for _ in 0..count {
-            self.scale();
+            self.scale(sys)?;
             self.evaluate_start(sys)?;
             self.prepare_matrices(sys, h)?;
             let mut outcome = self.newton(sys, h);
@@ -316,14 +316,24 @@ impl GglSolver {
         self.settle(sys)
     }
 
-    /// Error weights atol + rtol |y0| over q and z.
-    fn scale(&mut self) {
+    /// Error weights atol + rtol |q0| over q, atol ω + rtol |z0| over z with the system's
+    /// velocity scales ω at q0.
+    fn scale<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
         let n = self.lay.n;
         let Internal { rtol, atol, .. } = self.internal;
+        let omega = &mut self.ws.velocity_scales;
+        sys.velocity_scales(&self.s.q, omega.as_mut_slice());
+        if !omega.iter().all(|w| w.is_finite() && *w > 0.0) {
+            return Err(format!(
+                "velocity scales must be finite and positive, got {:?}",
+                omega.as_slice()
+            ));
+        }
         for i in 0..n {
             self.ws.scal[i] = atol + rtol * self.s.q[i].abs();
-            self.ws.scal[n + i] = atol + rtol * self.s.z[i].abs();
+            self.ws.scal[n + i] = atol * omega[i] + rtol * self.s.z[i].abs();
         }
+        Ok(())
     }
 }
 
