@@ -209,7 +209,8 @@ impl GglSolver {
     }
 
     /// Scaled norm of E1⁻¹ (φ(y0) + B(q0) Σ d_i Z_i / h) (HW IV.8 eq. 8.20, written for the
-    /// mass-matrix form; φ(y0), M(q0) from the step's start), refined once by ψ at y0 + err after a rejection (eq. 8.22).
+    /// mass-matrix form; φ(y0), M(q0) from the step's start), refined once by ψ at y0 + err
+    /// after a rejection (eq. 8.22).
     pub(super) fn error_estimate<S: GglSystem + ?Sized>(&mut self, sys: &mut S, h: f64) -> f64 {
         let nd = self.ws.lay.nd();
         let dd = self.coef.dd;

@@ -21,8 +21,8 @@ const MIN_REMEMBERED_ERROR: f64 = 1e-2;
 pub(super) const MIN_ERROR: f64 = 1e-10;
 /// Upper bound of the Newton stopping tolerance in the scaled norm.
 const MAX_NEWTON_TOLERANCE: f64 = 0.03;
-/// Factor on RADAU5's Newton tolerance (above its round-off floor). The embedded estimate (order 3) overstates the local
-/// error of the order-5 solution by far, so the Newton error left at RADAU5's tolerance, not
+/// Factor on RADAU5's Newton tolerance (above its round-off floor). The embedded estimate
+/// (order 3) overstates the local error of the order-5 solution by far, so the Newton error left at RADAU5's tolerance, not
 /// the truncation error, sets the global error (arm, rtol 1e-6: 5.5e-10 m of tip deflection
 /// against 8.5e-11 m when iterating to round-off). With the input-jump predictor (`start`)
 /// every step stops near that tolerance, where the first step of each call used to overshoot
