@@ -77,9 +77,9 @@ impl Linkage {
 /// Interpolated functions: X, J, V (with their derivatives from the interpolant).
 const FUNCTIONS: usize = 3;
 /// Degree of each piece's polynomial.
-const DEGREE: usize = 14;
+const DEGREE: usize = 8;
 /// Pieces of the first attempt; doubled until the table agrees with the closed form.
-const FIRST_PIECES: usize = 4;
+const FIRST_PIECES: usize = 16;
 /// More pieces than this are not tried: the closed form is then used everywhere.
 const MAX_PIECES: usize = 64;
 /// Test points per piece in the check (between and beyond the interpolation nodes).

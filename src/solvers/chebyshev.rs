@@ -41,6 +41,12 @@ impl Chebyshev {
                  {pieces} pieces, {functions} functions"
             ));
         }
+        if degree >= MAX_NODES {
+            return Err(format!(
+                "Chebyshev: degree {degree} above the largest, {}",
+                MAX_NODES - 1
+            ));
+        }
         let nodes = degree + 1;
         let mut table = Self {
             lo,
@@ -91,14 +97,55 @@ impl Chebyshev {
         let piece = (((x - self.lo) / width) as usize).min(self.pieces - 1);
         let s = 2.0 * (x - self.lo) / width - 2.0 * piece as f64 - 1.0;
         let nodes = self.degree + 1;
+        let basis = Basis::at(s, nodes);
         let start = piece * self.functions * nodes;
         let series = self.coef[start..start + self.functions * nodes].chunks_exact(nodes);
         let ds = 2.0 / width;
         for (o, c) in out.iter_mut().zip(series) {
-            let [v, d1, d2] = series_jet(c, s);
+            let [v, d1, d2] = basis.sum(c);
             *o = [v, d1 * ds, d2 * ds * ds];
         }
         true
+    }
+}
+
+/// Largest degree + 1 the evaluation's stack arrays hold.
+pub const MAX_NODES: usize = 32;
+
+/// T_k(s), T_k'(s), T_k''(s) for k < n, by the three-term recurrence T_{k+1} = 2s T_k − T_{k−1}
+/// differentiated once and twice: shared by every function of a table.
+struct Basis {
+    t: [Jet2; MAX_NODES],
+    n: usize,
+}
+
+impl Basis {
+    fn at(s: f64, n: usize) -> Self {
+        let mut t = [[0.0; 3]; MAX_NODES];
+        t[0] = [1.0, 0.0, 0.0];
+        if n > 1 {
+            t[1] = [s, 1.0, 0.0];
+        }
+        for k in 2..n {
+            let (a, b) = (t[k - 1], t[k - 2]);
+            t[k] = [
+                2.0 * s * a[0] - b[0],
+                2.0 * a[0] + 2.0 * s * a[1] - b[1],
+                4.0 * a[1] + 2.0 * s * a[2] - b[2],
+            ];
+        }
+        Self { t, n }
+    }
+
+    /// Σ c_k T_k(s) and its first two derivatives in s.
+    fn sum(&self, c: &[f64]) -> Jet2 {
+        let mut acc = [0.0; 3];
+        for (ck, tk) in c.iter().zip(&self.t[..self.n]) {
+            for (a, t) in acc.iter_mut().zip(tk) {
+                *a += ck * t;
+            }
+        }
+        acc
     }
 }
 
@@ -119,25 +166,6 @@ fn transform(values: &[f64], coef: &mut [f64]) {
             .sum();
         *c = sum * if k == 0 { 1.0 } else { 2.0 } / n as f64;
     }
-}
-
-/// Σ c_k T_k(s) and its first two derivatives in s, by the three-term recurrences of T_k,
-/// T_k' and T_k'' (T_{k+1} = 2s T_k − T_{k−1}, differentiated once and twice).
-fn series_jet(c: &[f64], s: f64) -> Jet2 {
-    let (mut t0, mut t1) = (1.0, s);
-    let (mut d0, mut d1) = (0.0, 1.0);
-    let (mut e0, mut e1) = (0.0, 0.0);
-    let mut acc = [c[0], 0.0, 0.0];
-    for &ck in &c[1..] {
-        acc[0] += ck * t1;
-        acc[1] += ck * d1;
-        acc[2] += ck * e1;
-        let t2 = 2.0 * s * t1 - t0;
-        let d2 = 2.0 * t1 + 2.0 * s * d1 - d0;
-        let e2 = 4.0 * d1 + 2.0 * s * e1 - e0;
-        (t0, t1, d0, d1, e0, e1) = (t1, t2, d1, d2, e1, e2);
-    }
-    acc
 }
 
 #[cfg(test)]
@@ -206,6 +234,7 @@ mod tests {
     fn bad_intervals_and_failing_functions_are_errors() {
         assert!(Chebyshev::fit((1.0, 1.0), 1, 4, 1, |_, _| Ok(())).is_err());
         assert!(Chebyshev::fit((0.0, 1.0), 0, 4, 1, |_, _| Ok(())).is_err());
+        assert!(Chebyshev::fit((0.0, 1.0), 1, MAX_NODES, 1, |_, _| Ok(())).is_err());
         let e = Chebyshev::fit((0.0, 1.0), 2, 4, 1, |_, _| Err("no pose".into()));
         assert_eq!(e.unwrap_err(), "no pose");
     }
