@@ -76,14 +76,14 @@ impl Linkage {
 
 /// Interpolated functions: X, J, V (with their derivatives from the interpolant).
 const FUNCTIONS: usize = 3;
-/// Degree of each piece's polynomial.
-const DEGREE: usize = 8;
+/// Nodes of each piece: polynomials of degree 8.
+const NODES: usize = 9;
 /// Pieces of the first attempt; doubled until the table agrees with the closed form.
 const FIRST_PIECES: usize = 16;
 /// More pieces than this are not tried: the closed form is then used everywhere.
 const MAX_PIECES: usize = 64;
 /// Test points per piece in the check (between and beyond the interpolation nodes).
-const CHECK_POINTS: usize = 3 * (DEGREE + 1);
+const CHECK_POINTS: usize = 3 * NODES;
 /// Largest error accepted for values, first and second derivatives, relative to each
 /// quantity's largest magnitude on the range: far below the solver's tolerances. The values
 /// reach round-off; differentiating a piece of degree d amplifies round-off by up to about
@@ -94,7 +94,7 @@ const ORDER: [usize; 7] = [0, 1, 2, 0, 1, 0, 1];
 
 /// The linkage interpolated on the working range of θ6.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct LinkageTable(Chebyshev);
+pub struct LinkageTable(Chebyshev<NODES>);
 
 impl LinkageTable {
     /// A table over `mechanism.theta6_range()` that agrees with the closed form, or None when
@@ -115,7 +115,6 @@ impl LinkageTable {
         let fit = Chebyshev::fit(
             mechanism.theta6_range(),
             pieces,
-            DEGREE,
             FUNCTIONS,
             |theta6, out| {
                 let l = Linkage::exact(mechanism, theta6)?;

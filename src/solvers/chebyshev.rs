@@ -1,8 +1,8 @@
 //! Piecewise Chebyshev interpolation of smooth functions of one variable, evaluated with the
 //! interpolant's own first and second derivatives.
 //!
-//! On each of `pieces` equal sub-intervals every function is interpolated at the Chebyshev
-//! points of the first kind by a polynomial of degree `degree` (Trefethen, *Approximation Theory
+//! On each of `pieces` equal sub-intervals every function is interpolated at the N Chebyshev
+//! points of the first kind by a polynomial of degree N − 1 (Trefethen, *Approximation Theory
 //! and Approximation Practice*, SIAM 2013, ch. 3–8: for a function analytic near the interval
 //! the error falls geometrically with the degree). The derivatives come from differentiating
 //! the series term by term, so a value and its derivative are exactly consistent: a potential
@@ -13,46 +13,39 @@ use serde::{Deserialize, Serialize};
 /// Value, first and second derivative of one function at one point.
 pub type Jet2 = [f64; 3];
 
-/// Several smooth functions of x on [lo, hi], interpolated piece by piece.
+/// Several smooth functions of x on [lo, hi], interpolated piece by piece at N nodes each (N a
+/// constant, so that the evaluation's loops are unrolled).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Chebyshev {
+pub struct Chebyshev<const N: usize> {
     lo: f64,
     hi: f64,
     pieces: usize,
-    degree: usize,
     functions: usize,
-    /// Series coefficients, `[piece][function][k]`, k = 0..=degree.
+    /// Series coefficients, `[piece][function][k]`, k < N.
     coef: Vec<f64>,
 }
 
-impl Chebyshev {
+impl<const N: usize> Chebyshev<N> {
     /// Interpolates the `functions` values that `f(x, out)` writes at x. Fails when `f` does,
     /// or on an empty interval or zero sizes.
     pub fn fit(
         (lo, hi): (f64, f64),
         pieces: usize,
-        degree: usize,
         functions: usize,
         mut f: impl FnMut(f64, &mut [f64]) -> Result<(), String>,
     ) -> Result<Self, String> {
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) || pieces == 0 || functions == 0 {
+        let sizes_ok = pieces > 0 && functions > 0 && N > 0;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi && sizes_ok) {
             return Err(format!(
-                "Chebyshev: need lo < hi and at least one piece and function, got [{lo}, {hi}], \
-                 {pieces} pieces, {functions} functions"
+                "Chebyshev: need lo < hi and at least one piece, function and node, got \
+                 [{lo}, {hi}], {pieces} pieces, {functions} functions, {N} nodes"
             ));
         }
-        if degree >= MAX_NODES {
-            return Err(format!(
-                "Chebyshev: degree {degree} above the largest, {}",
-                MAX_NODES - 1
-            ));
-        }
-        let nodes = degree + 1;
+        let nodes = N;
         let mut table = Self {
             lo,
             hi,
             pieces,
-            degree,
             functions,
             coef: vec![0.0; pieces * functions * nodes],
         };
@@ -96,57 +89,42 @@ impl Chebyshev {
         let width = (self.hi - self.lo) / self.pieces as f64;
         let piece = (((x - self.lo) / width) as usize).min(self.pieces - 1);
         let s = 2.0 * (x - self.lo) / width - 2.0 * piece as f64 - 1.0;
-        let nodes = self.degree + 1;
-        let basis = Basis::at(s, nodes);
-        let start = piece * self.functions * nodes;
-        let series = self.coef[start..start + self.functions * nodes].chunks_exact(nodes);
+        let basis = basis::<N>(s);
+        let start = piece * self.functions * N;
+        let series = self.coef[start..start + self.functions * N].chunks_exact(N);
         let ds = 2.0 / width;
         for (o, c) in out.iter_mut().zip(series) {
-            let [v, d1, d2] = basis.sum(c);
-            *o = [v, d1 * ds, d2 * ds * ds];
+            let mut acc = [0.0; 3];
+            for (ck, tk) in c.iter().zip(&basis) {
+                for (a, t) in acc.iter_mut().zip(tk) {
+                    *a += ck * t;
+                }
+            }
+            *o = [acc[0], acc[1] * ds, acc[2] * ds * ds];
         }
         true
     }
 }
 
-/// Largest degree + 1 the evaluation's stack arrays hold.
-pub const MAX_NODES: usize = 32;
-
-/// T_k(s), T_k'(s), T_k''(s) for k < n, by the three-term recurrence T_{k+1} = 2s T_k − T_{k−1}
+/// T_k(s), T_k'(s), T_k''(s) for k < N, by the three-term recurrence T_{k+1} = 2s T_k − T_{k−1}
 /// differentiated once and twice: shared by every function of a table.
-struct Basis {
-    t: [Jet2; MAX_NODES],
-    n: usize,
-}
-
-impl Basis {
-    fn at(s: f64, n: usize) -> Self {
-        let mut t = [[0.0; 3]; MAX_NODES];
-        t[0] = [1.0, 0.0, 0.0];
-        if n > 1 {
-            t[1] = [s, 1.0, 0.0];
-        }
-        for k in 2..n {
-            let (a, b) = (t[k - 1], t[k - 2]);
-            t[k] = [
-                2.0 * s * a[0] - b[0],
-                2.0 * a[0] + 2.0 * s * a[1] - b[1],
-                4.0 * a[1] + 2.0 * s * a[2] - b[2],
-            ];
-        }
-        Self { t, n }
-    }
-
-    /// Σ c_k T_k(s) and its first two derivatives in s.
-    fn sum(&self, c: &[f64]) -> Jet2 {
-        let mut acc = [0.0; 3];
-        for (ck, tk) in c.iter().zip(&self.t[..self.n]) {
-            for (a, t) in acc.iter_mut().zip(tk) {
-                *a += ck * t;
+fn basis<const N: usize>(s: f64) -> [Jet2; N] {
+    let mut t = [[0.0; 3]; N];
+    for k in 0..N {
+        t[k] = match k {
+            0 => [1.0, 0.0, 0.0],
+            1 => [s, 1.0, 0.0],
+            _ => {
+                let (a, b) = (t[k - 1], t[k - 2]);
+                [
+                    2.0 * s * a[0] - b[0],
+                    2.0 * a[0] + 2.0 * s * a[1] - b[1],
+                    4.0 * a[1] + 2.0 * s * a[2] - b[2],
+                ]
             }
-        }
-        acc
+        };
     }
+    t
 }
 
 /// Chebyshev point j of n (first kind) on [−1, 1].
@@ -178,8 +156,8 @@ mod tests {
         [e * s, e * (s + 3.0 * c), e * (-8.0 * s + 6.0 * c)]
     }
 
-    fn fitted(pieces: usize, degree: usize) -> Chebyshev {
-        Chebyshev::fit((-0.7, 1.3), pieces, degree, 2, |x, out| {
+    fn fitted<const N: usize>(pieces: usize) -> Chebyshev<N> {
+        Chebyshev::fit((-0.7, 1.3), pieces, 2, |x, out| {
             out[0] = truth(x)[0];
             out[1] = x * x;
             Ok(())
@@ -188,7 +166,7 @@ mod tests {
     }
 
     /// Largest error of value, first and second derivative over a fine grid.
-    fn worst(t: &Chebyshev) -> Jet2 {
+    fn worst<const N: usize>(t: &Chebyshev<N>) -> Jet2 {
         let mut err = [0.0_f64; 3];
         let mut out = [[0.0; 3]; 2];
         for i in 0..=1000 {
@@ -210,8 +188,8 @@ mod tests {
 
     #[test]
     fn values_and_derivatives_converge_to_an_analytic_function() {
-        let coarse = worst(&fitted(2, 8));
-        let fine = worst(&fitted(4, 14));
+        let coarse = worst(&fitted::<9>(2));
+        let fine = worst(&fitted::<15>(4));
         assert!(
             fine[0] < 1e-13 && fine[1] < 1e-11 && fine[2] < 1e-9,
             "{fine:?}"
@@ -223,7 +201,7 @@ mod tests {
 
     #[test]
     fn outside_the_interval_nothing_is_returned() {
-        let t = fitted(3, 6);
+        let t = fitted::<7>(3);
         let mut out = [[7.0; 3]; 2];
         assert!(!t.eval(1.3 + 1e-9, &mut out) && !t.eval(f64::NAN, &mut out));
         assert!(out.iter().flatten().all(|v| *v == 7.0));
@@ -232,10 +210,10 @@ mod tests {
 
     #[test]
     fn bad_intervals_and_failing_functions_are_errors() {
-        assert!(Chebyshev::fit((1.0, 1.0), 1, 4, 1, |_, _| Ok(())).is_err());
-        assert!(Chebyshev::fit((0.0, 1.0), 0, 4, 1, |_, _| Ok(())).is_err());
-        assert!(Chebyshev::fit((0.0, 1.0), 1, MAX_NODES, 1, |_, _| Ok(())).is_err());
-        let e = Chebyshev::fit((0.0, 1.0), 2, 4, 1, |_, _| Err("no pose".into()));
+        assert!(Chebyshev::<5>::fit((1.0, 1.0), 1, 1, |_, _| Ok(())).is_err());
+        assert!(Chebyshev::<5>::fit((0.0, 1.0), 0, 1, |_, _| Ok(())).is_err());
+        assert!(Chebyshev::<0>::fit((0.0, 1.0), 1, 1, |_, _| Ok(())).is_err());
+        let e = Chebyshev::<5>::fit((0.0, 1.0), 2, 1, |_, _| Err("no pose".into()));
         assert_eq!(e.unwrap_err(), "no pose");
     }
 }
