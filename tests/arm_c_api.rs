@@ -88,6 +88,8 @@ fn a_locked_base_does_not_move() {
     for k in 0..100 {
         assert_eq!(i.do_step(k as f64 * 1e-3, 1e-3), OK);
     }
-    assert_eq!(i.get_real(base), start);
+    // Held to round-off by the lock constraint (the projection stops at a few ulps).
+    let moved = (i.get_real(base) - start).abs();
+    assert!(moved < 1e-14, "base.angle moved by {moved:e} rad");
     assert!(i.get_real(vr(info, "piston.effectiveMass")) > 1e9);
 }

@@ -243,7 +243,8 @@ fn constraint_residual_stays_at_round_off() {
         swing_range.0, swing_range.1
     );
     assert!(swing_range.1 - swing_range.0 > 0.2, "the arm should swing");
-    assert!(worst < 1e-10);
+    // Round-off: a few ulps of the angles (the projection stops at 8 ε max(1, |q|)).
+    assert!(worst < 32.0 * f64::EPSILON, "{worst:e}");
 }
 
 /// Tip deflection over a driven 0.3 s at one tolerance, sampled every macro step.

@@ -4,7 +4,8 @@
 //!
 //! The Newton iteration leaves f(q) at the size of its stopping tolerance (about 1e-9 here);
 //! the projection along M⁻¹Fᵀ, the direction in which λ2 acts in paper eq. 22, takes it to
-//! round-off at the cost of a few constraint evaluations. Projecting a convergent method's
+//! round-off at the cost of a few constraint evaluations (with the factors of the last call's
+//! projection where they still serve, else with fresh ones). Projecting a convergent method's
 //! solution onto the manifold keeps its order (Hairer, Lubich & Wanner, *Geometric Numerical
 //! Integration*, sect. IV.4; Ascher & Petzold, *Computer Methods for ODEs and DAEs*, sect. 10.3).
 //!
@@ -20,6 +21,10 @@ use nalgebra::{DMatrix, DVector};
 /// Gauss-Newton corrections of the position: the first takes the Newton residual of ~1e-9
 /// to ~1e-18 already; the second covers the looser residuals allowed at initialization.
 const POSITION_SWEEPS: usize = 2;
+/// Sweeps with the last call's factors before fresh ones are made.
+const STALE_SWEEPS: usize = 5;
+/// |f| counted as round-off, in units of ε max(1, ‖q‖∞) (the constraint's scale is q's).
+const ROUND_OFF_ULPS: f64 = 8.0;
 /// Central-difference step for the curvature term, relative to ‖q‖ (ε^(1/3) balances the
 /// O(s²) truncation against the O(ε/s) cancellation).
 const CURVATURE_RELATIVE_STEP: f64 = 6.0554544523933395e-6;
@@ -86,17 +91,46 @@ impl GglSolver {
 
     /// Projects (q, z) onto the manifold, then computes ż and λ1.
     pub(super) fn settle<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
-        self.factor_at_q(sys)?;
-        let (w, s) = (&mut self.ws.man, &mut self.s);
-        for _ in 0..POSITION_SWEEPS {
-            sys.constraint(&s.q, &mut w.vm);
-            correct(w, &mut s.q);
+        if !self.project_with_last_factors(sys) {
+            self.factor_at_q(sys)?;
+            let (w, s) = (&mut self.ws.man, &mut self.s);
+            for _ in 0..POSITION_SWEEPS {
+                sys.constraint(&s.q, &mut w.vm);
+                correct(w, &mut s.q);
+            }
         }
         self.factor_at_q(sys)?;
         let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &mut self.s);
         w.vm.gemv(1.0, &p.fq, &s.z, 0.0);
         correct(w, &mut s.z);
         self.kkt(sys)
+    }
+
+    /// The position projection with the factors of the last projection, made one call ago: a
+    /// sweep then shrinks f by about the relative change of M⁻¹Fᵀ since (1e-3 over a 1 ms call)
+    /// instead of to round-off at once, so a few sweeps replace one evaluation and factorization
+    /// of M. True when f reached round-off; false (no factors yet, f growing, or too many
+    /// sweeps) leaves q nearer the manifold for a projection with fresh factors.
+    fn project_with_last_factors<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> bool {
+        let (w, s) = (&mut self.ws.man, &mut self.s);
+        if !w.has_factors {
+            return false;
+        }
+        let round_off = ROUND_OFF_ULPS * f64::EPSILON * s.q.amax().max(1.0);
+        let mut last = f64::INFINITY;
+        for _ in 0..STALE_SWEEPS {
+            sys.constraint(&s.q, &mut w.vm);
+            let size = w.vm.amax();
+            if size <= round_off {
+                return true;
+            }
+            if size.is_nan() || size >= last {
+                return false;
+            }
+            last = size;
+            correct(w, &mut s.q);
+        }
+        false
     }
 
     /// ż and λ1 at the current state.
@@ -116,6 +150,7 @@ impl GglSolver {
         sys.constraint_jacobian(&s.q, &mut p.fq);
         factor_schur(w, &p.mass, &p.fq)?;
         w.factored = true;
+        w.has_factors = true;
         Ok(())
     }
 

@@ -47,6 +47,8 @@ pub(super) struct ManifoldWork {
     pub fq2: DMatrix<f64>,
     /// `lu_m`, `y` and `lu_s` hold the factors at the solver's current state.
     pub factored: bool,
+    /// They hold factors at some earlier state (the last projection's).
+    pub has_factors: bool,
 }
 
 impl Work {
@@ -61,6 +63,7 @@ impl Work {
             vm: DVector::zeros(m),
             fq2: DMatrix::zeros(m, n),
             factored: false,
+            has_factors: false,
         };
         Self {
             lay,
