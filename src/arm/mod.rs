@@ -49,6 +49,8 @@ pub struct FlexibleBar {
     pub constraint: RootConstraint,
     /// Locked-base frequencies and shapes.
     pub locked: LockedModes,
+    /// psi_r(L), for the tip outputs of every step.
+    tip_shape: Vec<f64>,
 }
 
 impl FlexibleBar {
@@ -75,12 +77,16 @@ impl FlexibleBar {
             center_of_mass: params.base_center_of_mass,
         };
         let equations = ArmEquations::new(coefficients, base, locked.damping.clone());
+        let tip_shape = (0..params.modes)
+            .map(|r| modes.eval(r, params.length).value)
+            .collect();
         Ok(Self {
             params: params.clone(),
             modes,
             equations,
             constraint,
             locked,
+            tip_shape,
         })
     }
 
@@ -98,8 +104,8 @@ impl FlexibleBar {
     /// with b = atan(v'(0)); the foreshortening u(L) would add a third-order term, dropped.
     pub fn tip_deflection_from_root(&self, q: &[f64]) -> f64 {
         let b = self.constraint.root_angle(q);
-        let l = self.params.length;
-        -l * b.sin() + self.deflection(l, q) * b.cos()
+        let tip = self.sum_modes(q, |r| self.tip_shape[r]);
+        -self.params.length * b.sin() + tip * b.cos()
     }
 
     fn sum_modes(&self, q: &[f64], f: impl Fn(usize) -> f64) -> f64 {

@@ -10,6 +10,7 @@ use super::radau::Radau5;
 use super::solver::GglSolver;
 use super::step_control::{rms, MIN_ERROR};
 use super::GglSystem;
+use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 /// Newton iterations per step before the step is retried smaller (RADAU5's default).
@@ -31,12 +32,23 @@ pub(super) const THETA_REUSE: f64 = 0.1;
 /// Relative step change up to which the factored iteration matrices are reused as they are.
 const LU_REUSE_TOLERANCE: f64 = 1e-9;
 
-/// Factored E1 = γ/h B - J and E2 = (α + iβ)/h B - J (the complex pair; its real 2N form
-/// [[α/h B - J, -β/h B], [β/h B, α/h B - J]] would cost twice as much to factor).
+/// E1 = γ/h B - J and E2 = (α + iβ)/h B - J (the complex pair; its real 2N form
+/// [[α/h B - J, -β/h B], [β/h B, α/h B - J]] would cost twice as much to factor), factored and
+/// then inverted explicitly. Why the inverses: a factorization serves some hundred Newton
+/// iterations (the matrices are refactored about once per hundred steps), and a solve by
+/// matrix-vector products runs several times faster than the triangular solves, whose short
+/// dependent loops dominate at this size. Newton only needs the matrices approximately, so
+/// the inverse's error (about cond · ε) changes its contraction, not its solution.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct IterationMatrices {
     e1: DenseLu,
     e2: ComplexLu,
+    inv1: DMatrix<f64>,
+    inv2_re: DMatrix<f64>,
+    inv2_im: DMatrix<f64>,
+    /// Two work vectors of the matrices' size (not serialized: sized on use).
+    #[serde(skip)]
+    scratch: [DVector<f64>; 2],
     /// Step the factors were made for.
     pub h: f64,
     pub valid: bool,
@@ -58,9 +70,60 @@ impl IterationMatrices {
         Self {
             e1: DenseLu::new(size),
             e2: ComplexLu::new(size),
+            inv1: DMatrix::zeros(size, size),
+            inv2_re: DMatrix::zeros(size, size),
+            inv2_im: DMatrix::zeros(size, size),
+            scratch: [DVector::zeros(size), DVector::zeros(size)],
             h: 0.0,
             valid: false,
         }
+    }
+
+    /// Sizes the work vectors to the matrices (after deserialization they are empty).
+    fn size_scratch(&mut self) {
+        let n = self.inv1.nrows();
+        if self.scratch[0].len() != n {
+            self.scratch = [DVector::zeros(n), DVector::zeros(n)];
+        }
+    }
+
+    /// The inverses from the factors, column by column.
+    fn invert(&mut self) {
+        self.size_scratch();
+        let [a, b] = &mut self.scratch;
+        for j in 0..self.inv1.nrows() {
+            a.fill(0.0);
+            a[j] = 1.0;
+            self.e1.solve(a);
+            self.inv1.set_column(j, a);
+            a.fill(0.0);
+            b.fill(0.0);
+            a[j] = 1.0;
+            self.e2.solve(a, b);
+            self.inv2_re.set_column(j, a);
+            self.inv2_im.set_column(j, b);
+        }
+    }
+
+    /// b ← E1⁻¹ b.
+    pub fn solve_real(&mut self, b: &mut DVector<f64>) {
+        self.size_scratch();
+        let t = &mut self.scratch[0];
+        t.gemv(1.0, &self.inv1, b, 0.0);
+        b.copy_from(t);
+    }
+
+    /// (br + i bi) ← E2⁻¹ (br + i bi).
+    pub fn solve_pair(&mut self, br: &mut DVector<f64>, bi: &mut DVector<f64>) {
+        self.size_scratch();
+        let (re, im) = (&self.inv2_re, &self.inv2_im);
+        let [tr, ti] = &mut self.scratch;
+        tr.gemv(1.0, re, br, 0.0);
+        tr.gemv(-1.0, im, bi, 1.0);
+        ti.gemv(1.0, re, bi, 0.0);
+        ti.gemv(1.0, im, br, 1.0);
+        br.copy_from(tr);
+        bi.copy_from(ti);
     }
 
     /// The factors can serve a step h.
@@ -88,6 +151,7 @@ impl IterationMatrices {
         }
         self.e1.factor("real iteration matrix")?;
         self.e2.factor("complex iteration matrix")?;
+        self.invert();
         self.h = h;
         self.valid = true;
         Ok(())
@@ -138,8 +202,8 @@ impl GglSolver {
             ws.r2i[e] = tr(2);
         }
         let ws = &mut self.ws;
-        self.iter.e1.solve(&mut ws.r1);
-        self.iter.e2.solve(&mut ws.r2, &mut ws.r2i);
+        self.iter.solve_real(&mut ws.r1);
+        self.iter.solve_pair(&mut ws.r2, &mut ws.r2i);
         let mut sum = 0.0;
         for e in 0..size {
             let dw = [ws.r1[e], ws.r2[e], ws.r2i[e]];
@@ -220,12 +284,12 @@ impl GglSolver {
         }
         ws.err.copy_from(&ws.start.phi);
         subtract_inertia(&ws.start.mass, &ws.k, &mut ws.err);
-        self.iter.e1.solve(&mut ws.err);
+        self.iter.solve_real(&mut ws.err);
         let mut err = rms(&ws.err, &ws.scal);
         if err >= 1.0 && (self.hist.first || self.hist.reject_last) {
             ws.p.set(&self.s, Some(&ws.err));
             ws.p.psi(sys, self.t, &ws.k, true, &mut ws.r1);
-            self.iter.e1.solve(&mut ws.r1);
+            self.iter.solve_real(&mut ws.r1);
             err = rms(&ws.r1, &ws.scal);
         }
         if err.is_finite() {
