@@ -27,9 +27,8 @@
 //! while Newton contracts well, the embedded error estimate with the multipliers left out of
 //! the error test, the predictive (Gustafsson) step-size controller. The time-dependent mass
 //! matrix B(q) = diag(M, M, 0, 0) enters the residuals exactly and the iteration matrix frozen.
-//! Two departures: the Newton starting guess (the extrapolated collocation polynomial) is
-//! corrected at the first step of a call for the caller's changed inputs, and the Newton
-//! tolerance is a fifth of RADAU5's (see `start` and `step_control`).
+//! One departure: the Newton starting guess (the extrapolated collocation polynomial) is
+//! corrected at the first step of a call for the caller's changed inputs (see `start`).
 //! After each call the state is projected onto f = 0, F z = 0 and λ1, ż are recomputed from the
 //! KKT system (see `manifold`).
 //! No allocation happens inside `advance_to` (all work space is sized at construction).

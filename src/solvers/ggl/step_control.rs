@@ -21,18 +21,10 @@ const MIN_REMEMBERED_ERROR: f64 = 1e-2;
 pub(super) const MIN_ERROR: f64 = 1e-10;
 /// Upper bound of the Newton stopping tolerance in the scaled norm.
 const MAX_NEWTON_TOLERANCE: f64 = 0.03;
-/// Factor on RADAU5's Newton tolerance (above its round-off floor). The embedded estimate
-/// (order 3) overstates the local error of the order-5 solution by far, so the Newton error left at RADAU5's tolerance, not
-/// the truncation error, sets the global error (arm, rtol 1e-6: 5.5e-10 m of tip deflection
-/// against 8.5e-11 m when iterating to round-off). With the input-jump predictor (`start`)
-/// every step stops near that tolerance, where the first step of each call used to overshoot
-/// it; a fifth of it keeps the global error below what it was, with fewer iterations.
-const NEWTON_TOLERANCE_FACTOR: f64 = 0.2;
 
 /// Tolerances as the method uses them. The embedded estimate is of order 3 while the method is
 /// of order 5, so RADAU5 maps rtol to 0.1 rtol^(2/3) to make the global error roughly
-/// proportional to the requested tolerance; the Newton tolerance is RADAU5's default tightened
-/// by `NEWTON_TOLERANCE_FACTOR`.
+/// proportional to the requested tolerance; the Newton tolerance is RADAU5's default.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub(super) struct Internal {
     pub rtol: f64,
@@ -44,8 +36,7 @@ impl Internal {
     pub fn new(tol: Tolerances) -> Self {
         let rtol = 0.1 * tol.rtol.powf(2.0 / 3.0);
         let atol = rtol * tol.atol / tol.rtol;
-        let newton_tol = (10.0 * f64::EPSILON / rtol)
-            .max(NEWTON_TOLERANCE_FACTOR * MAX_NEWTON_TOLERANCE.min(rtol.sqrt()));
+        let newton_tol = (10.0 * f64::EPSILON / rtol).max(MAX_NEWTON_TOLERANCE.min(rtol.sqrt()));
         Self {
             rtol,
             atol,
