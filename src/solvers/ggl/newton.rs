@@ -41,7 +41,10 @@ const LU_REUSE_TOLERANCE: f64 = 1e-9;
 /// the inverse's error (about cond · ε) changes its contraction, not its solution.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct IterationMatrices {
+    /// Work space of `factor` (the inverses carry what a snapshot needs: not serialized).
+    #[serde(skip)]
     e1: DenseLu,
+    #[serde(skip)]
     e2: ComplexLu,
     inv1: DMatrix<f64>,
     inv2_re: DMatrix<f64>,
@@ -134,6 +137,10 @@ impl IterationMatrices {
     pub fn factor(&mut self, jac: &Jacobian, r: &Radau5, h: f64) -> Result<(), String> {
         self.valid = false;
         let n = jac.mass.nrows();
+        let size = self.inv1.nrows();
+        if self.e1.a.nrows() != size {
+            (self.e1, self.e2) = (DenseLu::new(size), ComplexLu::new(size));
+        }
         let (alpha, beta) = (r.block[(0, 0)], r.block[(1, 0)]);
         self.e1.a.copy_from(&jac.jac);
         self.e1.a.neg_mut();
