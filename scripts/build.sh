@@ -4,7 +4,7 @@
 # master: dist/flexarm.csv and the four figures dist/flexarm_fig{6,7,8,9}_*.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh build
 cargo run --release --locked -p packaging
 cargo run --release --locked -p cosim --bin flexarm-cosim -- run scenarios/paper.toml \
     --actuator dist/PneumaticActuator.fmu --arm dist/FlexibleArm.fmu --out dist

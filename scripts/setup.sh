@@ -1,17 +1,26 @@
 #!/usr/bin/env bash
-# Installs what the build and the tests need on a fresh machine: libclang (bindgen, through
-# fmi-sys) from Debian, a Python venv in .venv with the importers of tests/python/requirements.txt
-# (FMPy, libcosimpy, fmu-manipulation-toolbox), and the fmi-sim importer from crates.io into
-# $FLEXARM_TOOLS (default ~/.cache/flexarm-tools, outside the clone so that a fresh clone on the
-# same machine reuses it; installed once per version: the first build takes about 12 minutes).
+# Installs what is missing on a fresh machine. Two levels:
+#   setup.sh build   libclang (bindgen, through fmi-sys, needs it to read the FMI headers),
+#                    from Debian's libclang-dev; cargo fetches the crates itself.
+#   setup.sh test    the above, a Python venv in .venv with the importers of
+#                    tests/python/requirements.txt (FMPy, libcosimpy, fmu-manipulation-toolbox,
+#                    pytest), and the fmi-sim importer from the Rust package registry into
+#                    $FLEXARM_TOOLS (default ~/.cache/flexarm-tools, outside the clone, so a
+#                    fresh clone on the same machine reuses it; installed once per version).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+level="${1:-build}"
+source scripts/lib/libclang.sh
 
-if ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1 && ! ldconfig -p 2>/dev/null | grep -q libclang; then
-    echo "setup: installing libclang-dev (needed by bindgen)"
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null
+if ! has_libclang; then
+    echo "setup: installing libclang-dev (bindgen needs libclang and clang's headers)"
+    sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq libclang-dev >/dev/null
+    has_libclang || { echo "setup: libclang still not found after installing libclang-dev" >&2; exit 1; }
 fi
+[ "$level" = test ] || exit 0
 
 stamp=.venv/.requirements
 if [ ! -f "$stamp" ] || ! cmp -s tests/python/requirements.txt "$stamp"; then

@@ -6,7 +6,7 @@
 # repository; FLEXARM_SHARED points elsewhere.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh test
 
 cargo test --workspace --locked
 cargo run --release --locked -p packaging
