@@ -24,8 +24,12 @@ find_libclang() {
 
 # Clang's own headers (stddef.h), which the FMI headers include and libclang does not carry.
 has_clang_headers() {
-    ls /usr/lib/llvm-*/lib/clang/*/include/stddef.h /usr/lib/clang/*/include/stddef.h \
-        /usr/local/lib/clang/*/include/stddef.h >/dev/null 2>&1
+    local file
+    for file in /usr/lib/llvm-*/lib/clang/*/include/stddef.h /usr/lib/clang/*/include/stddef.h \
+        /usr/local/lib/clang/*/include/stddef.h; do
+        [ ! -e "$file" ] || return 0
+    done
+    return 1
 }
 
 # Exit status 0 if bindgen can run here.
