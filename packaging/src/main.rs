@@ -1,4 +1,5 @@
-//! `cargo run --release -p packaging`: builds the FMU shared libraries and writes `dist/<Model>.fmu`,
+//! `cargo run --release -p packaging`: builds the FMU shared libraries and writes `dist/<Model>.fmu`
+//! (each contract FMU checked against `docs/contract.json` first, see [`packaging::contract`]),
 //! the system file `dist/FlexibleArmSystem.ssp` (see [`ssp`]), and the swap-in FMUs that prove
 //! the contract with their system, `dist/extra/SpringDamperActuator.fmu` and
 //! `dist/extra/SpringDamperSystem.ssp` (apart, as they are not the contract's FMUs).
@@ -72,8 +73,25 @@ fn run(args: Args) -> Result<(), String> {
         let path = dir.join(format!("{name}.fmu"));
         archive::write_fmu(&path, fmu.info, &binaries)?;
         println!("packaging: wrote {}", path.display());
+        if fmu.role == Role::Contract {
+            check_contract(&path)?;
+        }
     }
     write_systems(&args.out, &fmus)
+}
+
+/// A contract FMU that breaches the contract (`docs/contract.json`) is not shipped.
+fn check_contract(path: &Path) -> Result<(), String> {
+    let problems = packaging::contract::Contract::ours()?.check_fmu(path)?;
+    if problems.is_empty() {
+        return Ok(());
+    }
+    std::fs::remove_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Err(format!(
+        "{} breaches the contract: {}",
+        path.display(),
+        problems.join("; ")
+    ))
 }
 
 /// Where an FMU of `role` and its system go.

@@ -1,7 +1,6 @@
 """Shared fixtures: the packaged FMUs and system files in dist/, their declared start values, the
-interface contract, and the reference run of our FMPy master (master.py)."""
+interface contract (docs/contract.json), and the reference run of our FMPy master (master.py)."""
 import json
-import os
 import pathlib
 
 import pytest
@@ -11,8 +10,6 @@ import master
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
-# shared/ lies beside the repository (the contract and its checker); FLEXARM_SHARED overrides.
-SHARED = pathlib.Path(os.environ.get("FLEXARM_SHARED", ROOT.parent / "shared"))
 
 
 def dist_path(name):
@@ -45,9 +42,7 @@ def arm():
 
 @pytest.fixture(scope="session")
 def contract():
-    path = SHARED / "spec" / "contract.json"
-    assert path.exists(), f"{path} is missing (set FLEXARM_SHARED to the folder holding spec/)"
-    return json.loads(path.read_text())
+    return json.loads((ROOT / "docs" / "contract.json").read_text())
 
 
 @pytest.fixture(scope="session")

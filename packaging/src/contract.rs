@@ -1,0 +1,190 @@
+//! The interface contract check of a packaged FMU (`docs/contract.md`, machine-readable in
+//! `docs/contract.json`): every variable the contract names is declared with its causality, type,
+//! unit (its own or its declared type's) and, for an enumeration, its items in order.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::io::Read;
+use std::path::Path;
+
+/// The contract as the repository carries it.
+pub const CONTRACT_JSON: &str = include_str!("../../docs/contract.json");
+
+/// Names → unit (`None`: no unit, e.g. an Integer or Enumeration) for one role.
+type Names = BTreeMap<String, Option<String>>;
+
+/// The variables the contract asks of one model, by role.
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct ModelContract {
+    inputs: Names,
+    outputs: Names,
+    parameters: Names,
+    calculated_parameters: Names,
+}
+
+/// `contract.json`: the two models, the non-Real types, the enumerations' items.
+#[derive(Deserialize)]
+pub struct Contract {
+    types: BTreeMap<String, String>,
+    enumerations: BTreeMap<String, Vec<String>>,
+    /// By modelIdentifier: every other key of the file.
+    #[serde(flatten)]
+    models: BTreeMap<String, ModelContract>,
+}
+
+/// One declared variable: causality, type element, unit, declared type.
+struct Declared {
+    causality: String,
+    kind: String,
+    unit: Option<String>,
+    declared_type: Option<String>,
+}
+
+/// One declared simple type: unit and enumeration items.
+struct SimpleType {
+    unit: Option<String>,
+    items: Vec<String>,
+}
+
+const TYPES: [&str; 5] = ["Real", "Integer", "Boolean", "String", "Enumeration"];
+
+impl Contract {
+    /// The repository's contract.
+    pub fn ours() -> Result<Contract, String> {
+        serde_json::from_str(CONTRACT_JSON).map_err(|e| format!("docs/contract.json: {e}"))
+    }
+
+    /// Every breach of the contract by the FMU at `path` (empty: it honours the contract).
+    pub fn check_fmu(&self, path: &Path) -> Result<Vec<String>, String> {
+        let xml = read_model_description(path)?;
+        self.check_xml(&xml)
+            .map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Every breach by the model described in `xml`; an error if it is no contract model.
+    pub fn check_xml(&self, xml: &str) -> Result<Vec<String>, String> {
+        let doc =
+            roxmltree::Document::parse(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
+        let root = doc.root_element();
+        let ident = child(root, "CoSimulation")
+            .ok_or("no CoSimulation element")?
+            .attribute("modelIdentifier")
+            .unwrap_or_default();
+        let model = self
+            .models
+            .get(ident)
+            .ok_or_else(|| format!("modelIdentifier {ident:?} is not in the contract"))?;
+        let (types, vars) = (simple_types(root), variables(root));
+        let roles = [
+            ("input", &model.inputs),
+            ("output", &model.outputs),
+            ("parameter", &model.parameters),
+            ("calculatedParameter", &model.calculated_parameters),
+        ];
+        Ok(roles
+            .into_iter()
+            .flat_map(|(causality, names)| names.iter().map(move |n| (causality, n)))
+            .filter_map(|(causality, (name, unit))| {
+                self.breach(ident, name, causality, unit.as_deref(), &vars, &types)
+            })
+            .collect())
+    }
+
+    /// What is wrong with `name` as declared, if anything.
+    fn breach(
+        &self,
+        ident: &str,
+        name: &str,
+        causality: &str,
+        unit: Option<&str>,
+        vars: &BTreeMap<String, Declared>,
+        types: &BTreeMap<String, SimpleType>,
+    ) -> Option<String> {
+        let Some(v) = vars.get(name) else {
+            return Some(format!("{ident}: missing {causality} {name}"));
+        };
+        if v.causality != causality {
+            return Some(format!(
+                "{ident}: {name} has causality {}, the contract says {causality}",
+                v.causality
+            ));
+        }
+        let want = self.types.get(name).map_or("Real", String::as_str);
+        if v.kind != want {
+            return Some(format!(
+                "{ident}: {name} is {}, the contract says {want}",
+                v.kind
+            ));
+        }
+        let decl = v.declared_type.as_ref().and_then(|t| types.get(t));
+        let found = v.unit.clone().or_else(|| decl.and_then(|d| d.unit.clone()));
+        if unit.is_some() && found.as_deref() != unit {
+            return Some(format!(
+                "{ident}: {name} has unit {found:?}, the contract says {:?}",
+                unit.unwrap_or_default()
+            ));
+        }
+        let items = self.enumerations.get(name)?;
+        let declared = decl.map(|d| d.items.clone()).unwrap_or_default();
+        (declared != *items)
+            .then(|| format!("{ident}: {name} has items {declared:?}, the contract says {items:?}"))
+    }
+}
+
+fn read_model_description(path: &Path) -> Result<String, String> {
+    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut entry = zip
+        .by_name("modelDescription.xml")
+        .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
+    let mut xml = String::new();
+    entry
+        .read_to_string(&mut xml)
+        .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
+    Ok(xml)
+}
+
+fn child<'a>(node: roxmltree::Node<'a, 'a>, tag: &str) -> Option<roxmltree::Node<'a, 'a>> {
+    node.children().find(|c| c.has_tag_name(tag))
+}
+
+/// The type element (`Real`, `Integer`, …) of a variable or a simple type.
+fn type_element<'a>(node: roxmltree::Node<'a, 'a>) -> Option<roxmltree::Node<'a, 'a>> {
+    node.children()
+        .find(|c| TYPES.iter().any(|t| c.has_tag_name(*t)))
+}
+
+fn simple_types(root: roxmltree::Node) -> BTreeMap<String, SimpleType> {
+    root.descendants()
+        .filter(|n| n.has_tag_name("SimpleType"))
+        .filter_map(|t| {
+            let kind = type_element(t)?;
+            let items = kind
+                .children()
+                .filter(|i| i.has_tag_name("Item"))
+                .filter_map(|i| i.attribute("name").map(str::to_string))
+                .collect();
+            let unit = kind.attribute("unit").map(str::to_string);
+            Some((t.attribute("name")?.to_string(), SimpleType { unit, items }))
+        })
+        .collect()
+}
+
+fn variables(root: roxmltree::Node) -> BTreeMap<String, Declared> {
+    root.descendants()
+        .filter(|n| n.has_tag_name("ScalarVariable"))
+        .filter_map(|v| {
+            let kind = type_element(v);
+            let declared = Declared {
+                causality: v.attribute("causality").unwrap_or("local").to_string(),
+                kind: kind.map_or("none", |k| k.tag_name().name()).to_string(),
+                unit: kind.and_then(|k| k.attribute("unit")).map(str::to_string),
+                declared_type: kind
+                    .and_then(|k| k.attribute("declaredType"))
+                    .map(str::to_string),
+            };
+            Some((v.attribute("name")?.to_string(), declared))
+        })
+        .collect()
+}
