@@ -1,6 +1,7 @@
 //! The paper's experiment (10 s at 1 ms, Gauss-Seidel with admittance) through the master and
-//! the packaged FMUs' C API: wall time per run; the real-time factor is 10 s / that.
-//! Needs dist/*.fmu (`bash scripts/build.sh`).
+//! the packaged FMUs' C API: wall time per run; the real-time factor is 10 s / that. Beside it,
+//! the monolithic reference on the same 10 s (tolerance 1e-6, sampled every 0.1 ms), which the
+//! coupling-error table is measured against. Needs dist/*.fmu (`bash scripts/build.sh`).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
@@ -25,6 +26,12 @@ fn paper(c: &mut Criterion) {
             })
         });
     }
+    group.bench_function("paper_10s_reference", |b| {
+        b.iter(|| {
+            let r = cosim::accuracy::reference_for(&s).expect("reference run");
+            std::hint::black_box(r.stats)
+        })
+    });
     group.finish();
 }
 

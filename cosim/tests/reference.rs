@@ -187,22 +187,3 @@ fn bad_input_is_named() {
     let bad_bore = ActuatorParams { bore: -1.0, ..a };
     assert!(err(run_reference(&[], 1.0, 0.1, bad_bore, c, 1e-6)).contains("cylinder.bore"));
 }
-
-/// Cost of the paper-like 10 s scenario (+1 for 1.5 s, 0, -1 for 1.5 s, 0 to 10 s); run it
-/// in release: `cargo test --release -p cosim --test reference -- --ignored --nocapture`.
-#[test]
-#[ignore = "a cost measurement, not a check; run in release"]
-fn paper_scenario_cost() {
-    let schedule = [(0.0, 1.0), (1.5, 0.0), (3.0, -1.0), (4.5, 0.0)];
-    let t0 = std::time::Instant::now();
-    let r = run(&schedule, 10.0, 1e-6);
-    let last = r.samples.last().expect("samples");
-    println!(
-        "10 s scenario at tolerance 1e-6: {:.2} s wall, {} steps; end: base.angle {:.4} rad, X {:.4} m",
-        t0.elapsed().as_secs_f64(),
-        r.stats.steps,
-        last.base_angle,
-        last.piston_position
-    );
-    assert!(last.time == 10.0);
-}

@@ -397,34 +397,6 @@ fn bad_inputs_leave_the_state_and_snapshots_continue() {
     assert_eq!(arm.outputs(30.0), copy.outputs(30.0));
 }
 
-/// Cost of a 1 ms step while the arm swings (measure with
-/// `cargo test --release --lib step_cost -- --ignored --nocapture`).
-#[test]
-#[ignore]
-fn step_cost_is_printed() {
-    for (modes, tolerance) in [(1, 1e-6), (4, 1e-6), (8, 1e-6), (4, 1e-4)] {
-        let mut arm = arm_with(|c| {
-            c.arm.modes = modes;
-            c.tolerance = tolerance;
-        });
-        let steps = 2000;
-        let start = std::time::Instant::now();
-        swing(&mut arm, steps, 20.0);
-        let per_step = start.elapsed().as_secs_f64() / steps as f64;
-        let s = arm.solver_stats();
-        println!(
-            "{modes} modes, tolerance {tolerance:e}: {:.1} us per 1 ms step; per step: {:.2} internal steps, {:.2} rejected, {:.2} Newton failures, {:.2} Newton iterations, {:.2} Jacobians, {:.2} factorizations",
-            per_step * 1e6,
-            s.steps as f64 / steps as f64,
-            s.rejected_steps as f64 / steps as f64,
-            s.newton_failures as f64 / steps as f64,
-            s.newton_iterations as f64 / steps as f64,
-            s.jacobian_evaluations as f64 / steps as f64,
-            s.factorizations as f64 / steps as f64,
-        );
-    }
-}
-
 /// The contact frequency that weighs the angles' velocity errors on a stop is sqrt(k / m_eff)
 /// with the effective mass `piston.effectiveMass` reports (computed from the solver's KKT
 /// factors, the frequency by a Cholesky factorization of its own).
