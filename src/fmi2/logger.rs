@@ -21,6 +21,8 @@ pub struct Logger {
 unsafe impl Send for Logger {}
 
 impl Logger {
+    /// A logger for the instance `instance_name`, reporting through `callback` (may be NULL:
+    /// then nothing is reported).
     pub fn new(
         callback: sys::fmi2CallbackLogger,
         environment: sys::fmi2ComponentEnvironment,
@@ -34,6 +36,7 @@ impl Logger {
         }
     }
 
+    /// The name the importer gave the instance.
     pub fn instance_name(&self) -> &str {
         self.instance_name.to_str().unwrap_or("?")
     }
@@ -52,10 +55,12 @@ impl Logger {
         Ok(())
     }
 
+    /// An error, category `logStatusError`.
     pub fn error(&self, message: &str) {
         self.send(sys::fmi2Status_fmi2Error, CATEGORIES[0], message);
     }
 
+    /// A warning, category `logStatusWarning`.
     pub fn warning(&self, message: &str) {
         self.send(sys::fmi2Status_fmi2Warning, CATEGORIES[1], message);
     }

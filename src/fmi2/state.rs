@@ -7,32 +7,54 @@ use serde::{Deserialize, Serialize};
 /// `stepInProgress` and `stepCanceled` never occur: `fmi2DoStep` is synchronous.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum State {
+    /// After `fmi2Instantiate` (or `fmi2Reset`).
     Instantiated,
+    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
     InitializationMode,
+    /// Ready for the next `fmi2DoStep`.
     StepComplete,
+    /// A step ended with `fmi2Discard`: the importer may inspect, restore a state or terminate.
     StepFailed,
+    /// After `fmi2Terminate`.
     Terminated,
+    /// After an error: only inspection, reset and freeing are allowed.
     Error,
 }
 
 /// Every FMI function that takes an instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
+    /// `fmi2SetDebugLogging`.
     SetDebugLogging,
+    /// `fmi2FreeInstance`.
     FreeInstance,
+    /// `fmi2SetupExperiment`.
     SetupExperiment,
+    /// `fmi2EnterInitializationMode`.
     EnterInitializationMode,
+    /// `fmi2ExitInitializationMode`.
     ExitInitializationMode,
+    /// `fmi2Terminate`.
     Terminate,
+    /// `fmi2Reset`.
     Reset,
+    /// `fmi2GetReal`, `…Integer`, `…Boolean`, `…String`.
     Get,
+    /// `fmi2SetReal`, `…Integer`, `…Boolean`, `…String`.
     Set,
+    /// `fmi2GetFMUstate` and the other FMU-state functions.
     FmuState,
+    /// `fmi2GetDirectionalDerivative`.
     GetDirectionalDerivative,
+    /// `fmi2SetRealInputDerivatives`.
     SetRealInputDerivatives,
+    /// `fmi2GetRealOutputDerivatives`.
     GetRealOutputDerivatives,
+    /// `fmi2DoStep`.
     DoStep,
+    /// `fmi2CancelStep`.
     CancelStep,
+    /// `fmi2GetStatus` and its typed variants.
     GetStatus,
 }
 

@@ -18,14 +18,17 @@ impl Values {
         )
     }
 
+    /// The value of `vr`.
     pub fn get(&self, vr: u32) -> f64 {
         self.0[vr as usize]
     }
 
+    /// Stores `value` as the value of `vr`.
     pub fn set(&mut self, vr: u32, value: f64) {
         self.0[vr as usize] = value;
     }
 
+    /// A Boolean value.
     pub fn get_bool(&self, vr: u32) -> bool {
         self.get(vr) != 0.0
     }

@@ -3,50 +3,75 @@
 /// FMI 2.0 base type of a scalar variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarType {
+    /// `fmi2Real`, a double.
     Real,
+    /// `fmi2Integer`.
     Integer,
+    /// `fmi2Boolean`.
     Boolean,
+    /// An item of a declared enumeration, read and set as `fmi2Integer`.
     Enumeration,
 }
 
+/// FMI 2.0 causality: who sets the variable and when it is visible.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
+    /// Set by the importer before or (if tunable) during the run.
     Parameter,
+    /// Computed from the parameters in Initialization Mode.
     CalculatedParameter,
+    /// Set by the importer at communication points.
     Input,
+    /// Computed by the model for the importer.
     Output,
+    /// Internal, visible for inspection only.
     Local,
 }
 
+/// FMI 2.0 variability: when the value may change.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variability {
+    /// Never.
     Constant,
+    /// Only before Initialization Mode ends.
     Fixed,
+    /// Also between steps (parameters).
     Tunable,
+    /// Only at communication points.
     Discrete,
+    /// At any time.
     Continuous,
 }
 
 /// One scalar variable; `vr` is also its index in [`ModelInfo::variables`].
 #[derive(Debug)]
 pub struct Variable {
+    /// Structured name, e.g. `rod.force`.
     pub name: &'static str,
+    /// Value reference.
     pub vr: u32,
+    /// Base type.
     pub ty: VarType,
+    /// Causality as declared.
     pub causality: Causality,
+    /// Variability as declared.
     pub variability: Variability,
     /// Declared unit (Modelica-style string); `None` for non-Real variables.
     pub unit: Option<&'static str>,
     /// Start value (Integer, Boolean, Enumeration as exact f64).
     pub start: Option<f64>,
+    /// Declared lower bound, enforced by `fmi2Set…`.
     pub min: Option<f64>,
+    /// Declared upper bound, enforced by `fmi2Set…`.
     pub max: Option<f64>,
 }
 
 /// A unit and its SI base-unit exponents (kg, m, s, K, rad), as in `UnitDefinitions`.
 #[derive(Debug)]
 pub struct Unit {
+    /// Modelica-style unit string, e.g. `N.s/m`.
     pub name: &'static str,
+    /// Exponents of [`Unit::BASE_NAMES`].
     pub base: [i32; 5],
 }
 
@@ -58,11 +83,15 @@ impl Unit {
 /// A model's interface as the layer needs it.
 #[derive(Debug)]
 pub struct ModelInfo {
+    /// Model name and modelIdentifier.
     pub name: &'static str,
+    /// The GUID: a hash of the interface, so it changes when the interface does.
     pub guid: &'static str,
+    /// Every variable, indexed by value reference.
     pub variables: &'static [Variable],
     /// Every unit of `variables`, as declared in the XML's UnitDefinitions.
     pub units: &'static [Unit],
+    /// Whether `fmi2GetDirectionalDerivative` is offered (`Model::partial_derivative`).
     pub provides_directional_derivative: bool,
     /// modelDescription.xml as packaged.
     pub model_description: &'static str,
@@ -71,10 +100,12 @@ pub struct ModelInfo {
 }
 
 impl ModelInfo {
+    /// The variable with value reference `vr`.
     pub fn variable(&self, vr: u32) -> Option<&'static Variable> {
         self.variables.get(vr as usize)
     }
 
+    /// The variable named `name`.
     pub fn by_name(&self, name: &str) -> Option<&'static Variable> {
         self.variables.iter().find(|v| v.name == name)
     }
@@ -113,6 +144,8 @@ impl Variable {
 /// Whether the instance is before the end of Initialization Mode or running.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SetPhase {
+    /// Instantiated or in Initialization Mode.
     BeforeStart,
+    /// Stepping.
     Running,
 }
