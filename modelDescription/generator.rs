@@ -574,7 +574,7 @@ fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     );
     let _ = writeln!(
         r,
-        "use crate::fmi2::{{Causality, ModelInfo, Unit, VarType, Variability, Variable}};"
+        "use crate::fmi2::{{marker, Causality, ModelInfo, Unit, VarType, Variability, Variable}};"
     );
     let _ = writeln!(
         r,
@@ -612,7 +612,7 @@ fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r.push_str("];\n");
     let _ = writeln!(
         r,
-        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
+        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, marker: marker(GUID), variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
         spec.provides_directional_derivative
     );
     r.push_str("/// Value references by name (`arm.q[3]` is `ARM_Q_3`; arrays also as `ARM_Q`).\n#[allow(dead_code)]\npub mod vr {\n");

@@ -356,3 +356,24 @@ fn instances_stepped_from_several_threads_share_nothing() {
         });
     });
 }
+
+/// Each model's instances carry a marker derived from its GUID: one FMU's functions refuse
+/// another FMU's instance without touching it.
+#[test]
+fn another_fmus_instance_is_refused() {
+    let fmus: Vec<_> = flexarm::fmus::all()
+        .into_iter()
+        .map(|f| (Fmu::load(f.package, f.info.guid), f.info))
+        .collect();
+    let markers: std::collections::HashSet<_> = fmus.iter().map(|(_, info)| info.marker).collect();
+    assert_eq!(markers.len(), fmus.len(), "the markers differ");
+    for (a, _) in &fmus {
+        let instance = a.instantiate("mine");
+        instance.initialize();
+        for (b, _) in fmus.iter().filter(|(b, _)| b.guid != a.guid) {
+            assert_eq!(unsafe { b.lib.fmi2DoStep(instance.c, 0.0, 1e-3, 1) }, ERROR);
+            assert_eq!(unsafe { b.lib.fmi2Terminate(instance.c) }, ERROR);
+        }
+        assert_eq!(instance.do_step(0.0, 1e-3), OK, "the instance is untouched");
+    }
+}

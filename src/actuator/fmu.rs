@@ -112,6 +112,10 @@ impl Model for PneumaticActuator {
         Ok(PneumaticActuator(actuator))
     }
 
+    fn validate(&self, fresh: &Self) -> Result<(), String> {
+        self.0.check_against(&fresh.0)
+    }
+
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
         let input = inputs(values);
         self.0.check_inputs(&input)?;

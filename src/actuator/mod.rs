@@ -107,6 +107,23 @@ pub struct Actuator {
 }
 
 impl Actuator {
+    /// Checks an actuator decoded from an FMU state against `fresh`, the one its parameters
+    /// build: the same parameters and constants, positive pressures and step sizes.
+    pub fn check_against(&self, fresh: &Actuator) -> Result<(), String> {
+        if (self.params, self.geom, self.flow) != (fresh.params, fresh.geom, fresh.flow) {
+            return Err("the actuator's constants differ from those its parameters give".into());
+        }
+        if self.pressures.iter().any(|&p| p <= 0.0)
+            || self.masses[..STATES].iter().any(|&m| m <= 0.0)
+        {
+            return Err("a chamber pressure or gas mass is not positive".into());
+        }
+        if !(self.last_step > 0.0 && self.next_substep > 0.0) {
+            return Err("a step size is not positive".into());
+        }
+        Ok(())
+    }
+
     /// Initial state at rest at `position`: p2 = initial_pressure2, p1 from initial_force
     /// (eq. 46 with ambient term, no friction), cushion volumes at their chamber's pressure,
     /// masses `p V / (R T0)`.

@@ -144,6 +144,10 @@ impl Model for FlexibleArmFmu {
         Ok(FlexibleArmFmu(arm))
     }
 
+    fn validate(&self, fresh: &Self) -> Result<(), String> {
+        self.0.check_against(&fresh.0)
+    }
+
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
         write(values, &self.0.outputs(values.get(vr::ROD_FORCE)));
         Ok(())

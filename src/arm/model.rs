@@ -151,6 +151,28 @@ impl FlexibleArm {
         Ok(arm)
     }
 
+    /// Checks an arm decoded from an FMU state against `fresh`, the arm its parameters build:
+    /// the same constants, solver layout and tolerances (the state may differ).
+    pub fn check_against(&self, fresh: &FlexibleArm) -> Result<(), String> {
+        let constants = |a: &FlexibleArm| -> Result<_, String> {
+            let fixed = (
+                &a.probes,
+                a.tolerances,
+                a.static_force,
+                a.solver.tolerances(),
+            );
+            Ok((
+                a.system.constants()?,
+                postcard::to_allocvec(&fixed).map_err(|e| e.to_string())?,
+                a.solver.layout(),
+            ))
+        };
+        if constants(self)? != constants(fresh)? {
+            return Err("the arm's constants differ from those its parameters give".into());
+        }
+        Ok(())
+    }
+
     /// `rod.staticForce` (N): the rod force that holds the static equilibrium at
     /// `initial.pistonPosition` (also with the base locked, and for `undeformed`).
     pub fn static_force(&self) -> f64 {

@@ -195,6 +195,19 @@ impl ArmSystem {
         (kinetic, potential)
     }
 
+    /// What its parameters fix (bar, mechanism, end stops, the locked angle, the linkage
+    /// table), serialized: equal for equal parameters.
+    pub fn constants(&self) -> Result<Vec<u8>, String> {
+        let constants = (
+            &self.bar,
+            &self.mechanism,
+            &self.stops,
+            self.locked_theta6,
+            &self.table,
+        );
+        postcard::to_allocvec(&constants).map_err(|e| e.to_string())
+    }
+
     /// Sets [`ArmSystem::contact_frequency`] from the piston's effective mass at q.
     pub fn set_contact_frequency(&mut self, q: &DVector<f64>) {
         let mobility = self.piston_mobility(q).unwrap_or(0.0).max(0.0);

@@ -97,10 +97,27 @@ pub unsafe fn guarded<M: Model>(
     }
 }
 
+thread_local! {
+    /// What the last panic on this thread said, with its place (see [`quiet_panics`]).
+    static LAST_PANIC: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Replaces the printing panic hook by one that keeps the message for the importer's logger:
+/// an FMU must not write to the importer's stderr. The hook belongs to this library's copy of
+/// the standard library, so the importer's own panics are not affected.
+fn quiet_panics() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            LAST_PANIC.with(|last| *last.borrow_mut() = Some(info.to_string()));
+        }))
+    });
+}
+
 fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
-    panic
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
+    LAST_PANIC
+        .with(|last| last.borrow_mut().take())
+        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
         .or_else(|| panic.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "panic".into())
 }
@@ -156,6 +173,7 @@ pub unsafe fn instantiate<M: Model>(
     functions: *const sys::fmi2CallbackFunctions,
     logging_on: sys::fmi2Boolean,
 ) -> sys::fmi2Component {
+    quiet_panics();
     // SAFETY: the importer passes NULL or a valid callback struct.
     let Some(functions) = (unsafe { functions.as_ref() }) else {
         return std::ptr::null_mut();
@@ -493,4 +511,20 @@ pub fn boolean_status<M: Model>(
 
 pub fn no_status<M: Model, T>(_: &Instance<M>, _: sys::fmi2StatusKind) -> Option<T> {
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The quiet hook runs instead of the printing one and hands the message with its place on.
+    #[test]
+    fn a_caught_panic_is_reported_with_its_place_and_not_printed() {
+        quiet_panics();
+        let panic = catch_unwind(|| panic!("boom {}", 7)).unwrap_err();
+        let message = panic_message(&panic);
+        assert!(message.contains("boom 7"), "{message}");
+        assert!(message.contains("src/fmi2/ffi.rs"), "{message}");
+        assert_eq!(LAST_PANIC.with(|last| last.borrow().clone()), None);
+    }
 }

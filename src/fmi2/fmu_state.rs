@@ -1,9 +1,12 @@
 //! FMU states (`fmi2GetFMUstate` and friends): a snapshot of everything that affects the future,
 //! handed to the importer as an opaque pointer and checked when it comes back.
 
-use super::instance::Core;
+use super::instance::{Core, Stale};
+use super::probe;
+use super::variables::SetPhase;
 use super::Model;
 use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
 
 /// Everything an instance needs to continue bit-identically from where it was.
 #[derive(Clone, Serialize, Deserialize)]
@@ -69,21 +72,81 @@ fn unknown() -> String {
     "the FMU state was not created by this instance or was already freed".into()
 }
 
-/// The serialized form starts with a header naming the model's GUID, so bytes of another model
-/// or another version are refused.
-const HEADER: &[u8] = b"flexarm FMU state v1\n";
+/// The serialized form: this header, the model's GUID (bytes of another model or another
+/// version are refused), the SHA-256 digest of the payload (any change to it is refused), the
+/// payload (postcard).
+const HEADER: &[u8] = b"flexarm FMU state v2\n";
 
-pub fn serialize<M: Model>(snapshot: &Snapshot<M>) -> Result<Vec<u8>, String> {
-    let mut bytes = HEADER.to_vec();
-    bytes.extend_from_slice(M::info().guid.as_bytes());
-    postcard::to_extend(snapshot, bytes).map_err(|e| format!("cannot serialize the FMU state: {e}"))
+fn digest(payload: &[u8]) -> [u8; 32] {
+    Sha256::digest(payload).into()
 }
 
+pub fn serialize<M: Model>(snapshot: &Snapshot<M>) -> Result<Vec<u8>, String> {
+    let payload = postcard::to_allocvec(snapshot)
+        .map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
+    let mut bytes = HEADER.to_vec();
+    bytes.extend_from_slice(M::info().guid.as_bytes());
+    bytes.extend_from_slice(&digest(&payload));
+    bytes.extend_from_slice(&payload);
+    Ok(bytes)
+}
+
+/// Any bytes: a state this model serialized, or an error saying why not. Nothing is used
+/// before the digest matched, the payload decoded to its end and the state passed [`validate`].
 pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     let guid = M::info().guid.as_bytes();
     let body = bytes
         .strip_prefix(HEADER)
         .and_then(|b| b.strip_prefix(guid))
-        .ok_or("these bytes are not a serialized FMU state of this model")?;
-    postcard::from_bytes(body).map_err(|e| format!("corrupt serialized FMU state: {e}"))
+        .ok_or("these bytes are not a serialized FMU state of this model and version")?;
+    let (sum, payload) = body
+        .split_first_chunk::<32>()
+        .ok_or("the serialized FMU state is truncated")?;
+    if *sum != digest(payload) {
+        return Err("the serialized FMU state is corrupt (its SHA-256 digest does not match: changed, truncated or extended bytes)".into());
+    }
+    let (snapshot, rest) = postcard::take_from_bytes::<Snapshot<M>>(payload)
+        .map_err(|e| format!("corrupt serialized FMU state: {e}"))?;
+    if !rest.is_empty() {
+        return Err(format!(
+            "corrupt serialized FMU state: {} bytes after its end",
+            rest.len()
+        ));
+    }
+    validate(&snapshot).map_err(|e| format!("invalid serialized FMU state: {e}"))?;
+    Ok(snapshot)
+}
+
+/// What a decoded state must be before an instance may continue from it: every number finite,
+/// every matrix consistent, one value per variable, each parameter and input in its range, and
+/// a model of the shape its parameters build (unless it will be built again before use).
+fn validate<M: Model>(snapshot: &Snapshot<M>) -> Result<(), String> {
+    let info = M::info();
+    let values = &snapshot.core.values;
+    if values.len() != info.variables.len() {
+        return Err(format!(
+            "{} values for {} variables",
+            values.len(),
+            info.variables.len()
+        ));
+    }
+    probe::check(&snapshot.core, "instance")?;
+    for v in info.variables {
+        if v.settable(SetPhase::BeforeStart) {
+            v.check(values.get(v.vr))?;
+        }
+    }
+    let Some(model) = &snapshot.model else {
+        return Ok(());
+    };
+    let shape = probe::check(model, "model")?;
+    if snapshot.core.stale == Stale::Everything {
+        return Ok(());
+    }
+    let fresh = M::initialize(&mut values.clone())
+        .map_err(|e| format!("its parameters do not build the model: {e}"))?;
+    if shape != probe::check(&fresh, "model")? {
+        return Err("the model's dimensions differ from those its parameters give".into());
+    }
+    model.validate(&fresh)
 }

@@ -9,8 +9,13 @@ use super::variables::{Causality, SetPhase, VarType, Variable};
 use super::Model;
 use std::path::PathBuf;
 
-/// Tells a corrupted or foreign `fmi2Component` from one of ours.
-const MAGIC: u64 = 0x666c_6578_6172_6d32; // "flexarm2"
+/// The shortest communication step (s): below it, the solvers' internal steps are lost in the
+/// rounding of t.
+const MIN_STEP: f64 = 1e-12;
+/// ... and at late times, the shortest in units of t's relative precision (ε·|t|).
+const MIN_STEP_ULPS: f64 = 1e3;
+/// The longest communication step (s): with the solvers' step limits, a bound on one call's work.
+const MAX_STEP: f64 = 1e3;
 
 /// How much of the model is out of date after `fmi2Set…`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -32,6 +37,8 @@ pub(crate) struct Core {
 }
 
 pub struct Instance<M: Model> {
+    /// The model's [`ModelInfo::marker`](super::ModelInfo::marker): tells a corrupted or
+    /// foreign `fmi2Component` (another model's instance too) from one of ours.
     magic: u64,
     pub(crate) logger: Logger,
     pub(crate) core: Core,
@@ -55,7 +62,7 @@ impl<M: Model> Instance<M> {
             .map(|v| v.vr)
             .collect();
         Instance {
-            magic: MAGIC,
+            magic: info.marker,
             logger,
             core: Core {
                 state: State::Instantiated,
@@ -72,7 +79,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn is_valid(&self) -> bool {
-        self.magic == MAGIC
+        self.magic == M::info().marker
     }
 
     /// Marks the memory as no longer an instance, just before it is freed.
@@ -219,12 +226,14 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DoStep`; a failed step leaves the outputs as they were and the instance in `Error`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        if !(h.is_finite() && h > 0.0) {
+        let now = self.core.time;
+        let min = MIN_STEP.max(MIN_STEP_ULPS * f64::EPSILON * now.abs());
+        if !(min..=MAX_STEP).contains(&h) {
             return Err(format!(
-                "communicationStepSize = {h} must be positive and finite"
+                "communicationStepSize = {h:e} s is outside [{min:e}, {MAX_STEP:e}] s: \
+                 the smallest step the solvers resolve at t = {now} and the longest one call takes"
             ));
         }
-        let now = self.core.time;
         if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(1.0) {
             return Err(format!(
                 "currentCommunicationPoint = {t} but the instance is at t = {now}"

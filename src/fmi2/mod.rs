@@ -12,6 +12,7 @@ pub mod ffi;
 mod fmu_state;
 mod instance;
 mod logger;
+mod probe;
 pub mod state;
 mod uri;
 mod values;
@@ -20,7 +21,7 @@ mod variables;
 pub use instance::Instance;
 pub use logger::Logger;
 pub use values::Values;
-pub use variables::{Causality, ModelInfo, Unit, VarType, Variability, Variable};
+pub use variables::{marker, Causality, ModelInfo, Unit, VarType, Variability, Variable};
 
 use serde::{de::DeserializeOwned, Serialize};
 
@@ -44,6 +45,14 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// Advances from `t` to `t + h` with the inputs in `values` (values at `t`) and writes the outputs.
     /// On error the model must leave `self` and the outputs as they were.
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), String>;
+
+    /// Checks a model decoded from a serialized FMU state against `fresh`, the model its
+    /// parameters build, before the instance uses it (the layer has checked already that all
+    /// numbers are finite and all dimensions equal `fresh`'s). A model whose parameters are
+    /// copied into it checks here that they are the same.
+    fn validate(&self, _fresh: &Self) -> Result<(), String> {
+        Ok(())
+    }
 
     /// ∂unknown/∂known at the current point, for `fmi2GetDirectionalDerivative`; `None` when the
     /// model does not provide that derivative.

@@ -18,6 +18,15 @@ impl Values {
         )
     }
 
+    /// The number of values (one per variable).
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
     pub fn get(&self, vr: u32) -> f64 {
         self.0[vr as usize]
     }

@@ -60,6 +60,8 @@ impl Unit {
 pub struct ModelInfo {
     pub name: &'static str,
     pub guid: &'static str,
+    /// Tells this model's instances from any other's: [`marker`] of the GUID.
+    pub marker: u64,
     pub variables: &'static [Variable],
     /// Every unit of `variables`, as declared in the XML's UnitDefinitions.
     pub units: &'static [Unit],
@@ -68,6 +70,18 @@ pub struct ModelInfo {
     pub model_description: &'static str,
     /// documentation/index.html as packaged.
     pub documentation: &'static str,
+}
+
+/// A 64-bit FNV-1a hash of `guid`, computed at compile time into [`ModelInfo::marker`].
+pub const fn marker(guid: &str) -> u64 {
+    let bytes = guid.as_bytes();
+    let mut hash = 0xcbf2_9ce4_8422_2325_u64;
+    let mut i = 0;
+    while i < bytes.len() {
+        hash = (hash ^ bytes[i] as u64).wrapping_mul(0x0100_0000_01b3);
+        i += 1;
+    }
+    hash
 }
 
 impl ModelInfo {

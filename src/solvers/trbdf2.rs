@@ -55,6 +55,8 @@ const NEWTON_FAIL_FACTOR: f64 = 0.25;
 const MIN_STEP_FRACTION: f64 = 1e-9;
 /// Remainders of the interval below this fraction of a substep are absorbed into it.
 const END_SLACK: f64 = 1e-9;
+/// Substeps (accepted and rejected) one call may take before it gives up: bounds its work.
+const MAX_SUBSTEPS: usize = 100_000;
 
 /// Error tolerances: a state passes when its local error is below `atol[i] + rtol * |y[i]|`,
 /// a quadrature when its local error is below `atol_q[i]` (`f64::INFINITY`: not controlled;
@@ -316,6 +318,12 @@ where
     };
     while t < t1 {
         let hs = fit_to_end(t, t1, h);
+        if t + hs <= t || rep.substeps + rep.rejected >= MAX_SUBSTEPS {
+            return Err(format!(
+                "integrate: no progress at t = {t} (substep {hs:e} s, {} substeps)",
+                rep.substeps + rep.rejected
+            ));
+        }
         match attempt(sys, &mut it, tol, t, hs, &start, &mut rep) {
             Ok(trial) if trial.error <= 1.0 => {
                 t = if hs == t1 - t { t1 } else { t + hs };

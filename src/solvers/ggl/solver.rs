@@ -20,6 +20,9 @@ const LANDING_STRETCH: f64 = 0.05;
 const KEEP_STEP_MAX_RATIO: f64 = 1.2;
 /// Attempts at one step before giving up.
 const MAX_ATTEMPTS: usize = 60;
+/// Internal steps one call may take before it gives up: bounds the work of a call (a 1 ms
+/// communication step of the arm takes a handful).
+const MAX_STEPS_PER_CALL: usize = 100_000;
 /// A step is too small when 0.1 h vanishes next to t in floating point (RADAU5's test).
 const MIN_STEP_RELATIVE: f64 = 10.0 * f64::EPSILON;
 
@@ -124,10 +127,16 @@ impl GglSolver {
         if self.h <= 0.0 {
             self.h = INITIAL_STEP_FRACTION * (t_end - self.t);
         }
-        while self.t < t_end {
+        for _ in 0..MAX_STEPS_PER_CALL {
+            if self.t >= t_end {
+                return self.settle(sys);
+            }
             self.step(sys, t_end)?;
         }
-        self.settle(sys)
+        Err(format!(
+            "{MAX_STEPS_PER_CALL} internal steps did not reach t = {t_end} (at t = {})",
+            self.t
+        ))
     }
 
     /// Forgets step-size history, Jacobian and predictor: call after the inputs of the system
@@ -170,6 +179,10 @@ impl GglSolver {
     }
     pub fn tolerances(&self) -> Tolerances {
         self.tol
+    }
+    /// (n, m): the numbers of coordinates and constraints it was built for.
+    pub fn layout(&self) -> (usize, usize) {
+        (self.lay.n, self.lay.m)
     }
     pub fn stats(&self) -> Stats {
         self.stats
