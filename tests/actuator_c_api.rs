@@ -28,9 +28,10 @@ fn outputs_are_valid_in_initialization_mode() {
     assert!(i.get_real(vr(info, "gas.mass")) > 0.0);
     assert_eq!(i.get_real(vr(info, "supply.mass")), 0.0);
     assert_eq!(
-        i.set_real(vr(info, "cylinder.bore"), 0.0),
+        i.set_real(vr(info, "cylinder.rodDiameter"), 0.07),
         OK,
-        "a bad parameter is accepted by fmi2SetReal ..."
+        "a parameter in its range but not with the others (the rod wider than the bore) is \
+         accepted by fmi2SetReal ..."
     );
     let mut v = 0.0;
     let force = vr(info, "rod.force");
@@ -40,7 +41,7 @@ fn outputs_are_valid_in_initialization_mode() {
         "... and refused when the model is built"
     );
     assert!(
-        i.log.last().contains("cylinder.bore"),
+        i.log.last().contains("cylinder.rodDiameter"),
         "the message names the parameter: {}",
         i.log.last()
     );
@@ -110,20 +111,20 @@ fn step_time(i: &common::Instance) -> f64 {
 }
 
 #[test]
-fn a_position_outside_the_stroke_is_refused_by_do_step() {
+fn a_position_outside_the_stroke_is_refused_when_set() {
     let info = flexarm::actuator::fmu::info();
     let fmu = fmu();
     let i = fmu.instantiate("range");
     i.initialize();
-    let before = i.get_real(vr(info, "chamber1.pressure"));
+    let before = i.get_real(vr(info, "rod.force"));
     assert_eq!(
         i.set_real(vr(info, "piston.position"), 0.5),
-        OK,
-        "the range depends on parameters: checked at the step"
+        ERROR,
+        "in the declared range, outside stroke + deadLength: the model refuses it at once"
     );
-    assert_eq!(i.do_step(0.0, 1e-3), ERROR);
     assert!(i.log.last().contains("piston.position"), "{}", i.log.last());
-    assert_eq!(i.get_real(vr(info, "chamber1.pressure")), before);
+    assert_eq!(i.get_real(vr(info, "rod.force")), before);
+    assert_eq!(i.do_step(0.0, 1e-3), OK, "the refused position was not kept");
     assert_eq!(
         i.set_real(vr(info, "valve.command"), 1.5),
         ERROR,

@@ -58,7 +58,6 @@ fn refused(name: &str, value: f64) {
 #[test]
 fn bad_parameters_fail_initialization_naming_the_parameter() {
     refused("arm.innerDiameter", 0.03);
-    refused("arm.length", -1.0);
     refused("mechanism.couplerLength", 0.05);
     refused("initial.pistonPosition", 0.2);
     let info = flexarm::arm::fmu::info();

@@ -85,6 +85,10 @@ pub struct Outputs {
     pub rod_work: f64,
 }
 
+/// The smallest connected `piston.effectiveMass` (kg): the implicit friction divides by it, and
+/// a lighter load would make the rod force overflow.
+pub const MIN_EFFECTIVE_MASS: f64 = 1e-6;
+
 /// The actuator: parameters, derived constants and state. Plain data, serializable as a
 /// whole (FMU state snapshots); stepping allocates nothing.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -171,7 +175,8 @@ impl Actuator {
     }
 
     /// Input check: non-finite values, |command| > 1, position outside
-    /// [-dead_length, stroke + dead_length], negative effective mass -> Err(message).
+    /// [-dead_length, stroke + dead_length], an effective mass neither 0 nor at least
+    /// [`MIN_EFFECTIVE_MASS`] -> Err(message).
     pub fn check_inputs(&self, inputs: &Inputs) -> Result<(), String> {
         let named = [
             ("valve.command", inputs.command),
@@ -199,10 +204,10 @@ impl Actuator {
                 inputs.position
             ));
         }
-        if inputs.effective_mass < 0.0 {
+        let m = inputs.effective_mass;
+        if m < 0.0 || (m > 0.0 && m < MIN_EFFECTIVE_MASS) {
             return Err(format!(
-                "piston.effectiveMass = {} kg is negative",
-                inputs.effective_mass
+                "piston.effectiveMass = {m} kg must be 0 (not connected) or at least {MIN_EFFECTIVE_MASS} kg"
             ));
         }
         Ok(())

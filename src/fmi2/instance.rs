@@ -43,7 +43,8 @@ pub struct Instance<M: Model> {
     pub(crate) logger: Logger,
     pub(crate) core: Core,
     model: Option<M>,
-    /// The outputs before the current step, to restore them if it fails.
+    /// The outputs before the current step or update, to restore them if it fails; the values
+    /// before an `fmi2Set…` of inputs, to restore them if the model refuses them.
     saved: Values,
     outputs: Vec<u32>,
     pub(crate) snapshots: SnapshotRegistry<M>,
@@ -137,24 +138,35 @@ impl<M: Model> Instance<M> {
         self.model = None;
     }
 
-    /// Brings the model up to date with the values set since it last ran. After an error the
-    /// last good values stay as they are, for the importer to inspect.
+    /// Brings the model up to date with the values set since it last ran, and checks that every
+    /// output is finite. After an error the outputs of the last good point are kept, for the
+    /// importer to inspect.
     fn refresh(&mut self) -> Result<(), String> {
-        match (self.core.stale, self.core.state) {
-            (Stale::Nothing, _) | (_, State::Instantiated | State::Error) => return Ok(()),
-            (_, State::InitializationMode) => {
-                self.model = Some(M::initialize(&mut self.core.values)?)
-            }
-            (_, _) => {
-                let model = self
-                    .model
-                    .as_mut()
-                    .ok_or("the model was never initialized")?;
-                model.update_outputs(&mut self.core.values)?;
-            }
+        if self.core.stale == Stale::Nothing
+            || matches!(self.core.state, State::Instantiated | State::Error)
+        {
+            return Ok(());
         }
+        self.saved.copy_from(&self.core.values, &self.outputs);
+        let result = self.update().and_then(|()| self.check_outputs());
+        if result.is_err() {
+            self.core.values.copy_from(&self.saved, &self.outputs);
+        }
+        result?;
         self.core.stale = Stale::Nothing;
         Ok(())
+    }
+
+    fn update(&mut self) -> Result<(), String> {
+        if self.core.state == State::InitializationMode {
+            self.model = Some(M::initialize(&mut self.core.values)?);
+            return Ok(());
+        }
+        let model = self
+            .model
+            .as_mut()
+            .ok_or("the model was never initialized")?;
+        model.update_outputs(&mut self.core.values)
     }
 
     fn variable(&self, vr: u32, ty: VarType) -> Result<&'static Variable, String> {
@@ -212,16 +224,26 @@ impl<M: Model> Instance<M> {
             v.check(value)?;
             check_kind(v, value)?;
         }
+        // `saved` holds outputs only; the inputs and parameters set here have other indices.
+        self.saved.copy_from(&self.core.values, vrs);
+        let stale = self.core.stale;
         for (&vr, &value) in vrs.iter().zip(values) {
             self.core.values.set(vr, convert(value));
         }
-        if !vrs.is_empty() {
-            self.core.stale = match self.core.state {
-                State::Instantiated | State::InitializationMode => Stale::Everything,
-                _ => self.core.stale.max_with_inputs(),
-            };
+        if vrs.is_empty() {
+            return Ok(());
         }
-        Ok(())
+        if phase == SetPhase::BeforeStart {
+            self.core.stale = Stale::Everything;
+            return Ok(());
+        }
+        // Inputs while running are checked by the model at once, so that a refused one is
+        // refused here, and the outputs read next are the ones of these inputs.
+        self.core.stale = self.core.stale.max_with_inputs();
+        self.refresh().inspect_err(|_| {
+            self.core.values.copy_from(&self.saved, vrs);
+            self.core.stale = stale;
+        })
     }
 
     /// `fmi2DoStep`; a failed step leaves the outputs as they were and the instance in `Error`.
