@@ -124,7 +124,11 @@ fn a_position_outside_the_stroke_is_refused_when_set() {
     );
     assert!(i.log.last().contains("piston.position"), "{}", i.log.last());
     assert_eq!(i.get_real(vr(info, "rod.force")), before);
-    assert_eq!(i.do_step(0.0, 1e-3), OK, "the refused position was not kept");
+    assert_eq!(
+        i.do_step(0.0, 1e-3),
+        OK,
+        "the refused position was not kept"
+    );
     assert_eq!(
         i.set_real(vr(info, "valve.command"), 1.5),
         ERROR,

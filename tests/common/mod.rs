@@ -13,15 +13,17 @@ pub const DISCARD: sys::fmi2Status = sys::fmi2Status_fmi2Discard;
 /// Builds the workspace package's cdylib once per process and returns its path: debug for tests,
 /// release for benchmarks (the profile this code itself was built with).
 pub fn library(package: &str) -> PathBuf {
-    let profile = if cfg!(debug_assertions) {
-        "debug"
-    } else {
-        "release"
-    };
+    library_in(package, cfg!(debug_assertions))
+}
+
+/// As [`library`], in the profile asked for (release: for tests that need many calls).
+pub fn library_in(package: &str, debug: bool) -> PathBuf {
+    let profile = if debug { "debug" } else { "release" };
     static BUILT: OnceLock<Mutex<Vec<String>>> = OnceLock::new();
     let built = BUILT.get_or_init(Default::default);
     let mut built = built.lock().unwrap();
-    if !built.iter().any(|p| p == package) {
+    let key = format!("{package} {profile}");
+    if !built.contains(&key) {
         let status = std::process::Command::new(env!("CARGO"))
             .args(["build", "-q", "-p", package])
             .args((profile == "release").then_some("--release"))
@@ -29,7 +31,7 @@ pub fn library(package: &str) -> PathBuf {
             .status()
             .expect("cargo runs");
         assert!(status.success(), "building {package} failed");
-        built.push(package.to_string());
+        built.push(key);
     }
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
@@ -117,8 +119,17 @@ pub struct Fmu {
 
 impl Fmu {
     pub fn load(package: &str, guid: &str) -> Fmu {
+        Self::load_from(library(package), guid)
+    }
+
+    /// The release build of the FMU, whatever profile the test runs in.
+    pub fn load_release(package: &str, guid: &str) -> Fmu {
+        Self::load_from(library_in(package, false), guid)
+    }
+
+    fn load_from(path: PathBuf, guid: &str) -> Fmu {
         // SAFETY: the library is this project's FMU.
-        let lib = unsafe { Fmi2Binding::new(library(package)) }.expect("the FMU library loads");
+        let lib = unsafe { Fmi2Binding::new(path) }.expect("the FMU library loads");
         Fmu {
             lib,
             guid: guid.to_string(),
