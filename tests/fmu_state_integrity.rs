@@ -24,28 +24,36 @@ struct Subject {
 
 fn subjects() -> &'static [Subject] {
     static SUBJECTS: OnceLock<Vec<Subject>> = OnceLock::new();
-    SUBJECTS.get_or_init(|| {
-        flexarm::fmus::all()
-            .into_iter()
-            .map(|f| {
-                let fmu = Fmu::load(f.package, f.info.guid);
-                let bytes = {
-                    let i = fmu.instantiate("source");
-                    i.initialize();
-                    for k in 0..3 {
-                        assert_eq!(i.do_step(k as f64 * 1e-3, 1e-3), OK, "{}", i.log.last());
-                    }
-                    let s = i.get_state();
-                    i.serialize(s)
-                };
-                Subject {
-                    fmu,
-                    info: f.info,
-                    bytes,
+    SUBJECTS.get_or_init(|| load_subjects(Fmu::load))
+}
+
+/// The release builds: nalgebra's size check wraps around there (a debug build panics).
+fn release_subjects() -> &'static [Subject] {
+    static SUBJECTS: OnceLock<Vec<Subject>> = OnceLock::new();
+    SUBJECTS.get_or_init(|| load_subjects(Fmu::load_release))
+}
+
+fn load_subjects(load: fn(&str, &str) -> Fmu) -> Vec<Subject> {
+    flexarm::fmus::all()
+        .into_iter()
+        .map(|f| {
+            let fmu = load(f.package, f.info.guid);
+            let bytes = {
+                let i = fmu.instantiate("source");
+                i.initialize();
+                for k in 0..3 {
+                    assert_eq!(i.do_step(k as f64 * 1e-3, 1e-3), OK, "{}", i.log.last());
                 }
-            })
-            .collect()
-    })
+                let s = i.get_state();
+                i.serialize(s)
+            };
+            Subject {
+                fmu,
+                info: f.info,
+                bytes,
+            }
+        })
+        .collect()
 }
 
 fn payload_start(s: &Subject) -> usize {
@@ -237,5 +245,62 @@ fn a_state_with_a_nan_time_is_refused() {
             "{}",
             i.log.last()
         );
+    }
+}
+
+/// postcard's unsigned varint.
+fn varint(mut v: u64) -> Vec<u8> {
+    let mut out = Vec::new();
+    while v >= 0x80 {
+        out.push((v as u8) | 0x80);
+        v >>= 7;
+    }
+    out.push(v as u8);
+    out
+}
+
+/// Every saved 4 x 4 matrix of the arm rewritten as 2³² x 2³² with no data, resealed: nalgebra
+/// accepted these (2⁶⁴ wraps to 0) and the next step read memory that was not there.
+#[test]
+fn a_4x4_matrix_rewritten_as_2_to_32_squared_is_refused() {
+    let s = &release_subjects()[1];
+    assert_eq!(s.info.name, "FlexibleArm");
+    let b = &s.bytes;
+    let mut found = 0;
+    for at in payload_start(s)..b.len() - 131 {
+        if b[at] == 16 && b[at + 129] == 4 && b[at + 130] == 4 {
+            let huge = varint(1 << 32);
+            let mut forged = b[..at].to_vec();
+            forged.push(0);
+            forged.extend_from_slice(&huge);
+            forged.extend_from_slice(&huge);
+            forged.extend_from_slice(&b[at + 131..]);
+            let i = s.fmu.instantiate("matrix");
+            assert_eq!(i.deserialize(&resealed(s, forged)).err(), Some(ERROR));
+            assert!(
+                i.log.last().contains("matrix with 0 elements"),
+                "{}",
+                i.log.last()
+            );
+            found += 1;
+        }
+    }
+    assert!(found >= 6, "{found} 4 x 4 matrices in the state");
+}
+
+/// Every small count in the payload (a length, a dimension, a layout size) raised by 2³²,
+/// resealed: refused, or a state that steps cleanly (the solver's raised size asked for 412 GB).
+#[test]
+fn counts_raised_by_2_to_32_are_refused_or_harmless() {
+    for s in release_subjects() {
+        let b = &s.bytes;
+        for at in payload_start(s)..b.len() {
+            if (1..=40).contains(&b[at]) {
+                let mut forged = b[..at].to_vec();
+                forged.extend_from_slice(&varint(u64::from(b[at]) + (1 << 32)));
+                forged.extend_from_slice(&b[at + 1..]);
+                offer(s, &resealed(s, forged), true);
+            }
+        }
     }
 }

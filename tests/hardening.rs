@@ -287,3 +287,20 @@ fn outputs_are_finite_at_the_ends_of_every_range() {
         });
     }
 }
+
+/// Random call sequences read `piston.acceleration` = inf and `tip.acceleration` = NaN from a
+/// running arm after a huge rod force: such a force is refused now, and at the ends of its
+/// range every output is finite right after the change and after a step.
+#[test]
+fn arm_accelerations_stay_finite_for_every_accepted_rod_force() {
+    let (fmu, info) = load("FlexibleArm");
+    let force = vr(info, "rod.force");
+    for value in [-1e6, 1e6] {
+        let i = initialized(&fmu);
+        assert_eq!(i.set_real(force, -1e300), ERROR);
+        assert_eq!(i.set_real(force, value), OK);
+        assert_finite_outputs(&i, info, "right after the input change");
+        i.do_step(0.0, 1e-3);
+        assert_finite_outputs(&i, info, "after a step");
+    }
+}
