@@ -116,6 +116,10 @@ impl Model for PneumaticActuator {
         self.0.check_against(&fresh.0)
     }
 
+    fn check_inputs(&self, values: &Values) -> Result<(), String> {
+        self.0.check_inputs(&inputs(values))
+    }
+
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
         let input = inputs(values);
         self.0.check_inputs(&input)?;

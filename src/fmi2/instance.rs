@@ -226,7 +226,6 @@ impl<M: Model> Instance<M> {
         }
         // `saved` holds outputs only; the inputs and parameters set here have other indices.
         self.saved.copy_from(&self.core.values, vrs);
-        let stale = self.core.stale;
         for (&vr, &value) in vrs.iter().zip(values) {
             self.core.values.set(vr, convert(value));
         }
@@ -238,12 +237,17 @@ impl<M: Model> Instance<M> {
             return Ok(());
         }
         // Inputs while running are checked by the model at once, so that a refused one is
-        // refused here, and the outputs read next are the ones of these inputs.
-        self.core.stale = self.core.stale.max_with_inputs();
-        self.refresh().inspect_err(|_| {
+        // refused here and the instance goes on with the inputs it had.
+        if let Some(Err(e)) = self
+            .model
+            .as_ref()
+            .map(|m| m.check_inputs(&self.core.values))
+        {
             self.core.values.copy_from(&self.saved, vrs);
-            self.core.stale = stale;
-        })
+            return Err(e);
+        }
+        self.core.stale = self.core.stale.max_with_inputs();
+        Ok(())
     }
 
     /// `fmi2DoStep`; a failed step leaves the outputs as they were and the instance in `Error`.

@@ -39,6 +39,13 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// An error names the offending parameter.
     fn initialize(values: &mut Values) -> Result<Self, String>;
 
+    /// Checks the inputs in `values` as far as the declared ranges cannot (a range that depends
+    /// on parameters), when they are set while stepping: a refused input is refused by
+    /// `fmi2Set…` and not kept. The default accepts all.
+    fn check_inputs(&self, _values: &Values) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Recomputes the outputs that depend directly on inputs, after an input changed.
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), String>;
 
