@@ -9,8 +9,13 @@ use super::variables::{Causality, SetPhase, VarType, Variable};
 use super::Model;
 use std::path::PathBuf;
 
-/// Tells a corrupted or foreign `fmi2Component` from one of ours.
-const MAGIC: u64 = 0x666c_6578_6172_6d32; // "flexarm2"
+/// The shortest communication step (s): below it, the solvers' internal steps are lost in the
+/// rounding of t.
+const MIN_STEP: f64 = 1e-12;
+/// ... and at late times, the shortest in units of t's relative precision (ε·|t|).
+const MIN_STEP_ULPS: f64 = 1e3;
+/// The longest communication step (s): with the solvers' step limits, a bound on one call's work.
+const MAX_STEP: f64 = 1e3;
 
 /// How much of the model is out of date after `fmi2Set…`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -32,11 +37,14 @@ pub(crate) struct Core {
 }
 
 pub struct Instance<M: Model> {
+    /// The model's [`ModelInfo::marker`](super::ModelInfo::marker): tells a corrupted or
+    /// foreign `fmi2Component` (another model's instance too) from one of ours.
     magic: u64,
     pub(crate) logger: Logger,
     pub(crate) core: Core,
     model: Option<M>,
-    /// The outputs before the current step, to restore them if it fails.
+    /// The outputs before the current step or update, to restore them if it fails; the values
+    /// before an `fmi2Set…` of inputs, to restore them if the model refuses them.
     saved: Values,
     outputs: Vec<u32>,
     pub(crate) snapshots: SnapshotRegistry<M>,
@@ -55,7 +63,7 @@ impl<M: Model> Instance<M> {
             .map(|v| v.vr)
             .collect();
         Instance {
-            magic: MAGIC,
+            magic: info.marker,
             logger,
             core: Core {
                 state: State::Instantiated,
@@ -72,7 +80,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn is_valid(&self) -> bool {
-        self.magic == MAGIC
+        self.magic == M::info().marker
     }
 
     /// Marks the memory as no longer an instance, just before it is freed.
@@ -130,24 +138,35 @@ impl<M: Model> Instance<M> {
         self.model = None;
     }
 
-    /// Brings the model up to date with the values set since it last ran. After an error the
-    /// last good values stay as they are, for the importer to inspect.
+    /// Brings the model up to date with the values set since it last ran, and checks that every
+    /// output is finite. After an error the outputs of the last good point are kept, for the
+    /// importer to inspect.
     fn refresh(&mut self) -> Result<(), String> {
-        match (self.core.stale, self.core.state) {
-            (Stale::Nothing, _) | (_, State::Instantiated | State::Error) => return Ok(()),
-            (_, State::InitializationMode) => {
-                self.model = Some(M::initialize(&mut self.core.values)?)
-            }
-            (_, _) => {
-                let model = self
-                    .model
-                    .as_mut()
-                    .ok_or("the model was never initialized")?;
-                model.update_outputs(&mut self.core.values)?;
-            }
+        if self.core.stale == Stale::Nothing
+            || matches!(self.core.state, State::Instantiated | State::Error)
+        {
+            return Ok(());
         }
+        self.saved.copy_from(&self.core.values, &self.outputs);
+        let result = self.update().and_then(|()| self.check_outputs());
+        if result.is_err() {
+            self.core.values.copy_from(&self.saved, &self.outputs);
+        }
+        result?;
         self.core.stale = Stale::Nothing;
         Ok(())
+    }
+
+    fn update(&mut self) -> Result<(), String> {
+        if self.core.state == State::InitializationMode {
+            self.model = Some(M::initialize(&mut self.core.values)?);
+            return Ok(());
+        }
+        let model = self
+            .model
+            .as_mut()
+            .ok_or("the model was never initialized")?;
+        model.update_outputs(&mut self.core.values)
     }
 
     fn variable(&self, vr: u32, ty: VarType) -> Result<&'static Variable, String> {
@@ -205,26 +224,42 @@ impl<M: Model> Instance<M> {
             v.check(value)?;
             check_kind(v, value)?;
         }
+        // `saved` holds outputs only; the inputs and parameters set here have other indices.
+        self.saved.copy_from(&self.core.values, vrs);
         for (&vr, &value) in vrs.iter().zip(values) {
             self.core.values.set(vr, convert(value));
         }
-        if !vrs.is_empty() {
-            self.core.stale = match self.core.state {
-                State::Instantiated | State::InitializationMode => Stale::Everything,
-                _ => self.core.stale.max_with_inputs(),
-            };
+        if vrs.is_empty() {
+            return Ok(());
         }
+        if phase == SetPhase::BeforeStart {
+            self.core.stale = Stale::Everything;
+            return Ok(());
+        }
+        // Inputs while running are checked by the model at once, so that a refused one is
+        // refused here and the instance goes on with the inputs it had.
+        if let Some(Err(e)) = self
+            .model
+            .as_ref()
+            .map(|m| m.check_inputs(&self.core.values))
+        {
+            self.core.values.copy_from(&self.saved, vrs);
+            return Err(e);
+        }
+        self.core.stale = self.core.stale.max_with_inputs();
         Ok(())
     }
 
     /// `fmi2DoStep`; a failed step leaves the outputs as they were and the instance in `Error`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        if !(h.is_finite() && h > 0.0) {
+        let now = self.core.time;
+        let min = MIN_STEP.max(MIN_STEP_ULPS * f64::EPSILON * now.abs());
+        if !(min..=MAX_STEP).contains(&h) {
             return Err(format!(
-                "communicationStepSize = {h} must be positive and finite"
+                "communicationStepSize = {h:e} s is outside [{min:e}, {MAX_STEP:e}] s: \
+                 the smallest step the solvers resolve at t = {now} and the longest one call takes"
             ));
         }
-        let now = self.core.time;
         if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(1.0) {
             return Err(format!(
                 "currentCommunicationPoint = {t} but the instance is at t = {now}"
