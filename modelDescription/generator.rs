@@ -18,6 +18,10 @@ pub struct Spec {
     pub model_name: String,
     pub description: String,
     pub provides_directional_derivative: bool,
+    /// Inputs the model reads when it builds its start state in Initialization Mode (the
+    /// actuator's initial pressures hold its force at `piston.position`): every initial unknown
+    /// depends on them, on every parameter, and an output also on its `dependsOn`.
+    pub initial_inputs: Vec<String>,
     pub default_experiment: Experiment,
     #[serde(rename = "variable")]
     pub variables: Vec<VarSpec>,
@@ -187,12 +191,14 @@ fn expand(spec: &Spec) -> Result<Vec<Var>, String> {
             });
         }
     }
+    let is_input = |d: &String| vars.iter().any(|w| &w.name == d && w.causality == "input");
     for v in &vars {
-        for d in &v.depends_on {
-            if !vars.iter().any(|w| &w.name == d && w.causality == "input") {
-                return Err(format!("{}: dependsOn {d:?} is not an input", v.name));
-            }
+        if let Some(d) = v.depends_on.iter().find(|d| !is_input(d)) {
+            return Err(format!("{}: dependsOn {d:?} is not an input", v.name));
         }
+    }
+    if let Some(d) = spec.initial_inputs.iter().find(|d| !is_input(d)) {
+        return Err(format!("initialInputs: {d:?} is not an input"));
     }
     Ok(vars)
 }
@@ -288,8 +294,8 @@ fn fmt_real(x: f64) -> String {
 
 fn guid(spec: &Spec, vars: &[Var]) -> String {
     let mut canon = format!(
-        "{}|dd={}|",
-        spec.model_name, spec.provides_directional_derivative
+        "{}|dd={}|init={:?}|",
+        spec.model_name, spec.provides_directional_derivative, spec.initial_inputs
     );
     for v in vars {
         let _ = write!(
@@ -362,7 +368,7 @@ fn xml(spec: &Spec, vars: &[Var], guid: &str) -> Result<String, String> {
         scalar_variable(&mut x, v);
     }
     x.push_str("  </ModelVariables>\n");
-    model_structure(&mut x, vars);
+    model_structure(&mut x, vars, &spec.initial_inputs);
     x.push_str("</fmiModelDescription>\n");
     Ok(x)
 }
@@ -478,36 +484,59 @@ fn scalar_variable(x: &mut String, v: &Var) {
 }
 
 /// Outputs with their direct dependencies on inputs; InitialUnknowns = outputs and calculated
-/// parameters, which in Initialization Mode may depend on every input and exact parameter
-/// (the `dependencies` attribute is left out, which the standard reads as "depends on all").
-fn model_structure(x: &mut String, vars: &[Var]) {
+/// parameters, each depending on every parameter, on the model's `initial_inputs` and, for an
+/// output, on its own direct dependencies. Written out, as a missing `dependencies` attribute
+/// means "depends on every input", which makes an importer that sorts the initialization by
+/// these graphs (OMSimulator) see an algebraic loop through every connection.
+fn model_structure(x: &mut String, vars: &[Var], initial_inputs: &[String]) {
     let index = |name: &str| {
         vars.iter()
             .position(|v| v.name == name)
             .map(|i| i + 1)
             .unwrap_or(0)
     };
-    x.push_str("  <ModelStructure>\n    <Outputs>\n");
-    for (i, v) in vars
+    let list = |indices: &[usize]| {
+        indices
+            .iter()
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let outputs = vars
         .iter()
         .enumerate()
-        .filter(|(_, v)| v.causality == "output")
-    {
-        let deps: Vec<String> = v.depends_on.iter().map(|d| index(d).to_string()).collect();
+        .filter(|(_, v)| v.causality == "output");
+    x.push_str("  <ModelStructure>\n    <Outputs>\n");
+    for (i, v) in outputs {
+        let deps: Vec<usize> = v.depends_on.iter().map(|d| index(d)).collect();
         let _ = writeln!(
             x,
             r#"      <Unknown index="{}" dependencies="{}"/>"#,
             i + 1,
-            deps.join(" ")
+            list(&deps)
         );
     }
     x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
-    for (i, _) in vars
+    let initial = vars
         .iter()
         .enumerate()
-        .filter(|(_, v)| v.causality == "output" || v.causality == "calculatedParameter")
-    {
-        let _ = writeln!(x, r#"      <Unknown index="{}"/>"#, i + 1);
+        .filter(|(_, v)| v.causality == "output" || v.causality == "calculatedParameter");
+    for (i, v) in initial {
+        let mut deps: Vec<usize> = vars
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| w.causality == "parameter")
+            .map(|(j, _)| j + 1)
+            .chain(initial_inputs.iter().chain(&v.depends_on).map(|d| index(d)))
+            .collect();
+        deps.sort_unstable();
+        deps.dedup();
+        let _ = writeln!(
+            x,
+            r#"      <Unknown index="{}" dependencies="{}"/>"#,
+            i + 1,
+            list(&deps)
+        );
     }
     x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n");
 }
