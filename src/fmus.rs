@@ -2,11 +2,13 @@
 
 use crate::fmi2::ModelInfo;
 
-/// Whether an FMU is one of the interface contract's two, or a stand-in that shows the contract
-/// lets one model be swapped for another (packaged apart, in `dist/extra/`).
+/// Whether an FMU is one of the interface contract's two, a signal source that closes a system
+/// file around them (packaged beside them), or a stand-in that shows the contract lets one model
+/// be swapped for another (packaged apart, in `dist/extra/`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Role {
     Contract,
+    Source,
     SwapIn,
 }
 
@@ -29,6 +31,11 @@ pub fn all() -> Vec<Fmu> {
             info: crate::arm::fmu::info(),
             package: "FlexibleArm",
             role: Role::Contract,
+        },
+        Fmu {
+            info: crate::valve_schedule::info(),
+            package: "ValveSchedule",
+            role: Role::Source,
         },
         Fmu {
             info: crate::spring_damper::info(),

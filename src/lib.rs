@@ -5,6 +5,7 @@
 //! - [`arm`]: the flexible bar by assumed modes (II-A to II-C) and the driving linkage (II-E).
 //! - [`solvers`]: integrators, kept apart from the models.
 //! - [`spring_damper`]: a spring-damper stand-in for the actuator that honours its contract.
+//! - [`valve_schedule`]: a piecewise-constant `valve.command` source that closes a system file.
 
 pub mod actuator;
 pub mod arm;
@@ -12,3 +13,4 @@ pub mod fmi2;
 pub mod fmus;
 pub mod solvers;
 pub mod spring_damper;
+pub mod valve_schedule;

@@ -109,18 +109,40 @@ fn the_guid_follows_the_interface_and_nothing_else() {
         let real = unit
             .variables
             .iter_mut()
-            .find(|v| v.unit.as_deref() == Some("m"))
+            .find(|v| v.unit.is_some())
             .unwrap();
-        real.unit = Some("m2".into());
+        let other = if real.unit.as_deref() == Some("m") {
+            "m2"
+        } else {
+            "m"
+        };
+        real.unit = Some(other.into());
         assert_ne!(guid(&unit), fmu.info.guid);
         let mut start = spec(fmu.info.name);
         let p = start
             .variables
             .iter_mut()
-            .find(|v| v.causality == "parameter")
+            .find(|v| v.causality == "parameter" && v.ty.is_none())
             .unwrap();
-        p.start = Some(toml::Value::Float(12.5));
+        let value = toml::Value::Float(12.5);
+        p.start = Some(match p.size {
+            Some(n) => toml::Value::Array(vec![value; n]),
+            None => value,
+        });
         assert_ne!(guid(&start), fmu.info.guid);
+        let mut initial = spec(fmu.info.name);
+        let first_input = initial.variables.iter().find(|v| v.causality == "input");
+        if let Some(input) = first_input.map(|v| v.name.clone()) {
+            initial.initial_inputs = match initial.initial_inputs.is_empty() {
+                true => vec![input],
+                false => vec![],
+            };
+            assert_ne!(
+                guid(&initial),
+                fmu.info.guid,
+                "initialInputs are the interface"
+            );
+        }
         let mut fewer = spec(fmu.info.name);
         fewer.variables.pop();
         assert_ne!(guid(&fewer), fmu.info.guid);
@@ -147,4 +169,9 @@ fn a_bad_declaration_is_refused() {
     assert!(generator::generate(&s)
         .unwrap_err()
         .contains("not an input"));
+    let mut s = spec("PneumaticActuator");
+    s.initial_inputs = vec!["rod.force".into()];
+    assert!(generator::generate(&s)
+        .unwrap_err()
+        .contains("initialInputs"));
 }
