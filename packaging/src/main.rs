@@ -1,5 +1,7 @@
 //! `cargo run --release -p packaging`: builds the FMU shared libraries and writes `dist/<Model>.fmu`,
-//! the system file `dist/FlexibleArmSystem.ssp` (see [`ssp`]), and the swap-in FMUs that prove
+//! the system files (see [`ssp`]) `dist/FlexibleArmSystem.ssp` (the valve command a system input)
+//! and `dist/PaperExperiment.ssp` (closed: the ValveSchedule FMU drives the valve through the
+//! paper's experiment, 10 s), and the swap-in FMUs that prove
 //! the contract with their system, `dist/extra/SpringDamperActuator.fmu` and
 //! `dist/extra/SpringDamperSystem.ssp` (apart, as they are not the contract's FMUs).
 //!
@@ -79,17 +81,25 @@ fn run(args: Args) -> Result<(), String> {
 /// Where an FMU of `role` and its system go.
 fn folder(out: &Path, role: Role) -> Result<PathBuf, String> {
     let dir = match role {
-        Role::Contract => out.to_path_buf(),
+        Role::Contract | Role::Source => out.to_path_buf(),
         Role::SwapIn => out.join("extra"),
     };
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     Ok(dir)
 }
 
-/// The systems: (name, actuator FMU); the arm is always the FlexibleArm.
-const SYSTEMS: [(&str, &str); 2] = [
-    ("FlexibleArmSystem", "PneumaticActuator"),
-    ("SpringDamperSystem", "SpringDamperActuator"),
+/// The systems: (name, valve source FMU, actuator FMU, stop time s); the arm is always the
+/// FlexibleArm. FlexibleArmSystem's 6 s are the tests' scenario (valve +1, 0, −1, 0 in 1.5 s
+/// phases), PaperExperiment's 10 s the paper's.
+const SYSTEMS: [(&str, Option<&str>, &str, f64); 3] = [
+    ("FlexibleArmSystem", None, "PneumaticActuator", 6.0),
+    (
+        "PaperExperiment",
+        Some("ValveSchedule"),
+        "PneumaticActuator",
+        10.0,
+    ),
+    ("SpringDamperSystem", None, "SpringDamperActuator", 6.0),
 ];
 
 /// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU. The actuator's `initial.force` is the arm's `rod.staticForce` at its defaults.
@@ -101,19 +111,26 @@ fn write_systems(out: &Path, fmus: &[Fmu]) -> Result<(), String> {
     };
     let arm = find("FlexibleArm")?;
     let static_force = FlexibleArm::new(ArmConfig::default())?.static_force();
-    for (name, actuator) in SYSTEMS {
+    for (name, source, actuator, stop_time) in SYSTEMS {
         let actuator = find(actuator)?;
-        let system = ssp::System::new(name, actuator.info, arm.info, static_force)?;
-        let dir = folder(out, actuator.role)?;
-        let path = dir.join(format!("{name}.ssp"));
-        let arm_dir = folder(out, arm.role)?;
+        let source = source.map(find).transpose()?;
+        let parts = ssp::Parts {
+            name,
+            source: source.map(|s| s.info),
+            actuator: actuator.info,
+            arm: arm.info,
+            stop_time,
+        };
+        let system = ssp::System::new(parts, static_force)?;
+        let path = folder(out, actuator.role)?.join(format!("{name}.ssp"));
+        let mut files = Vec::new();
+        for f in source.into_iter().chain([actuator, arm]) {
+            let file = folder(out, f.role)?.join(format!("{}.fmu", f.info.name));
+            files.push((f.info.name, file));
+        }
         system.write(&path, |info| {
-            let dir = if info.name == arm.info.name {
-                &arm_dir
-            } else {
-                &dir
-            };
-            dir.join(format!("{}.fmu", info.name))
+            let file = files.iter().find(|(n, _)| *n == info.name);
+            file.map(|(_, p)| p.clone()).unwrap_or_default()
         })?;
         println!("packaging: wrote {}", path.display());
     }

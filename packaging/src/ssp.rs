@@ -1,15 +1,21 @@
-//! The system file `<System>.ssp` (SSP 1.0): `SystemStructure.ssd` and the two FMUs under
-//! `resources/`.
+//! The system file `<System>.ssp` (SSP 1.0): `SystemStructure.ssd` and its FMUs under
+//! `resources/`: the actuator and the arm, and in a closed system also a signal source for the
+//! valve (the component `schedule`).
 //!
 //! Everything in the `.ssd` comes from the FMUs' declarations ([`ModelInfo`]):
 //! - each component exposes its inputs, outputs and calculated parameters as connectors, with
 //!   their units (so an importer records every output, not only the coupled ones), plus the
 //!   parameters the system binds;
-//! - a connection joins every output of one component to the input of the same name of the other
+//! - a connection joins every output of one component to the input of the same name of another
 //!   (for the contract's FMUs: actuator `rod.force` → arm, arm `piston.position`,
-//!   `piston.velocity`, `piston.effectiveMass`, `piston.freeAcceleration` → actuator);
+//!   `piston.velocity`, `piston.effectiveMass`, `piston.freeAcceleration` → actuator; the
+//!   schedule's `valve.command` → actuator);
 //! - every input left unconnected becomes a system input, its name without dots
 //!   (`valve.command` → `valveCommand`: OMSimulator rejects dots in system connector names);
+//!   a system without one is closed, which libcosim's loader needs (it refuses connections from
+//!   system connectors);
+//! - `ssd:System` ends with OMSimulator's annotation declaring it a fixed-step weakly coupled
+//!   system (without one OMSimulator cannot add the system and aborts); other tools ignore it;
 //! - parameter bindings (inline `ParameterValues` on each component, names as in the FMU, values
 //!   in the variable's own unit) keep shared values consistent: a parameter both components
 //!   declare (`cylinder.stroke`) gets the same value in both, and the actuator's `initial.force`
@@ -20,13 +26,13 @@ use flexarm::fmi2::{Causality, ModelInfo, VarType, Variable};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-/// The component names in every system file: the actuator's slot and the arm's.
+/// The component names in every system file: the actuator's slot and the arm's, and the valve
+/// command's source where there is one.
 pub const ACTUATOR: &str = "actuator";
 pub const ARM: &str = "arm";
+pub const SCHEDULE: &str = "schedule";
 /// The actuator parameter that takes the arm's `rod.staticForce`.
 pub const INITIAL_FORCE: &str = "initial.force";
-/// The scenario the tests run (valve +1, 0, −1, 0), s.
-const STOP_TIME: f64 = 6.0;
 
 /// One FMU instance of the system.
 pub struct Component {
@@ -51,40 +57,55 @@ pub struct Binding {
     pub value: f64,
 }
 
-/// An actuator and the arm, connected and parameterized.
+/// An actuator and the arm (and a valve source), connected and parameterized.
 pub struct System {
     pub name: &'static str,
-    pub components: [Component; 2],
+    pub components: Vec<Component>,
     pub connections: Vec<Connection>,
     pub bindings: Vec<Binding>,
+    /// `DefaultExperiment`'s stop time, s.
+    pub stop_time: f64,
+}
+
+/// What a system is made of: its name, the actuator's and the arm's FMU, the valve source's if
+/// the system is closed, and the stop time of its `DefaultExperiment`.
+pub struct Parts {
+    pub name: &'static str,
+    pub source: Option<&'static ModelInfo>,
+    pub actuator: &'static ModelInfo,
+    pub arm: &'static ModelInfo,
+    pub stop_time: f64,
 }
 
 impl System {
-    /// The system of `actuator` and `arm`; `static_force` is the arm's `rod.staticForce` at the
-    /// parameters bound here (its defaults).
-    pub fn new(
-        name: &'static str,
-        actuator: &'static ModelInfo,
-        arm: &'static ModelInfo,
-        static_force: f64,
-    ) -> Result<Self, String> {
-        let components = [
-            Component {
-                name: ACTUATOR,
-                info: actuator,
-            },
-            Component {
-                name: ARM,
-                info: arm,
-            },
-        ];
-        let connections = connections(&components);
-        let bindings = bindings(&components, static_force)?;
+    /// The system of `parts`; `static_force` is the arm's `rod.staticForce` at the parameters
+    /// bound here (its defaults).
+    pub fn new(parts: Parts, static_force: f64) -> Result<Self, String> {
+        let source = parts.source.map(|info| Component {
+            name: SCHEDULE,
+            info,
+        });
+        let components: Vec<Component> = source
+            .into_iter()
+            .chain([
+                Component {
+                    name: ACTUATOR,
+                    info: parts.actuator,
+                },
+                Component {
+                    name: ARM,
+                    info: parts.arm,
+                },
+            ])
+            .collect();
+        let connections = connections(&components)?;
+        let bindings = bindings(parts.actuator, parts.arm, static_force)?;
         let system = System {
-            name,
+            name: parts.name,
             components,
             connections,
             bindings,
+            stop_time: parts.stop_time,
         };
         system.check_names()?;
         Ok(system)
@@ -149,11 +170,14 @@ impl System {
                 c.from_connector, c.to, c.to_connector
             );
         }
-        x.push_str("    </ssd:Connections>\n  </ssd:System>\n");
+        x.push_str("    </ssd:Connections>\n");
+        x.push_str(OMS_ANNOTATION);
+        x.push_str("  </ssd:System>\n");
         self.units(&mut x)?;
         let _ = writeln!(
             x,
-            r#"  <ssd:DefaultExperiment startTime="0.0" stopTime="{STOP_TIME:?}"/>"#
+            r#"  <ssd:DefaultExperiment startTime="0.0" stopTime="{:?}"/>"#,
+            self.stop_time
         );
         x.push_str("</ssd:SystemStructureDescription>\n");
         Ok(x)
@@ -254,6 +278,20 @@ impl System {
     }
 }
 
+/// OMSimulator's vendor annotation: the system is weakly coupled (`oms-ma`, its fixed-step
+/// master) at a 1 ms macro step, the step at which every coupling scheme holds.
+const OMS_ANNOTATION: &str = concat!(
+    "    <ssd:Annotations>\n",
+    "      <ssc:Annotation type=\"org.openmodelica\">\n",
+    "        <oms:Annotations xmlns:oms=\"https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd\">\n",
+    "          <oms:SimulationInformation>\n",
+    "            <oms:FixedStepMaster description=\"oms-ma\" stepSize=\"1e-3\"/>\n",
+    "          </oms:SimulationInformation>\n",
+    "        </oms:Annotations>\n",
+    "      </ssc:Annotation>\n",
+    "    </ssd:Annotations>\n",
+);
+
 const SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
@@ -296,52 +334,38 @@ fn connectors<'a>(
     let _ = writeln!(x, "{indent}</ssd:Connectors>");
 }
 
-/// Every output of one component to the input of the same name of the other; the inputs left
-/// over come from system inputs.
-fn connections(components: &[Component; 2]) -> Vec<Connection> {
-    let mut list = Vec::new();
-    for from in components {
-        for to in components.iter().filter(|c| c.name != from.name) {
-            for out in from
-                .info
-                .variables
-                .iter()
-                .filter(|v| v.causality == Causality::Output)
-            {
-                if let Some(input) = to.info.by_name(out.name) {
-                    if input.causality == Causality::Input {
-                        list.push(Connection {
-                            from: Some(from.name),
-                            from_connector: out.name.into(),
-                            to: to.name,
-                            to_connector: input.name,
-                        });
-                    }
-                }
-            }
-        }
-    }
+/// Every output of one component to the input of the same name of another; the inputs left
+/// over come from system inputs. An input two components would feed is refused.
+fn connections(components: &[Component]) -> Result<Vec<Connection>, String> {
+    let mut list: Vec<Connection> = Vec::new();
     for to in components {
-        for input in to
-            .info
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Input)
-        {
-            if !list
-                .iter()
-                .any(|c| c.to == to.name && c.to_connector == input.name)
-            {
-                list.push(Connection {
-                    from: None,
-                    from_connector: system_name(input.name),
-                    to: to.name,
-                    to_connector: input.name,
-                });
-            }
+        let inputs = to.info.variables.iter();
+        for input in inputs.filter(|v| v.causality == Causality::Input) {
+            let feeds = components.iter().filter(|c| c.name != to.name).filter(|c| {
+                c.info
+                    .by_name(input.name)
+                    .is_some_and(|v| v.causality == Causality::Output)
+            });
+            let mut feeds = feeds.map(|c| c.name);
+            let connection = |from: Option<&'static str>, from_connector: String| Connection {
+                from,
+                from_connector,
+                to: to.name,
+                to_connector: input.name,
+            };
+            list.push(match (feeds.next(), feeds.next()) {
+                (Some(a), Some(b)) => {
+                    return Err(format!(
+                        "{}.{}: both {a} and {b} output it",
+                        to.name, input.name
+                    ))
+                }
+                (Some(from), None) => connection(Some(from), input.name.into()),
+                (None, _) => connection(None, system_name(input.name)),
+            });
         }
     }
-    list
+    Ok(list)
 }
 
 /// `valve.command` → `valveCommand`.
@@ -359,39 +383,35 @@ pub fn system_name(name: &str) -> String {
     out
 }
 
-/// The parameters both components declare, at their common default, and the actuator's
-/// `initial.force` at `static_force`.
-fn bindings(components: &[Component; 2], static_force: f64) -> Result<Vec<Binding>, String> {
-    let [actuator, arm] = components;
+/// The parameters both the actuator and the arm declare, at their common default, and the
+/// actuator's `initial.force` at `static_force`.
+fn bindings(
+    actuator: &'static ModelInfo,
+    arm: &'static ModelInfo,
+    static_force: f64,
+) -> Result<Vec<Binding>, String> {
     let mut list = Vec::new();
     for p in actuator
-        .info
         .variables
         .iter()
         .filter(|v| v.causality == Causality::Parameter)
     {
-        let Some(q) = arm.info.by_name(p.name) else {
+        let Some(q) = arm.by_name(p.name) else {
             continue;
         };
         let value = shared_value(p.name, p.start, q.start)?;
-        for c in components {
+        for (component, parameter) in [(ACTUATOR, p.name), (ARM, q.name)] {
             list.push(Binding {
-                component: c.name,
-                parameter: if c.name == ACTUATOR { p.name } else { q.name },
+                component,
+                parameter,
                 value,
             });
         }
     }
     let force = actuator
-        .info
         .by_name(INITIAL_FORCE)
         .filter(|v| v.causality == Causality::Parameter)
-        .ok_or_else(|| {
-            format!(
-                "{} declares no parameter {INITIAL_FORCE}",
-                actuator.info.name
-            )
-        })?;
+        .ok_or_else(|| format!("{} declares no parameter {INITIAL_FORCE}", actuator.name))?;
     list.push(Binding {
         component: ACTUATOR,
         parameter: force.name,
@@ -414,20 +434,28 @@ fn shared_value(name: &str, a: Option<f64>, b: Option<f64>) -> Result<f64, Strin
 mod tests {
     use super::*;
 
-    fn contract_system() -> System {
-        System::new(
-            "FlexibleArmSystem",
-            flexarm::actuator::fmu::info(),
-            flexarm::arm::fmu::info(),
-            34.5,
-        )
-        .unwrap()
+    fn system(source: Option<&'static ModelInfo>, actuator: &'static ModelInfo) -> System {
+        let parts = Parts {
+            name: "S",
+            source,
+            actuator,
+            arm: flexarm::arm::fmu::info(),
+            stop_time: 10.0,
+        };
+        System::new(parts, 34.5).unwrap()
     }
 
-    /// The connections of interface.md, "The system", written out by hand.
-    #[test]
-    fn the_connections_are_the_contracts() {
-        let mut got: Vec<String> = contract_system()
+    fn contract_system() -> System {
+        system(None, flexarm::actuator::fmu::info())
+    }
+
+    fn closed_system() -> System {
+        let schedule = flexarm::valve_schedule::info();
+        system(Some(schedule), flexarm::actuator::fmu::info())
+    }
+
+    fn connections(s: &System) -> Vec<String> {
+        let mut got: Vec<String> = s
             .connections
             .iter()
             .map(|c| {
@@ -441,6 +469,13 @@ mod tests {
             })
             .collect();
         got.sort();
+        got
+    }
+
+    /// The connections of interface.md, "The system", written out by hand.
+    #[test]
+    fn the_connections_are_the_contracts() {
+        let got = connections(&contract_system());
         let mut want = vec![
             "actuator.rod.force -> arm.rod.force",
             "arm.piston.position -> actuator.piston.position",
@@ -451,6 +486,63 @@ mod tests {
         ];
         want.sort();
         assert_eq!(got, want);
+    }
+
+    /// With the schedule the valve command comes from it: the system has no input left.
+    #[test]
+    fn the_closed_system_joins_every_connection_between_two_components() {
+        let closed = closed_system();
+        assert!(closed.inputs().is_empty());
+        assert!(closed.connections.iter().all(|c| c.from.is_some()));
+        let mut want: Vec<String> = connections(&contract_system())
+            .into_iter()
+            .filter(|c| !c.starts_with("system."))
+            .chain(["schedule.valve.command -> actuator.valve.command".into()])
+            .collect();
+        want.sort();
+        assert_eq!(connections(&closed), want);
+        let ssd = closed.ssd().unwrap();
+        assert!(
+            !ssd.contains("<ssd:Connector name=\"valveCommand\""),
+            "{ssd}"
+        );
+        assert!(ssd.contains(r#"<ssd:DefaultExperiment startTime="0.0" stopTime="10.0"/>"#));
+    }
+
+    /// OMSimulator reads the system type from its annotation, the last child of `ssd:System`.
+    #[test]
+    fn the_system_ends_with_the_openmodelica_annotation() {
+        for s in [contract_system(), closed_system()] {
+            let ssd = s.ssd().unwrap();
+            let doc = roxmltree::Document::parse(&ssd).unwrap();
+            let system = doc
+                .descendants()
+                .find(|n| n.has_tag_name("System"))
+                .unwrap();
+            let last = system.children().filter(|n| n.is_element()).last().unwrap();
+            assert_eq!(last.tag_name().name(), "Annotations");
+            let annotation = last.first_element_child().unwrap();
+            assert_eq!(annotation.attribute("type"), Some("org.openmodelica"));
+            let master = annotation
+                .descendants()
+                .find(|n| n.has_tag_name("FixedStepMaster"))
+                .unwrap();
+            assert_eq!(master.attribute("description"), Some("oms-ma"));
+            assert_eq!(master.attribute("stepSize"), Some("1e-3"));
+        }
+    }
+
+    #[test]
+    fn an_input_fed_by_two_components_is_refused() {
+        let parts = Parts {
+            name: "S",
+            source: Some(flexarm::actuator::fmu::info()),
+            actuator: flexarm::actuator::fmu::info(),
+            arm: flexarm::arm::fmu::info(),
+            stop_time: 1.0,
+        };
+        let e = System::new(parts, 0.0).err().unwrap();
+        assert!(e.contains("arm.rod.force"), "{e}");
     }
 
     #[test]
@@ -470,13 +562,7 @@ mod tests {
 
     #[test]
     fn the_swap_in_shares_the_arm_side_unchanged() {
-        let swap = System::new(
-            "SpringDamperSystem",
-            flexarm::spring_damper::info(),
-            flexarm::arm::fmu::info(),
-            34.5,
-        )
-        .unwrap();
+        let swap = system(None, flexarm::spring_damper::info());
         let arm_side = |s: &System| -> Vec<String> {
             s.connections
                 .iter()

@@ -81,7 +81,7 @@ fn the_same_inputs_give_byte_identical_fmus() {
         want.extend(members.iter().map(|m| format!("resources/{m}.fmu")));
         want.sort();
         assert_eq!(names, want);
-        for (m, path) in members.iter().zip(member_paths(&members)) {
+        for (m, path) in members.iter().zip(member_paths(members)) {
             let mut inner = Vec::new();
             std::io::Read::read_to_end(
                 &mut zip.by_name(&format!("resources/{m}.fmu")).unwrap(),
@@ -94,21 +94,27 @@ fn the_same_inputs_give_byte_identical_fmus() {
 }
 
 /// Each system file and the FMUs it holds.
-const SYSTEMS: [(&str, [&str; 2]); 2] = [
+const SYSTEMS: [(&str, &[&str]); 3] = [
     (
         "FlexibleArmSystem.ssp",
-        ["PneumaticActuator", "FlexibleArm"],
+        &["PneumaticActuator", "FlexibleArm"],
+    ),
+    (
+        "PaperExperiment.ssp",
+        &["ValveSchedule", "PneumaticActuator", "FlexibleArm"],
     ),
     (
         "extra/SpringDamperSystem.ssp",
-        ["SpringDamperActuator", "FlexibleArm"],
+        &["SpringDamperActuator", "FlexibleArm"],
     ),
 ];
 
 /// Where the packaging puts an FMU: the contract's in the output folder, swap-ins in `extra/`.
 fn fmu_path(fmu: &flexarm::fmus::Fmu) -> String {
     match fmu.role {
-        flexarm::fmus::Role::Contract => format!("{}.fmu", fmu.info.name),
+        flexarm::fmus::Role::Contract | flexarm::fmus::Role::Source => {
+            format!("{}.fmu", fmu.info.name)
+        }
         flexarm::fmus::Role::SwapIn => format!("extra/{}.fmu", fmu.info.name),
     }
 }
