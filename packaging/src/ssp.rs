@@ -15,7 +15,8 @@
 //!   a system without one is closed, which libcosim's loader needs (it refuses connections from
 //!   system connectors);
 //! - `ssd:System` ends with OMSimulator's annotation declaring it a fixed-step weakly coupled
-//!   system (without one OMSimulator cannot add the system and aborts); other tools ignore it;
+//!   system (without one OMSimulator cannot add the system and aborts), and `DefaultExperiment`
+//!   holds libcosim's annotation choosing its fixed-step algorithm; each tool ignores the other's;
 //! - parameter bindings (inline `ParameterValues` on each component, names as in the FMU, values
 //!   in the variable's own unit) keep shared values consistent: a parameter both components
 //!   declare (`cylinder.stroke`) gets the same value in both, and the actuator's `initial.force`
@@ -148,7 +149,7 @@ impl System {
         x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
         let _ = writeln!(
             x,
-            r#"<ssd:SystemStructureDescription xmlns:ssc="{SSC}" xmlns:ssd="{SSD}" xmlns:ssv="{SSV}" version="1.0" name="{0}" generationTool="flexarm packaging">"#,
+            r#"<ssd:SystemStructureDescription xmlns:ssc="{SSC}" xmlns:ssd="{SSD}" xmlns:ssv="{SSV}" xmlns:osp="{OSP}" version="1.0" name="{0}" generationTool="flexarm packaging">"#,
             self.name
         );
         let _ = writeln!(x, r#"  <ssd:System name="{}">"#, self.name);
@@ -176,9 +177,11 @@ impl System {
         self.units(&mut x)?;
         let _ = writeln!(
             x,
-            r#"  <ssd:DefaultExperiment startTime="0.0" stopTime="{:?}"/>"#,
+            r#"  <ssd:DefaultExperiment startTime="0.0" stopTime="{:?}">"#,
             self.stop_time
         );
+        x.push_str(OSP_ANNOTATION);
+        x.push_str("  </ssd:DefaultExperiment>\n");
         x.push_str("</ssd:SystemStructureDescription>\n");
         Ok(x)
     }
@@ -292,6 +295,21 @@ const OMS_ANNOTATION: &str = concat!(
     "    </ssd:Annotations>\n",
 );
 
+/// libcosim's (Open Simulation Platform) annotation of the `DefaultExperiment`: its fixed-step
+/// algorithm at 1 ms (without an algorithm its loader has none to run and crashes). Its parser
+/// matches the `osp:` prefix literally and takes any attribute of `osp:Algorithm` for an
+/// algorithm, so the namespace is declared on the root element.
+const OSP_ANNOTATION: &str = concat!(
+    "    <ssd:Annotations>\n",
+    "      <ssc:Annotation type=\"com.opensimulationplatform\">\n",
+    "        <osp:Algorithm>\n",
+    "          <osp:FixedStepAlgorithm baseStepSize=\"1e-3\"/>\n",
+    "        </osp:Algorithm>\n",
+    "      </ssc:Annotation>\n",
+    "    </ssd:Annotations>\n",
+);
+
+const OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 const SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
@@ -310,12 +328,17 @@ fn kind(c: Causality) -> &'static str {
     }
 }
 
-/// `ssd:Connectors` with each connector's type and unit.
+/// `ssd:Connectors` with each connector's type and unit; none when `list` is empty (the schema
+/// wants at least one connector in it).
 fn connectors<'a>(
     x: &mut String,
     indent: &str,
     list: impl Iterator<Item = (&'a str, &'static str, &'a Variable)>,
 ) {
+    let mut list = list.peekable();
+    if list.peek().is_none() {
+        return;
+    }
     let _ = writeln!(x, "{indent}<ssd:Connectors>");
     for (name, kind, v) in list {
         let ty = match (v.ty, v.unit) {
@@ -502,11 +525,27 @@ mod tests {
         want.sort();
         assert_eq!(connections(&closed), want);
         let ssd = closed.ssd().unwrap();
-        assert!(
-            !ssd.contains("<ssd:Connector name=\"valveCommand\""),
-            "{ssd}"
+        let doc = roxmltree::Document::parse(&ssd).unwrap();
+        let system = doc
+            .descendants()
+            .find(|n| n.has_tag_name("System"))
+            .unwrap();
+        let first = system.first_element_child().unwrap();
+        assert_eq!(
+            first.tag_name().name(),
+            "Elements",
+            "no empty ssd:Connectors"
         );
-        assert!(ssd.contains(r#"<ssd:DefaultExperiment startTime="0.0" stopTime="10.0"/>"#));
+        let experiment = doc
+            .descendants()
+            .find(|n| n.has_tag_name("DefaultExperiment"))
+            .unwrap();
+        assert_eq!(experiment.attribute("stopTime"), Some("10.0"));
+        let algorithm = experiment
+            .descendants()
+            .find(|n| n.has_tag_name("FixedStepAlgorithm"))
+            .unwrap();
+        assert_eq!(algorithm.attribute("baseStepSize"), Some("1e-3"));
     }
 
     /// OMSimulator reads the system type from its annotation, the last child of `ssd:System`.

@@ -6,6 +6,7 @@ import pathlib
 
 import pytest
 from fmpy import read_model_description
+from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
 
 import master
 
@@ -25,6 +26,21 @@ def dist_path(name):
 
 def fmu_path(name):
     return dist_path(f"{name}.fmu")
+
+
+def ssp_parameter_set(path):
+    """The .ssd's component bindings as one ParameterSet with hierarchical names
+    ("actuator.initial.force"), the form FMPy's simulate_ssp applies: it ignores the bindings
+    in the .ssd itself."""
+    out = ParameterSet(name="bindings")
+    for c in read_ssd(path).system.elements:
+        for b in c.parameterBindings:
+            for s in b.parameterValues:
+                for p in s.parameters:
+                    q = Parameter(name=f"{c.name}.{p.name}")
+                    q.type, q.value = p.type, p.value
+                    out.parameters.append(q)
+    return out
 
 
 def starts(path):

@@ -27,30 +27,15 @@ import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.ssp.simulation import simulate_ssp
-from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+from fmpy.ssp.ssd import read_ssd
 from fmpy.validation import validate_fmu
 
 import master
-from conftest import ROOT, dist_path, fmu_path
+from conftest import ROOT, dist_path, fmu_path, ssp_parameter_set
 
 PHASE_ENDS = [int(round(master.PHASE * (i + 1) / master.STEP)) for i in range(4)]
 WINDOW = int(round(0.5 / master.STEP))
 ALL_FMUS = ["PneumaticActuator", "FlexibleArm", "SpringDamperActuator"]
-
-
-def ssp_parameter_set(path):
-    """The .ssd's component bindings as one ParameterSet with hierarchical names
-    ("actuator.initial.force"), the form FMPy's simulate_ssp applies: it ignores the bindings
-    in the .ssd itself."""
-    out = ParameterSet(name="bindings")
-    for c in read_ssd(path).system.elements:
-        for b in c.parameterBindings:
-            for s in b.parameterValues:
-                for p in s.parameters:
-                    q = Parameter(name=f"{c.name}.{p.name}")
-                    q.type, q.value = p.type, p.value
-                    out.parameters.append(q)
-    return out
 
 
 def compare(name, reference, angle, force=None, *, whole=None, ends=1e-3, force_rel=None):
