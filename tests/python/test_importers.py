@@ -35,7 +35,7 @@ from conftest import ROOT, dist_path, fmu_path, ssp_parameter_set
 
 PHASE_ENDS = [int(round(master.PHASE * (i + 1) / master.STEP)) for i in range(4)]
 WINDOW = int(round(0.5 / master.STEP))
-ALL_FMUS = ["PneumaticActuator", "FlexibleArm", "SpringDamperActuator"]
+ALL_FMUS = ["PneumaticActuator", "FlexibleArm", "ValveSchedule", "SpringDamperActuator"]
 
 
 def compare(name, reference, angle, force=None, *, whole=None, ends=1e-3, force_rel=None):
@@ -91,9 +91,10 @@ def test_fmpy_ssp_runner(reference):
 
 def libcosim_pair(ssp, algorithm=None):
     """A libcosim execution of the .ssp's two FMUs with its component-to-component connections
-    and parameter bindings. Built here from the .ssd, as libcosim's own SSP loader refuses it:
-    it wants a startElement on every connection and knows no system connectors ("No such node
-    (<xmlattr>.startElement)"), so the system input valveCommand is an override manipulator."""
+    and parameter bindings. Built here from the .ssd, as libcosim's own SSP loader refuses a
+    system connector ("No such node (<xmlattr>.startElement)"): the system input valveCommand is
+    an override manipulator. (The closed PaperExperiment.ssp loads as shipped: see
+    test_paper_experiment.py.)"""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimManipulator import CosimManipulator
@@ -230,7 +231,7 @@ AT_REST = {
 }
 
 
-@pytest.mark.parametrize("name", ALL_FMUS)
+@pytest.mark.parametrize("name", AT_REST)
 def test_fmi_sim_holds_each_fmu_at_rest(name, tmp_path):
     """fmi-sim (the Rust `fmi` crate's simulator) co-simulates one FMU alone, inputs at their
     start values except one set with --init-values: the arm's rod.force to its rod.staticForce

@@ -1,0 +1,95 @@
+"""dist/PaperExperiment.ssp as shipped (ValveSchedule -> actuator <-> arm, closed, 10 s) in the
+importers' own SSP runners, compared with the Rust master on scenarios/paper.toml (Gauss-Seidel
+with the admittance ports, 1 ms, 10 s; base.angle swings over 1.08 rad).
+
+Both runners step Jacobi-style: every FMU steps from t with the others' outputs at t. The
+schedule's output at t is the command in force at t, so the actuator sees the valve command the
+Rust master gives it; the arm sees each rod.force one step later than under Gauss-Seidel, so
+base.angle lags by about one step at the highest angular rate (~3 rad/s: ~3e-3 rad). FMPy's
+runner also starts every connection at 0 (the arm's first step sees no rod force, the actuator's
+a piston at 0 without admittance), which adds a transient over the first 0.05 s. Measured at
+1 ms: libcosim 2.3e-3 rad, FMPy 4.6e-3 rad at most (0.2 % and 0.4 % of the swing); bound 0.01 rad.
+At the ends of the rest phases (3, 6, 10 s) the arm is at rest and the lag gone: measured
+<= 4e-5 rad, bound 1e-3 rad.
+"""
+import csv
+import subprocess
+
+import numpy as np
+import pytest
+from fmpy.ssp.simulation import simulate_ssp
+
+from conftest import ROOT, dist_path, fmu_path, ssp_parameter_set
+
+SSP = "PaperExperiment.ssp"
+STEP = 1e-3
+N = 10_000  # steps of 10 s
+REST_ENDS = [3000, 6000, 10_000]
+
+
+@pytest.fixture(scope="module")
+def rust(tmp_path_factory):
+    """base.angle of the Rust master at 0, h, ..., 10 s."""
+    out = tmp_path_factory.mktemp("rust")
+    subprocess.run(["cargo", "run", "--release", "--locked", "-q", "-p", "cosim", "--bin", "flexarm-cosim", "--",
+                    "run", str(ROOT / "scenarios" / "paper.toml"), "--actuator", fmu_path("PneumaticActuator"),
+                    "--arm", fmu_path("FlexibleArm"), "--out", str(out), "--no-plots"],
+                   check=True, cwd=ROOT, capture_output=True)
+    with open(out / "flexarm.csv", newline="") as f:
+        angle = np.array([float(r["arm.base.angle"]) for r in csv.DictReader(f)])
+    assert len(angle) == N + 1
+    return angle
+
+
+def compare(name, rust, angle):
+    """`angle` at h, 2h, ..., 10 s against the Rust master's."""
+    angle = np.asarray(angle, dtype=float)
+    assert len(angle) == N and np.all(np.isfinite(angle))
+    err = np.abs(angle - rust[1:])
+    swing = rust.max() - rust.min()
+    rest = max(err[k - 1] for k in REST_ENDS)
+    print(f"{name}: |d base.angle| max {err.max():.2e} rad ({err.max() / swing:.2%} of the swing) "
+          f"at t = {(err.argmax() + 1) * STEP:.3f} s, {rest:.1e} rad at the rest-phase ends")
+    assert err.max() < 0.01
+    assert rest < 1e-3
+
+
+def test_fmpy_simulate_ssp(rust):
+    """FMPy's runner ignores the DefaultExperiment and the .ssd's parameter bindings: the 10 s at
+    1 ms and the bindings (as its parameter_set) are passed. Its rows are stamped with the step's
+    start time and hold the values at its end; its clock adds up the step, so it takes one step
+    past 10 s (10 001 rows)."""
+    path = dist_path(SSP)
+    r = simulate_ssp(path, stop_time=10.0, step_size=STEP, parameter_set=ssp_parameter_set(path))
+    assert len(r) in (N, N + 1)
+    compare("FMPy simulate_ssp", rust, r["arm.base.angle"][:N])
+
+
+@pytest.mark.xfail(reason="FMPy's defaults are 1 s at 10 ms without the bindings; Jacobi at 10 ms "
+                          "is not stable for the pneumatic spring: the piston hits its end stop at "
+                          "0.21 s, chamber 2 reaches 13.7 bar and the arm fails at 0.25 s "
+                          "(fmi2Error, step size too small)", strict=False)
+def test_fmpy_simulate_ssp_at_its_defaults():
+    r = simulate_ssp(dist_path(SSP))
+    assert np.all(np.isfinite(r["arm.base.angle"]))
+
+
+def test_libcosim_from_ssp_file(rust):
+    """libcosim loads the file as shipped: components, connections, parameter bindings, and its
+    fixed-step algorithm at 1 ms from the DefaultExperiment's annotation (no step size given)."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    log_output_level(CosimLogLevel.ERROR)
+    ex = CosimExecution.from_ssp_file(dist_path(SSP))
+    observer = CosimObserver.create_last_value()
+    ex.add_observer(observer)
+    arm = ex.slave_index_from_instance_name("arm")
+    vr = next(v.reference for v in ex.slave_variables(arm) if v.name.decode() == "base.angle")
+    angle = []
+    for _ in range(N):
+        assert ex.step()
+        angle.append(observer.last_real_values(arm, [vr])[0])
+    assert ex.status().current_time == 10 * 10**9
+    compare("libcosim from_ssp_file", rust, angle)
