@@ -199,7 +199,8 @@ fn unknown_references_wrong_types_and_bad_values_get_an_error() {
         i.initialize();
         let n = info.variables.len() as u32;
         let output = vrs_of(info, Causality::Output)[0];
-        let input = vrs_of(info, Causality::Input)[0];
+        // A signal source has no input.
+        let input = vrs_of(info, Causality::Input).first().copied();
         let parameter = vrs_of(info, Causality::Parameter)[0];
         let mut v = 0.0;
         let mut k: sys::fmi2Integer = 0;
@@ -220,8 +221,10 @@ fn unknown_references_wrong_types_and_bad_values_get_an_error() {
             ERROR,
             "fixed parameters cannot be set after initialization"
         );
-        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            assert_eq!(i.set_real(input, bad), ERROR);
+        if let Some(input) = input {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert_eq!(i.set_real(input, bad), ERROR);
+            }
         }
         assert_eq!(i.get_real(output), before, "rejected calls change nothing");
         assert_eq!(i.do_step(0.0, 1e-3), OK, "{}", i.log.last());
