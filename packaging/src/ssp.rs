@@ -558,7 +558,7 @@ mod tests {
                 .descendants()
                 .find(|n| n.has_tag_name("System"))
                 .unwrap();
-            let last = system.children().filter(|n| n.is_element()).last().unwrap();
+            let last = system.last_element_child().unwrap();
             assert_eq!(last.tag_name().name(), "Annotations");
             let annotation = last.first_element_child().unwrap();
             assert_eq!(annotation.attribute("type"), Some("org.openmodelica"));
