@@ -31,7 +31,7 @@ from fmpy.ssp.ssd import read_ssd
 from fmpy.validation import validate_fmu
 
 import master
-from conftest import ROOT, dist_path, fmu_path, ssp_parameter_set
+from conftest import ROOT, dist_path, fmu_path, ssp_parameter_set, starts
 
 PHASE_ENDS = [int(round(master.PHASE * (i + 1) / master.STEP)) for i in range(4)]
 WINDOW = int(round(0.5 / master.STEP))
@@ -91,10 +91,9 @@ def test_fmpy_ssp_runner(reference):
 
 def libcosim_pair(ssp, algorithm=None):
     """A libcosim execution of the .ssp's two FMUs with its component-to-component connections
-    and parameter bindings. Built here from the .ssd, as libcosim's own SSP loader refuses a
-    system connector ("No such node (<xmlattr>.startElement)"): the system input valveCommand is
-    an override manipulator. (The closed PaperExperiment.ssp loads as shipped: see
-    test_paper_experiment.py.)"""
+    and parameter bindings, for an algorithm the file cannot name (ECCO). Built here from the
+    .ssd, as libcosim's own SSP loader refuses a system connector ("No such node
+    (<xmlattr>.startElement)"): the system input valveCommand is an override manipulator."""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimManipulator import CosimManipulator
@@ -125,12 +124,26 @@ def libcosim_pair(ssp, algorithm=None):
 
 
 def test_libcosim_fixed_step(reference):
-    ex, obs, override, idx, vr = libcosim_pair(dist_path("FlexibleArmSystem.ssp"))
+    """libcosim's own loader on the closed PaperExperiment.ssp, as shipped (its fixed-step
+    algorithm at the file's 1 ms): its ValveSchedule's defaults are this scenario's valve, so its
+    first 6 s are this scenario."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    schedule = starts(fmu_path("ValveSchedule"))
+    assert [(schedule[f"schedule.time[{i + 1}]"], schedule[f"schedule.command[{i + 1}]"]) for i in range(4)] == \
+        [(master.PHASE * i, c) for i, c in enumerate(master.SCHEDULE)]
+    log_output_level(CosimLogLevel.ERROR)
+    ex = CosimExecution.from_ssp_file(dist_path("PaperExperiment.ssp"))
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    idx = {name: ex.slave_index_from_instance_name(name) for name in ("actuator", "arm")}
+    vr = {name: {v.name.decode(): v.reference for v in ex.slave_variables(i)} for name, i in idx.items()}
     n = len(reference["time"])
     angle, force = np.empty(n), np.empty(n)
     angle[0], force[0] = reference["arm.base.angle"][0], reference["actuator.rod.force"][0]
     for k in range(n - 1):
-        override.slave_real_values(idx["actuator"], [vr["actuator"]["valve.command"]], [master.command(k * master.STEP)])
         assert ex.step()
         angle[k + 1], = obs.last_real_values(idx["arm"], [vr["arm"]["base.angle"]])
         force[k + 1], = obs.last_real_values(idx["actuator"], [vr["actuator"]["rod.force"]])
