@@ -269,6 +269,23 @@ def test_fmi_sim_holds_each_fmu_at_rest(name, tmp_path):
     assert drift < 1e-9 * max(1.0, abs(value))
 
 
+def test_fmi_sim_runs_the_valve_schedule(tmp_path):
+    """fmi-sim steps the ValveSchedule alone for 10 s at 1 ms on its own clock: every row holds
+    the command in force at the row's time, each switch exactly at its time (found on an integer
+    clock here)."""
+    out_csv = tmp_path / "schedule.csv"
+    run = subprocess.run([fmi_sim(), "--model", fmu_path("ValveSchedule"), "-o", str(out_csv), "co-simulation",
+                          "--step", str(master.STEP), "-f", "10.0", "-n", "0"],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    with open(out_csv, newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 10_001
+    for k, row in enumerate(rows):
+        want = master.SCHEDULE[min(k // 1500, len(master.SCHEDULE) - 1)]
+        assert float(row["valve.command"]) == want, row
+
+
 # ---------------------------------------------------------------- the Rust master
 
 def test_rust_master_matches_the_fmpy_loop(reference, tmp_path):
