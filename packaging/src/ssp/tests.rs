@@ -1,0 +1,191 @@
+//! The system files' structure, from the FMUs' declarations.
+
+use super::*;
+
+fn system(source: Option<&'static ModelInfo>, actuator: &'static ModelInfo) -> System {
+    let parts = Parts {
+        name: "S",
+        source,
+        actuator,
+        arm: flexarm::arm::fmu::info(),
+        stop_time: 10.0,
+    };
+    System::new(parts, 34.5).unwrap()
+}
+
+fn contract_system() -> System {
+    system(None, flexarm::actuator::fmu::info())
+}
+
+fn closed_system() -> System {
+    let schedule = flexarm::valve_schedule::info();
+    system(Some(schedule), flexarm::actuator::fmu::info())
+}
+
+fn connections(s: &System) -> Vec<String> {
+    let mut got: Vec<String> = s
+        .connections
+        .iter()
+        .map(|c| {
+            format!(
+                "{}.{} -> {}.{}",
+                c.from.unwrap_or("system"),
+                c.from_connector,
+                c.to,
+                c.to_connector
+            )
+        })
+        .collect();
+    got.sort();
+    got
+}
+
+/// The connections of interface.md, "The system", written out by hand.
+#[test]
+fn the_connections_are_the_contracts() {
+    let got = connections(&contract_system());
+    let mut want = vec![
+        "actuator.rod.force -> arm.rod.force",
+        "arm.piston.position -> actuator.piston.position",
+        "arm.piston.velocity -> actuator.piston.velocity",
+        "arm.piston.effectiveMass -> actuator.piston.effectiveMass",
+        "arm.piston.freeAcceleration -> actuator.piston.freeAcceleration",
+        "system.valveCommand -> actuator.valve.command",
+    ];
+    want.sort();
+    assert_eq!(got, want);
+}
+
+/// With the schedule the valve command comes from it: the system has no input left.
+#[test]
+fn the_closed_system_joins_every_connection_between_two_components() {
+    let closed = closed_system();
+    assert!(closed.inputs().is_empty());
+    assert!(closed.connections.iter().all(|c| c.from.is_some()));
+    let mut want: Vec<String> = connections(&contract_system())
+        .into_iter()
+        .filter(|c| !c.starts_with("system."))
+        .chain(["schedule.valve.command -> actuator.valve.command".into()])
+        .collect();
+    want.sort();
+    assert_eq!(connections(&closed), want);
+    let ssd = closed.ssd().unwrap();
+    let doc = roxmltree::Document::parse(&ssd).unwrap();
+    let system = doc
+        .descendants()
+        .find(|n| n.has_tag_name("System"))
+        .unwrap();
+    let first = system.first_element_child().unwrap();
+    assert_eq!(
+        first.tag_name().name(),
+        "Elements",
+        "no empty ssd:Connectors"
+    );
+    let experiment = doc
+        .descendants()
+        .find(|n| n.has_tag_name("DefaultExperiment"))
+        .unwrap();
+    assert_eq!(experiment.attribute("stopTime"), Some("10.0"));
+    let algorithm = experiment
+        .descendants()
+        .find(|n| n.has_tag_name("FixedStepAlgorithm"))
+        .unwrap();
+    assert_eq!(algorithm.attribute("baseStepSize"), Some("1e-3"));
+}
+
+/// OMSimulator reads the system type from its annotation, the last child of `ssd:System`.
+#[test]
+fn the_system_ends_with_the_openmodelica_annotation() {
+    for s in [contract_system(), closed_system()] {
+        let ssd = s.ssd().unwrap();
+        let doc = roxmltree::Document::parse(&ssd).unwrap();
+        let system = doc
+            .descendants()
+            .find(|n| n.has_tag_name("System"))
+            .unwrap();
+        let last = system.last_element_child().unwrap();
+        assert_eq!(last.tag_name().name(), "Annotations");
+        let annotation = last.first_element_child().unwrap();
+        assert_eq!(annotation.attribute("type"), Some("org.openmodelica"));
+        let master = annotation
+            .descendants()
+            .find(|n| n.has_tag_name("FixedStepMaster"))
+            .unwrap();
+        assert_eq!(master.attribute("description"), Some("oms-ma"));
+        assert_eq!(master.attribute("stepSize"), Some("1e-3"));
+    }
+}
+
+#[test]
+fn an_input_fed_by_two_components_is_refused() {
+    let parts = Parts {
+        name: "S",
+        source: Some(flexarm::actuator::fmu::info()),
+        actuator: flexarm::actuator::fmu::info(),
+        arm: flexarm::arm::fmu::info(),
+        stop_time: 1.0,
+    };
+    let e = System::new(parts, 0.0).err().unwrap();
+    assert!(e.contains("arm.rod.force"), "{e}");
+}
+
+#[test]
+fn the_stroke_is_bound_equal_in_both_and_the_initial_force_to_the_static_force() {
+    let s = contract_system();
+    let of = |c: &str, p: &str| {
+        s.bindings
+            .iter()
+            .find(|b| b.component == c && b.parameter == p)
+            .map(|b| b.value)
+    };
+    assert_eq!(of(ACTUATOR, "cylinder.stroke"), Some(0.102));
+    assert_eq!(of(ARM, "cylinder.stroke"), Some(0.102));
+    assert_eq!(of(ACTUATOR, "initial.force"), Some(34.5));
+    assert_eq!(s.bindings.len(), 3);
+}
+
+#[test]
+fn the_swap_in_shares_the_arm_side_unchanged() {
+    let swap = system(None, flexarm::spring_damper::info());
+    let arm_side = |s: &System| -> Vec<String> {
+        s.connections
+            .iter()
+            .filter(|c| c.to == ARM || c.from == Some(ARM))
+            .map(|c| format!("{:?}", c))
+            .collect()
+    };
+    assert_eq!(arm_side(&swap), arm_side(&contract_system()));
+}
+
+#[test]
+fn differing_defaults_of_a_shared_parameter_are_refused() {
+    assert_eq!(shared_value("x", Some(1.0), Some(1.0)), Ok(1.0));
+    let e = shared_value("cylinder.stroke", Some(0.1), Some(0.2)).unwrap_err();
+    assert!(e.contains("cylinder.stroke"), "{e}");
+    assert!(shared_value("x", Some(1.0), None).is_err());
+}
+
+#[test]
+fn system_connector_names_have_no_dots() {
+    assert_eq!(system_name("valve.command"), "valveCommand");
+    assert_eq!(system_name("a.b[2]"), "aB2");
+}
+
+#[test]
+fn every_connector_unit_is_declared() {
+    let ssd = contract_system().ssd().unwrap();
+    let doc = roxmltree::Document::parse(&ssd).unwrap();
+    let declared: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("Unit"))
+        .filter_map(|n| n.attribute("name"))
+        .collect();
+    let used: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("Real"))
+        .filter_map(|n| n.attribute("unit"))
+        .collect();
+    assert!(!used.is_empty());
+    assert!(used.iter().all(|u| declared.contains(u)), "{used:?}");
+    assert!(ssd.contains(r#"<ssd:Connector name="rod.force" kind="output"><ssc:Real unit="N"/>"#));
+}
