@@ -1,5 +1,5 @@
 //! What one `fmi2DoStep` costs, through the C API of the release libraries (libloading), as a
-//! master pays it. `cargo bench --bench fmu_steps`; the figures go to the README.
+//! master pays it. `cargo bench --bench fmu_steps`; the figures are in docs/performance.md.
 
 #[path = "../tests/common/mod.rs"]
 mod common;

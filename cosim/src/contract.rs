@@ -1,5 +1,5 @@
-//! What the coupling needs of each FMU (../shared/spec/interface.md): names, causalities, Real
-//! type, units. Checked before anything is instantiated, so a breach is named, not crashed into.
+//! What the coupling needs of each FMU (docs/contract.md): names, causalities, Real type, units.
+//! Checked before anything is instantiated, so a breach is named, not crashed into.
 
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, VarType};

@@ -23,7 +23,7 @@ pub enum Scheme {
 }
 
 impl Scheme {
-    /// Every scheme, in the order of the README's table.
+    /// Every scheme, in the order of the coupling-error table (docs/results/coupling-error.md).
     pub const ALL: [Scheme; 5] = [
         Scheme::GaussSeidel { admittance: false },
         Scheme::GaussSeidel { admittance: true },

@@ -424,7 +424,7 @@ mod tests {
         .unwrap()
     }
 
-    /// The connections of interface.md, "The system", written out by hand.
+    /// The connections of docs/contract.md, "The system", written out by hand.
     #[test]
     fn the_connections_are_the_contracts() {
         let mut got: Vec<String> = contract_system()

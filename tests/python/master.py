@@ -3,7 +3,7 @@ ports, the same sequence as the Rust master's Gauss-Seidel scheme (cosim/): at e
 t -> t + h the actuator gets the arm's outputs at t and the valve command, steps, and its rod.force
 (now the force over the interval) goes to the arm, which steps.
 
-Initialization (interface.md, "The system"): in Initialization Mode the arm's rod.staticForce and
+Initialization (docs/contract.md, "The system"): in Initialization Mode the arm's rod.staticForce and
 piston.position are read and set as the actuator's initial.force and piston.position, so the pair
 starts at rest. The scenario is the valve schedule +1 for 1.5 s, 0 for 1.5 s, -1 for 1.5 s, 0 up to
 6 s, with a 1 ms macro step.

@@ -12,7 +12,7 @@
 use flexarm::actuator::FrictionParams;
 use std::f64::consts::FRAC_2_PI;
 
-/// Velocity band of the regularised sign, m/s (stated in the task as the reference's choice).
+/// Velocity band of the regularised sign, m/s (the module's doc says what it costs).
 pub const SIGN_BAND: f64 = 1e-6;
 
 /// The smooth sign `v / sqrt(v^2 + eps^2)`.

@@ -1,5 +1,5 @@
-//! The monolithic reference (issue 4, section 3): actuator and arm coupled inside one process
-//! and integrated by ONE solver, without co-simulation splitting.
+//! The monolithic reference: actuator and arm coupled inside one process and integrated by ONE
+//! solver, without co-simulation splitting.
 //!
 //! At every Radau stage the pneumatics see the arm's X(theta6) and dX/dtheta6 theta6dot, and
 //! the rod force F = F_p(pressures) - F_dv(Xdot) acts on the arm ([`coupled`] says how the
