@@ -7,6 +7,9 @@ use crate::{run, Error, Fmus, Results, Scenario, Scheme};
 use flexarm::actuator::ActuatorParams;
 use flexarm::arm::model::ArmConfig;
 
+/// Where `flexarm-cosim coupling-error` writes its page by default (relative to the
+/// repository's root, where the build and test commands run).
+pub const RESULTS_PAGE: &str = "docs/results/coupling-error.md";
 /// Macro steps tabulated (s): 0.1 ms to 10 ms.
 pub const MACRO_STEPS: [f64; 7] = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2];
 /// Relative tolerance of the reference (looser ones stall the Radau solver on the gas side).
@@ -205,4 +208,32 @@ pub fn table(rows: &[Row], reference: &ReferenceResults) -> String {
         ));
     }
     out
+}
+
+/// The page of [`RESULTS_PAGE`]: what was run, what the columns mean, the [`table`].
+pub fn page(scenario: &Scenario, rows: &[Row], reference: &ReferenceResults) -> String {
+    format!(
+        "# Coupling error against the monolithic reference
+
+Written by `flexarm-cosim coupling-error` (`cosim/src/accuracy.rs`); do not edit by hand. The test
+`the_committed_coupling_error_page_is_current` (`cosim/tests/coupling_error.rs`) computes it again
+and fails when any column but the wall time differs.
+
+Scenario: {} ({} s).
+
+Every scheme at each macro step runs through the two FMUs and is compared at every
+communication point with the monolithic reference (`cosim::reference`: one Radau IIA solver over
+arm and pneumatics, relative tolerance {REFERENCE_TOLERANCE:e}, sampled every {} ms; same schedule,
+supply pressure and default arm). Columns: the max |error| of `base.angle` (and in % of its swing
+in the reference), of `rod.force` (and in % of its range), of `tip.deflection`; *chatter at
+rest*: steps with the valve closed at which the actuator's friction force changes sign and
+changes back at the next step; the wall time of the co-simulation's time loop on the machine
+that wrote this page; the outcome. A failed run shows no errors (it diverged before failing).
+
+{}",
+        scenario.description,
+        scenario.stop_time,
+        REFERENCE_INTERVAL * 1e3,
+        table(rows, reference)
+    )
 }

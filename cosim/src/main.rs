@@ -56,7 +56,7 @@ enum Command {
     Identify {
         /// CSV with a `time` column and `strain[1]` … `strain[8]` (other columns ignored).
         input: PathBuf,
-        /// Output CSV: time, q[1] … q[n], tip.deflection.
+        /// Output CSV: `time`, `q[1]` … `q[n]`, `tip.deflection`.
         #[arg(long)]
         out: PathBuf,
         /// Number of modes n identified (at most 8, the number of gauges).
@@ -70,9 +70,9 @@ enum Command {
         scenario: Option<PathBuf>,
         #[command(flatten)]
         fmus: FmuPaths,
-        /// Write the table here (default: standard output).
-        #[arg(long)]
-        out: Option<PathBuf>,
+        /// Write the page here; `-` for standard output.
+        #[arg(long, default_value = accuracy::RESULTS_PAGE)]
+        out: PathBuf,
     },
 }
 
@@ -93,7 +93,7 @@ fn main() -> ExitCode {
             scenario,
             fmus,
             out,
-        } => coupling_error(scenario.as_deref(), &fmus, out.as_deref()),
+        } => coupling_error(scenario.as_deref(), &fmus, &out),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -144,12 +144,8 @@ fn run(
 }
 
 /// `coupling-error`: every scheme at every macro step of [`accuracy::MACRO_STEPS`] against
-/// the reference, as a markdown table.
-fn coupling_error(
-    scenario: Option<&Path>,
-    paths: &FmuPaths,
-    out: Option<&Path>,
-) -> Result<(), Error> {
+/// the reference, as a markdown page.
+fn coupling_error(scenario: Option<&Path>, paths: &FmuPaths, out: &Path) -> Result<(), Error> {
     let scenario = load_scenario(scenario)?;
     let fmus = open_fmus(paths)?;
     let clock = std::time::Instant::now();
@@ -171,15 +167,18 @@ fn coupling_error(
             rows.push(row);
         }
     }
-    let table = accuracy::table(&rows, &reference);
-    match out {
-        Some(path) => std::fs::write(path, table)
-            .map_err(|e| Error::Io(format!("cannot write {}: {e}", path.display()))),
-        None => {
-            print!("{table}");
-            Ok(())
-        }
+    let page = accuracy::page(&scenario, &rows, &reference);
+    if out == Path::new("-") {
+        print!("{page}");
+        return Ok(());
     }
+    let written = out
+        .parent()
+        .map_or(Ok(()), std::fs::create_dir_all)
+        .and_then(|()| std::fs::write(out, page));
+    written.map_err(|e| Error::Io(format!("cannot write {}: {e}", out.display())))?;
+    eprintln!("flexarm-cosim: wrote {}", out.display());
+    Ok(())
 }
 
 fn simulate(scenario: &Scenario, fmus: &Fmus, scheme: Scheme) -> Results {

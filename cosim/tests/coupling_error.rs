@@ -1,33 +1,39 @@
 //! The co-simulation's goal against the monolithic reference (an independent solution of the
 //! same equations, one solver, no splitting): at 1 ms, Gauss-Seidel with admittance keeps
-//! base.angle within 1 % of its swing, and nothing chatters when the piston stops.
+//! base.angle within 1 % of its swing, and nothing chatters when the piston stops. And the
+//! committed coupling-error page is what `flexarm-cosim coupling-error` writes today.
 
 mod common;
 
-use cosim::accuracy::{compare, range, reference_for};
+use cosim::accuracy::{compare, page, range, reference_for, MACRO_STEPS, RESULTS_PAGE};
+use cosim::reference::ReferenceResults;
 use cosim::{Fmus, Scenario, Scheme};
+use std::path::Path;
+use std::sync::OnceLock;
 
 /// The goal's tolerance on base.angle, as a fraction of its swing in the reference.
 const ANGLE_FRACTION: f64 = 0.01;
+/// Column of the wall time in the coupling-error table: machine-dependent, never compared.
+const WALL_TIME_COLUMN: usize = 6;
 
-/// The paper's schedule (extend, rest, retract, rest) cut at 5 s: both end-stop arrivals
-/// and the start of the last rest, for test time.
-fn short_paper() -> Scenario {
-    Scenario {
-        stop_time: 5.0,
-        ..Scenario::paper()
-    }
+/// The reference run of the paper's experiment, computed once for both tests (in a debug
+/// build it is most of their time).
+fn paper_reference() -> &'static ReferenceResults {
+    static REFERENCE: OnceLock<ReferenceResults> = OnceLock::new();
+    REFERENCE.get_or_init(|| reference_for(&Scenario::paper()).expect("reference"))
+}
+
+fn fmus() -> Fmus {
+    Fmus::open(&common::actuator(), &common::arm()).expect("FMUs")
 }
 
 #[test]
 fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing() {
-    let scenario = short_paper();
-    let fmus = Fmus::open(&common::actuator(), &common::arm()).expect("FMUs");
-    let reference = reference_for(&scenario).expect("reference");
+    let reference = paper_reference();
     let scheme = Scheme::GaussSeidel { admittance: true };
-    let row = compare(&scenario, &fmus, scheme, 1e-3, &reference).expect("comparison");
+    let row = compare(&Scenario::paper(), &fmus(), scheme, 1e-3, reference).expect("comparison");
     assert!(row.failure.is_none(), "{:?}", row.failure);
-    let swing = range(&reference, |s| s.base_angle);
+    let swing = range(reference, |s| s.base_angle);
     let d = row.deviation;
     println!(
         "max |base.angle - reference| = {:.3e} rad = {:.3} % of the {swing:.3} rad swing; chatter {}",
@@ -38,4 +44,48 @@ fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing() {
     assert!(swing > 0.5, "the arm swings: {swing} rad");
     assert!(d.base_angle < ANGLE_FRACTION * swing);
     assert_eq!(d.chatter, 0);
+}
+
+/// The page's lines with the wall-time cell of every table row left out.
+fn without_wall_time(page: &str) -> Vec<String> {
+    page.lines()
+        .map(|line| {
+            if !line.starts_with('|') {
+                return line.to_string();
+            }
+            let mut cells: Vec<&str> = line.split(" | ").collect();
+            if cells.len() > WALL_TIME_COLUMN {
+                cells.remove(WALL_TIME_COLUMN);
+            }
+            cells.join(" | ")
+        })
+        .collect()
+}
+
+#[test]
+fn the_committed_coupling_error_page_is_current() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let committed = std::fs::read_to_string(root.join(RESULTS_PAGE)).expect("committed page");
+    let (scenario, fmus, reference) = (Scenario::paper(), fmus(), paper_reference());
+    let mut rows = Vec::new();
+    for h in MACRO_STEPS {
+        for scheme in Scheme::ALL {
+            rows.push(compare(&scenario, &fmus, scheme, h, reference).expect("comparison"));
+        }
+    }
+    let want = without_wall_time(&committed);
+    let got = without_wall_time(&page(&scenario, &rows, reference));
+    for (k, (w, g)) in want.iter().zip(&got).enumerate() {
+        assert_eq!(
+            w,
+            g,
+            "{RESULTS_PAGE} line {} is stale: write it again with `cargo run --release -p packaging` and `cargo run --release -p cosim --bin flexarm-cosim -- coupling-error`",
+            k + 1
+        );
+    }
+    assert_eq!(
+        want.len(),
+        got.len(),
+        "{RESULTS_PAGE} has a stale number of lines"
+    );
 }
