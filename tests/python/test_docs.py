@@ -1,4 +1,5 @@
-"""The README's parameter tables say what the FMUs declare: every parameter with its default."""
+"""The handbook's parameter tables say what the FMUs declare: every parameter with its default,
+each FMU's table on its own page of docs/."""
 import re
 
 import pytest
@@ -8,23 +9,31 @@ from conftest import ROOT, fmu_path
 
 ROW = re.compile(r"^\| `([^`]+)` \| ([^|]+) \|", re.M)
 
+# The page of docs/ that holds each FMU's parameter table.
+PAGES = {
+    "PneumaticActuator": "actuator.md",
+    "FlexibleArm": "arm.md",
+    "SpringDamperActuator": "using-the-fmus.md",
+}
 
-def readme_defaults():
-    return {name: value.strip() for name, value in ROW.findall((ROOT / "README.md").read_text())}
+
+def documented_defaults(page):
+    return {name: value.strip() for name, value in ROW.findall((ROOT / "docs" / page).read_text())}
 
 
 def as_number(text):
     return {"true": 1.0, "false": 0.0}.get(text, None) if not re.match(r"^-?[\d.]", text) else float(text)
 
 
-@pytest.mark.parametrize("name", ["PneumaticActuator", "FlexibleArm", "SpringDamperActuator"])
-def test_every_parameter_is_in_the_readme_with_its_default(name):
-    table = readme_defaults()
+@pytest.mark.parametrize("name", sorted(PAGES))
+def test_every_parameter_is_in_the_docs_with_its_default(name):
+    table = documented_defaults(PAGES[name])
     md = read_model_description(fmu_path(name))
-    for v in md.modelVariables:
-        if v.causality != "parameter":
-            continue
-        assert v.name in table, f"{v.name} is not documented in the README"
+    parameters = [v for v in md.modelVariables if v.causality == "parameter"]
+    stale = set(table) - {v.name for v in parameters}
+    assert not stale, f"docs/{PAGES[name]} lists parameters {name} does not declare: {sorted(stale)}"
+    for v in parameters:
+        assert v.name in table, f"{v.name} is not documented in docs/{PAGES[name]}"
         if v.type == "Enumeration":
             items = {str(i + 1): item.name for i, item in enumerate(v.declaredType.items)}
             assert table[v.name].strip("`") == items[str(v.start)], v.name
