@@ -68,6 +68,9 @@ fn simulate(
     );
     let mut master = Master::new(act, arm, scheme, scenario)?;
     *results = Results::new(master.columns());
+    // After the columns, so that a refused parameter still leaves named (empty) results.
+    setup::apply_parameters(&master.act, &scenario.actuator.parameters)?;
+    setup::apply_parameters(&master.arm, &scenario.arm.parameters)?;
     let valve = |t| scenario.valve.command(t, scenario.macro_step);
     initialize(&master.act, &master.arm, &master.ports, valve(0.0))?;
     master.piston_to_actuator(valve(0.0))?;
@@ -120,8 +123,6 @@ struct Master {
 
 impl Master {
     fn new(act: Instance, arm: Instance, scheme: Scheme, scenario: &Scenario) -> Result<Self> {
-        setup::apply_parameters(&act, &scenario.actuator.parameters)?;
-        setup::apply_parameters(&arm, &scenario.arm.parameters)?;
         let ports = Ports::new(&act, &arm, scheme.admittance())?;
         let outputs = |i: &Instance| -> (Vec<u32>, Vec<f64>) {
             let vrs: Vec<u32> = setup::real_outputs(i.fmu()).iter().map(|v| v.vr).collect();
