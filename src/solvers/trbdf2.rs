@@ -532,4 +532,36 @@ mod tests {
         };
         assert!(integrate(&sys, &tol, 1.0, 1.0, &mut y, &mut q, 0.1).is_err());
     }
+
+    /// A system that no stage can be admitted for: every substep is rejected.
+    struct Inadmissible;
+
+    impl StiffOde<1, 1> for Inadmissible {
+        fn rhs(
+            &self,
+            _: f64,
+            _: &SVector<f64, 1>,
+            dy: &mut SVector<f64, 1>,
+            dq: &mut SVector<f64, 1>,
+        ) {
+            dy[0] = 1.0;
+            dq[0] = 0.0;
+        }
+        fn admissible(&self, y: &SVector<f64, 1>) -> bool {
+            y[0] == 0.0
+        }
+    }
+
+    /// Over a subnormal interval the relative floor on the substep underflows to 0; the
+    /// rejected substeps then shrink to nothing, which ends in an error instead of a spin.
+    #[test]
+    fn substeps_that_no_longer_advance_time_are_an_error() {
+        let mut y = SVector::<f64, 1>::zeros();
+        let mut q = SVector::<f64, 1>::zeros();
+        let e =
+            integrate(&Inadmissible, &tol1(1e-6), 0.0, 5e-324, &mut y, &mut q, 0.0).unwrap_err();
+        assert!(e.contains("no progress"), "{e}");
+        let e = integrate(&Inadmissible, &tol1(1e-6), 1.0, 2.0, &mut y, &mut q, 0.0).unwrap_err();
+        assert!(e.contains("underflow"), "{e}");
+    }
 }
