@@ -81,25 +81,21 @@ fn steps_below_the_time_resolution_or_beyond_the_bound_are_refused() {
         ] {
             refused_step(package, 0.0, h);
         }
-        // At t = 10 s, 1e-12 s is below 1e3 ulps of t.
+        // At t = 10 s the shortest step is 1e3 ε t = 2.2e-12 s.
         refused_step(package, 10.0, 1e-12);
     }
 }
 
-/// The shortest and the longest steps accepted both come back, done or cleanly refused by the
-/// solver (the arm's longest is left to the release-mode fuzz test: it takes 80 s unoptimized).
+/// The shortest and the longest steps accepted both come back within 60 s, done or cleanly
+/// refused by the solver (release builds: a 1000 s step of the arm takes 80 s unoptimized).
 #[test]
 fn the_extreme_accepted_steps_return() {
-    for (package, longest) in [
-        ("PneumaticActuator", 1e3),
-        ("FlexibleArm", 0.5),
-        ("SpringDamperActuator", 1e3),
-    ] {
-        within(120, move || {
-            let (fmu, info) = load(package);
+    for f in flexarm::fmus::all() {
+        let (fmu, info) = (Fmu::load_release(f.package, f.info.guid), f.info);
+        within(60, move || {
             let i = initialized(&fmu);
             assert_eq!(i.do_step(0.0, 1e-12), OK, "{}", i.log.last());
-            let status = i.do_step(1e-12, longest);
+            let status = i.do_step(1e-12, 1e3);
             assert!(status == OK || status == ERROR, "{status}");
             assert_finite_outputs(&i, info, "after the longest step");
         });
