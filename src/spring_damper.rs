@@ -9,7 +9,7 @@
 //! for F in closed form; with m = 0 it is the velocity given (the contract's fallback).
 
 use crate::actuator::DEFAULT_FRICTION_STEP;
-use crate::fmi2::{Model, ModelInfo, Values};
+use crate::fmi2::{Model, ModelInfo, StepError, Values};
 use interface::vr;
 use serde::{Deserialize, Serialize};
 
@@ -94,7 +94,7 @@ impl Model for SpringDamper {
     }
 
     /// The force acts over the step with the inputs at `t` held, as the master holds them.
-    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), StepError> {
         self.last_step = h;
         let force = self.rod_force(values);
         self.rod_work += force * values.get(vr::PISTON_VELOCITY) * h;

@@ -1,9 +1,9 @@
 //! The FlexibleArm through its C API: calculated parameters and outputs in Initialization Mode,
-//! bad parameters refused with a message that names them, the locked base.
+//! bad parameters refused with a message that names them, the locked base, a discarded step.
 
 mod common;
 
-use common::{vr, Fmu, ERROR, OK};
+use common::{vr, Fmu, DISCARD, ERROR, OK};
 
 fn fmu() -> Fmu {
     Fmu::load("FlexibleArm", flexarm::arm::fmu::info().guid)
@@ -92,4 +92,47 @@ fn a_locked_base_does_not_move() {
     let moved = (i.get_real(base) - start).abs();
     assert!(moved < 1e-14, "base.angle moved by {moved:e} rad");
     assert!(i.get_real(vr(info, "piston.effectiveMass")) > 1e9);
+}
+
+/// A rod force the model cannot follow (±5 kN reversed after 50 ms bends the arm beyond its
+/// second-order model) gives fmi2Discard, not fmi2Error: the time reached is reported, the
+/// outputs can be read, nothing but what FMI 2.0 allows after a discard is accepted, and the
+/// master goes on from a saved state with a smaller force.
+#[test]
+fn a_step_the_model_cannot_finish_is_discarded() {
+    let info = flexarm::arm::fmu::info();
+    let fmu = fmu();
+    let i = fmu.instantiate("discard");
+    i.initialize();
+    let force = vr(info, "rod.force");
+    let h = 0.01;
+    assert_eq!(i.set_real(force, 5e3), OK);
+    for k in 0..5 {
+        assert_eq!(i.do_step(k as f64 * h, h), OK, "{}", i.log.last());
+    }
+    let before = i.get_state();
+    assert_eq!(i.set_real(force, -5e3), OK);
+    assert_eq!(i.do_step(0.05, h), DISCARD, "{}", i.log.last());
+    assert!(
+        i.log.last().contains("positive definite"),
+        "{}",
+        i.log.last()
+    );
+    let mut reached = f64::NAN;
+    let status = unsafe {
+        fmu.lib.fmi2GetRealStatus(
+            i.c,
+            fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime,
+            &mut reached,
+        )
+    };
+    assert_eq!(status, OK);
+    assert!((0.05..=0.06).contains(&reached), "reached {reached}");
+    assert!(i.get_real(vr(info, "piston.position")).is_finite());
+    assert_eq!(i.do_step(reached, h), ERROR, "no step after a discard");
+    assert_eq!(i.set_real(force, 0.0), ERROR, "no input after a discard");
+    assert_eq!(i.set_state(before), OK);
+    assert_eq!(i.set_real(force, 500.0), OK);
+    assert_eq!(i.do_step(0.05, h), OK, "{}", i.log.last());
+    assert_eq!(i.free_state(before), OK);
 }

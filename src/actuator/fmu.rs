@@ -1,7 +1,7 @@
 //! The PneumaticActuator FMU: the FMI layer's view of [`Actuator`].
 
 use super::{Actuator, ActuatorParams, FrictionParams, Inputs, Outputs};
-use crate::fmi2::{Model, ModelInfo, Values};
+use crate::fmi2::{Model, ModelInfo, StepError, Values};
 use interface::vr;
 use serde::{Deserialize, Serialize};
 
@@ -119,11 +119,15 @@ impl Model for PneumaticActuator {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), String> {
+    /// An integration that cannot reach the end of the step is discarded at its start (the
+    /// state as it was); bad inputs are an error.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
         let input = inputs(values);
         self.0.check_inputs(&input)?;
         // Actuator::step leaves the state as it was when it fails.
-        self.0.step(&input, h)?;
+        self.0
+            .step(&input, h)
+            .map_err(|reason| StepError::Discard { reached: t, reason })?;
         write(values, &self.0.outputs(&input));
         Ok(())
     }

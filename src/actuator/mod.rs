@@ -19,6 +19,8 @@ pub mod force;
 pub mod friction;
 pub mod params;
 #[cfg(test)]
+mod robustness;
+#[cfg(test)]
 mod tests;
 pub mod valve;
 

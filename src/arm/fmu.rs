@@ -5,7 +5,7 @@ use super::mechanism::MechanismParams;
 use super::model::{ArmConfig, FlexibleArm};
 use super::outputs::ArmOutputs;
 use super::params::{ArmParams, ModeFamily};
-use crate::fmi2::{Model, ModelInfo, Values};
+use crate::fmi2::{Model, ModelInfo, StepError, Values};
 use interface::vr;
 use serde::{Deserialize, Serialize};
 
@@ -149,11 +149,21 @@ impl Model for FlexibleArmFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), String> {
-        // FlexibleArm::step leaves the arm as it was when it fails.
+    /// On a discard the arm is at the time it reached, its outputs written there.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
         let force = values.get(vr::ROD_FORCE);
-        self.0.step(force, h)?;
+        let start = self.0.time();
+        let result = self.0.step(force, h);
+        if let Err(StepError::Error(e)) = result {
+            return Err(StepError::Error(e));
+        }
         write(values, &self.0.outputs(force));
-        Ok(())
+        result.map_err(|e| match e {
+            StepError::Discard { reached, reason } => StepError::Discard {
+                reached: t + (reached - start),
+                reason,
+            },
+            error => error,
+        })
     }
 }

@@ -9,7 +9,8 @@ use super::outputs::{ArmOutputs, Probes, GAUGES};
 use super::params::{ArmParams, MAX_MODES};
 use super::system::{ArmSystem, EndStops, Linkage, Response, MAX_DIM};
 use super::FlexibleBar;
-use crate::solvers::ggl::{GglSolver, Stats, Tolerances};
+use crate::fmi2::StepError;
+use crate::solvers::ggl::{GglSolver, GglSystem, Stats, Tolerances};
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
@@ -173,14 +174,16 @@ impl FlexibleArm {
         self.solver.stats()
     }
 
-    /// Integrates over [t, t + h] with the rod force held at `rod_force`. On Err the state is
-    /// the one before the call.
-    pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), String> {
+    /// Integrates over [t, t + h] with the rod force held at `rod_force`. On
+    /// [`StepError::Error`] (bad arguments) the state is the one before the call. Where the
+    /// solver cannot go on, [`StepError::Discard`]: the arm stays at the last internal step the
+    /// solver accepted (a consistent state, `reached`), or at the step's start.
+    pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), StepError> {
         if !rod_force.is_finite() {
-            return Err(format!("rod.force must be finite, got {rod_force}"));
+            return Err(format!("rod.force must be finite, got {rod_force}").into());
         }
         if !(h.is_finite() && h > 0.0) {
-            return Err(format!("step size must be finite and positive, got {h}"));
+            return Err(format!("step size must be finite and positive, got {h}").into());
         }
         let saved = Saved::take(self);
         self.system.rod_force = rod_force;
@@ -189,16 +192,50 @@ impl FlexibleArm {
             .solver
             .advance_to(&mut self.system, t_end)
             .and_then(|()| self.refresh());
-        match result {
-            Ok(()) => {
-                self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
-                Ok(())
-            }
-            Err(e) => {
-                saved.restore(self)?;
-                Err(format!("arm: step at t = {} failed: {e}", saved.t))
-            }
+        if let Err(e) = result {
+            let reason = format!("arm: {e}{}", self.diagnosis());
+            let reached = self.stop_early(&saved)?;
+            self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
+            return Err(StepError::Discard { reached, reason });
         }
+        self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
+        Ok(())
+    }
+
+    /// After a failed solver call: a fresh solver at the last internal step the solver
+    /// accepted, when that lies past the step's start and its constrained response is
+    /// well defined, else back at the start. Returns the time the arm is at.
+    fn stop_early(&mut self, start: &Saved) -> Result<f64, String> {
+        let reached = Saved::take(self);
+        let sound = reached.t > start.t
+            && self.inertia_is_positive()
+            && reached.restore(self).and_then(|()| self.refresh()).is_ok();
+        if sound {
+            return Ok(reached.t);
+        }
+        start.restore(self)?;
+        Ok(start.t)
+    }
+
+    /// Whether M(q) at the solver's state is positive definite (Cholesky succeeds).
+    fn inertia_is_positive(&mut self) -> bool {
+        let n = self.solver.q().len();
+        let mut m = nalgebra::DMatrix::zeros(n, n);
+        self.system.mass_matrix(self.solver.q(), &mut m);
+        m.cholesky().is_some()
+    }
+
+    /// Why the solver may have stopped, when the state shows it.
+    fn diagnosis(&mut self) -> String {
+        if self.inertia_is_positive() {
+            return String::new();
+        }
+        format!(
+            "; the inertia matrix M(q) is no longer positive definite at the deflection reached \
+             (q_r = {:.3?}): the second-order model of paper eqs. 6-8 holds for small \
+             deflections only",
+            &self.solver.q().as_slice()[FIRST_MODE..]
+        )
     }
 
     /// Linkage and constrained response at the solver's current state.
@@ -306,5 +343,7 @@ impl Saved {
     }
 }
 
+#[cfg(test)]
+mod robustness;
 #[cfg(test)]
 mod tests;

@@ -15,13 +15,14 @@ use super::instance::Instance;
 use super::logger::Logger;
 use super::state::{Call, State};
 use super::uri::file_uri_to_path;
-use super::{Model, VarType};
+use super::{Model, StepError, VarType};
 pub use fmi_sys::fmi2 as sys;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
 const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
+const DISCARD: sys::fmi2Status = sys::fmi2Status_fmi2Discard;
 
 /// Why a call did not return `fmi2OK`.
 pub struct Failure {
@@ -34,6 +35,18 @@ impl From<String> for Failure {
         Failure {
             status: ERROR,
             message,
+        }
+    }
+}
+
+impl From<StepError> for Failure {
+    fn from(e: StepError) -> Self {
+        match e {
+            StepError::Discard { .. } => Failure {
+                status: sys::fmi2Status_fmi2Discard,
+                message: e.to_string(),
+            },
+            StepError::Error(message) => message.into(),
         }
     }
 }
@@ -79,10 +92,11 @@ pub unsafe fn guarded<M: Model>(
     match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
         Ok(Ok(())) => OK,
         Ok(Err(failure)) => {
-            if failure.status == ERROR {
-                instance
-                    .logger
-                    .error(&format!("fmi2{call:?}: {}", failure.message));
+            let message = format!("fmi2{call:?}: {}", failure.message);
+            match failure.status {
+                ERROR => instance.logger.error(&message),
+                DISCARD if call == Call::DoStep => instance.logger.discard(&message),
+                _ => {}
             }
             failure.status
         }
@@ -473,7 +487,7 @@ pub unsafe fn get_status<M: Model, T>(
                 Ok(())
             }
             None => Err(Failure {
-                status: sys::fmi2Status_fmi2Discard,
+                status: DISCARD,
                 message: format!("status kind {kind} does not apply"),
             }),
         }

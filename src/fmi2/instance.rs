@@ -6,7 +6,7 @@ use super::logger::Logger;
 use super::state::State;
 use super::values::Values;
 use super::variables::{Causality, SetPhase, VarType, Variable};
-use super::Model;
+use super::{Model, StepError};
 use std::path::PathBuf;
 
 /// Tells a corrupted or foreign `fmi2Component` from one of ours.
@@ -217,35 +217,50 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2DoStep`; a failed step leaves the outputs as they were and the instance in `Error`.
-    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+    /// `fmi2DoStep`. A failed step leaves the outputs as they were and the instance in `Error`;
+    /// a discarded one leaves it in `StepFailed` at the time the model reached, its outputs there.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(format!(
-                "communicationStepSize = {h} must be positive and finite"
-            ));
+            return Err(format!("communicationStepSize = {h} must be positive and finite").into());
         }
         let now = self.core.time;
         if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(1.0) {
             return Err(format!(
                 "currentCommunicationPoint = {t} but the instance is at t = {now}"
-            ));
+            )
+            .into());
         }
         let model = self
             .model
             .as_mut()
             .ok_or("the model was never initialized")?;
         self.saved.copy_from(&self.core.values, &self.outputs);
-        let result = model
-            .do_step(&mut self.core.values, t, h)
-            .and_then(|()| self.check_outputs());
-        if let Err(e) = result {
-            self.core.values.copy_from(&self.saved, &self.outputs);
-            self.core.state = State::Error;
-            return Err(format!("step from t = {t} failed: {e}"));
+        let result = model.do_step(&mut self.core.values, t, h);
+        let result = result.and_then(|()| self.check_outputs().map_err(StepError::Error));
+        match result {
+            Ok(()) => {
+                self.finish_step(t + h, State::StepComplete);
+                Ok(())
+            }
+            Err(StepError::Discard { reached, reason }) => {
+                self.finish_step(reached, State::StepFailed);
+                Err(StepError::Discard {
+                    reached,
+                    reason: format!("step from t = {t} to {} discarded: {reason}", t + h),
+                })
+            }
+            Err(StepError::Error(e)) => {
+                self.core.values.copy_from(&self.saved, &self.outputs);
+                self.core.state = State::Error;
+                Err(format!("step from t = {t} failed: {e}").into())
+            }
         }
+    }
+
+    fn finish_step(&mut self, reached: f64, state: State) {
         self.core.stale = Stale::Nothing;
-        self.core.time = t + h;
-        Ok(())
+        self.core.time = reached;
+        self.core.state = state;
     }
 
     fn check_outputs(&self) -> Result<(), String> {

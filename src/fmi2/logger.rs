@@ -60,6 +60,11 @@ impl Logger {
         self.send(sys::fmi2Status_fmi2Warning, CATEGORIES[1], message);
     }
 
+    /// A step that stopped early (`fmi2Discard`), in the warning category.
+    pub fn discard(&self, message: &str) {
+        self.send(sys::fmi2Status_fmi2Discard, CATEGORIES[1], message);
+    }
+
     /// A trace of a call, when the importer switched `logCalls` on.
     pub fn call(&self, message: impl FnOnce() -> String) {
         if self.calls_enabled {

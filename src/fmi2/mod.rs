@@ -24,6 +24,39 @@ pub use variables::{Causality, ModelInfo, Unit, VarType, Variability, Variable};
 
 use serde::{de::DeserializeOwned, Serialize};
 
+/// Why `do_step` did not reach the end of the step.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError {
+    /// The model stopped early, at `reached` (from `t` up to `t + h`), in a consistent state it
+    /// can be read or restored from: `fmi2Discard`, `fmi2LastSuccessfulTime` = `reached`.
+    Discard { reached: f64, reason: String },
+    /// The inputs or the model are unusable; nothing changed: `fmi2Error`.
+    Error(String),
+}
+
+impl From<String> for StepError {
+    fn from(message: String) -> Self {
+        StepError::Error(message)
+    }
+}
+
+impl From<&str> for StepError {
+    fn from(message: &str) -> Self {
+        StepError::Error(message.into())
+    }
+}
+
+impl std::fmt::Display for StepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StepError::Discard { reached, reason } => {
+                write!(f, "{reason} (stopped at t = {reached})")
+            }
+            StepError::Error(message) => f.write_str(message),
+        }
+    }
+}
+
 /// What a model supplies; the FMI layer does the rest.
 ///
 /// All values live in [`Values`], indexed by value reference, initialised from the start values of
@@ -42,8 +75,9 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), String>;
 
     /// Advances from `t` to `t + h` with the inputs in `values` (values at `t`) and writes the outputs.
-    /// On error the model must leave `self` and the outputs as they were.
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), String>;
+    /// On [`StepError::Error`] the model must leave `self` and the outputs as they were; on
+    /// [`StepError::Discard`] it is at `reached` in a consistent state, its outputs written there.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError>;
 
     /// ∂unknown/∂known at the current point, for `fmi2GetDirectionalDerivative`; `None` when the
     /// model does not provide that derivative.

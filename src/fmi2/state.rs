@@ -80,4 +80,25 @@ mod tests {
         assert!(!Call::Terminate.allowed_in(State::Terminated));
         assert!(!Call::CancelStep.allowed_in(State::StepComplete));
     }
+
+    /// FMI 2.0.4 section 4.2.4: after fmi2Discard the master may read values and status,
+    /// restore a state, reset or terminate, but neither step nor set inputs.
+    #[test]
+    fn after_a_discard_only_reading_restoring_and_ending_are_allowed() {
+        let failed = State::StepFailed;
+        for call in [
+            Call::Get,
+            Call::GetStatus,
+            Call::FmuState,
+            Call::Terminate,
+            Call::Reset,
+            Call::FreeInstance,
+            Call::GetRealOutputDerivatives,
+        ] {
+            assert!(call.allowed_in(failed), "{call:?}");
+        }
+        for call in [Call::DoStep, Call::Set, Call::SetRealInputDerivatives] {
+            assert!(!call.allowed_in(failed), "{call:?}");
+        }
+    }
 }
