@@ -7,8 +7,8 @@ use crate::{run, Error, Fmus, Results, Scenario, Scheme};
 use flexarm::actuator::ActuatorParams;
 use flexarm::arm::model::ArmConfig;
 
-/// Macro steps tabulated (s): 0.1 ms to 10 ms.
-pub const MACRO_STEPS: [f64; 7] = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2];
+/// Macro steps tabulated (s): 0.1 ms to 20 ms.
+pub const MACRO_STEPS: [f64; 8] = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2];
 /// Relative tolerance of the reference (looser ones stall the Radau solver on the gas side).
 pub const REFERENCE_TOLERANCE: f64 = 1e-6;
 /// Output interval of the reference (s): divides every macro step, so every communication

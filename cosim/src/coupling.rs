@@ -167,6 +167,12 @@ impl Master {
                 self.force_to_arm()?;
                 self.arm.do_step(t, h)
             }
+            Scheme::ArmFirst { .. } => {
+                self.arm.do_step(t, h)?;
+                self.piston_inputs()?;
+                self.act.do_step(t, h)?;
+                self.force_to_arm().map(|_| ())
+            }
             Scheme::Jacobi { .. } => {
                 self.act.do_step(t, h)?;
                 self.arm.do_step(t, h)?;
@@ -186,14 +192,19 @@ impl Master {
 
     /// The arm's piston outputs and the valve command to the actuator's inputs.
     fn piston_to_actuator(&mut self, command: f64) -> Result<()> {
+        self.piston_inputs()?;
+        self.act.set_reals(&[self.ports.act_command], &[command])
+    }
+
+    /// The arm's piston outputs, as they read now, to the actuator's inputs.
+    fn piston_inputs(&mut self) -> Result<()> {
         self.arm
             .get_reals(&self.ports.arm_piston, &mut self.piston)?;
         if !self.ports.admittance {
             self.piston[2] = 0.0;
             self.piston[3] = 0.0;
         }
-        self.act.set_reals(&self.ports.act_piston, &self.piston)?;
-        self.act.set_reals(&[self.ports.act_command], &[command])
+        self.act.set_reals(&self.ports.act_piston, &self.piston)
     }
 
     /// Gauss-Seidel with admittance, repeated from the saved states at `t`. After each pass the

@@ -41,7 +41,8 @@ enum Command {
         #[arg(long, default_value = "dist")]
         out: PathBuf,
         /// Coupling scheme, overriding the scenario's: gauss-seidel, gauss-seidel-admittance,
-        /// jacobi, jacobi-admittance, iterative.
+        /// gauss-seidel-arm-first, gauss-seidel-arm-first-admittance, jacobi,
+        /// jacobi-admittance, iterative.
         #[arg(long)]
         scheme: Option<Scheme>,
         /// Macro step in s, overriding the scenario's.
@@ -63,7 +64,7 @@ enum Command {
         #[arg(long, default_value_t = 4)]
         modes: usize,
     },
-    /// Runs every scheme at macro steps 0.1 to 10 ms and tabulates the error against the
+    /// Runs every scheme at macro steps 0.1 to 20 ms and tabulates the error against the
     /// monolithic reference (markdown).
     CouplingError {
         /// Scenario file (TOML); default: the paper's experiment.
@@ -73,6 +74,12 @@ enum Command {
         /// Write the table here (default: standard output).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Only these macro steps, in ms (comma-separated; default: 0.1 to 20).
+        #[arg(long, value_delimiter = ',')]
+        steps: Vec<f64>,
+        /// Only these schemes (comma-separated; default: all).
+        #[arg(long, value_delimiter = ',')]
+        schemes: Vec<Scheme>,
     },
 }
 
@@ -93,7 +100,19 @@ fn main() -> ExitCode {
             scenario,
             fmus,
             out,
-        } => coupling_error(scenario.as_deref(), &fmus, out.as_deref()),
+            steps,
+            schemes,
+        } => {
+            let steps: Vec<f64> = match steps.is_empty() {
+                true => accuracy::MACRO_STEPS.to_vec(),
+                false => steps.iter().map(|ms| ms * 1e-3).collect(),
+            };
+            let schemes = match schemes.is_empty() {
+                true => Scheme::ALL.to_vec(),
+                false => schemes,
+            };
+            coupling_error(scenario.as_deref(), &fmus, out.as_deref(), &steps, &schemes)
+        }
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -143,12 +162,14 @@ fn run(
     results.error.map_or(Ok(()), Err)
 }
 
-/// `coupling-error`: every scheme at every macro step of [`accuracy::MACRO_STEPS`] against
+/// `coupling-error`: the schemes at the macro steps (default: all, [`accuracy::MACRO_STEPS`]) against
 /// the reference, as a markdown table.
 fn coupling_error(
     scenario: Option<&Path>,
     paths: &FmuPaths,
     out: Option<&Path>,
+    steps: &[f64],
+    schemes: &[Scheme],
 ) -> Result<(), Error> {
     let scenario = load_scenario(scenario)?;
     let fmus = open_fmus(paths)?;
@@ -159,8 +180,8 @@ fn coupling_error(
         clock.elapsed().as_secs_f64()
     );
     let mut rows = Vec::new();
-    for h in accuracy::MACRO_STEPS {
-        for scheme in Scheme::ALL {
+    for &h in steps {
+        for &scheme in schemes {
             let row = accuracy::compare(&scenario, &fmus, scheme, h, &reference)?;
             eprintln!(
                 "flexarm-cosim: {} at {} ms: {:.2} s wall",

@@ -15,6 +15,8 @@ pub const PAPER: &str = include_str!("../../scenarios/paper.toml");
 pub enum Scheme {
     /// Actuator first with the arm's outputs at t, then the arm with the new rod.force.
     GaussSeidel { admittance: bool },
+    /// The arm first with rod.force at t, then the actuator with the arm's outputs at t + h.
+    ArmFirst { admittance: bool },
     /// Both from the values at t.
     Jacobi { admittance: bool },
     /// Gauss-Seidel with admittance, repeated with state rollback until rod.force and
@@ -24,9 +26,11 @@ pub enum Scheme {
 
 impl Scheme {
     /// Every scheme, in the order of the README's table.
-    pub const ALL: [Scheme; 5] = [
+    pub const ALL: [Scheme; 7] = [
         Scheme::GaussSeidel { admittance: false },
         Scheme::GaussSeidel { admittance: true },
+        Scheme::ArmFirst { admittance: false },
+        Scheme::ArmFirst { admittance: true },
         Scheme::Jacobi { admittance: false },
         Scheme::Jacobi { admittance: true },
         Scheme::Iterative,
@@ -35,7 +39,9 @@ impl Scheme {
     /// Whether the actuator is given the arm's admittance.
     pub fn admittance(self) -> bool {
         match self {
-            Scheme::GaussSeidel { admittance } | Scheme::Jacobi { admittance } => admittance,
+            Scheme::GaussSeidel { admittance }
+            | Scheme::ArmFirst { admittance }
+            | Scheme::Jacobi { admittance } => admittance,
             Scheme::Iterative => true,
         }
     }
@@ -45,6 +51,8 @@ impl Scheme {
         match self {
             Scheme::GaussSeidel { admittance: false } => "gauss-seidel",
             Scheme::GaussSeidel { admittance: true } => "gauss-seidel-admittance",
+            Scheme::ArmFirst { admittance: false } => "gauss-seidel-arm-first",
+            Scheme::ArmFirst { admittance: true } => "gauss-seidel-arm-first-admittance",
             Scheme::Jacobi { admittance: false } => "jacobi",
             Scheme::Jacobi { admittance: true } => "jacobi-admittance",
             Scheme::Iterative => "iterative",

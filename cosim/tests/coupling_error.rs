@@ -1,6 +1,7 @@
 //! The co-simulation's goal against the monolithic reference (an independent solution of the
-//! same equations, one solver, no splitting): at 1 ms, Gauss-Seidel with admittance keeps
-//! base.angle within 1 % of its swing, and nothing chatters when the piston stops.
+//! same equations, one solver, no splitting): at 1 ms, Gauss-Seidel with admittance, actuator or
+//! arm first, keeps base.angle within 1 % of its swing, and nothing chatters when the piston
+//! stops.
 
 mod common;
 
@@ -20,22 +21,32 @@ fn short_paper() -> Scenario {
 }
 
 #[test]
-fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing() {
+fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing_in_either_order() {
     let scenario = short_paper();
     let fmus = Fmus::open(&common::actuator(), &common::arm()).expect("FMUs");
     let reference = reference_for(&scenario).expect("reference");
-    let scheme = Scheme::GaussSeidel { admittance: true };
-    let row = compare(&scenario, &fmus, scheme, 1e-3, &reference).expect("comparison");
-    assert!(row.failure.is_none(), "{:?}", row.failure);
     let swing = range(&reference, |s| s.base_angle);
-    let d = row.deviation;
-    println!(
-        "max |base.angle - reference| = {:.3e} rad = {:.3} % of the {swing:.3} rad swing; chatter {}",
-        d.base_angle,
-        100.0 * d.base_angle / swing,
-        d.chatter
-    );
     assert!(swing > 0.5, "the arm swings: {swing} rad");
-    assert!(d.base_angle < ANGLE_FRACTION * swing);
-    assert_eq!(d.chatter, 0);
+    for scheme in [
+        Scheme::GaussSeidel { admittance: true },
+        Scheme::ArmFirst { admittance: true },
+    ] {
+        let row = compare(&scenario, &fmus, scheme, 1e-3, &reference).expect("comparison");
+        assert!(
+            row.failure.is_none(),
+            "{}: {:?}",
+            scheme.name(),
+            row.failure
+        );
+        let d = row.deviation;
+        println!(
+            "{}: max |base.angle - reference| = {:.3e} rad = {:.3} % of the {swing:.3} rad swing; chatter {}",
+            scheme.name(),
+            d.base_angle,
+            100.0 * d.base_angle / swing,
+            d.chatter
+        );
+        assert!(d.base_angle < ANGLE_FRACTION * swing, "{}", scheme.name());
+        assert_eq!(d.chatter, 0, "{}", scheme.name());
+    }
 }
