@@ -18,6 +18,9 @@ pub struct Spec {
     pub model_name: String,
     pub description: String,
     pub provides_directional_derivative: bool,
+    /// Highest order `fmi2GetRealOutputDerivatives` answers (0: none).
+    #[serde(default)]
+    pub max_output_derivative_order: u32,
     pub default_experiment: Experiment,
     #[serde(rename = "variable")]
     pub variables: Vec<VarSpec>,
@@ -288,8 +291,8 @@ fn fmt_real(x: f64) -> String {
 
 fn guid(spec: &Spec, vars: &[Var]) -> String {
     let mut canon = format!(
-        "{}|dd={}|",
-        spec.model_name, spec.provides_directional_derivative
+        "{}|dd={}|od={}|",
+        spec.model_name, spec.provides_directional_derivative, spec.max_output_derivative_order
     );
     for v in vars {
         let _ = write!(
@@ -339,8 +342,8 @@ fn xml(spec: &Spec, vars: &[Var], guid: &str) -> Result<String, String> {
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="{}"/>"#,
-        spec.model_name, spec.provides_directional_derivative
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="{}" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="{}"/>"#,
+        spec.model_name, spec.max_output_derivative_order, spec.provides_directional_derivative
     );
     unit_definitions(&mut x, vars)?;
     type_definitions(&mut x, vars);
@@ -612,8 +615,8 @@ fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r.push_str("];\n");
     let _ = writeln!(
         r,
-        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
-        spec.provides_directional_derivative
+        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, max_output_derivative_order: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
+        spec.provides_directional_derivative, spec.max_output_derivative_order
     );
     r.push_str("/// Value references by name (`arm.q[3]` is `ARM_Q_3`; arrays also as `ARM_Q`).\n#[allow(dead_code)]\npub mod vr {\n");
     for v in vars {

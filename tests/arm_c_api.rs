@@ -136,3 +136,47 @@ fn a_step_the_model_cannot_finish_is_discarded() {
     assert_eq!(i.do_step(0.05, h), OK, "{}", i.log.last());
     assert_eq!(i.free_state(before), OK);
 }
+
+/// First-order output derivatives are the rates among the outputs; other orders and
+/// non-outputs are refused.
+#[test]
+fn output_derivatives_are_the_outputs_rates() {
+    let info = flexarm::arm::fmu::info();
+    let fmu = fmu();
+    let i = fmu.instantiate("derivatives");
+    i.initialize();
+    assert_eq!(i.set_real(vr(info, "rod.force"), 300.0), OK);
+    assert_eq!(i.do_step(0.0, 0.01), OK);
+    let names = ["piston.position", "piston.velocity", "base.angle"];
+    let vrs: Vec<u32> = names.iter().map(|n| vr(info, n)).collect();
+    let mut d = [f64::NAN; 3];
+    let status = unsafe {
+        fmu.lib.fmi2GetRealOutputDerivatives(
+            i.c,
+            vrs.as_ptr(),
+            3,
+            [1, 1, 1].as_ptr(),
+            d.as_mut_ptr(),
+        )
+    };
+    assert_eq!(status, OK, "{}", i.log.last());
+    let rates = [
+        "piston.velocity",
+        "piston.acceleration",
+        "base.angularVelocity",
+    ];
+    for (k, rate) in rates.iter().enumerate() {
+        assert_eq!(d[k], i.get_real(vr(info, rate)), "{}", names[k]);
+    }
+    let order2 = unsafe {
+        fmu.lib
+            .fmi2GetRealOutputDerivatives(i.c, vrs.as_ptr(), 1, &2, d.as_mut_ptr())
+    };
+    assert_eq!(order2, ERROR);
+    let input = vr(info, "rod.force");
+    let of_input = unsafe {
+        fmu.lib
+            .fmi2GetRealOutputDerivatives(i.c, &input, 1, &1, d.as_mut_ptr())
+    };
+    assert_eq!(of_input, ERROR);
+}

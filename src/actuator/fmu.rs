@@ -132,6 +132,11 @@ impl Model for PneumaticActuator {
         Ok(())
     }
 
+    /// d rod.force/dt (first order only).
+    fn output_derivative(&self, values: &Values, output: u32, order: u32) -> Option<f64> {
+        (output == vr::ROD_FORCE && order == 1).then(|| self.0.rod_force_rate(&inputs(values)))
+    }
+
     fn partial_derivative(&self, values: &Values, unknown: u32, known: u32) -> Option<f64> {
         let k = KNOWNS.iter().position(|&r| r == known)?;
         (unknown == vr::ROD_FORCE).then(|| self.0.rod_force_partials(&inputs(values))[k])

@@ -292,6 +292,30 @@ impl Actuator {
         self.last_report
     }
 
+    /// d rod_force / dt now (N/s), with the inputs held: the pressure force's rate from the
+    /// pressures' (eq. 29 through eq. 46), passed through the implicit friction as it passes a
+    /// change of the pressure force (unchanged when unconnected, 0 while the piston sticks).
+    pub fn rod_force_rate(&self, inputs: &Inputs) -> f64 {
+        use crate::solvers::StiffOde;
+        let inputs = inputs.sanitized();
+        let mut dp = SVector::<f64, STATES>::zeros();
+        let mut dq = SVector::<f64, QUADRATURES>::zeros();
+        self.ode(&inputs)
+            .rhs(0.0, &SVector::from(self.pressures), &mut dp, &mut dq);
+        let a = self.geom.face_areas();
+        let rate = dp[P1A] * a[P1A] + dp[P1C] * a[P1C] - dp[P2A] * a[P2A] - dp[P2C] * a[P2C];
+        if inputs.effective_mass <= 0.0 {
+            return rate;
+        }
+        let sol = self.friction(&inputs);
+        if sol.stuck {
+            return 0.0;
+        }
+        let fprime = self.params.friction.slope(sol.velocity);
+        let stiffness = inputs.effective_mass / self.last_step;
+        rate * stiffness / (stiffness + fprime)
+    }
+
     /// d rod_force / d input, for command, position, velocity, effective_mass,
     /// free_acceleration. The pressure force depends on the state only, so the command and
     /// position partials are 0; the others come from the friction solution. Unconnected

@@ -534,3 +534,25 @@ fn timing_of_one_millisecond_step() {
         jac as f64 / n
     );
 }
+
+/// d rod.force/dt against the force's own change over a short step: the valve opened on a
+/// piston at rest (unconnected: the friction at rest is 0, the rod force the pressure force).
+#[test]
+fn rod_force_rate_matches_a_finite_difference() {
+    let p = ActuatorParams::default();
+    for command in [0.6, -0.4] {
+        let mut act = Actuator::new(p, 0.05).unwrap();
+        let inputs = Inputs {
+            command,
+            position: 0.05,
+            ..Inputs::default()
+        };
+        let rate = act.rod_force_rate(&inputs);
+        let f0 = act.outputs(&inputs).rod_force;
+        let dt = 1e-7;
+        act.step(&inputs, dt).unwrap();
+        let fd = (act.outputs(&inputs).rod_force - f0) / dt;
+        assert!(rate.abs() > 1e3, "the valve moves the force: {rate} N/s");
+        assert_relative_eq!(rate, fd, max_relative = 1e-3);
+    }
+}

@@ -149,6 +149,18 @@ impl Model for FlexibleArmFmu {
         Ok(())
     }
 
+    /// First order: piston.position → piston.velocity → piston.acceleration, base.angle →
+    /// base.angularVelocity (the outputs themselves, exact at the current point).
+    fn output_derivative(&self, values: &Values, output: u32, order: u32) -> Option<f64> {
+        let rate = match output {
+            vr::PISTON_POSITION => vr::PISTON_VELOCITY,
+            vr::PISTON_VELOCITY => vr::PISTON_ACCELERATION,
+            vr::BASE_ANGLE => vr::BASE_ANGULAR_VELOCITY,
+            _ => return None,
+        };
+        (order == 1).then(|| values.get(rate))
+    }
+
     /// On a discard the arm is at the time it reached, its outputs written there.
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
         let force = values.get(vr::ROD_FORCE);

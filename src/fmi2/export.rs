@@ -194,8 +194,8 @@ macro_rules! export_fmi2 {
             checked!(fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE);
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: sys::fmi2Component, _vr: *const u32, _n: usize, _order: *const sys::fmi2Integer, _value: *mut f64) -> sys::fmi2Status {
-                ffi::unsupported::<M>(c, Call::GetRealOutputDerivatives, "output derivatives")
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: sys::fmi2Component, vr: *const u32, n: usize, order: *const sys::fmi2Integer, value: *mut f64) -> sys::fmi2Status {
+                ffi::get_real_output_derivatives::<M>(c, vr, n, order, value)
             }
             checked!(fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE);
 

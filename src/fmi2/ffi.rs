@@ -357,8 +357,25 @@ pub unsafe fn get_directional_derivative<M: Model>(
     })
 }
 
-/// What the capability flags say is not there: `canInterpolateInputs`, `maxOutputDerivativeOrder`
-/// and `canRunAsynchronuously` are false or 0.
+/// `fmi2GetRealOutputDerivatives`: orders up to the declared `maxOutputDerivativeOrder`.
+pub unsafe fn get_real_output_derivatives<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    order: *const sys::fmi2Integer,
+    value: *mut f64,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::GetRealOutputDerivatives, |instance| {
+        // SAFETY: the importer passes `n` references, orders and places for values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        let orders = unsafe { slice(order, n, "order") }?;
+        let out = unsafe { slice_mut(value, n, "value") }?;
+        Ok(instance.output_derivatives(vrs, orders, out)?)
+    })
+}
+
+/// What the capability flags say is not there: `canInterpolateInputs` and
+/// `canRunAsynchronuously` are false.
 pub unsafe fn unsupported<M: Model>(
     c: sys::fmi2Component,
     call: Call,

@@ -316,6 +316,44 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// `fmi2GetRealOutputDerivatives`: the `orders[i]`-th time derivative of output `vrs[i]`.
+    pub fn output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let max = M::info().max_output_derivative_order;
+        for (&vr, &order) in vrs.iter().zip(orders) {
+            let v = self.variable(vr, VarType::Real)?;
+            if v.causality != Causality::Output {
+                return Err(format!("{} is not an output", v.name));
+            }
+            if order < 1 || order as u32 > max {
+                return Err(format!(
+                    "derivative order {order} of {} is outside 1..={max} (maxOutputDerivativeOrder)",
+                    v.name
+                ));
+            }
+        }
+        self.refresh()?;
+        let model = self
+            .model
+            .as_ref()
+            .ok_or("the model was never initialized")?;
+        for (i, (&vr, &order)) in vrs.iter().zip(orders).enumerate() {
+            out[i] = model
+                .output_derivative(&self.core.values, vr, order as u32)
+                .ok_or_else(|| {
+                    format!(
+                        "{} provides no derivative of order {order}",
+                        M::info().variables[vr as usize].name
+                    )
+                })?;
+        }
+        Ok(())
+    }
+
     pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
             core: self.core.clone(),

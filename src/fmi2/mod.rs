@@ -84,4 +84,11 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     fn partial_derivative(&self, _values: &Values, _unknown: u32, _known: u32) -> Option<f64> {
         None
     }
+
+    /// d^order output / dt^order at the current point (1 ≤ order ≤ the declared
+    /// `maxOutputDerivativeOrder`), for `fmi2GetRealOutputDerivatives`; `None` when the model
+    /// does not provide it for this output (the layer then reports an error naming it).
+    fn output_derivative(&self, _values: &Values, _output: u32, _order: u32) -> Option<f64> {
+        None
+    }
 }

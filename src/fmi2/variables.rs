@@ -64,6 +64,8 @@ pub struct ModelInfo {
     /// Every unit of `variables`, as declared in the XML's UnitDefinitions.
     pub units: &'static [Unit],
     pub provides_directional_derivative: bool,
+    /// `maxOutputDerivativeOrder`: the highest order [`super::Model::output_derivative`] answers.
+    pub max_output_derivative_order: u32,
     /// modelDescription.xml as packaged.
     pub model_description: &'static str,
     /// documentation/index.html as packaged.
