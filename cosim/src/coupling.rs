@@ -178,8 +178,26 @@ impl Master {
                 self.arm.do_step(t, h)?;
                 self.force_to_arm().map(|_| ())
             }
+            Scheme::JacobiExtrapolated => {
+                self.act.do_step(t, h)?;
+                self.arm.do_step(t, h)?;
+                self.extrapolate(h)
+            }
             Scheme::Iterative => self.iterate(t, h),
         }
+    }
+
+    /// The exchange of `Scheme::JacobiExtrapolated` after both stepped h: rod.force advanced by
+    /// half the next step along its first derivative (the next step taken as long as this one),
+    /// so the arm holds its mean over the step if it changes linearly.
+    fn extrapolate(&mut self, h: f64) -> Result<()> {
+        let mut force = [0.0];
+        let mut rate = [0.0];
+        self.act.get_reals(&[self.ports.act_force], &mut force)?;
+        self.act.output_rates(&[self.ports.act_force], &mut rate)?;
+        self.arm
+            .set_reals(&[self.ports.arm_force], &[force[0] + 0.5 * h * rate[0]])?;
+        Ok(())
     }
 
     /// The actuator's rod.force, as it reads now, to the arm's input.

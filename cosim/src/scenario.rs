@@ -19,6 +19,9 @@ pub enum Scheme {
     ArmFirst { admittance: bool },
     /// Both from the values at t.
     Jacobi { admittance: bool },
+    /// Jacobi with admittance, the arm given rod.force at its mean over the step as its first
+    /// derivative extrapolates it (`fmi2GetRealOutputDerivatives`): F + h/2 dF/dt.
+    JacobiExtrapolated,
     /// Gauss-Seidel with admittance, repeated with state rollback until rod.force and
     /// piston.velocity converge (tolerances in `Scenario::iteration`).
     Iterative,
@@ -26,13 +29,14 @@ pub enum Scheme {
 
 impl Scheme {
     /// Every scheme, in the order of the README's table.
-    pub const ALL: [Scheme; 7] = [
+    pub const ALL: [Scheme; 8] = [
         Scheme::GaussSeidel { admittance: false },
         Scheme::GaussSeidel { admittance: true },
         Scheme::ArmFirst { admittance: false },
         Scheme::ArmFirst { admittance: true },
         Scheme::Jacobi { admittance: false },
         Scheme::Jacobi { admittance: true },
+        Scheme::JacobiExtrapolated,
         Scheme::Iterative,
     ];
 
@@ -42,7 +46,7 @@ impl Scheme {
             Scheme::GaussSeidel { admittance }
             | Scheme::ArmFirst { admittance }
             | Scheme::Jacobi { admittance } => admittance,
-            Scheme::Iterative => true,
+            Scheme::JacobiExtrapolated | Scheme::Iterative => true,
         }
     }
 
@@ -55,6 +59,7 @@ impl Scheme {
             Scheme::ArmFirst { admittance: true } => "gauss-seidel-arm-first-admittance",
             Scheme::Jacobi { admittance: false } => "jacobi",
             Scheme::Jacobi { admittance: true } => "jacobi-admittance",
+            Scheme::JacobiExtrapolated => "jacobi-extrapolated-admittance",
             Scheme::Iterative => "iterative",
         }
     }
