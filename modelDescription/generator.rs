@@ -21,6 +21,9 @@ pub struct Spec {
     /// Highest order `fmi2GetRealOutputDerivatives` answers (0: none).
     #[serde(default)]
     pub max_output_derivative_order: u32,
+    /// `canInterpolateInputs`: `fmi2SetRealInputDerivatives` is accepted.
+    #[serde(default)]
+    pub can_interpolate_inputs: bool,
     pub default_experiment: Experiment,
     #[serde(rename = "variable")]
     pub variables: Vec<VarSpec>,
@@ -291,8 +294,11 @@ fn fmt_real(x: f64) -> String {
 
 fn guid(spec: &Spec, vars: &[Var]) -> String {
     let mut canon = format!(
-        "{}|dd={}|od={}|",
-        spec.model_name, spec.provides_directional_derivative, spec.max_output_derivative_order
+        "{}|dd={}|od={}|ii={}|",
+        spec.model_name,
+        spec.provides_directional_derivative,
+        spec.max_output_derivative_order,
+        spec.can_interpolate_inputs
     );
     for v in vars {
         let _ = write!(
@@ -342,8 +348,11 @@ fn xml(spec: &Spec, vars: &[Var], guid: &str) -> Result<String, String> {
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="{}" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="{}"/>"#,
-        spec.model_name, spec.max_output_derivative_order, spec.provides_directional_derivative
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="{}" maxOutputDerivativeOrder="{}" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="{}"/>"#,
+        spec.model_name,
+        spec.can_interpolate_inputs,
+        spec.max_output_derivative_order,
+        spec.provides_directional_derivative
     );
     unit_definitions(&mut x, vars)?;
     type_definitions(&mut x, vars);
@@ -615,8 +624,8 @@ fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r.push_str("];\n");
     let _ = writeln!(
         r,
-        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, max_output_derivative_order: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
-        spec.provides_directional_derivative, spec.max_output_derivative_order
+        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, max_output_derivative_order: {}, can_interpolate_inputs: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
+        spec.provides_directional_derivative, spec.max_output_derivative_order, spec.can_interpolate_inputs
     );
     r.push_str("/// Value references by name (`arm.q[3]` is `ARM_Q_3`; arrays also as `ARM_Q`).\n#[allow(dead_code)]\npub mod vr {\n");
     for v in vars {

@@ -180,3 +180,40 @@ fn output_derivatives_are_the_outputs_rates() {
     };
     assert_eq!(of_input, ERROR);
 }
+
+/// fmi2SetRealInputDerivatives: rod.force's first derivative ramps the force over the next step
+/// (the outputs then read with the force reached), other derivatives are refused.
+#[test]
+fn the_rod_force_is_interpolated_over_the_step() {
+    let info = flexarm::arm::fmu::info();
+    let fmu = fmu();
+    let (ramped, held) = (fmu.instantiate("ramped"), fmu.instantiate("held"));
+    let force = vr(info, "rod.force");
+    for i in [&ramped, &held] {
+        i.initialize();
+        assert_eq!(i.set_real(force, 200.0), OK);
+    }
+    let set = |i: &common::Instance, vr: u32, order: i32, value: f64| unsafe {
+        fmu.lib
+            .fmi2SetRealInputDerivatives(i.c, &vr, 1, &order, &value)
+    };
+    assert_eq!(set(&ramped, force, 1, 2e4), OK, "{}", ramped.log.last());
+    assert_eq!(set(&ramped, force, 2, 1.0), ERROR);
+    assert_eq!(set(&ramped, vr(info, "piston.position"), 1, 1.0), ERROR);
+    assert_eq!(ramped.do_step(0.0, 0.01), OK);
+    assert_eq!(held.do_step(0.0, 0.01), OK);
+    let x = vr(info, "piston.position");
+    assert!(
+        ramped.get_real(x) > held.get_real(x) + 1e-5,
+        "the ramp pushes further"
+    );
+    // The derivative applied to that step only: the next step is the one with rate 0.
+    let saved = ramped.get_state();
+    assert_eq!(ramped.do_step(0.01, 0.01), OK);
+    let unset = ramped.get_real(x);
+    assert_eq!(ramped.set_state(saved), OK);
+    assert_eq!(set(&ramped, force, 1, 0.0), OK);
+    assert_eq!(ramped.do_step(0.01, 0.01), OK);
+    assert_eq!(ramped.get_real(x), unset);
+    assert_eq!(ramped.free_state(saved), OK);
+}

@@ -150,7 +150,8 @@ fn cushion_flow(
 }
 
 /// The four pressures as a stiff ODE over one step with the valve command held and the
-/// piston moving linearly, `X(t) = x0 + v t`. The quadratures are the four masses (net
+/// piston moving at constant acceleration, `X(t) = x0 + v t + a t²/2` (a = 0 unless the
+/// master interpolates the piston's inputs). The quadratures are the four masses (net
 /// inflow) and the supply and exhaust masses, whose sums balance exactly.
 pub struct ChamberOde<'a> {
     pub params: &'a ActuatorParams,
@@ -159,6 +160,7 @@ pub struct ChamberOde<'a> {
     pub command: f64,
     pub x0: f64,
     pub v: f64,
+    pub a: f64,
 }
 
 impl ChamberOde<'_> {
@@ -187,8 +189,8 @@ impl StiffOde<STATES, QUADRATURES> for ChamberOde<'_> {
         dy: &mut SVector<f64, STATES>,
         dq: &mut SVector<f64, QUADRATURES>,
     ) {
-        let x = self.x0 + self.v * t;
-        let (vol, rate) = self.geom.volumes(x, self.v);
+        let x = self.x0 + t * (self.v + 0.5 * self.a * t);
+        let (vol, rate) = self.geom.volumes(x, self.v + self.a * t);
         let p: [f64; STATES] = (*y).into();
         let flows = self.mass_flows(x, &p);
         let n = self.params.polytropic_exponent;
@@ -279,6 +281,7 @@ mod tests {
                 command: u,
                 x0: 0.01,
                 v: 0.0,
+                a: 0.0,
             };
             let q = ode.mass_flows(0.01, &[1.5e5, 2.9e5, 2.2e5, 1.1e5]);
             let net: f64 = q[..STATES].iter().sum();

@@ -94,9 +94,10 @@ fn write(values: &mut Values, o: &Outputs) {
     }
 }
 
-/// The actuator as an FMU model.
+/// The actuator as an FMU model, with the piston's acceleration over the next step
+/// (`fmi2SetRealInputDerivatives`, 0 unless set for that step).
 #[derive(Clone, Serialize, Deserialize)]
-pub struct PneumaticActuator(Actuator);
+pub struct PneumaticActuator(Actuator, f64);
 
 impl Model for PneumaticActuator {
     fn info() -> &'static ModelInfo {
@@ -109,7 +110,7 @@ impl Model for PneumaticActuator {
         let actuator = Actuator::new(params(values), input.position)?;
         actuator.check_inputs(&input)?;
         write(values, &actuator.outputs(&input));
-        Ok(PneumaticActuator(actuator))
+        Ok(PneumaticActuator(actuator, 0.0))
     }
 
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
@@ -125,11 +126,26 @@ impl Model for PneumaticActuator {
         let input = inputs(values);
         self.0.check_inputs(&input)?;
         // Actuator::step leaves the state as it was when it fails.
+        let acceleration = std::mem::take(&mut self.1);
         self.0
-            .step(&input, h)
+            .step_accelerating(&input, acceleration, h)
             .map_err(|reason| StepError::Discard { reached: t, reason })?;
         write(values, &self.0.outputs(&input));
         Ok(())
+    }
+
+    /// The piston's acceleration over the next step: d piston.velocity/dt or
+    /// d² piston.position/dt² (the path's velocity is piston.velocity).
+    fn set_input_derivative(&mut self, input: u32, order: u32, value: f64) -> Result<(), String> {
+        match (input, order) {
+            (vr::PISTON_VELOCITY, 1) | (vr::PISTON_POSITION, 2) => {
+                self.1 = value;
+                Ok(())
+            }
+            _ => Err("PneumaticActuator interpolates the piston's motion only: \
+                      d piston.velocity/dt or d² piston.position/dt²"
+                .into()),
+        }
     }
 
     /// d rod.force/dt (first order only).

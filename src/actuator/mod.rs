@@ -250,12 +250,29 @@ impl Actuator {
             command: inputs.command,
             x0: inputs.position,
             v: inputs.velocity,
+            a: 0.0,
         }
     }
 
     /// Advance the state from t to t+h with the inputs held (valve command constant, piston
     /// moving linearly X(t+s) = position + velocity*s). On error the state is unchanged.
     pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
+        self.step_accelerating(inputs, 0.0, h)
+    }
+
+    /// [`Self::step`] with the piston at constant acceleration over the step,
+    /// X(t+s) = position + velocity*s + acceleration*s²/2.
+    pub fn step_accelerating(
+        &mut self,
+        inputs: &Inputs,
+        acceleration: f64,
+        h: f64,
+    ) -> Result<(), String> {
+        if !acceleration.is_finite() {
+            return Err(format!(
+                "the piston's acceleration {acceleration} is not finite"
+            ));
+        }
         self.check_inputs(inputs)?;
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("step size {h} s must be positive and finite"));
@@ -270,7 +287,10 @@ impl Actuator {
             atol_q: SVector::repeat(f64::INFINITY),
         };
         let report = integrate(
-            &self.ode(inputs),
+            &ChamberOde {
+                a: acceleration,
+                ..self.ode(inputs)
+            },
             &tol,
             0.0,
             h,

@@ -122,9 +122,10 @@ fn write(values: &mut Values, o: &ArmOutputs) {
     }
 }
 
-/// The arm as an FMU model.
+/// The arm as an FMU model, with the rod force's rate over the next step
+/// (`fmi2SetRealInputDerivatives`, 0 unless set for that step).
 #[derive(Clone, Serialize, Deserialize)]
-pub struct FlexibleArmFmu(FlexibleArm);
+pub struct FlexibleArmFmu(FlexibleArm, f64);
 
 impl Model for FlexibleArmFmu {
     fn info() -> &'static ModelInfo {
@@ -141,7 +142,7 @@ impl Model for FlexibleArmFmu {
             values.set(*r, f);
         }
         write(values, &arm.outputs(values.get(vr::ROD_FORCE)));
-        Ok(FlexibleArmFmu(arm))
+        Ok(FlexibleArmFmu(arm, 0.0))
     }
 
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
@@ -161,15 +162,27 @@ impl Model for FlexibleArmFmu {
         (order == 1).then(|| values.get(rate))
     }
 
-    /// On a discard the arm is at the time it reached, its outputs written there.
+    /// d rod.force/dt (order 1) only: the force is linear over the next step.
+    fn set_input_derivative(&mut self, input: u32, order: u32, value: f64) -> Result<(), String> {
+        if input != vr::ROD_FORCE || order != 1 {
+            return Err("FlexibleArm interpolates rod.force to first order only".into());
+        }
+        self.1 = value;
+        Ok(())
+    }
+
+    /// The rod force follows its rate (if set) over the step; the outputs are written with the
+    /// force reached. On a discard the arm is at the time it reached, its outputs written there.
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
         let force = values.get(vr::ROD_FORCE);
+        let rate = std::mem::take(&mut self.1);
         let start = self.0.time();
-        let result = self.0.step(force, h);
+        let result = self.0.step_linear(force, rate, h);
         if let Err(StepError::Error(e)) = result {
             return Err(StepError::Error(e));
         }
-        write(values, &self.0.outputs(force));
+        let elapsed = self.0.time() - start;
+        write(values, &self.0.outputs(force + rate * elapsed));
         result.map_err(|e| match e {
             StepError::Discard { reached, reason } => StepError::Discard {
                 reached: t + (reached - start),

@@ -179,26 +179,40 @@ impl FlexibleArm {
     /// solver cannot go on, [`StepError::Discard`]: the arm stays at the last internal step the
     /// solver accepted (a consistent state, `reached`), or at the step's start.
     pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), StepError> {
-        if !rod_force.is_finite() {
-            return Err(format!("rod.force must be finite, got {rod_force}").into());
+        self.step_linear(rod_force, 0.0, h)
+    }
+
+    /// [`Self::step`] with the rod force linear over the step, `rod_force + rate s` at s after
+    /// its start; afterwards the arm holds the force at the end of the step.
+    pub fn step_linear(&mut self, rod_force: f64, rate: f64, h: f64) -> Result<(), StepError> {
+        if !(rod_force.is_finite() && rate.is_finite()) {
+            return Err(
+                format!("rod.force and its rate must be finite, got {rod_force}, {rate}").into(),
+            );
         }
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("step size must be finite and positive, got {h}").into());
         }
         let saved = Saved::take(self);
         self.system.rod_force = rod_force;
+        self.system.rod_force_rate = rate;
+        self.system.step_start = self.solver.t();
         let t_end = self.solver.t() + h;
-        let result = self
-            .solver
-            .advance_to(&mut self.system, t_end)
-            .and_then(|()| self.refresh());
+        let advanced = self.solver.advance_to(&mut self.system, t_end);
+        let end_force = self.system.rod_force_at(self.solver.t());
+        let result = advanced.and_then(|()| {
+            self.system.rod_force = end_force;
+            self.system.rod_force_rate = 0.0;
+            self.refresh()
+        });
         if let Err(e) = result {
             let reason = format!("arm: {e}{}", self.diagnosis());
             let reached = self.stop_early(&saved)?;
             self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
             return Err(StepError::Discard { reached, reason });
         }
-        self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
+        let mean_force = 0.5 * (rod_force + end_force);
+        self.rod_work += mean_force * (self.linkage.x - saved.linkage.x);
         Ok(())
     }
 
@@ -333,6 +347,7 @@ impl Saved {
     fn restore(&self, arm: &mut FlexibleArm) -> Result<(), String> {
         let n = arm.solver.q().len();
         arm.system.rod_force = self.rod_force;
+        arm.system.rod_force_rate = 0.0;
         let q = DVector::from_column_slice(&self.q[..n]);
         let z = DVector::from_column_slice(&self.z[..n]);
         arm.solver = GglSolver::new(&mut arm.system, self.t, q, z, arm.tolerances)?;

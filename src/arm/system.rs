@@ -112,8 +112,14 @@ pub struct ArmSystem {
     pub locked_theta6: Option<f64>,
     /// The linkage tabulated over its working range (None: the closed form everywhere).
     table: Option<LinkageTable>,
-    /// F (N), held over the current step.
+    /// F (N) at the start of the current step.
     pub rod_force: f64,
+    /// dF/dt (N/s) over the current step: F(t) = rod_force + rate (t − step_start).
+    #[serde(default)]
+    pub rod_force_rate: f64,
+    /// Start of the current step (s).
+    #[serde(default)]
+    pub step_start: f64,
     /// See [`ArmSystem::contact_frequency`].
     contact_frequency: f64,
     /// The linkage at the last theta6 asked for (every stage evaluation asks twice).
@@ -137,6 +143,8 @@ impl ArmSystem {
             stops,
             locked_theta6,
             rod_force: 0.0,
+            rod_force_rate: 0.0,
+            step_start: 0.0,
             contact_frequency: 0.0,
             cache: None,
             scratch: Scratch::default(),
@@ -166,11 +174,16 @@ impl ArmSystem {
         Ok(l)
     }
 
-    /// Generalised force on theta6 from links 2–5, the rod and the end stops (N.m).
-    fn base_force(&self, l: &Linkage, theta6_dot: f64) -> f64 {
+    /// The rod force at time t (N).
+    pub fn rod_force_at(&self, t: f64) -> f64 {
+        self.rod_force + self.rod_force_rate * (t - self.step_start)
+    }
+
+    /// Generalised force on theta6 from links 2–5, the rod and the end stops at t (N.m).
+    fn base_force(&self, l: &Linkage, theta6_dot: f64, t: f64) -> f64 {
         let xdot = l.dx * theta6_dot;
         l.reduced().generalized_force(theta6_dot)
-            + (self.rod_force + self.stops.force(l.x, xdot)) * l.dx
+            + (self.rod_force_at(t) + self.stops.force(l.x, xdot)) * l.dx
     }
 
     /// Power (W) taken out by modal damping and end stops at (q, z).
@@ -274,12 +287,12 @@ impl GglSystem for ArmSystem {
         m[(BASE, BASE)] += self.linkage(q[BASE]).map_or(f64::NAN, |l| l.j);
     }
 
-    fn forces(&mut self, _t: f64, q: &DVector<f64>, z: &DVector<f64>, h: &mut DVector<f64>) {
+    fn forces(&mut self, t: f64, q: &DVector<f64>, z: &DVector<f64>, h: &mut DVector<f64>) {
         self.bar
             .equations
             .forces(q.as_slice(), z.as_slice(), h.as_mut_slice());
         h[BASE] += match self.linkage(q[BASE]) {
-            Ok(l) => self.base_force(&l, z[BASE]),
+            Ok(l) => self.base_force(&l, z[BASE], t),
             Err(_) => f64::NAN,
         };
     }
@@ -287,7 +300,7 @@ impl GglSystem for ArmSystem {
     /// One pass over the bar's configuration terms and one linkage pose for both.
     fn mass_and_forces(
         &mut self,
-        _t: f64,
+        t: f64,
         q: &DVector<f64>,
         z: &DVector<f64>,
         m: &mut DMatrix<f64>,
@@ -297,7 +310,7 @@ impl GglSystem for ArmSystem {
             .equations
             .evaluate(q.as_slice(), z.as_slice(), m, h.as_mut_slice());
         let (j, base) = match self.linkage(q[BASE]) {
-            Ok(l) => (l.j, self.base_force(&l, z[BASE])),
+            Ok(l) => (l.j, self.base_force(&l, z[BASE], t)),
             Err(_) => (f64::NAN, f64::NAN),
         };
         m[(BASE, BASE)] += j;

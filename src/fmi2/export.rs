@@ -188,8 +188,8 @@ macro_rules! export_fmi2 {
             checked!(fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE);
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: sys::fmi2Component, _vr: *const u32, _n: usize, _order: *const sys::fmi2Integer, _value: *const f64) -> sys::fmi2Status {
-                ffi::unsupported::<M>(c, Call::SetRealInputDerivatives, "interpolating inputs")
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: sys::fmi2Component, vr: *const u32, n: usize, order: *const sys::fmi2Integer, value: *const f64) -> sys::fmi2Status {
+                ffi::set_real_input_derivatives::<M>(c, vr, n, order, value)
             }
             checked!(fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE);
 

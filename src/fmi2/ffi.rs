@@ -374,8 +374,24 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     })
 }
 
-/// What the capability flags say is not there: `canInterpolateInputs` and
-/// `canRunAsynchronuously` are false.
+/// `fmi2SetRealInputDerivatives`, where `canInterpolateInputs` is declared.
+pub unsafe fn set_real_input_derivatives<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    order: *const sys::fmi2Integer,
+    value: *const f64,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::SetRealInputDerivatives, |instance| {
+        // SAFETY: the importer passes `n` references, orders and values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        let orders = unsafe { slice(order, n, "order") }?;
+        let values = unsafe { slice(value, n, "value") }?;
+        Ok(instance.set_input_derivatives(vrs, orders, values)?)
+    })
+}
+
+/// What the capability flags say is not there: `canRunAsynchronuously` is false.
 pub unsafe fn unsupported<M: Model>(
     c: sys::fmi2Component,
     call: Call,

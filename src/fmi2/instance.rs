@@ -316,6 +316,37 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// `fmi2SetRealInputDerivatives`: every value checked before any is given to the model.
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<(), String> {
+        if !M::info().can_interpolate_inputs {
+            return Err("this model does not interpolate inputs (canInterpolateInputs)".into());
+        }
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            let v = self.variable(vr, VarType::Real)?;
+            if v.causality != Causality::Input {
+                return Err(format!("{} is not an input", v.name));
+            }
+            if order < 1 || !value.is_finite() {
+                return Err(format!(
+                    "derivative {order} of {} = {value} is not valid",
+                    v.name
+                ));
+            }
+        }
+        let model = self.model.as_mut().ok_or(
+            "input derivatives apply to steps: set them after fmi2EnterInitializationMode",
+        )?;
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            model.set_input_derivative(vr, order as u32, value)?;
+        }
+        Ok(())
+    }
+
     /// `fmi2GetRealOutputDerivatives`: the `orders[i]`-th time derivative of output `vrs[i]`.
     pub fn output_derivatives(
         &mut self,

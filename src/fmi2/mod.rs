@@ -91,4 +91,16 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     fn output_derivative(&self, _values: &Values, _output: u32, _order: u32) -> Option<f64> {
         None
     }
+
+    /// `fmi2SetRealInputDerivatives`: the `order`-th time derivative of `input` at the start of
+    /// the next step, which the model follows over that step only (it forgets it after the
+    /// step). An error says which derivatives it takes.
+    fn set_input_derivative(
+        &mut self,
+        _input: u32,
+        _order: u32,
+        _value: f64,
+    ) -> Result<(), String> {
+        Err("this model does not interpolate inputs".into())
+    }
 }

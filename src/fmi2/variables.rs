@@ -66,6 +66,8 @@ pub struct ModelInfo {
     pub provides_directional_derivative: bool,
     /// `maxOutputDerivativeOrder`: the highest order [`super::Model::output_derivative`] answers.
     pub max_output_derivative_order: u32,
+    /// `canInterpolateInputs`: [`super::Model::set_input_derivative`] is provided.
+    pub can_interpolate_inputs: bool,
     /// modelDescription.xml as packaged.
     pub model_description: &'static str,
     /// documentation/index.html as packaged.

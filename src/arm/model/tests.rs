@@ -446,3 +446,29 @@ fn contact_frequency_uses_the_effective_mass_at_the_piston() {
         "nothing rings with the base locked"
     );
 }
+
+/// A rod force linear over one step matches the same ramp held piecewise constant (at the
+/// midpoints) over many small steps, and differs from the force held at its start.
+#[test]
+fn a_linear_rod_force_is_the_limit_of_small_constant_steps() {
+    let (f0, rate, h, pieces) = (100.0, 4e4, 0.02, 200);
+    let mut linear = arm_with(|_| {});
+    let mut pieced = linear.clone();
+    let mut held = linear.clone();
+    linear.step_linear(f0, rate, h).expect("step");
+    let dt = h / pieces as f64;
+    for k in 0..pieces {
+        pieced
+            .step(f0 + rate * (k as f64 + 0.5) * dt, dt)
+            .expect("step");
+    }
+    held.step(f0, h).expect("step");
+    let x = |a: &FlexibleArm| a.outputs(0.0).piston_position;
+    let (off, effect) = (
+        (x(&linear) - x(&pieced)).abs(),
+        (x(&held) - x(&pieced)).abs(),
+    );
+    println!("linear vs pieced {off:.3e} m, held vs pieced {effect:.3e} m");
+    assert!(effect > 1e-5, "the ramp matters: {effect:e}");
+    assert!(off < 1e-3 * effect, "{off:e} against {effect:e}");
+}
