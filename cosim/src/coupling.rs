@@ -183,6 +183,11 @@ impl Master {
                 self.arm.do_step(t, h)?;
                 self.extrapolate(h)
             }
+            Scheme::JacobiInterpolated => {
+                self.act.do_step(t, h)?;
+                self.arm.do_step(t, h)?;
+                self.interpolate()
+            }
             Scheme::Iterative => self.iterate(t, h),
         }
     }
@@ -198,6 +203,20 @@ impl Master {
         self.arm
             .set_reals(&[self.ports.arm_force], &[force[0] + 0.5 * h * rate[0]])?;
         Ok(())
+    }
+
+    /// The exchange of `Scheme::JacobiInterpolated` after both stepped: rod.force and its rate
+    /// to the arm, the piston's acceleration (the rate of piston.velocity) to the actuator; the
+    /// values themselves follow as in Jacobi.
+    fn interpolate(&mut self) -> Result<()> {
+        let mut rate = [0.0];
+        self.force_to_arm()?;
+        self.act.output_rates(&[self.ports.act_force], &mut rate)?;
+        self.arm.set_input_rates(&[self.ports.arm_force], &rate)?;
+        self.arm
+            .output_rates(&self.ports.arm_piston[1..2], &mut rate)?;
+        self.act
+            .set_input_rates(&self.ports.act_piston[1..2], &rate)
     }
 
     /// The actuator's rod.force, as it reads now, to the arm's input.

@@ -42,7 +42,8 @@ enum Command {
         out: PathBuf,
         /// Coupling scheme, overriding the scenario's: gauss-seidel, gauss-seidel-admittance,
         /// gauss-seidel-arm-first, gauss-seidel-arm-first-admittance, jacobi,
-        /// jacobi-admittance, jacobi-extrapolated-admittance, iterative.
+        /// jacobi-admittance, jacobi-extrapolated-admittance, jacobi-interpolated-admittance,
+        /// iterative.
         #[arg(long)]
         scheme: Option<Scheme>,
         /// Macro step in s, overriding the scenario's.

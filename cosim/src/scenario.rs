@@ -22,6 +22,10 @@ pub enum Scheme {
     /// Jacobi with admittance, the arm given rod.force at its mean over the step as its first
     /// derivative extrapolates it (`fmi2GetRealOutputDerivatives`): F + h/2 dF/dt.
     JacobiExtrapolated,
+    /// Jacobi with admittance, the inputs interpolated over the step from the outputs' first
+    /// derivatives (`fmi2SetRealInputDerivatives`): rod.force linear from F with dF/dt, the
+    /// piston at constant acceleration dv/dt from piston.position and piston.velocity.
+    JacobiInterpolated,
     /// Gauss-Seidel with admittance, repeated with state rollback until rod.force and
     /// piston.velocity converge (tolerances in `Scenario::iteration`).
     Iterative,
@@ -29,7 +33,7 @@ pub enum Scheme {
 
 impl Scheme {
     /// Every scheme, in the order of the README's table.
-    pub const ALL: [Scheme; 8] = [
+    pub const ALL: [Scheme; 9] = [
         Scheme::GaussSeidel { admittance: false },
         Scheme::GaussSeidel { admittance: true },
         Scheme::ArmFirst { admittance: false },
@@ -37,6 +41,7 @@ impl Scheme {
         Scheme::Jacobi { admittance: false },
         Scheme::Jacobi { admittance: true },
         Scheme::JacobiExtrapolated,
+        Scheme::JacobiInterpolated,
         Scheme::Iterative,
     ];
 
@@ -46,7 +51,7 @@ impl Scheme {
             Scheme::GaussSeidel { admittance }
             | Scheme::ArmFirst { admittance }
             | Scheme::Jacobi { admittance } => admittance,
-            Scheme::JacobiExtrapolated | Scheme::Iterative => true,
+            Scheme::JacobiExtrapolated | Scheme::JacobiInterpolated | Scheme::Iterative => true,
         }
     }
 
@@ -60,6 +65,7 @@ impl Scheme {
             Scheme::Jacobi { admittance: false } => "jacobi",
             Scheme::Jacobi { admittance: true } => "jacobi-admittance",
             Scheme::JacobiExtrapolated => "jacobi-extrapolated-admittance",
+            Scheme::JacobiInterpolated => "jacobi-interpolated-admittance",
             Scheme::Iterative => "iterative",
         }
     }

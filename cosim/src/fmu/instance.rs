@@ -179,6 +179,28 @@ impl Instance {
         })
     }
 
+    /// `fmi2SetRealInputDerivatives` of first order.
+    pub fn set_input_rates(&self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        assert_eq!(vrs.len(), values.len(), "one value per reference");
+        let orders = vec![1; vrs.len()];
+        // SAFETY: the three buffers hold `vrs.len()` elements.
+        let s = unsafe {
+            self.fmu.binding().fmi2SetRealInputDerivatives(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                values.as_ptr(),
+            )
+        };
+        self.check(s, || {
+            format!(
+                "fmi2SetRealInputDerivatives({} = {values:?})",
+                self.names(vrs)
+            )
+        })
+    }
+
     /// One real by name.
     pub fn get_real(&self, name: &str) -> Result<f64> {
         let mut v = [f64::NAN];

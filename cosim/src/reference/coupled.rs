@@ -183,6 +183,7 @@ impl CoupledSystem {
             command: self.command,
             x0: pt.linkage.x,
             v: pt.velocity,
+            a: 0.0,
         };
         let mut dp = SVector::zeros();
         let mut flows = SVector::zeros();
