@@ -51,29 +51,31 @@ fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing_in_either_or
     }
 }
 
-/// The scheme that extrapolates rod.force with its output derivative holds the same goal at
-/// 1 ms (it reads `fmi2GetRealOutputDerivatives` at every step, so this also checks them).
+/// The schemes that extrapolate (rod.force with its output derivative) and interpolate (rod.force
+/// and the piston's motion with input derivatives) hold the same goal at 1 ms; they read and set
+/// the derivatives at every step, so this also checks them through the C API.
 #[test]
-fn jacobi_extrapolated_at_1_ms_is_within_1_percent_of_the_swing() {
+fn jacobi_with_derivatives_at_1_ms_is_within_1_percent_of_the_swing() {
     let scenario = short_paper();
     let fmus = Fmus::open(&common::actuator(), &common::arm()).expect("FMUs");
     let reference = reference_for(&scenario).expect("reference");
     let swing = range(&reference, |s| s.base_angle);
-    let row = compare(
-        &scenario,
-        &fmus,
-        Scheme::JacobiExtrapolated,
-        1e-3,
-        &reference,
-    )
-    .expect("comparison");
-    assert!(row.failure.is_none(), "{:?}", row.failure);
-    let d = row.deviation;
-    println!(
-        "{:.3} % of the swing, chatter {}",
-        100.0 * d.base_angle / swing,
-        d.chatter
-    );
-    assert!(d.base_angle < ANGLE_FRACTION * swing);
-    assert_eq!(d.chatter, 0);
+    for scheme in [Scheme::JacobiExtrapolated, Scheme::JacobiInterpolated] {
+        let row = compare(&scenario, &fmus, scheme, 1e-3, &reference).expect("comparison");
+        assert!(
+            row.failure.is_none(),
+            "{}: {:?}",
+            scheme.name(),
+            row.failure
+        );
+        let d = row.deviation;
+        println!(
+            "{}: {:.3} % of the swing, chatter {}",
+            scheme.name(),
+            100.0 * d.base_angle / swing,
+            d.chatter
+        );
+        assert!(d.base_angle < ANGLE_FRACTION * swing, "{}", scheme.name());
+        assert_eq!(d.chatter, 0, "{}", scheme.name());
+    }
 }
