@@ -58,7 +58,7 @@ enum Command {
     Identify {
         /// CSV with a `time` column and `strain[1]` … `strain[8]` (other columns ignored).
         input: PathBuf,
-        /// Output CSV: time, q[1] … q[n], tip.deflection.
+        /// Output CSV: time, `q[1]` … `q[n]`, tip.deflection.
         #[arg(long)]
         out: PathBuf,
         /// Number of modes n identified (at most 8, the number of gauges).

@@ -2,9 +2,9 @@
 //!
 //! A model is a plain Rust type implementing [`Model`]: it declares its variables (generated from
 //! `modelDescription/<Model>.toml`), builds itself from parameters, recomputes outputs and steps.
-//! This layer owns everything else: the C ABI ([`export_fmi2!`]), the call-sequence state machine
-//! ([`state`]), pointer and value checks, logging through the importer's callback, the FMU state
-//! (save, restore, serialize). It follows the idea of the Modelica Association's Reference FMUs
+//! This layer owns everything else: the C ABI ([`export_fmi2!`](crate::export_fmi2)), the
+//! call-sequence state machine ([`state`]), pointer and value checks, logging through the
+//! importer's callback, the FMU state (save, restore, serialize). It follows the idea of the Modelica Association's Reference FMUs
 //! (one `fmi2Functions.c` over many `model.c`), with Rust types instead of masks.
 
 mod export;
