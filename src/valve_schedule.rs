@@ -9,7 +9,7 @@
 //! this output on with the other outputs of t (Jacobi) gives the actuator command(t) over
 //! [t, t + h], as the project's master does.
 
-use crate::fmi2::{Model, ModelInfo, Values};
+use crate::fmi2::{Model, ModelInfo, StepError, Values};
 use interface::vr;
 use serde::{Deserialize, Serialize};
 
@@ -92,7 +92,7 @@ impl Model for ValveSchedule {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
         values.set(vr::VALVE_COMMAND, self.command(t + h, TIME_SLACK * h));
         Ok(())
     }

@@ -10,8 +10,8 @@ use flexarm::arm::model::ArmConfig;
 /// Where `flexarm-cosim coupling-error` writes its page by default (relative to the
 /// repository's root, where the build and test commands run).
 pub const RESULTS_PAGE: &str = "docs/results/coupling-error.md";
-/// Macro steps tabulated (s): 0.1 ms to 10 ms.
-pub const MACRO_STEPS: [f64; 7] = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2];
+/// Macro steps tabulated (s): 0.1 ms to 20 ms.
+pub const MACRO_STEPS: [f64; 8] = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2];
 /// Relative tolerance of the reference (looser ones stall the Radau solver on the gas side).
 pub const REFERENCE_TOLERANCE: f64 = 1e-6;
 /// Output interval of the reference (s): divides every macro step, so every communication

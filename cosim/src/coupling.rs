@@ -168,13 +168,56 @@ impl Master {
                 self.force_to_arm()?;
                 self.arm.do_step(t, h)
             }
+            Scheme::ArmFirst { .. } => {
+                self.arm.do_step(t, h)?;
+                self.piston_inputs()?;
+                self.act.do_step(t, h)?;
+                self.force_to_arm().map(|_| ())
+            }
             Scheme::Jacobi { .. } => {
                 self.act.do_step(t, h)?;
                 self.arm.do_step(t, h)?;
                 self.force_to_arm().map(|_| ())
             }
+            Scheme::JacobiExtrapolated => {
+                self.act.do_step(t, h)?;
+                self.arm.do_step(t, h)?;
+                self.extrapolate(h)
+            }
+            Scheme::JacobiInterpolated => {
+                self.act.do_step(t, h)?;
+                self.arm.do_step(t, h)?;
+                self.interpolate()
+            }
             Scheme::Iterative => self.iterate(t, h),
         }
+    }
+
+    /// The exchange of `Scheme::JacobiExtrapolated` after both stepped h: rod.force advanced by
+    /// half the next step along its first derivative (the next step taken as long as this one),
+    /// so the arm holds its mean over the step if it changes linearly.
+    fn extrapolate(&mut self, h: f64) -> Result<()> {
+        let mut force = [0.0];
+        let mut rate = [0.0];
+        self.act.get_reals(&[self.ports.act_force], &mut force)?;
+        self.act.output_rates(&[self.ports.act_force], &mut rate)?;
+        self.arm
+            .set_reals(&[self.ports.arm_force], &[force[0] + 0.5 * h * rate[0]])?;
+        Ok(())
+    }
+
+    /// The exchange of `Scheme::JacobiInterpolated` after both stepped: rod.force and its rate
+    /// to the arm, the piston's acceleration (the rate of piston.velocity) to the actuator; the
+    /// values themselves follow as in Jacobi.
+    fn interpolate(&mut self) -> Result<()> {
+        let mut rate = [0.0];
+        self.force_to_arm()?;
+        self.act.output_rates(&[self.ports.act_force], &mut rate)?;
+        self.arm.set_input_rates(&[self.ports.arm_force], &rate)?;
+        self.arm
+            .output_rates(&self.ports.arm_piston[1..2], &mut rate)?;
+        self.act
+            .set_input_rates(&self.ports.act_piston[1..2], &rate)
     }
 
     /// The actuator's rod.force, as it reads now, to the arm's input.
@@ -187,14 +230,19 @@ impl Master {
 
     /// The arm's piston outputs and the valve command to the actuator's inputs.
     fn piston_to_actuator(&mut self, command: f64) -> Result<()> {
+        self.piston_inputs()?;
+        self.act.set_reals(&[self.ports.act_command], &[command])
+    }
+
+    /// The arm's piston outputs, as they read now, to the actuator's inputs.
+    fn piston_inputs(&mut self) -> Result<()> {
         self.arm
             .get_reals(&self.ports.arm_piston, &mut self.piston)?;
         if !self.ports.admittance {
             self.piston[2] = 0.0;
             self.piston[3] = 0.0;
         }
-        self.act.set_reals(&self.ports.act_piston, &self.piston)?;
-        self.act.set_reals(&[self.ports.act_command], &[command])
+        self.act.set_reals(&self.ports.act_piston, &self.piston)
     }
 
     /// Gauss-Seidel with admittance, repeated from the saved states at `t`. After each pass the

@@ -15,8 +15,17 @@ pub const PAPER: &str = include_str!("../../scenarios/paper.toml");
 pub enum Scheme {
     /// Actuator first with the arm's outputs at t, then the arm with the new rod.force.
     GaussSeidel { admittance: bool },
+    /// The arm first with rod.force at t, then the actuator with the arm's outputs at t + h.
+    ArmFirst { admittance: bool },
     /// Both from the values at t.
     Jacobi { admittance: bool },
+    /// Jacobi with admittance, the arm given rod.force at its mean over the step as its first
+    /// derivative extrapolates it (`fmi2GetRealOutputDerivatives`): F + h/2 dF/dt.
+    JacobiExtrapolated,
+    /// Jacobi with admittance, the inputs interpolated over the step from the outputs' first
+    /// derivatives (`fmi2SetRealInputDerivatives`): rod.force linear from F with dF/dt, the
+    /// piston at constant acceleration dv/dt from piston.position and piston.velocity.
+    JacobiInterpolated,
     /// Gauss-Seidel with admittance, repeated with state rollback until rod.force and
     /// piston.velocity converge (tolerances in `Scenario::iteration`).
     Iterative,
@@ -24,19 +33,25 @@ pub enum Scheme {
 
 impl Scheme {
     /// Every scheme, in the order of the coupling-error table (docs/results/coupling-error.md).
-    pub const ALL: [Scheme; 5] = [
+    pub const ALL: [Scheme; 9] = [
         Scheme::GaussSeidel { admittance: false },
         Scheme::GaussSeidel { admittance: true },
+        Scheme::ArmFirst { admittance: false },
+        Scheme::ArmFirst { admittance: true },
         Scheme::Jacobi { admittance: false },
         Scheme::Jacobi { admittance: true },
+        Scheme::JacobiExtrapolated,
+        Scheme::JacobiInterpolated,
         Scheme::Iterative,
     ];
 
     /// Whether the actuator is given the arm's admittance.
     pub fn admittance(self) -> bool {
         match self {
-            Scheme::GaussSeidel { admittance } | Scheme::Jacobi { admittance } => admittance,
-            Scheme::Iterative => true,
+            Scheme::GaussSeidel { admittance }
+            | Scheme::ArmFirst { admittance }
+            | Scheme::Jacobi { admittance } => admittance,
+            Scheme::JacobiExtrapolated | Scheme::JacobiInterpolated | Scheme::Iterative => true,
         }
     }
 
@@ -45,8 +60,12 @@ impl Scheme {
         match self {
             Scheme::GaussSeidel { admittance: false } => "gauss-seidel",
             Scheme::GaussSeidel { admittance: true } => "gauss-seidel-admittance",
+            Scheme::ArmFirst { admittance: false } => "gauss-seidel-arm-first",
+            Scheme::ArmFirst { admittance: true } => "gauss-seidel-arm-first-admittance",
             Scheme::Jacobi { admittance: false } => "jacobi",
             Scheme::Jacobi { admittance: true } => "jacobi-admittance",
+            Scheme::JacobiExtrapolated => "jacobi-extrapolated-admittance",
+            Scheme::JacobiInterpolated => "jacobi-interpolated-admittance",
             Scheme::Iterative => "iterative",
         }
     }

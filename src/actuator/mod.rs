@@ -19,6 +19,8 @@ pub mod force;
 pub mod friction;
 pub mod params;
 #[cfg(test)]
+mod robustness;
+#[cfg(test)]
 mod tests;
 pub mod valve;
 
@@ -270,12 +272,29 @@ impl Actuator {
             command: inputs.command,
             x0: inputs.position,
             v: inputs.velocity,
+            a: 0.0,
         }
     }
 
     /// Advance the state from t to t+h with the inputs held (valve command constant, piston
     /// moving linearly X(t+s) = position + velocity*s). On error the state is unchanged.
     pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
+        self.step_accelerating(inputs, 0.0, h)
+    }
+
+    /// [`Self::step`] with the piston at constant acceleration over the step,
+    /// X(t+s) = position + velocity*s + acceleration*s²/2.
+    pub fn step_accelerating(
+        &mut self,
+        inputs: &Inputs,
+        acceleration: f64,
+        h: f64,
+    ) -> Result<(), String> {
+        if !acceleration.is_finite() {
+            return Err(format!(
+                "the piston's acceleration {acceleration} is not finite"
+            ));
+        }
         self.check_inputs(inputs)?;
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("step size {h} s must be positive and finite"));
@@ -290,7 +309,10 @@ impl Actuator {
             atol_q: SVector::repeat(f64::INFINITY),
         };
         let report = integrate(
-            &self.ode(inputs),
+            &ChamberOde {
+                a: acceleration,
+                ..self.ode(inputs)
+            },
             &tol,
             0.0,
             h,
@@ -310,6 +332,30 @@ impl Actuator {
     /// The integrator's statistics of the last step (substeps, rejections, evaluations).
     pub fn last_report(&self) -> StepReport {
         self.last_report
+    }
+
+    /// d rod_force / dt now (N/s), with the inputs held: the pressure force's rate from the
+    /// pressures' (eq. 29 through eq. 46), passed through the implicit friction as it passes a
+    /// change of the pressure force (unchanged when unconnected, 0 while the piston sticks).
+    pub fn rod_force_rate(&self, inputs: &Inputs) -> f64 {
+        use crate::solvers::StiffOde;
+        let inputs = inputs.sanitized();
+        let mut dp = SVector::<f64, STATES>::zeros();
+        let mut dq = SVector::<f64, QUADRATURES>::zeros();
+        self.ode(&inputs)
+            .rhs(0.0, &SVector::from(self.pressures), &mut dp, &mut dq);
+        let a = self.geom.face_areas();
+        let rate = dp[P1A] * a[P1A] + dp[P1C] * a[P1C] - dp[P2A] * a[P2A] - dp[P2C] * a[P2C];
+        if inputs.effective_mass <= 0.0 {
+            return rate;
+        }
+        let sol = self.friction(&inputs);
+        if sol.stuck {
+            return 0.0;
+        }
+        let fprime = self.params.friction.slope(sol.velocity);
+        let stiffness = inputs.effective_mass / self.last_step;
+        rate * stiffness / (stiffness + fprime)
     }
 
     /// d rod_force / d input, for command, position, velocity, effective_mass,

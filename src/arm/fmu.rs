@@ -5,7 +5,7 @@ use super::mechanism::MechanismParams;
 use super::model::{ArmConfig, FlexibleArm};
 use super::outputs::ArmOutputs;
 use super::params::{ArmParams, ModeFamily};
-use crate::fmi2::{Model, ModelInfo, Values};
+use crate::fmi2::{Model, ModelInfo, StepError, Values};
 use interface::vr;
 use serde::{Deserialize, Serialize};
 
@@ -122,9 +122,10 @@ fn write(values: &mut Values, o: &ArmOutputs) {
     }
 }
 
-/// The arm as an FMU model.
+/// The arm as an FMU model, with the rod force's rate over the next step
+/// (`fmi2SetRealInputDerivatives`, 0 unless set for that step).
 #[derive(Clone, Serialize, Deserialize)]
-pub struct FlexibleArmFmu(FlexibleArm);
+pub struct FlexibleArmFmu(FlexibleArm, f64);
 
 impl Model for FlexibleArmFmu {
     fn info() -> &'static ModelInfo {
@@ -141,7 +142,7 @@ impl Model for FlexibleArmFmu {
             values.set(*r, f);
         }
         write(values, &arm.outputs(values.get(vr::ROD_FORCE)));
-        Ok(FlexibleArmFmu(arm))
+        Ok(FlexibleArmFmu(arm, 0.0))
     }
 
     fn validate(&self, fresh: &Self) -> Result<(), String> {
@@ -153,11 +154,45 @@ impl Model for FlexibleArmFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), String> {
-        // FlexibleArm::step leaves the arm as it was when it fails.
-        let force = values.get(vr::ROD_FORCE);
-        self.0.step(force, h)?;
-        write(values, &self.0.outputs(force));
+    /// First order: piston.position → piston.velocity → piston.acceleration, base.angle →
+    /// base.angularVelocity (the outputs themselves, exact at the current point).
+    fn output_derivative(&self, values: &Values, output: u32, order: u32) -> Option<f64> {
+        let rate = match output {
+            vr::PISTON_POSITION => vr::PISTON_VELOCITY,
+            vr::PISTON_VELOCITY => vr::PISTON_ACCELERATION,
+            vr::BASE_ANGLE => vr::BASE_ANGULAR_VELOCITY,
+            _ => return None,
+        };
+        (order == 1).then(|| values.get(rate))
+    }
+
+    /// d rod.force/dt (order 1) only: the force is linear over the next step.
+    fn set_input_derivative(&mut self, input: u32, order: u32, value: f64) -> Result<(), String> {
+        if input != vr::ROD_FORCE || order != 1 {
+            return Err("FlexibleArm interpolates rod.force to first order only".into());
+        }
+        self.1 = value;
         Ok(())
+    }
+
+    /// The rod force follows its rate (if set) over the step; the outputs are written with the
+    /// force reached. On a discard the arm is at the time it reached, its outputs written there.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
+        let force = values.get(vr::ROD_FORCE);
+        let rate = std::mem::take(&mut self.1);
+        let start = self.0.time();
+        let result = self.0.step_linear(force, rate, h);
+        if let Err(StepError::Error(e)) = result {
+            return Err(StepError::Error(e));
+        }
+        let elapsed = self.0.time() - start;
+        write(values, &self.0.outputs(force + rate * elapsed));
+        result.map_err(|e| match e {
+            StepError::Discard { reached, reason } => StepError::Discard {
+                reached: t + (reached - start),
+                reason,
+            },
+            error => error,
+        })
     }
 }

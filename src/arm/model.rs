@@ -9,7 +9,8 @@ use super::outputs::{ArmOutputs, Probes, GAUGES};
 use super::params::{ArmParams, MAX_MODES};
 use super::system::{ArmSystem, EndStops, Linkage, Response, MAX_DIM};
 use super::FlexibleBar;
-use crate::solvers::ggl::{GglSolver, Stats, Tolerances};
+use crate::fmi2::StepError;
+use crate::solvers::ggl::{GglSolver, GglSystem, Stats, Tolerances};
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
@@ -195,32 +196,82 @@ impl FlexibleArm {
         self.solver.stats()
     }
 
-    /// Integrates over [t, t + h] with the rod force held at `rod_force`. On Err the state is
-    /// the one before the call.
-    pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), String> {
-        if !rod_force.is_finite() {
-            return Err(format!("rod.force must be finite, got {rod_force}"));
+    /// Integrates over [t, t + h] with the rod force held at `rod_force`. On
+    /// [`StepError::Error`] (bad arguments) the state is the one before the call. Where the
+    /// solver cannot go on, [`StepError::Discard`]: the arm stays at the last internal step the
+    /// solver accepted (a consistent state, `reached`), or at the step's start.
+    pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), StepError> {
+        self.step_linear(rod_force, 0.0, h)
+    }
+
+    /// [`Self::step`] with the rod force linear over the step, `rod_force + rate s` at s after
+    /// its start; afterwards the arm holds the force at the end of the step.
+    pub fn step_linear(&mut self, rod_force: f64, rate: f64, h: f64) -> Result<(), StepError> {
+        if !(rod_force.is_finite() && rate.is_finite()) {
+            return Err(
+                format!("rod.force and its rate must be finite, got {rod_force}, {rate}").into(),
+            );
         }
         if !(h.is_finite() && h > 0.0) {
-            return Err(format!("step size must be finite and positive, got {h}"));
+            return Err(format!("step size must be finite and positive, got {h}").into());
         }
         let saved = Saved::take(self);
         self.system.rod_force = rod_force;
+        self.system.rod_force_rate = rate;
+        self.system.step_start = self.solver.t();
         let t_end = self.solver.t() + h;
-        let result = self
-            .solver
-            .advance_to(&mut self.system, t_end)
-            .and_then(|()| self.refresh());
-        match result {
-            Ok(()) => {
-                self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
-                Ok(())
-            }
-            Err(e) => {
-                saved.restore(self)?;
-                Err(format!("arm: step at t = {} failed: {e}", saved.t))
-            }
+        let advanced = self.solver.advance_to(&mut self.system, t_end);
+        let end_force = self.system.rod_force_at(self.solver.t());
+        let result = advanced.and_then(|()| {
+            self.system.rod_force = end_force;
+            self.system.rod_force_rate = 0.0;
+            self.refresh()
+        });
+        if let Err(e) = result {
+            let reason = format!("arm: {e}{}", self.diagnosis());
+            let reached = self.stop_early(&saved)?;
+            self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
+            return Err(StepError::Discard { reached, reason });
         }
+        let mean_force = 0.5 * (rod_force + end_force);
+        self.rod_work += mean_force * (self.linkage.x - saved.linkage.x);
+        Ok(())
+    }
+
+    /// After a failed solver call: a fresh solver at the last internal step the solver
+    /// accepted, when that lies past the step's start and its constrained response is
+    /// well defined, else back at the start. Returns the time the arm is at.
+    fn stop_early(&mut self, start: &Saved) -> Result<f64, String> {
+        let reached = Saved::take(self);
+        let sound = reached.t > start.t
+            && self.inertia_is_positive()
+            && reached.restore(self).and_then(|()| self.refresh()).is_ok();
+        if sound {
+            return Ok(reached.t);
+        }
+        start.restore(self)?;
+        Ok(start.t)
+    }
+
+    /// Whether M(q) at the solver's state is positive definite (Cholesky succeeds).
+    fn inertia_is_positive(&mut self) -> bool {
+        let n = self.solver.q().len();
+        let mut m = nalgebra::DMatrix::zeros(n, n);
+        self.system.mass_matrix(self.solver.q(), &mut m);
+        m.cholesky().is_some()
+    }
+
+    /// Why the solver may have stopped, when the state shows it.
+    fn diagnosis(&mut self) -> String {
+        if self.inertia_is_positive() {
+            return String::new();
+        }
+        format!(
+            "; the inertia matrix M(q) is no longer positive definite at the deflection reached \
+             (q_r = {:.3?}): the second-order model of paper eqs. 6-8 holds for small \
+             deflections only",
+            &self.solver.q().as_slice()[FIRST_MODE..]
+        )
     }
 
     /// Linkage and constrained response at the solver's current state.
@@ -318,6 +369,7 @@ impl Saved {
     fn restore(&self, arm: &mut FlexibleArm) -> Result<(), String> {
         let n = arm.solver.q().len();
         arm.system.rod_force = self.rod_force;
+        arm.system.rod_force_rate = 0.0;
         let q = DVector::from_column_slice(&self.q[..n]);
         let z = DVector::from_column_slice(&self.z[..n]);
         arm.solver = GglSolver::new(&mut arm.system, self.t, q, z, arm.tolerances)?;
@@ -328,5 +380,7 @@ impl Saved {
     }
 }
 
+#[cfg(test)]
+mod robustness;
 #[cfg(test)]
 mod tests;

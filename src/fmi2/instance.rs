@@ -6,7 +6,7 @@ use super::logger::Logger;
 use super::state::State;
 use super::values::Values;
 use super::variables::{Causality, SetPhase, VarType, Variable};
-use super::Model;
+use super::{Model, StepError};
 use std::path::PathBuf;
 
 /// The shortest communication step (s): below it, the solvers' internal steps are lost in the
@@ -250,37 +250,55 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2DoStep`; a failed step leaves the outputs as they were and the instance in `Error`.
-    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+    /// `fmi2DoStep`. A failed step leaves the outputs as they were and the instance in `Error`;
+    /// a discarded one leaves it in `StepFailed` at the time the model reached, its outputs there.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
         let now = self.core.time;
         let min = MIN_STEP.max(MIN_STEP_ULPS * f64::EPSILON * now.abs());
         if !(min..=MAX_STEP).contains(&h) {
             return Err(format!(
                 "communicationStepSize = {h:e} s is outside [{min:e}, {MAX_STEP:e}] s: \
                  the smallest step the solvers resolve at t = {now} and the longest one call takes"
-            ));
+            )
+            .into());
         }
         if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(1.0) {
             return Err(format!(
                 "currentCommunicationPoint = {t} but the instance is at t = {now}"
-            ));
+            )
+            .into());
         }
         let model = self
             .model
             .as_mut()
             .ok_or("the model was never initialized")?;
         self.saved.copy_from(&self.core.values, &self.outputs);
-        let result = model
-            .do_step(&mut self.core.values, t, h)
-            .and_then(|()| self.check_outputs());
-        if let Err(e) = result {
-            self.core.values.copy_from(&self.saved, &self.outputs);
-            self.core.state = State::Error;
-            return Err(format!("step from t = {t} failed: {e}"));
+        let result = model.do_step(&mut self.core.values, t, h);
+        let result = result.and_then(|()| self.check_outputs().map_err(StepError::Error));
+        match result {
+            Ok(()) => {
+                self.finish_step(t + h, State::StepComplete);
+                Ok(())
+            }
+            Err(StepError::Discard { reached, reason }) => {
+                self.finish_step(reached, State::StepFailed);
+                Err(StepError::Discard {
+                    reached,
+                    reason: format!("step from t = {t} to {} discarded: {reason}", t + h),
+                })
+            }
+            Err(StepError::Error(e)) => {
+                self.core.values.copy_from(&self.saved, &self.outputs);
+                self.core.state = State::Error;
+                Err(format!("step from t = {t} failed: {e}").into())
+            }
         }
+    }
+
+    fn finish_step(&mut self, reached: f64, state: State) {
         self.core.stale = Stale::Nothing;
-        self.core.time = t + h;
-        Ok(())
+        self.core.time = reached;
+        self.core.state = state;
     }
 
     fn check_outputs(&self) -> Result<(), String> {
@@ -332,6 +350,75 @@ impl<M: Model> Instance<M> {
                 sum += partial * dk;
             }
             dv_unknown[i] = sum;
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetRealInputDerivatives`: every value checked before any is given to the model.
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<(), String> {
+        if !M::info().can_interpolate_inputs {
+            return Err("this model does not interpolate inputs (canInterpolateInputs)".into());
+        }
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            let v = self.variable(vr, VarType::Real)?;
+            if v.causality != Causality::Input {
+                return Err(format!("{} is not an input", v.name));
+            }
+            if order < 1 || !value.is_finite() {
+                return Err(format!(
+                    "derivative {order} of {} = {value} is not valid",
+                    v.name
+                ));
+            }
+        }
+        let model = self.model.as_mut().ok_or(
+            "input derivatives apply to steps: set them after fmi2EnterInitializationMode",
+        )?;
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            model.set_input_derivative(vr, order as u32, value)?;
+        }
+        Ok(())
+    }
+
+    /// `fmi2GetRealOutputDerivatives`: the `orders[i]`-th time derivative of output `vrs[i]`.
+    pub fn output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let max = M::info().max_output_derivative_order;
+        for (&vr, &order) in vrs.iter().zip(orders) {
+            let v = self.variable(vr, VarType::Real)?;
+            if v.causality != Causality::Output {
+                return Err(format!("{} is not an output", v.name));
+            }
+            if order < 1 || order as u32 > max {
+                return Err(format!(
+                    "derivative order {order} of {} is outside 1..={max} (maxOutputDerivativeOrder)",
+                    v.name
+                ));
+            }
+        }
+        self.refresh()?;
+        let model = self
+            .model
+            .as_ref()
+            .ok_or("the model was never initialized")?;
+        for (i, (&vr, &order)) in vrs.iter().zip(orders).enumerate() {
+            out[i] = model
+                .output_derivative(&self.core.values, vr, order as u32)
+                .ok_or_else(|| {
+                    format!(
+                        "{} provides no derivative of order {order}",
+                        M::info().variables[vr as usize].name
+                    )
+                })?;
         }
         Ok(())
     }

@@ -2,9 +2,9 @@
 //!
 //! A model is a plain Rust type implementing [`Model`]: it declares its variables (generated from
 //! `modelDescription/<Model>.toml`), builds itself from parameters, recomputes outputs and steps.
-//! This layer owns everything else: the C ABI ([`export_fmi2!`](crate::export_fmi2)), the call-sequence state machine
-//! ([`state`]), pointer and value checks, logging through the importer's callback, the FMU state
-//! (save, restore, serialize). It follows the idea of the Modelica Association's Reference FMUs
+//! This layer owns everything else: the C ABI ([`export_fmi2!`](crate::export_fmi2)), the
+//! call-sequence state machine ([`state`]), pointer and value checks, logging through the
+//! importer's callback, the FMU state (save, restore, serialize). It follows the idea of the Modelica Association's Reference FMUs
 //! (one `fmi2Functions.c` over many `model.c`), with Rust types instead of masks.
 
 mod export;
@@ -24,6 +24,39 @@ pub use values::Values;
 pub use variables::{marker, Causality, ModelInfo, Unit, VarType, Variability, Variable};
 
 use serde::{de::DeserializeOwned, Serialize};
+
+/// Why `do_step` did not reach the end of the step.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError {
+    /// The model stopped early, at `reached` (from `t` up to `t + h`), in a consistent state it
+    /// can be read or restored from: `fmi2Discard`, `fmi2LastSuccessfulTime` = `reached`.
+    Discard { reached: f64, reason: String },
+    /// The inputs or the model are unusable; nothing changed: `fmi2Error`.
+    Error(String),
+}
+
+impl From<String> for StepError {
+    fn from(message: String) -> Self {
+        StepError::Error(message)
+    }
+}
+
+impl From<&str> for StepError {
+    fn from(message: &str) -> Self {
+        StepError::Error(message.into())
+    }
+}
+
+impl std::fmt::Display for StepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StepError::Discard { reached, reason } => {
+                write!(f, "{reason} (stopped at t = {reached})")
+            }
+            StepError::Error(message) => f.write_str(message),
+        }
+    }
+}
 
 /// What a model supplies; the FMI layer does the rest.
 ///
@@ -50,8 +83,9 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     fn update_outputs(&mut self, values: &mut Values) -> Result<(), String>;
 
     /// Advances from `t` to `t + h` with the inputs in `values` (values at `t`) and writes the outputs.
-    /// On error the model must leave `self` and the outputs as they were.
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), String>;
+    /// On [`StepError::Error`] the model must leave `self` and the outputs as they were; on
+    /// [`StepError::Discard`] it is at `reached` in a consistent state, its outputs written there.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError>;
 
     /// Checks a model decoded from a serialized FMU state against `fresh`, the model its
     /// parameters build, before the instance uses it (the layer has checked already that all
@@ -65,5 +99,24 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// model does not provide that derivative.
     fn partial_derivative(&self, _values: &Values, _unknown: u32, _known: u32) -> Option<f64> {
         None
+    }
+
+    /// d^order output / dt^order at the current point (1 ≤ order ≤ the declared
+    /// `maxOutputDerivativeOrder`), for `fmi2GetRealOutputDerivatives`; `None` when the model
+    /// does not provide it for this output (the layer then reports an error naming it).
+    fn output_derivative(&self, _values: &Values, _output: u32, _order: u32) -> Option<f64> {
+        None
+    }
+
+    /// `fmi2SetRealInputDerivatives`: the `order`-th time derivative of `input` at the start of
+    /// the next step, which the model follows over that step only (it forgets it after the
+    /// step). An error says which derivatives it takes.
+    fn set_input_derivative(
+        &mut self,
+        _input: u32,
+        _order: u32,
+        _value: f64,
+    ) -> Result<(), String> {
+        Err("this model does not interpolate inputs".into())
     }
 }
