@@ -4,9 +4,10 @@
 #                    from Debian's libclang-dev; cargo fetches the crates itself.
 #   setup.sh test    the above, a Python venv in .venv with the importers of
 #                    tests/python/requirements.txt (FMPy, libcosimpy, fmu-manipulation-toolbox,
-#                    pytest), and the fmi-sim importer from the Rust package registry into
-#                    $FLEXARM_TOOLS (default ~/.cache/flexarm-tools, outside the clone, so a
-#                    fresh clone on the same machine reuses it; installed once per version).
+#                    pytest, maturin, pandas, Dask), the package flexarm built from python/,
+#                    and the fmi-sim importer from the Rust package registry into $FLEXARM_TOOLS
+#                    (default ~/.cache/flexarm-tools, outside the clone, so a fresh clone on the
+#                    same machine reuses it; installed once per version).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 level="${1:-build}"
@@ -30,6 +31,11 @@ if [ ! -f "$stamp" ] || ! cmp -s tests/python/requirements.txt "$stamp"; then
     .venv/bin/pip install -q -r tests/python/requirements.txt
     cp tests/python/requirements.txt "$stamp"
 fi
+# The Python package flexarm (python/), rebuilt every time: cargo's incremental build makes an
+# unchanged one cheap, and a changed Rust source is never left stale in the venv.
+echo "setup: installing the Python package flexarm (python/) into .venv"
+# maturin, the build backend, is called by name: the venv's bin/ goes first on PATH.
+PATH="$PWD/.venv/bin:$PATH" .venv/bin/pip install -q --no-build-isolation ./python
 
 # fmi-sim: the Rust `fmi` crate's simulator, an independent importer for the Python tests.
 FMI_SIM_VERSION=0.7.0

@@ -195,6 +195,14 @@ impl Scenario {
         Ok(self)
     }
 
+    /// The same scenario with another stop time (validated).
+    pub fn with_stop_time(mut self, t: f64) -> Result<Self> {
+        self.stop_time = t;
+        self.validate()
+            .map_err(|m| Error::Scenario(format!("stop time {t}: {m}")))?;
+        Ok(self)
+    }
+
     /// Number of macro steps to reach `stop_time`.
     pub fn steps(&self) -> usize {
         (self.stop_time / self.macro_step - 1e-9).ceil() as usize

@@ -1,0 +1,20 @@
+"""The pneumatic flexible arm from Python: single runs of the Rust co-simulation master
+(in-process, GIL released), parameter sweeps on Dask and identification of parameters."""
+
+from ._core import SimulationError
+from ._run import Fmus, default_fmus, simulate
+from ._fit import Fit, fit
+from .metrics import METRICS
+from ._sweep import samples, sweep
+
+__all__ = [
+    "METRICS",
+    "Fit",
+    "Fmus",
+    "SimulationError",
+    "default_fmus",
+    "fit",
+    "samples",
+    "simulate",
+    "sweep",
+]

@@ -1,0 +1,120 @@
+"""Parameter sweeps on a Dask distributed client: one task per sample, each worker process
+opening the FMU pair once and reusing it (every run instantiates it afresh)."""
+
+from __future__ import annotations
+
+import itertools
+import os
+import sys
+import uuid
+
+import pandas as pd
+
+from ._run import simulate
+from .metrics import METRICS
+
+PREFIXES = ("actuator.", "arm.")
+
+
+def samples(grid) -> pd.DataFrame:
+    """The samples of `grid`: a dict of lists (full factorial, last name fastest) or a
+    DataFrame of samples (one row each), columns named `actuator.<p>` or `arm.<p>`."""
+    if isinstance(grid, pd.DataFrame):
+        frame = grid.reset_index(drop=True)
+    else:
+        names = list(grid)
+        frame = pd.DataFrame(list(itertools.product(*(grid[n] for n in names))), columns=names)
+    bad = [c for c in frame.columns if not str(c).startswith(PREFIXES)]
+    if bad:
+        raise ValueError(f"sweep parameters must start with actuator. or arm.: {bad}")
+    return frame
+
+
+def resolve_metrics(metrics) -> dict:
+    """A dict of name → function of a run's DataFrame; ready metrics may be given by name."""
+    if isinstance(metrics, (list, tuple)):
+        metrics = {name: name for name in metrics}
+    resolved = {}
+    for name, f in metrics.items():
+        if isinstance(f, str):
+            if f not in METRICS:
+                raise ValueError(f"unknown metric {f!r}; ready ones: {', '.join(METRICS)}")
+            f = METRICS[f]
+        resolved[name] = f
+    return resolved
+
+
+def split(sample: dict) -> tuple[dict, dict]:
+    """The sample's parameters per FMU, their prefixes removed."""
+    per = {p: {} for p in PREFIXES}
+    for name, value in sample.items():
+        prefix = next(p for p in PREFIXES if name.startswith(p))
+        per[prefix][name[len(prefix):]] = value
+    return per["actuator."], per["arm."]
+
+
+def run_sample(sample: dict, metrics: dict, options: dict) -> dict:
+    """The metrics of one sample, or its error: never raises."""
+    actuator, arm = split(sample)
+    try:
+        run = simulate(actuator=actuator, arm=arm, **options)
+        row = {name: f(run) for name, f in metrics.items()}
+        row["error"] = None
+    except Exception as e:  # a failed sample is a row, never the end of the sweep
+        row = {name: None for name in metrics}
+        row["error"] = f"{type(e).__name__}: {e}"
+    return row
+
+
+def local_client():
+    """A LocalCluster of one single-threaded worker process per core."""
+    from distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=os.cpu_count(), threads_per_worker=1, processes=True)
+    return Client(cluster)
+
+
+def sweep(grid, metrics, client=None, parquet=None, **options) -> pd.DataFrame:
+    """Runs every sample of `grid` (see `samples`) on `client` (default: a LocalCluster sized to
+    the cores, closed afterwards) and returns one row per sample: its parameters, the metrics
+    and `error` (None, or why the sample failed). `options` go to `simulate` for every sample
+    (scenario, scheme, macro_step, stop_time, fmus). Written to `parquet` when given."""
+    frame = samples(grid)
+    metrics = resolve_metrics(metrics)
+    own = client is None
+    client = local_client() if own else client
+    try:
+        rows = _run_all(client, frame, metrics, options)
+    finally:
+        if own:
+            cluster = client.cluster
+            client.close()
+            cluster.close()
+    result = pd.concat([frame, pd.DataFrame(rows, index=frame.index)], axis=1)
+    if parquet is not None:
+        result.to_parquet(parquet)
+    return result
+
+
+def _run_all(client, frame: pd.DataFrame, metrics: dict, options: dict) -> list[dict]:
+    tag = uuid.uuid4().hex
+    records = frame.to_dict("records")
+    futures = [
+        client.submit(run_sample, r, metrics, options, key=f"flexarm-sample-{i}-{tag}")
+        for i, r in enumerate(records)
+    ]
+    if sys.stderr.isatty():
+        from distributed import progress
+
+        progress(futures)
+    return [_result(f, metrics) for f in futures]
+
+
+def _result(future, metrics: dict) -> dict:
+    """A task's row; a task Dask gave up on (its workers kept dying) is an error row too."""
+    try:
+        return future.result()
+    except Exception as e:
+        row = {name: None for name in metrics}
+        row["error"] = f"{type(e).__name__}: {e}"
+        return row
