@@ -30,16 +30,13 @@ class Fit:
     optimizer: object
 
     def plot(self, path=None):
-        """Measured against fitted, one panel per signal; saved to `path` when given."""
-        import matplotlib
-
-        if path is not None:
-            matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        """Measured against fitted, one panel per signal (a matplotlib Figure, which a notebook
+        shows); saved to `path` when given."""
+        from matplotlib.figure import Figure
 
         signals = list(self.measured.columns)
-        fig, axes = plt.subplots(len(signals), 1, sharex=True, figsize=(7, 2.2 * len(signals)),
-                                 squeeze=False)
+        fig = Figure(figsize=(7, 2.2 * len(signals)))
+        axes = fig.subplots(len(signals), 1, sharex=True, squeeze=False)
         for ax, name in zip(axes[:, 0], signals):
             ax.plot(self.measured.index, self.measured[name], ".", ms=2, label="measured")
             ax.plot(self.fitted.index, self.fitted[name], "-", label="fitted")

@@ -3,6 +3,7 @@ LocalCluster against the same samples run serially, failed samples and lost work
 import os
 import subprocess
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -125,3 +126,26 @@ def test_a_worker_killed_while_it_runs_loses_no_row(client, fmus, tmp_path):
     assert len(swept) == 9 and swept["error"].isna().all(), swept["error"]
     expected = serial(GRID, fmus)
     assert list(swept["series"]) == list(expected["series"])
+
+
+def test_fit_recovers_two_needle_areas_and_the_viscous_friction(client, fmus, tmp_path):
+    """Synthetic measurements (base.angle and both port pressures, 0.5 % noise) of an extend
+    and a retract; the fit starts 30 % off and lands within 2 %."""
+    text = (ROOT / "scenarios" / "paper.toml").read_text()
+    text = text.replace("[[0.0, 1.0], [1.5, 0.0], [3.0, -1.0], [4.5, 0.0]]", "[[0.0, 1.0], [0.8, -1.0]]")
+    assert "[0.8, -1.0]" in text
+    true = {"actuator.needle1.effectiveArea": 2.5e-6, "actuator.needle2.effectiveArea": 3.5e-6,
+            "actuator.friction.Kv": 300.0}
+    signals = ["arm.base.angle", "actuator.chamber1.pressure", "actuator.chamber2.pressure"]
+    actuator = {k.removeprefix("actuator."): v for k, v in true.items()}
+    run = flexarm.simulate(text, actuator=actuator, stop_time=STOP, fmus=fmus).iloc[::10]
+    rng = np.random.default_rng(7)
+    measured = run[signals] + rng.normal(0.0, 0.005, (len(run), 3)) * run[signals].std().to_numpy()
+    start = {name: (v * f, v * 0.3, v * 3.0) for (name, v), f in zip(true.items(), [1.3, 0.7, 1.3])}
+    result = flexarm.fit(measured.reset_index(), start, signals, client=client, scenario=text,
+                         stop_time=STOP, fmus=fmus)
+    error = (result.estimates / pd.Series(true) - 1.0).abs()
+    assert (error < 0.02).all(), (result.estimates, error)
+    assert (result.standard_errors > 0).all() and list(result.residuals.columns) == signals
+    result.plot(tmp_path / "fit.png")
+    assert (tmp_path / "fit.png").stat().st_size > 10_000
