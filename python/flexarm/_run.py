@@ -40,10 +40,11 @@ def _scenario(scenario):
     """(TOML text, origin) for the core, or None for the paper's experiment."""
     if scenario is None:
         return None
-    if isinstance(scenario, Path) or "\n" not in scenario and "=" not in scenario:
-        path = Path(scenario)
-        return path.read_text(), str(path)
-    return scenario, "<scenario text>"
+    is_text = isinstance(scenario, str) and ("\n" in scenario or "=" in scenario)
+    if is_text and not os.path.isfile(scenario):
+        return scenario, "<scenario text>"
+    path = Path(scenario)
+    return path.read_text(), str(path)
 
 
 def simulate(
