@@ -67,10 +67,11 @@ def run_sample(sample: dict, metrics: dict, options: dict) -> dict:
 
 
 def local_client():
-    """A LocalCluster of one single-threaded worker process per core."""
+    """A LocalCluster of one single-threaded worker process per core this process may use."""
     from distributed import Client, LocalCluster
 
-    cluster = LocalCluster(n_workers=os.cpu_count(), threads_per_worker=1, processes=True)
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    cluster = LocalCluster(n_workers=cores, threads_per_worker=1, processes=True)
     return Client(cluster)
 
 

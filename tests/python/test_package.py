@@ -100,10 +100,12 @@ def test_one_sweep_sample_equals_the_cli_run(client, fmus, cli):
     assert len(at) == 1 and at["series"].iloc[0] == series(cli)
 
 
-def test_a_diverging_sample_is_a_row_with_its_error_and_the_others_run(client, fmus):
+def test_a_diverging_sample_is_a_row_with_its_error_and_the_others_run(client, fmus, tmp_path):
     """At a supply of 10^12 Pa the arm's integrator fails in the first step."""
     grid = {"actuator.supply.pressure": [2.5e5, 1e12, 4.0e5]}
-    swept = flexarm.sweep(grid, ["stroke_time"], client=client, stop_time=STOP, fmus=fmus)
+    parquet = tmp_path / "sweep.parquet"
+    swept = flexarm.sweep(grid, ["stroke_time"], client=client, stop_time=STOP, fmus=fmus, parquet=parquet)
+    pd.testing.assert_frame_equal(pd.read_parquet(parquet), swept, check_dtype=False)
     assert list(swept["actuator.supply.pressure"]) == grid["actuator.supply.pressure"]
     failed = swept["error"].notna()
     assert list(failed) == [False, True, False]
