@@ -264,6 +264,17 @@ mod tests {
     }
 
     #[test]
+    fn a_shorter_stop_time_takes_fewer_steps_and_a_bad_one_is_named() {
+        let s = Scenario::paper().with_stop_time(2.0).unwrap();
+        assert_eq!(s.steps() as f64 * s.macro_step, 2.0);
+        let e = Scenario::paper()
+            .with_stop_time(1e-4)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("stop time") && e.contains("exceeds"), "{e}");
+    }
+
+    #[test]
     fn bad_settings_are_named() {
         let bad = PAPER.replace("macro_step = 0.001", "macro_step = -1.0");
         let e = Scenario::parse(&bad, "x.toml").unwrap_err().to_string();
