@@ -214,6 +214,14 @@ impl Scenario {
         Ok(self)
     }
 
+    /// The same scenario with another stop time (validated).
+    pub fn with_stop_time(mut self, t: f64) -> Result<Self> {
+        self.stop_time = t;
+        self.validate()
+            .map_err(|m| Error::Scenario(format!("stop time {t}: {m}")))?;
+        Ok(self)
+    }
+
     /// Number of macro steps to reach `stop_time`.
     pub fn steps(&self) -> usize {
         (self.stop_time / self.macro_step - 1e-9).ceil() as usize
@@ -272,6 +280,17 @@ mod tests {
         assert_eq!(s.valve.command(t_rest - h, h), 1.0);
         assert_eq!(s.valve.command(t_rest, h), 0.0);
         assert_eq!(s.steps() as f64 * h, s.stop_time);
+    }
+
+    #[test]
+    fn a_shorter_stop_time_takes_fewer_steps_and_a_bad_one_is_named() {
+        let s = Scenario::paper().with_stop_time(2.0).unwrap();
+        assert_eq!(s.steps() as f64 * s.macro_step, 2.0);
+        let e = Scenario::paper()
+            .with_stop_time(1e-4)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("stop time") && e.contains("exceeds"), "{e}");
     }
 
     #[test]
