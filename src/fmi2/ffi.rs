@@ -170,10 +170,12 @@ fn str_arg<'a>(p: sys::fmi2String, what: &str) -> Result<&'a str, String> {
         .map_err(|_| format!("{what} is not UTF-8"))
 }
 
+/// `fmi2GetTypesPlatform`: the standard's "default".
 pub fn types_platform() -> *const c_char {
     sys::fmi2TypesPlatform.as_ptr().cast()
 }
 
+/// `fmi2GetVersion`: "2.0".
 pub fn version() -> *const c_char {
     sys::fmi2Version.as_ptr().cast()
 }
@@ -239,6 +241,8 @@ fn check_instantiate<M: Model>(
     Ok(())
 }
 
+/// `fmi2FreeInstance`: frees the instance and every FMU state it handed out; a NULL or foreign
+/// pointer is left alone.
 pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
     let freed = guarded::<M>(c, Call::FreeInstance, |instance| {
         instance.invalidate();
@@ -250,6 +254,7 @@ pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
     }
 }
 
+/// `fmi2SetDebugLogging`: which categories the importer wants (none given: all).
 pub unsafe fn set_debug_logging<M: Model>(
     c: sys::fmi2Component,
     on: sys::fmi2Boolean,
@@ -267,6 +272,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     })
 }
 
+/// `fmi2SetupExperiment`: the start time; tolerance and stop time are not used.
 pub unsafe fn setup_experiment<M: Model>(
     c: sys::fmi2Component,
     start_time: f64,
@@ -276,18 +282,21 @@ pub unsafe fn setup_experiment<M: Model>(
     })
 }
 
+/// `fmi2EnterInitializationMode`: builds the model, so a bad parameter is reported here.
 pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     guarded::<M>(c, Call::EnterInitializationMode, |instance| {
         Ok(instance.enter_initialization_mode()?)
     })
 }
 
+/// `fmi2ExitInitializationMode`.
 pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     guarded::<M>(c, Call::ExitInitializationMode, |instance| {
         Ok(instance.exit_initialization_mode()?)
     })
 }
 
+/// `fmi2Terminate`.
 pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     guarded::<M>(c, Call::Terminate, |instance| {
         instance.terminate();
@@ -295,6 +304,7 @@ pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     })
 }
 
+/// `fmi2Reset`: back to the instantiated state with the start values.
 pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     guarded::<M>(c, Call::Reset, |instance| {
         instance.reset();
@@ -352,10 +362,13 @@ pub unsafe fn strings<M: Model>(
     })
 }
 
+/// `fmi2DoStep`: `fmi2OK`, `fmi2Discard` (the step ended early, see
+/// `fmi2LastSuccessfulTime`) or `fmi2Error`.
 pub unsafe fn do_step<M: Model>(c: sys::fmi2Component, t: f64, h: f64) -> sys::fmi2Status {
     guarded::<M>(c, Call::DoStep, |instance| Ok(instance.do_step(t, h)?))
 }
 
+/// `fmi2GetDirectionalDerivative`: `dv_unknown = J · dv_known` over the given references.
 pub unsafe fn get_directional_derivative<M: Model>(
     c: sys::fmi2Component,
     unknown: *const u32,
@@ -434,6 +447,7 @@ pub unsafe fn get_fmu_state<M: Model>(
     })
 }
 
+/// `fmi2SetFMUstate`: restores a state this instance handed out.
 pub unsafe fn set_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: sys::fmi2FMUstate,
@@ -445,6 +459,7 @@ pub unsafe fn set_fmu_state<M: Model>(
     })
 }
 
+/// `fmi2FreeFMUstate`: frees a state this instance handed out and sets `*state` to NULL.
 pub unsafe fn free_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: *mut sys::fmi2FMUstate,
@@ -470,6 +485,7 @@ fn serialized<M: Model>(
     fmu_state::serialize::<M>(instance.snapshots.get(state.cast())?)
 }
 
+/// `fmi2SerializedFMUstateSize`.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: sys::fmi2Component,
     state: sys::fmi2FMUstate,
@@ -483,6 +499,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     })
 }
 
+/// `fmi2SerializeFMUstate`: into the importer's buffer of exactly that size.
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: sys::fmi2FMUstate,
@@ -505,6 +522,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     })
 }
 
+/// `fmi2DeSerializeFMUstate`: a new state from bytes, refused unless they are exactly a
+/// state this model serialized (header, GUID, digest, validation).
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: sys::fmi2Component,
     bytes: *const c_char,
@@ -545,10 +564,12 @@ pub unsafe fn get_status<M: Model, T>(
     })
 }
 
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
 pub fn real_status<M: Model>(instance: &Instance<M>, kind: sys::fmi2StatusKind) -> Option<f64> {
     (kind == sys::fmi2StatusKind_fmi2LastSuccessfulTime).then(|| instance.time())
 }
 
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the models never end a run).
 pub fn boolean_status<M: Model>(
     _: &Instance<M>,
     kind: sys::fmi2StatusKind,
@@ -556,6 +577,7 @@ pub fn boolean_status<M: Model>(
     (kind == sys::fmi2StatusKind_fmi2Terminated).then_some(sys::fmi2False as sys::fmi2Boolean)
 }
 
+/// The status kinds with no answer for this type.
 pub fn no_status<M: Model, T>(_: &Instance<M>, _: sys::fmi2StatusKind) -> Option<T> {
     None
 }

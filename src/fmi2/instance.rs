@@ -36,6 +36,8 @@ pub(crate) struct Core {
     pub stale: Stale,
 }
 
+/// One FMU instance: the values, the model built from them, the call-sequence state, the
+/// time, the logger and the FMU states it handed out.
 pub struct Instance<M: Model> {
     /// The model's [`ModelInfo::marker`](super::ModelInfo::marker): tells a corrupted or
     /// foreign `fmi2Component` (another model's instance too) from one of ours.
@@ -53,6 +55,7 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
+    /// A new instance at the start values, in `Instantiated`.
     pub fn new(logger: Logger, resources: Option<PathBuf>) -> Self {
         let info = M::info();
         let values = Values::from_starts(info);
@@ -79,6 +82,7 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Whether this memory holds a live instance of this model (the marker is the GUID's).
     pub fn is_valid(&self) -> bool {
         self.magic == M::info().marker
     }
@@ -88,18 +92,22 @@ impl<M: Model> Instance<M> {
         self.magic = 0;
     }
 
+    /// Where the instance is in the call sequence.
     pub fn state(&self) -> State {
         self.core.state
     }
 
+    /// The current communication point.
     pub fn time(&self) -> f64 {
         self.core.time
     }
 
+    /// The model, once built in Initialization Mode.
     pub fn model(&self) -> Option<&M> {
         self.model.as_ref()
     }
 
+    /// `fmi2SetupExperiment`: the start time.
     pub fn setup_experiment(&mut self, start_time: f64) -> Result<(), String> {
         if !start_time.is_finite() {
             return Err(format!("startTime = {start_time} is not finite"));
@@ -116,6 +124,7 @@ impl<M: Model> Instance<M> {
         self.refresh()
     }
 
+    /// Leaves Initialization Mode with the model up to date; on error the instance is in `Error`.
     pub fn exit_initialization_mode(&mut self) -> Result<(), String> {
         self.refresh()
             .inspect_err(|_| self.core.state = State::Error)?;
@@ -123,6 +132,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// `fmi2Terminate`.
     pub fn terminate(&mut self) {
         self.core.state = State::Terminated;
     }
@@ -423,6 +433,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// Everything the instance needs to go on from here (`fmi2GetFMUstate`).
     pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
             core: self.core.clone(),
@@ -430,6 +441,7 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Goes back to `snapshot` (`fmi2SetFMUstate`).
     pub fn restore(&mut self, snapshot: &Snapshot<M>) {
         self.core = snapshot.core.clone();
         self.model = snapshot.model.clone();

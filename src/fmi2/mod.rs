@@ -7,6 +7,8 @@
 //! importer's callback, the FMU state (save, restore, serialize). It follows the idea of the Modelica Association's Reference FMUs
 //! (one `fmi2Functions.c` over many `model.c`), with Rust types instead of masks.
 
+#![warn(missing_docs)]
+
 mod export;
 pub mod ffi;
 mod fmu_state;
@@ -30,7 +32,12 @@ use serde::{de::DeserializeOwned, Serialize};
 pub enum StepError {
     /// The model stopped early, at `reached` (from `t` up to `t + h`), in a consistent state it
     /// can be read or restored from: `fmi2Discard`, `fmi2LastSuccessfulTime` = `reached`.
-    Discard { reached: f64, reason: String },
+    Discard {
+        /// The time the model reached, where its state and outputs are.
+        reached: f64,
+        /// Why it stopped, for the log.
+        reason: String,
+    },
     /// The inputs or the model are unusable; nothing changed: `fmi2Error`.
     Error(String),
 }
