@@ -6,8 +6,8 @@
 
 mod common;
 
-use common::{Fmu, Instance, ERROR, OK};
-use flexarm::fmi2::{Causality, ModelInfo};
+use common::{outputs, Fmu, Instance, ERROR, OK};
+use flexarm::fmi2::ModelInfo;
 use proptest::prelude::*;
 use sha2::{Digest, Sha256};
 use std::sync::OnceLock;
@@ -69,14 +69,6 @@ fn resealed(s: &Subject, mut bytes: Vec<u8>) -> Vec<u8> {
         bytes[at..at + DIGEST].copy_from_slice(&sum);
     }
     bytes
-}
-
-fn outputs(info: &ModelInfo) -> Vec<u32> {
-    info.variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .map(|v| v.vr)
-        .collect()
 }
 
 /// Deserializes `bytes` into a fresh instance. A refusal must be `fmi2Error` with a message;

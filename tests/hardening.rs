@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{vr, Fmu, Instance, ERROR, OK};
+use common::{outputs, vr, Fmu, Instance, ERROR, OK};
 use flexarm::fmi2::{Causality, ModelInfo, VarType, Variable};
 use std::sync::mpsc;
 use std::time::Duration;
@@ -115,14 +115,6 @@ fn flexible_arm_base_center_of_mass_of_minus_1e20_does_not_hang() {
             i.log.last()
         );
     })
-}
-
-fn outputs(info: &ModelInfo) -> Vec<u32> {
-    info.variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .map(|v| v.vr)
-        .collect()
 }
 
 /// Every output reads as a finite number, or the read is refused.

@@ -28,15 +28,13 @@ fn fmus() -> Fmus {
     Fmus::open(&common::actuator(), &common::arm()).expect("FMUs")
 }
 
-#[test]
-fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing_in_either_order() {
+/// Each of `schemes` at 1 ms keeps base.angle within the goal of the reference and nothing
+/// chatters at rest.
+fn assert_goal_at_1_ms(schemes: &[Scheme]) {
     let reference = paper_reference();
     let swing = range(reference, |s| s.base_angle);
     assert!(swing > 0.5, "the arm swings: {swing} rad");
-    for scheme in [
-        Scheme::GaussSeidel { admittance: true },
-        Scheme::ArmFirst { admittance: true },
-    ] {
+    for &scheme in schemes {
         let row =
             compare(&Scenario::paper(), &fmus(), scheme, 1e-3, reference).expect("comparison");
         assert!(
@@ -58,32 +56,20 @@ fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing_in_either_or
     }
 }
 
+#[test]
+fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing_in_either_order() {
+    assert_goal_at_1_ms(&[
+        Scheme::GaussSeidel { admittance: true },
+        Scheme::ArmFirst { admittance: true },
+    ]);
+}
+
 /// The schemes that extrapolate (rod.force with its output derivative) and interpolate (rod.force
 /// and the piston's motion with input derivatives) hold the same goal at 1 ms; they read and set
 /// the derivatives at every step, so this also checks them through the C API.
 #[test]
 fn jacobi_with_derivatives_at_1_ms_is_within_1_percent_of_the_swing() {
-    let reference = paper_reference();
-    let swing = range(reference, |s| s.base_angle);
-    for scheme in [Scheme::JacobiExtrapolated, Scheme::JacobiInterpolated] {
-        let row =
-            compare(&Scenario::paper(), &fmus(), scheme, 1e-3, reference).expect("comparison");
-        assert!(
-            row.failure.is_none(),
-            "{}: {:?}",
-            scheme.name(),
-            row.failure
-        );
-        let d = row.deviation;
-        println!(
-            "{}: {:.3} % of the swing, chatter {}",
-            scheme.name(),
-            100.0 * d.base_angle / swing,
-            d.chatter
-        );
-        assert!(d.base_angle < ANGLE_FRACTION * swing, "{}", scheme.name());
-        assert_eq!(d.chatter, 0, "{}", scheme.name());
-    }
+    assert_goal_at_1_ms(&[Scheme::JacobiExtrapolated, Scheme::JacobiInterpolated]);
 }
 
 /// The page's lines with the wall-time cell of every table row left out.

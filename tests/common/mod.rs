@@ -279,3 +279,12 @@ pub fn vr(info: &flexarm::fmi2::ModelInfo, name: &str) -> u32 {
         .unwrap_or_else(|| panic!("no variable {name}"))
         .vr
 }
+
+/// Value references of every output of the model.
+pub fn outputs(info: &flexarm::fmi2::ModelInfo) -> Vec<u32> {
+    info.variables
+        .iter()
+        .filter(|v| v.causality == flexarm::fmi2::Causality::Output)
+        .map(|v| v.vr)
+        .collect()
+}
