@@ -100,6 +100,15 @@ impl Compound<'_> {
     }
 }
 
+/// Serializer methods for values that carry neither a length nor a float.
+macro_rules! leaves_of_no_interest {
+    ($($name:ident: $ty:ty),* $(,)?) => {
+        $(fn $name(self, _: $ty) -> Result<Leaf, Refusal> {
+            Ok(Leaf::Other)
+        })*
+    };
+}
+
 impl<'a> ser::Serializer for &'a mut Probe {
     type Ok = Leaf;
     type Error = Refusal;
@@ -133,30 +142,16 @@ impl<'a> ser::Serializer for &'a mut Probe {
     fn serialize_u8(self, v: u8) -> Result<Leaf, Refusal> {
         Ok(Leaf::Int(v.into()))
     }
-    fn serialize_i64(self, _: i64) -> Result<Leaf, Refusal> {
-        Ok(Leaf::Other)
-    }
-    fn serialize_i32(self, _: i32) -> Result<Leaf, Refusal> {
-        Ok(Leaf::Other)
-    }
-    fn serialize_i16(self, _: i16) -> Result<Leaf, Refusal> {
-        Ok(Leaf::Other)
-    }
-    fn serialize_i8(self, _: i8) -> Result<Leaf, Refusal> {
-        Ok(Leaf::Other)
-    }
-    fn serialize_bool(self, _: bool) -> Result<Leaf, Refusal> {
-        Ok(Leaf::Other)
-    }
-    fn serialize_char(self, _: char) -> Result<Leaf, Refusal> {
-        Ok(Leaf::Other)
-    }
-    fn serialize_str(self, _: &str) -> Result<Leaf, Refusal> {
-        Ok(Leaf::Other)
-    }
-    fn serialize_bytes(self, _: &[u8]) -> Result<Leaf, Refusal> {
-        Ok(Leaf::Other)
-    }
+    leaves_of_no_interest!(
+        serialize_i64: i64,
+        serialize_i32: i32,
+        serialize_i16: i16,
+        serialize_i8: i8,
+        serialize_bool: bool,
+        serialize_char: char,
+        serialize_str: &str,
+        serialize_bytes: &[u8],
+    );
     fn serialize_none(self) -> Result<Leaf, Refusal> {
         Ok(Leaf::Other)
     }
