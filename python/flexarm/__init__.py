@@ -6,6 +6,7 @@ from ._run import Fmus, default_fmus, simulate
 from ._fit import Fit, fit
 from .metrics import METRICS
 from ._sweep import samples, sweep
+from ._plot import plot_map
 
 __all__ = [
     "METRICS",
@@ -14,6 +15,7 @@ __all__ = [
     "SimulationError",
     "default_fmus",
     "fit",
+    "plot_map",
     "samples",
     "simulate",
     "sweep",
