@@ -151,3 +151,15 @@ def test_fit_recovers_two_needle_areas_and_the_viscous_friction(client, fmus, tm
     assert (result.standard_errors > 0).all() and list(result.residuals.columns) == signals
     result.plot(tmp_path / "fit.png")
     assert (tmp_path / "fit.png").stat().st_size > 10_000
+
+
+def test_plot_map_writes_a_png_of_a_sweep_with_each_value_in_its_cell(client, fmus, tmp_path):
+    grid = {"actuator.supply.pressure": [2.5e5, 4.0e5], "actuator.needle2.effectiveArea": [2.0e-6, 4.5e-6]}
+    swept = flexarm.sweep(grid, ["tip_rms"], client=client, stop_time=0.3, fmus=fmus)
+    x, y = grid
+    fig = flexarm.plot_map(swept, x, y, "tip_rms", tmp_path / "map.png", scale=1e3)
+    assert (tmp_path / "map.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    cells = fig.axes[0].collections[0].get_array().reshape(2, 2)   # rows y, columns x, ascending
+    for row in swept.to_dict("records"):
+        assert cells[grid[y].index(row[y]), grid[x].index(row[x])] == row["tip_rms"] * 1e3
+    assert len(set(cells.ravel())) == 4, cells
