@@ -1,5 +1,5 @@
 """The handbook's parameter tables say what the FMUs declare: every parameter with its default,
-each FMU's table on its own page of docs/."""
+each FMU's table on its own page of docs/; the studies page shows its scripts as they are."""
 import re
 
 import pytest
@@ -41,3 +41,9 @@ def test_every_parameter_is_in_the_docs_with_its_default(name):
             expected = {"true": 1.0, "false": 0.0}.get(str(v.start), None)
             expected = float(v.start) if expected is None else expected
             assert as_number(table[v.name]) == pytest.approx(expected, rel=1e-12), v.name
+
+
+@pytest.mark.parametrize("script", ["swing_study.py", "needle_fit.py"])
+def test_the_studies_page_shows_the_whole_script_that_made_its_numbers(script):
+    code = (ROOT / "python" / "examples" / script).read_text()
+    assert f"```python\n{code}```" in (ROOT / "docs" / "studies.md").read_text(), script
