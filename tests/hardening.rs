@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{outputs, vr, Fmu, Instance, ERROR, OK};
+use common::{outputs, vr, Fmu, Instance, DISCARD, ERROR, OK};
 use flexarm::fmi2::{Causality, ModelInfo, VarType, Variable};
 use std::sync::mpsc;
 use std::time::Duration;
@@ -86,8 +86,8 @@ fn steps_below_the_time_resolution_or_beyond_the_bound_are_refused() {
     }
 }
 
-/// The shortest and the longest steps accepted both come back within 60 s, done or cleanly
-/// refused by the solver (release builds: a 1000 s step of the arm takes 80 s unoptimized).
+/// The shortest and the longest steps accepted both come back within 60 s, done, discarded or
+/// cleanly refused by the solver (release builds: a 1000 s step of the arm takes 80 s unoptimized).
 #[test]
 fn the_extreme_accepted_steps_return() {
     for f in flexarm::fmus::all() {
@@ -96,7 +96,10 @@ fn the_extreme_accepted_steps_return() {
             let i = initialized(&fmu);
             assert_eq!(i.do_step(0.0, 1e-12), OK, "{}", i.log.last());
             let status = i.do_step(1e-12, 1e3);
-            assert!(status == OK || status == ERROR, "{status}");
+            assert!(
+                status == OK || status == DISCARD || status == ERROR,
+                "{status}"
+            );
             assert_finite_outputs(&i, info, "after the longest step");
         });
     }
@@ -187,7 +190,7 @@ fn values_outside_the_declared_range_are_refused_naming_variable_and_range() {
 
 /// The values the hostile importer found to give non-finite outputs: all refused now.
 #[test]
-fn the_overflowing_values_of_the_issue_are_refused() {
+fn overflowing_values_are_refused_before_they_reach_a_formula() {
     let cases: [(&str, &str, f64); 13] = [
         ("PneumaticActuator", "piston.velocity", 1e308),
         ("PneumaticActuator", "piston.velocity", -1e308),
@@ -205,7 +208,7 @@ fn the_overflowing_values_of_the_issue_are_refused() {
     ];
     for (package, name, value) in cases {
         let (fmu, info) = load(package);
-        let i = fmu.instantiate("issue");
+        let i = fmu.instantiate("overflow");
         assert_eq!(i.set_real(vr(info, name), value), ERROR, "{name} = {value}");
         i.initialize();
         assert_finite_outputs(&i, info, "after the refusal");
