@@ -101,8 +101,9 @@ def test_one_sweep_sample_equals_the_cli_run(client, fmus, cli):
 
 
 def test_a_diverging_sample_is_a_row_with_its_error_and_the_others_run(client, fmus, tmp_path):
-    """At a supply of 10^12 Pa the arm's integrator fails in the first step."""
-    grid = {"actuator.supply.pressure": [2.5e5, 1e12, 4.0e5]}
+    """At a supply of 100 bar, the top of its declared range, the rod drives the arm far beyond the
+    small deflections its model holds for: the arm discards a step within 0.2 s."""
+    grid = {"actuator.supply.pressure": [2.5e5, 1e7, 4.0e5]}
     parquet = tmp_path / "sweep.parquet"
     swept = flexarm.sweep(grid, ["stroke_time"], client=client, stop_time=STOP, fmus=fmus, parquet=parquet)
     pd.testing.assert_frame_equal(pd.read_parquet(parquet), swept, check_dtype=False)
