@@ -13,5 +13,5 @@ cargo clippy --workspace --all-targets --locked -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 cargo test --workspace --locked --no-fail-fast
 cargo run --release --locked -p packaging
-cargo run --release --locked -p packaging --bin check-contract -- dist/PneumaticActuator.fmu dist/FlexibleArm.fmu
+cargo run --release --locked -p packaging --bin check-contract -- dist/*.fmu
 .venv/bin/python -m pytest tests/python

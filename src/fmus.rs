@@ -3,8 +3,8 @@
 use crate::fmi2::ModelInfo;
 
 /// Whether an FMU is one of the interface contract's two, a signal source that closes a system
-/// file around them (packaged beside them), or a stand-in that shows the contract lets one model
-/// be swapped for another (packaged apart, in `dist/extra/`).
+/// file around them, or a stand-in that shows the contract lets one model
+/// be swapped for another (both packaged apart, in `dist/extra/`, so `dist/*.fmu` is the contract's two).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Role {
     Contract,

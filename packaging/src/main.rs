@@ -4,7 +4,8 @@
 //! and `dist/PaperExperiment.ssp` (closed: the ValveSchedule FMU drives the valve through the
 //! paper's experiment, 10 s), and the swap-in FMUs that prove
 //! the contract with their system, `dist/extra/SpringDamperActuator.fmu` and
-//! `dist/extra/SpringDamperSystem.ssp` (apart, as they are not the contract's FMUs).
+//! `dist/extra/SpringDamperSystem.ssp`, with the signal source `dist/extra/ValveSchedule.fmu`
+//! (apart, as they are not the contract's FMUs).
 //!
 //! Each `.fmu` holds `modelDescription.xml` and `documentation/index.html` as generated from the
 //! model's declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, plus any
@@ -99,8 +100,9 @@ fn check_contract(path: &Path) -> Result<(), String> {
 /// Where an FMU of `role` and its system go.
 fn folder(out: &Path, role: Role) -> Result<PathBuf, String> {
     let dir = match role {
-        Role::Contract | Role::Source => out.to_path_buf(),
-        Role::SwapIn => out.join("extra"),
+        Role::Contract => out.to_path_buf(),
+        // Apart, so that `dist/*.fmu` is exactly the contract's two.
+        Role::SwapIn | Role::Source => out.join("extra"),
     };
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     Ok(dir)

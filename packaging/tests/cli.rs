@@ -109,13 +109,13 @@ const SYSTEMS: [(&str, &[&str]); 3] = [
     ),
 ];
 
-/// Where the packaging puts an FMU: the contract's in the output folder, swap-ins in `extra/`.
+/// Where the packaging puts an FMU: the contract's in the output folder, the others in `extra/`.
 fn fmu_path(fmu: &flexarm::fmus::Fmu) -> String {
     match fmu.role {
-        flexarm::fmus::Role::Contract | flexarm::fmus::Role::Source => {
-            format!("{}.fmu", fmu.info.name)
+        flexarm::fmus::Role::Contract => format!("{}.fmu", fmu.info.name),
+        flexarm::fmus::Role::SwapIn | flexarm::fmus::Role::Source => {
+            format!("extra/{}.fmu", fmu.info.name)
         }
-        flexarm::fmus::Role::SwapIn => format!("extra/{}.fmu", fmu.info.name),
     }
 }
 
