@@ -11,7 +11,7 @@ in the modal coordinates and rates (a bookkeeping factor eps on every q_r), inte
 length by mapping each spatial monomial to an integral symbol, adds the rigid base (I6), the
 elastic energy 1/2 q'Kq, gravity along -Y for arm and base, modal damping -C qdot, and applies
 Lagrange's equations for n = 2 modes. It then evaluates M(q) and h(q, z) (M zdot = h + Q) for a
-few random states and integral values and writes tests/fixtures/arm_equations.json.
+few random states and integral values and writes physics/tests/fixtures/arm_equations.json.
 
 Run from the repository root:  python derivation/arm_lagrange.py [OUTPUT.json]   (needs sympy)
 """
@@ -228,7 +228,7 @@ def main():
         "cases": cases,
     }
     here = os.path.dirname(os.path.abspath(__file__))
-    default = os.path.join(here, "..", "tests", "fixtures", "arm_equations.json")
+    default = os.path.join(here, "..", "physics", "tests", "fixtures", "arm_equations.json")
     path = sys.argv[1] if len(sys.argv) > 1 else default
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w") as f:

@@ -4,8 +4,8 @@
 
 use crate::reference::{run_reference, ReferenceResults, ReferenceSample};
 use crate::{run, Error, Fmus, Results, Scenario, Scheme};
-use flexarm::actuator::ActuatorParams;
-use flexarm::arm::model::ArmConfig;
+use physics::actuator::ActuatorParams;
+use physics::arm::model::ArmConfig;
 
 /// Where `flexarm-cosim coupling-error` writes its page by default (relative to the
 /// repository's root, where the build and test commands run).

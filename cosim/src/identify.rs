@@ -6,15 +6,15 @@
 //! `G_ir = -(D/2) psi_r''(x_i)`. With n <= 8 and G of full column rank the least-squares
 //! solution is `q = G^+ s`; `G^+` comes from one SVD at construction, so each sample costs one
 //! small matrix-vector product. Then `v(L) = sum_r psi_r(L) q_r` (eq. 2). The modes are the
-//! FlexibleArm's own ([`flexarm::arm::FlexibleBar`]), so the q_r are directly comparable to
+//! FlexibleArm's own ([`physics::arm::FlexibleBar`]), so the q_r are directly comparable to
 //! its `arm.q[r]`.
 
-use flexarm::arm::model::ArmConfig;
-use flexarm::arm::modes::ModeShapes;
-use flexarm::arm::outputs::GAUGES;
-use flexarm::arm::params::ArmParams;
-use flexarm::arm::FlexibleBar;
 use nalgebra::{DMatrix, DVector, SVector};
+use physics::arm::model::ArmConfig;
+use physics::arm::modes::ModeShapes;
+use physics::arm::outputs::GAUGES;
+use physics::arm::params::ArmParams;
+use physics::arm::FlexibleBar;
 use std::fmt::Write as _;
 use std::path::Path;
 

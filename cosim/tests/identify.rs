@@ -3,9 +3,9 @@
 //! come out.
 
 use cosim::identify::{identify_csv, parse_strain_csv, StrainIdentification};
-use flexarm::arm::initial::InitialState;
-use flexarm::arm::model::{ArmConfig, FlexibleArm};
-use flexarm::arm::outputs::{ArmOutputs, GAUGES};
+use physics::arm::initial::InitialState;
+use physics::arm::model::{ArmConfig, FlexibleArm};
+use physics::arm::outputs::{ArmOutputs, GAUGES};
 use rand::{RngExt, SeedableRng};
 use rand_xorshift::XorShiftRng;
 use std::f64::consts::TAU;

@@ -1,9 +1,9 @@
 //! `flexarm-cosim identify` run as a process: strains of the FlexibleArm's own ringing in, its
 //! `arm.q[*]` and `tip.deflection` out; a missing file is named and exits non-zero.
 
-use flexarm::arm::initial::InitialState;
-use flexarm::arm::model::{ArmConfig, FlexibleArm};
-use flexarm::arm::outputs::{ArmOutputs, GAUGES};
+use physics::arm::initial::InitialState;
+use physics::arm::model::{ArmConfig, FlexibleArm};
+use physics::arm::outputs::{ArmOutputs, GAUGES};
 use std::path::Path;
 use std::process::{Command, Output};
 

@@ -2,9 +2,9 @@
 //! tolerance convergence, the direction of motion.
 
 use cosim::reference::{run_reference, ReferenceResults, ReferenceSample};
-use flexarm::actuator::chambers::{Geometry, STATES};
-use flexarm::actuator::ActuatorParams;
-use flexarm::arm::model::{ArmConfig, FlexibleArm};
+use physics::actuator::chambers::{Geometry, STATES};
+use physics::actuator::ActuatorParams;
+use physics::arm::model::{ArmConfig, FlexibleArm};
 
 /// Extend, hold, retract, hold: a short version of the paper's motion (Figs. 6-9).
 const CYCLE: [(f64, f64); 4] = [(0.0, 1.0), (0.1, 0.0), (0.2, -1.0), (0.3, 0.0)];

@@ -1,7 +1,7 @@
 //! The `.fmu` and `.ssp` zip archives, written deterministically: fixed order, fixed time stamps,
 //! fixed permissions, forward slashes.
 
-use flexarm::fmi2::ModelInfo;
+use fmi_export::ModelInfo;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;

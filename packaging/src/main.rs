@@ -16,8 +16,8 @@ mod archive;
 mod ssp;
 
 use clap::Parser;
-use flexarm::arm::model::{ArmConfig, FlexibleArm};
-use flexarm::fmus::{Fmu, Role};
+use fmus::{Fmu, Role};
+use physics::arm::model::{ArmConfig, FlexibleArm};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
@@ -48,7 +48,7 @@ fn main() -> ExitCode {
 
 fn run(args: Args) -> Result<(), String> {
     let root = workspace_root();
-    let fmus = flexarm::fmus::all();
+    let fmus = fmus::all();
     if !args.no_build {
         build(&root, fmus.iter().map(|f| f.package))?;
     }

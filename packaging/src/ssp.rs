@@ -23,7 +23,7 @@
 //!   gets the arm's `rod.staticForce` at the default parameters, so the pair starts at rest.
 
 use crate::archive::{self, Entry};
-use flexarm::fmi2::{Causality, ModelInfo, VarType, Variable};
+use fmi_export::{Causality, ModelInfo, VarType, Variable};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -231,7 +231,7 @@ impl System {
 
     /// `ssd:Units`: every unit a connector uses, with its SI base-unit exponents.
     fn units(&self, x: &mut String) -> Result<(), String> {
-        let mut units: Vec<&flexarm::fmi2::Unit> = Vec::new();
+        let mut units: Vec<&fmi_export::Unit> = Vec::new();
         for c in &self.components {
             for u in c.info.units {
                 match units.iter().find(|w| w.name == u.name) {
@@ -250,7 +250,7 @@ impl System {
         x.push_str("  <ssd:Units>\n");
         for u in units {
             let mut attrs = String::new();
-            for (name, exp) in flexarm::fmi2::Unit::BASE_NAMES.iter().zip(u.base) {
+            for (name, exp) in fmi_export::Unit::BASE_NAMES.iter().zip(u.base) {
                 if exp != 0 {
                     let _ = write!(attrs, r#" {name}="{exp}""#);
                 }

@@ -18,7 +18,7 @@ fn package(target: &Path, out: &Path, extra: &[&str]) -> Output {
 /// A stand-in shared library that carries each model's GUID, as a real build does.
 fn fake_binaries(target: &Path, with_guid: bool) {
     std::fs::create_dir_all(target.join("release")).unwrap();
-    for fmu in flexarm::fmus::all() {
+    for fmu in fmus::all() {
         let body = if with_guid {
             format!("ELF...{}...", fmu.info.guid)
         } else {
@@ -48,7 +48,7 @@ fn the_same_inputs_give_byte_identical_fmus() {
     assert!(package(dir.path(), &a, &[]).status.success());
     std::thread::sleep(std::time::Duration::from_millis(1100)); // a different wall-clock second
     assert!(package(dir.path(), &b, &[]).status.success());
-    for fmu in flexarm::fmus::all() {
+    for fmu in fmus::all() {
         let name = fmu_path(&fmu);
         let (x, y) = (
             std::fs::read(a.join(&name)).unwrap(),
@@ -110,17 +110,17 @@ const SYSTEMS: [(&str, &[&str]); 3] = [
 ];
 
 /// Where the packaging puts an FMU: the contract's in the output folder, the others in `extra/`.
-fn fmu_path(fmu: &flexarm::fmus::Fmu) -> String {
+fn fmu_path(fmu: &fmus::Fmu) -> String {
     match fmu.role {
-        flexarm::fmus::Role::Contract => format!("{}.fmu", fmu.info.name),
-        flexarm::fmus::Role::SwapIn | flexarm::fmus::Role::Source => {
+        fmus::Role::Contract => format!("{}.fmu", fmu.info.name),
+        fmus::Role::SwapIn | fmus::Role::Source => {
             format!("extra/{}.fmu", fmu.info.name)
         }
     }
 }
 
 fn member_paths(members: &[&str]) -> Vec<String> {
-    let all = flexarm::fmus::all();
+    let all = fmus::all();
     members
         .iter()
         .map(|m| fmu_path(all.iter().find(|f| f.info.name == *m).unwrap()))
@@ -148,7 +148,7 @@ fn a_missing_or_stale_binary_is_a_clear_error() {
 fn binaries_of_other_platforms_are_added_and_checked() {
     let dir = tempfile::tempdir().unwrap();
     fake_binaries(dir.path(), true);
-    let fmu = &flexarm::fmus::all()[0];
+    let fmu = &fmus::all()[0];
     let dll = dir.path().join(format!("{}.dll", fmu.info.name));
     std::fs::write(&dll, format!("MZ...{}", fmu.info.guid)).unwrap();
     let spec = format!("{}:win64={}", fmu.info.name, dll.display());

@@ -1,12 +1,12 @@
 //! The contract check: it passes the project's contract FMUs, names every kind of breach, and
 //! the repository's copy of the contract equals the team's reference copy where one exists.
 
-use flexarm::fmus::Role;
+use fmus::Role;
 use packaging::contract::Contract;
 use std::path::PathBuf;
 
-fn contract_fmus() -> Vec<flexarm::fmus::Fmu> {
-    flexarm::fmus::all()
+fn contract_fmus() -> Vec<fmus::Fmu> {
+    fmus::all()
         .into_iter()
         .filter(|f| f.role == Role::Contract)
         .collect()

@@ -20,15 +20,15 @@
 //! they are solver quadratures: the Radau weights at the stages keep the linear balance
 //! `sum of volume inflows = supply - exhaust`, which holds for every state, to round-off.
 
-use flexarm::actuator::chambers::{ChamberOde, Geometry, QUADRATURES, STATES};
-use flexarm::actuator::flow::FlowFunction;
-use flexarm::actuator::force::pressure_force;
-use flexarm::actuator::ActuatorParams;
-use flexarm::arm::equations::BASE;
-use flexarm::arm::system::{ArmSystem, Linkage};
-use flexarm::solvers::ggl::GglSystem;
-use flexarm::solvers::StiffOde;
 use nalgebra::{DMatrix, DVector, SVector};
+use physics::actuator::chambers::{ChamberOde, Geometry, QUADRATURES, STATES};
+use physics::actuator::flow::FlowFunction;
+use physics::actuator::force::pressure_force;
+use physics::actuator::ActuatorParams;
+use physics::arm::equations::BASE;
+use physics::arm::system::{ArmSystem, Linkage};
+use solvers::ggl::GglSystem;
+use solvers::StiffOde;
 
 /// Unit of the pressure states inside the solver, Pa (1 bar): pressures of a few bar become
 /// O(1) numbers, like the arm's states in rad and m.

@@ -9,7 +9,7 @@
 //! 1e-6 m/s for net forces up to the breakaway force; Radau IIA, being L-stable, integrates
 //! that stiffness without instability.
 
-use flexarm::actuator::FrictionParams;
+use physics::actuator::FrictionParams;
 use std::f64::consts::FRAC_2_PI;
 
 /// Velocity band of the regularised sign, m/s (the module's doc says what it costs).

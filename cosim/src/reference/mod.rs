@@ -5,7 +5,7 @@
 //! the rod force F = F_p(pressures) - F_dv(Xdot) acts on the arm ([`coupled`] says how the
 //! pressures become states of the GGL solver). Seal friction is eq. 45 with sgn regularised
 //! over [`friction::SIGN_BAND`] = 1e-6 m/s ([`friction`] says why). Everything else is the
-//! FMUs' own physics code (`flexarm::arm::system::ArmSystem`, `flexarm::actuator::chambers`),
+//! FMUs' own physics code (`physics::arm::system::ArmSystem`, `physics::actuator::chambers`),
 //! so a co-simulation differs from this reference only by its coupling.
 //!
 //! Start as in the paper: the arm in static equilibrium at `initial.pistonPosition`
@@ -18,14 +18,14 @@ pub mod series;
 
 use coupled::{CoupledSystem, Pneumatics, QUADRATURE_COUNT, Q_DISSIPATED, Q_FRICTION_WORK};
 use coupled::{Q_MASSES, Q_ROD_WORK};
-use flexarm::actuator::chambers::{EXHAUST, P1A, P1C, P2A, P2C, STATES, SUPPLY};
-use flexarm::actuator::{Actuator, ActuatorParams, Inputs};
-use flexarm::arm::equations::{BASE, FIRST_MODE};
-use flexarm::arm::initial::start;
-use flexarm::arm::model::{ArmConfig, FlexibleArm};
-use flexarm::arm::outputs::Probes;
-use flexarm::solvers::ggl::{GglSolver, Tolerances};
+use physics::actuator::chambers::{EXHAUST, P1A, P1C, P2A, P2C, STATES, SUPPLY};
+use physics::actuator::{Actuator, ActuatorParams, Inputs};
+use physics::arm::equations::{BASE, FIRST_MODE};
+use physics::arm::initial::start;
+use physics::arm::model::{ArmConfig, FlexibleArm};
+use physics::arm::outputs::Probes;
 pub use series::{ReferenceResults, ReferenceSample, COLUMNS};
+use solvers::ggl::{GglSolver, Tolerances};
 
 /// Absolute tolerance per unit of relative tolerance, in the states' units (rad, m, rad/s,
 /// m/s, bar): as the FlexibleArm, 1e-3 is the smallest size of interest (mm, mrad, mbar).
@@ -129,7 +129,7 @@ impl Run {
     ) -> Result<Self, String> {
         // The FlexibleArm validates the configuration exactly as the FMU does.
         let static_force = FlexibleArm::new(config.clone())?.static_force();
-        let arm = flexarm::arm::model::assemble(&config)?;
+        let arm = physics::arm::model::assemble(&config)?;
         let theta6_0 = arm.mechanism.theta6_at(config.initial_piston_position)?;
         let mut arm = arm;
         let initial = start(&mut arm, theta6_0, config.initial_state)?;

@@ -1,8 +1,8 @@
 //! The reference's time series: one sample per output time, named as the contract names the
 //! FMU variables (plus the reference's own energy and mass bookkeeping).
 
-use flexarm::arm::params::MAX_MODES;
-use flexarm::solvers::ggl::Stats;
+use physics::arm::params::MAX_MODES;
+use solvers::ggl::Stats;
 
 /// Everything recorded at one output time, SI units, absolute pressures.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

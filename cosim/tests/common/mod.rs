@@ -13,7 +13,7 @@ pub fn dist() -> &'static Path {
     static DIST: OnceLock<tempfile::TempDir> = OnceLock::new();
     DIST.get_or_init(|| {
         let profile = "release";
-        let fmus = flexarm::fmus::all();
+        let fmus = fmus::all();
         let mut cargo = std::process::Command::new(env!("CARGO"));
         cargo.args(["build", "-q"]);
         for f in &fmus {

@@ -1,5 +1,5 @@
 //! The FlexibleArm FMU's shared library: the FMI 2.0 co-simulation API over
-//! [`flexarm::arm::fmu::FlexibleArmFmu`].
+//! [`fmus::arm::FlexibleArmFmu`].
 #![allow(non_snake_case)]
 
-flexarm::export_fmi2!(flexarm::arm::fmu::FlexibleArmFmu);
+fmi_export::export_fmi2!(fmus::arm::FlexibleArmFmu);

@@ -1,5 +1,5 @@
 //! The ValveSchedule FMU's shared library: the FMI 2.0 co-simulation API over
-//! [`flexarm::valve_schedule::ValveSchedule`].
+//! [`fmus::valve_schedule::ValveSchedule`].
 #![allow(non_snake_case)]
 
-flexarm::export_fmi2!(flexarm::valve_schedule::ValveSchedule);
+fmi_export::export_fmi2!(fmus::valve_schedule::ValveSchedule);

@@ -7,19 +7,19 @@ fn system(source: Option<&'static ModelInfo>, actuator: &'static ModelInfo) -> S
         name: "S",
         source,
         actuator,
-        arm: flexarm::arm::fmu::info(),
+        arm: fmus::arm::info(),
         stop_time: 10.0,
     };
     System::new(parts, 34.5).unwrap()
 }
 
 fn contract_system() -> System {
-    system(None, flexarm::actuator::fmu::info())
+    system(None, fmus::actuator::info())
 }
 
 fn closed_system() -> System {
-    let schedule = flexarm::valve_schedule::info();
-    system(Some(schedule), flexarm::actuator::fmu::info())
+    let schedule = fmus::valve_schedule::info();
+    system(Some(schedule), fmus::actuator::info())
 }
 
 fn connections(s: &System) -> Vec<String> {
@@ -120,9 +120,9 @@ fn the_system_ends_with_the_openmodelica_annotation() {
 fn an_input_fed_by_two_components_is_refused() {
     let parts = Parts {
         name: "S",
-        source: Some(flexarm::actuator::fmu::info()),
-        actuator: flexarm::actuator::fmu::info(),
-        arm: flexarm::arm::fmu::info(),
+        source: Some(fmus::actuator::info()),
+        actuator: fmus::actuator::info(),
+        arm: fmus::arm::info(),
         stop_time: 1.0,
     };
     let e = System::new(parts, 0.0).err().unwrap();
@@ -146,7 +146,7 @@ fn the_stroke_is_bound_equal_in_both_and_the_initial_force_to_the_static_force()
 
 #[test]
 fn the_swap_in_shares_the_arm_side_unchanged() {
-    let swap = system(None, flexarm::spring_damper::info());
+    let swap = system(None, fmus::spring_damper::info());
     let arm_side = |s: &System| -> Vec<String> {
         s.connections
             .iter()

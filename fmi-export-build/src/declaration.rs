@@ -1,0 +1,232 @@
+//! The declaration of one model (`<Model>.toml`), checked and expanded into scalar variables.
+
+use crate::units::base_units;
+use serde::Deserialize;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct Spec {
+    pub model_name: String,
+    pub description: String,
+    pub provides_directional_derivative: bool,
+    /// Inputs the model reads when it builds its start state in Initialization Mode (the
+    /// actuator's initial pressures hold its force at `piston.position`): every initial unknown
+    /// depends on them, on every parameter, and an output also on its `dependsOn`.
+    pub initial_inputs: Vec<String>,
+    /// Highest order `fmi2GetRealOutputDerivatives` answers (0: none).
+    #[serde(default)]
+    pub max_output_derivative_order: u32,
+    /// `canInterpolateInputs`: `fmi2SetRealInputDerivatives` is accepted.
+    #[serde(default)]
+    pub can_interpolate_inputs: bool,
+    pub default_experiment: Experiment,
+    /// `generationTool` of the modelDescription; default: this crate and its version.
+    #[serde(default)]
+    pub generation_tool: Option<String>,
+    #[serde(rename = "variable")]
+    pub variables: Vec<VarSpec>,
+}
+
+impl Spec {
+    /// The `generationTool` written into the modelDescription.
+    pub fn generation_tool(&self) -> &str {
+        self.generation_tool
+            .as_deref()
+            .unwrap_or(concat!("fmi-export-build ", env!("CARGO_PKG_VERSION")))
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct Experiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct VarSpec {
+    pub name: String,
+    pub causality: String,
+    pub variability: Option<String>,
+    #[serde(rename = "type")]
+    pub ty: Option<String>,
+    pub unit: Option<String>,
+    pub display_unit: Option<String>,
+    pub start: Option<toml::Value>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: String,
+    /// Expands `name` into `name[1]` … `name[size]`.
+    pub size: Option<usize>,
+    /// Inputs this output depends on directly (ModelStructure/Outputs); empty: none.
+    #[serde(default)]
+    pub depends_on: Vec<String>,
+    /// Enumeration type name and items.
+    pub declared_type: Option<String>,
+    #[serde(default)]
+    pub items: Vec<[String; 2]>,
+    /// Where the default comes from (documentation only).
+    pub source: Option<String>,
+}
+
+/// One scalar variable after expansion of arrays; its value reference is its index.
+pub struct Var {
+    pub name: String,
+    pub ident: String,
+    pub vr: u32,
+    pub ty: String,
+    pub causality: String,
+    pub variability: String,
+    pub unit: Option<String>,
+    pub display_unit: Option<String>,
+    pub start: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: String,
+    pub source: Option<String>,
+    pub depends_on: Vec<String>,
+    pub declared_type: Option<String>,
+    pub items: Vec<[String; 2]>,
+}
+
+pub(crate) const CAUSALITIES: [&str; 5] = [
+    "parameter",
+    "calculatedParameter",
+    "input",
+    "output",
+    "local",
+];
+const TYPES: [&str; 4] = ["Real", "Integer", "Boolean", "Enumeration"];
+
+pub(crate) fn expand(spec: &Spec) -> Result<Vec<Var>, String> {
+    let mut vars = Vec::new();
+    for v in &spec.variables {
+        check_spec(v)?;
+        let names: Vec<String> = match v.size {
+            None => vec![v.name.clone()],
+            Some(n) => (1..=n).map(|i| format!("{}[{i}]", v.name)).collect(),
+        };
+        for (i, name) in names.iter().enumerate() {
+            let ty = v.ty.clone().unwrap_or_else(|| "Real".into());
+            let start = start_value(v, i, &ty)?;
+            vars.push(Var {
+                name: name.clone(),
+                ident: ident(name),
+                vr: vars.len() as u32,
+                variability: v
+                    .variability
+                    .clone()
+                    .unwrap_or_else(|| default_variability(&v.causality, &ty)),
+                ty,
+                causality: v.causality.clone(),
+                unit: v.unit.clone(),
+                display_unit: v.display_unit.clone(),
+                start,
+                min: v.min,
+                max: v.max,
+                description: v.description.clone(),
+                source: v.source.clone(),
+                depends_on: v.depends_on.clone(),
+                declared_type: v.declared_type.clone(),
+                items: v.items.clone(),
+            });
+        }
+    }
+    let is_input = |d: &String| vars.iter().any(|w| &w.name == d && w.causality == "input");
+    for v in &vars {
+        if let Some(d) = v.depends_on.iter().find(|d| !is_input(d)) {
+            return Err(format!("{}: dependsOn {d:?} is not an input", v.name));
+        }
+    }
+    if let Some(d) = spec.initial_inputs.iter().find(|d| !is_input(d)) {
+        return Err(format!("initialInputs: {d:?} is not an input"));
+    }
+    Ok(vars)
+}
+
+fn check_spec(v: &VarSpec) -> Result<(), String> {
+    if !CAUSALITIES.contains(&v.causality.as_str()) {
+        return Err(format!("{}: unknown causality {:?}", v.name, v.causality));
+    }
+    let ty = v.ty.as_deref().unwrap_or("Real");
+    if !TYPES.contains(&ty) {
+        return Err(format!("{}: unknown type {ty:?}", v.name));
+    }
+    let needs_start = matches!(v.causality.as_str(), "parameter" | "input");
+    if needs_start != v.start.is_some() {
+        return Err(format!(
+            "{}: a {} {} a start value",
+            v.name,
+            v.causality,
+            if needs_start {
+                "needs"
+            } else {
+                "must not have"
+            }
+        ));
+    }
+    if ty == "Enumeration" && (v.declared_type.is_none() || v.items.is_empty()) {
+        return Err(format!(
+            "{}: an Enumeration needs declaredType and items",
+            v.name
+        ));
+    }
+    if ty == "Real" && v.unit.is_none() {
+        return Err(format!("{}: a Real needs a unit", v.name));
+    }
+    if let Some(u) = &v.unit {
+        base_units(u)?;
+    }
+    Ok(())
+}
+
+fn default_variability(causality: &str, ty: &str) -> String {
+    match causality {
+        "parameter" | "calculatedParameter" => "fixed",
+        _ if ty == "Real" => "continuous",
+        _ => "discrete",
+    }
+    .into()
+}
+
+fn start_value(v: &VarSpec, index: usize, ty: &str) -> Result<Option<f64>, String> {
+    let Some(start) = &v.start else {
+        return Ok(None);
+    };
+    let value = match (start, v.size) {
+        (toml::Value::Array(a), Some(n)) if a.len() == n => &a[index],
+        (toml::Value::Array(_), _) => {
+            return Err(format!("{}: start array length must equal size", v.name))
+        }
+        (s, _) => s,
+    };
+    let number = match (value, ty) {
+        (toml::Value::Float(f), "Real") => *f,
+        (toml::Value::Integer(i), "Real" | "Integer") => *i as f64,
+        (toml::Value::Boolean(b), "Boolean") => f64::from(u8::from(*b)),
+        (toml::Value::String(s), "Enumeration") => {
+            let pos = v.items.iter().position(|[item, _]| item == s);
+            pos.ok_or(format!("{}: start {s:?} is not an item", v.name))? as f64 + 1.0
+        }
+        _ => return Err(format!("{}: start {value} does not fit type {ty}", v.name)),
+    };
+    Ok(Some(number))
+}
+
+/// `arm.q[3]` → `ARM_Q_3`, `gas.R` → `GAS_R`.
+pub(crate) fn ident(name: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in name.chars().enumerate() {
+        if c.is_ascii_uppercase() && i > 0 && name.as_bytes()[i - 1].is_ascii_lowercase() {
+            out.push('_');
+        }
+        match c {
+            '.' | '[' => out.push('_'),
+            ']' => {}
+            _ => out.push(c.to_ascii_uppercase()),
+        }
+    }
+    out
+}

@@ -1,0 +1,140 @@
+//! The build-time half of `fmi-export`: one declaration per model, `<Model>.toml`, turned into
+//! - `<Model>.xml`: the FMI 2.0 modelDescription.xml (ModelStructure derived, GUID inserted),
+//! - `<Model>.html`: documentation/index.html (every variable with unit, default and meaning),
+//! - `<Model>.rs`: the Rust side (variable table, value-reference constants, GUID, both texts),
+//!
+//! so the XML, the value references and the GUID cannot drift apart. The GUID is a hash of
+//! everything a master relies on (names, value references, types, causality, variability, units,
+//! start values, bounds, dependencies, capabilities) and of nothing else, so it changes when the
+//! interface changes and only then (descriptions may change freely).
+//!
+//! Call [`generate_dir`] from a model crate's `build.rs`.
+
+mod declaration;
+mod html;
+mod rust;
+mod units;
+mod xml2;
+
+pub use declaration::{Experiment, Spec, Var, VarSpec};
+
+use sha2::{Digest, Sha256};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// Everything generated for one model.
+#[derive(Debug)]
+pub struct Generated {
+    pub xml: String,
+    pub html: String,
+    pub rust: String,
+}
+
+/// Generates everything for one declaration.
+pub fn generate(spec: &Spec) -> Result<Generated, String> {
+    let vars = declaration::expand(spec)?;
+    let guid = guid(spec, &vars);
+    Ok(Generated {
+        xml: xml2::xml(spec, &vars, &guid)?,
+        html: html::html(spec, &vars, &guid),
+        rust: rust::rust(spec, &vars, &guid),
+    })
+}
+
+/// Reads and checks the declaration in `path`.
+pub fn read(path: &Path) -> Result<Spec, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The declarations (`*.toml`) in `dir`, sorted by file name.
+pub fn declarations(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    Ok(paths)
+}
+
+/// For `build.rs`: every declaration in `dir` to `<Model>.xml`, `<Model>.html` and `<Model>.rs`
+/// in cargo's `OUT_DIR`; tells cargo to rerun when `dir` changes. A declaration that does not
+/// check fails the build with its message.
+pub fn generate_dir(dir: &Path) {
+    let out = out_dir();
+    println!("cargo:rerun-if-changed={}", dir.display());
+    for path in declarations(dir).unwrap_or_else(|e| panic!("{e}")) {
+        let spec = read(&path).unwrap_or_else(|e| panic!("{e}"));
+        let g = generate(&spec).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let name = &spec.model_name;
+        for (ext, body) in [("xml", &g.xml), ("html", &g.html), ("rs", &g.rust)] {
+            write(&out.join(format!("{name}.{ext}")), body);
+        }
+    }
+}
+
+/// For `build.rs` of a model crate that knows no FMI: each declaration's start values as Rust
+/// constants, `defaults_<Model>.rs` in `OUT_DIR`: `pub const ARM_LENGTH: f64 = …;` per variable
+/// (arrays also whole), with the enumeration types as Rust enums.
+pub fn generate_defaults(dir: &Path) {
+    let out = out_dir();
+    println!("cargo:rerun-if-changed={}", dir.display());
+    for path in declarations(dir).unwrap_or_else(|e| panic!("{e}")) {
+        let spec = read(&path).unwrap_or_else(|e| panic!("{e}"));
+        let vars = declaration::expand(&spec).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let body = rust::defaults(&spec, &vars);
+        write(&out.join(format!("defaults_{}.rs", spec.model_name)), &body);
+    }
+}
+
+fn out_dir() -> PathBuf {
+    PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR for build scripts"))
+}
+
+fn write(path: &Path, body: &str) {
+    std::fs::write(path, body).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+}
+
+fn fmt_real(x: f64) -> String {
+    format!("{x:?}")
+}
+
+fn guid(spec: &Spec, vars: &[Var]) -> String {
+    let mut canon = format!(
+        "{}|dd={}|init={:?}|od={}|ii={}|",
+        spec.model_name,
+        spec.provides_directional_derivative,
+        spec.initial_inputs,
+        spec.max_output_derivative_order,
+        spec.can_interpolate_inputs
+    );
+    for v in vars {
+        let _ = write!(
+            canon,
+            "{}|{}|{}|{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?};",
+            v.vr,
+            v.name,
+            v.ty,
+            v.causality,
+            v.variability,
+            v.unit,
+            v.start,
+            v.min,
+            v.max,
+            v.depends_on,
+            v.declared_type,
+            v.items.iter().map(|i| &i[0]).collect::<Vec<_>>()
+        );
+    }
+    let d = Sha256::digest(canon.as_bytes());
+    let h: String = d.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &h[0..8],
+        &h[8..12],
+        &h[12..16],
+        &h[16..20],
+        &h[20..32]
+    )
+}

@@ -1,0 +1,599 @@
+//! The C side of every FMI 2.0 co-simulation function, generic over the model.
+//!
+//! Each entry point: checks its pointers, checks the call against the state machine, catches
+//! panics, and reports failures through the importer's logger. [`crate::export_fmi2!`] defines the
+//! exported `fmi2…` symbols on top of these.
+//!
+//! # Safety
+//! Every `unsafe fn` here takes the pointers of the FMI function of the same name and must be
+//! called with pointers as the FMI 2.0 standard defines them for it (NULL is checked where the
+//! standard lets a careless master pass it); the exported wrappers pass the importer's through.
+#![allow(clippy::missing_safety_doc)]
+
+use super::fmu_state::{self, Snapshot};
+use super::instance::Instance;
+use super::logger::Logger;
+use super::state::{Call, State};
+use crate::uri::file_uri_to_path;
+use crate::{Model, StepError, VarType};
+pub use fmi_sys::fmi2 as sys;
+use std::ffi::{c_char, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
+const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
+const DISCARD: sys::fmi2Status = sys::fmi2Status_fmi2Discard;
+
+/// Why a call did not return `fmi2OK`.
+pub struct Failure {
+    status: sys::fmi2Status,
+    message: String,
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure {
+            status: ERROR,
+            message,
+        }
+    }
+}
+
+impl From<StepError> for Failure {
+    fn from(e: StepError) -> Self {
+        match e {
+            StepError::Discard { .. } => Failure {
+                status: sys::fmi2Status_fmi2Discard,
+                message: e.to_string(),
+            },
+            StepError::Error(message) => message.into(),
+        }
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(message: &str) -> Self {
+        message.to_string().into()
+    }
+}
+
+type Outcome = Result<(), Failure>;
+
+/// The instance behind `c`, if it is one.
+///
+/// # Safety
+/// `c` is NULL or a pointer the importer got from `fmi2Instantiate` of this library.
+unsafe fn instance<'a, M: Model>(c: sys::fmi2Component) -> Option<&'a mut Instance<M>> {
+    let instance = unsafe { (c as *mut Instance<M>).as_mut() }?;
+    instance.is_valid().then_some(instance)
+}
+
+/// Runs `body` for the instance behind `c` when `call` is allowed now, and turns its outcome,
+/// or a panic, into a status and a log message.
+pub unsafe fn guarded<M: Model>(
+    c: sys::fmi2Component,
+    call: Call,
+    body: impl FnOnce(&mut Instance<M>) -> Outcome,
+) -> sys::fmi2Status {
+    // SAFETY: the importer passes what fmi2Instantiate returned, or NULL (checked).
+    let Some(instance) = (unsafe { instance::<M>(c) }) else {
+        return ERROR;
+    };
+    if !call.allowed_in(instance.state()) {
+        instance.logger.error(&format!(
+            "fmi2{call:?} is not allowed in state {:?}",
+            instance.state()
+        ));
+        return ERROR;
+    }
+    instance
+        .logger
+        .call(|| format!("fmi2{call:?} at t = {}", instance.time()));
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
+        Ok(Ok(())) => OK,
+        Ok(Err(failure)) => {
+            let message = format!("fmi2{call:?}: {}", failure.message);
+            match failure.status {
+                ERROR => instance.logger.error(&message),
+                DISCARD if call == Call::DoStep => instance.logger.discard(&message),
+                _ => {}
+            }
+            failure.status
+        }
+        Err(panic) => {
+            instance.core.state = State::Error;
+            instance.logger.error(&format!(
+                "fmi2{call:?}: internal error: {}",
+                panic_message(&panic)
+            ));
+            ERROR
+        }
+    }
+}
+
+thread_local! {
+    /// What the last panic on this thread said, with its place (see [`quiet_panics`]).
+    static LAST_PANIC: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Replaces the printing panic hook by one that keeps the message for the importer's logger:
+/// an FMU must not write to the importer's stderr. The hook belongs to this library's copy of
+/// the standard library, so the importer's own panics are not affected.
+fn quiet_panics() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            LAST_PANIC.with(|last| *last.borrow_mut() = Some(info.to_string()));
+        }))
+    });
+}
+
+fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
+    LAST_PANIC
+        .with(|last| last.borrow_mut().take())
+        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "panic".into())
+}
+
+/// A slice from a C array; NULL is accepted only for an empty array.
+///
+/// # Safety
+/// When not NULL, `p` points to `n` valid values.
+unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    match (n, p.is_null()) {
+        (0, _) => Ok(&[]),
+        (_, true) => Err(format!("{what} is NULL")),
+        // SAFETY: the caller guarantees `n` values at `p`.
+        (_, false) => Ok(unsafe { std::slice::from_raw_parts(p, n) }),
+    }
+}
+
+/// # Safety
+/// As [`slice`], writable.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    match (n, p.is_null()) {
+        (0, _) => Ok(&mut []),
+        (_, true) => Err(format!("{what} is NULL")),
+        // SAFETY: the caller guarantees `n` writable values at `p`.
+        (_, false) => Ok(unsafe { std::slice::from_raw_parts_mut(p, n) }),
+    }
+}
+
+fn str_arg<'a>(p: sys::fmi2String, what: &str) -> Result<&'a str, String> {
+    if p.is_null() {
+        return Err(format!("{what} is NULL"));
+    }
+    // SAFETY: FMI strings are NUL-terminated.
+    unsafe { CStr::from_ptr(p) }
+        .to_str()
+        .map_err(|_| format!("{what} is not UTF-8"))
+}
+
+/// `fmi2GetTypesPlatform`: the standard's "default".
+pub fn types_platform() -> *const c_char {
+    sys::fmi2TypesPlatform.as_ptr().cast()
+}
+
+/// `fmi2GetVersion`: "2.0".
+pub fn version() -> *const c_char {
+    sys::fmi2Version.as_ptr().cast()
+}
+
+/// `fmi2Instantiate`: NULL on any error, reported through the logger when there is one.
+pub unsafe fn instantiate<M: Model>(
+    instance_name: sys::fmi2String,
+    fmu_type: sys::fmi2Type,
+    guid: sys::fmi2String,
+    resource_location: sys::fmi2String,
+    functions: *const sys::fmi2CallbackFunctions,
+    logging_on: sys::fmi2Boolean,
+) -> sys::fmi2Component {
+    quiet_panics();
+    // SAFETY: the importer passes NULL or a valid callback struct.
+    let Some(functions) = (unsafe { functions.as_ref() }) else {
+        return std::ptr::null_mut();
+    };
+    let name = str_arg(instance_name, "instanceName").unwrap_or("?");
+    let mut logger = Logger::new(functions.logger, functions.componentEnvironment, name);
+    let built = catch_unwind(AssertUnwindSafe(|| {
+        check_instantiate::<M>(instance_name, fmu_type, guid)?;
+        logger.set_debug_logging(logging_on != 0, &[])?;
+        let resources =
+            match str_arg(resource_location, "fmuResourceLocation").and_then(file_uri_to_path) {
+                Ok(path) => Some(path),
+                Err(e) => {
+                    logger.warning(&format!(
+                        "fmi2Instantiate: {e}; continuing without resources"
+                    ));
+                    None
+                }
+            };
+        Ok::<_, String>(Box::new(Instance::<M>::new(logger, resources)))
+    }));
+    match built {
+        Ok(Ok(instance)) => Box::into_raw(instance).cast(),
+        Ok(Err(message)) => {
+            Logger::new(functions.logger, functions.componentEnvironment, name)
+                .error(&format!("fmi2Instantiate: {message}"));
+            std::ptr::null_mut()
+        }
+        Err(_) => std::ptr::null_mut(),
+    }
+}
+
+fn check_instantiate<M: Model>(
+    instance_name: sys::fmi2String,
+    fmu_type: sys::fmi2Type,
+    guid: sys::fmi2String,
+) -> Result<(), String> {
+    str_arg(instance_name, "instanceName")?;
+    if fmu_type != sys::fmi2Type_fmi2CoSimulation {
+        return Err(format!(
+            "{} supports co-simulation only, not fmuType {fmu_type}",
+            M::info().name
+        ));
+    }
+    let guid = str_arg(guid, "fmuGUID")?;
+    if guid != M::info().guid {
+        return Err(format!("fmuGUID {guid} does not match this binary's {} (is modelDescription.xml of another version?)", M::info().guid));
+    }
+    Ok(())
+}
+
+/// `fmi2FreeInstance`: frees the instance and every FMU state it handed out; a NULL or foreign
+/// pointer is left alone.
+pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
+    let freed = guarded::<M>(c, Call::FreeInstance, |instance| {
+        instance.invalidate();
+        Ok(())
+    });
+    if freed == OK {
+        // SAFETY: `c` came from Box::into_raw in `instantiate` and is valid (checked above).
+        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+    }
+}
+
+/// `fmi2SetDebugLogging`: which categories the importer wants (none given: all).
+pub unsafe fn set_debug_logging<M: Model>(
+    c: sys::fmi2Component,
+    on: sys::fmi2Boolean,
+    n: usize,
+    categories: *const sys::fmi2String,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::SetDebugLogging, |instance| {
+        // SAFETY: the importer passes `n` category strings.
+        let names = unsafe { slice(categories, n, "categories") }?;
+        let names = names
+            .iter()
+            .map(|&p| str_arg(p, "category"))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(instance.logger.set_debug_logging(on != 0, &names)?)
+    })
+}
+
+/// `fmi2SetupExperiment`: the start time; tolerance and stop time are not used.
+pub unsafe fn setup_experiment<M: Model>(
+    c: sys::fmi2Component,
+    start_time: f64,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::SetupExperiment, |instance| {
+        Ok(instance.setup_experiment(start_time)?)
+    })
+}
+
+/// `fmi2EnterInitializationMode`: builds the model, so a bad parameter is reported here.
+pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    guarded::<M>(c, Call::EnterInitializationMode, |instance| {
+        Ok(instance.enter_initialization_mode()?)
+    })
+}
+
+/// `fmi2ExitInitializationMode`.
+pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    guarded::<M>(c, Call::ExitInitializationMode, |instance| {
+        Ok(instance.exit_initialization_mode()?)
+    })
+}
+
+/// `fmi2Terminate`.
+pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    guarded::<M>(c, Call::Terminate, |instance| {
+        instance.terminate();
+        Ok(())
+    })
+}
+
+/// `fmi2Reset`: back to the instantiated state with the start values.
+pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    guarded::<M>(c, Call::Reset, |instance| {
+        instance.reset();
+        Ok(())
+    })
+}
+
+/// `fmi2GetReal`, `fmi2GetInteger`, `fmi2GetBoolean`, converting from the stored `f64`.
+pub unsafe fn get<M: Model, T>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    value: *mut T,
+    ty: VarType,
+    convert: fn(f64) -> T,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::Get, |instance| {
+        // SAFETY: the importer passes `n` references and room for `n` values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        let out = unsafe { slice_mut(value, n, "value") }?;
+        Ok(instance.get(vrs, ty, &mut |i, v| out[i] = convert(v))?)
+    })
+}
+
+/// `fmi2SetReal`, `fmi2SetInteger`, `fmi2SetBoolean`, converting to the stored `f64`.
+pub unsafe fn set<M: Model, T: Copy>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    value: *const T,
+    ty: VarType,
+    convert: fn(T) -> f64,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::Set, |instance| {
+        // SAFETY: the importer passes `n` references and `n` values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        let values = unsafe { slice(value, n, "value") }?;
+        Ok(instance.set(vrs, values, ty, convert)?)
+    })
+}
+
+/// No model has String variables: any reference is unknown.
+pub unsafe fn strings<M: Model>(
+    c: sys::fmi2Component,
+    call: Call,
+    vr: *const u32,
+    n: usize,
+) -> sys::fmi2Status {
+    guarded::<M>(c, call, |_| {
+        // SAFETY: the importer passes `n` references.
+        match unsafe { slice(vr, n, "vr") }?.first() {
+            Some(vr) => Err(format!("unknown String value reference {vr}").into()),
+            None => Ok(()),
+        }
+    })
+}
+
+/// `fmi2DoStep`: `fmi2OK`, `fmi2Discard` (the step ended early, see
+/// `fmi2LastSuccessfulTime`) or `fmi2Error`.
+pub unsafe fn do_step<M: Model>(c: sys::fmi2Component, t: f64, h: f64) -> sys::fmi2Status {
+    guarded::<M>(c, Call::DoStep, |instance| Ok(instance.do_step(t, h)?))
+}
+
+/// `fmi2GetDirectionalDerivative`: `dv_unknown = J · dv_known` over the given references.
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: sys::fmi2Component,
+    unknown: *const u32,
+    n_unknown: usize,
+    known: *const u32,
+    n_known: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::GetDirectionalDerivative, |instance| {
+        // SAFETY: the importer passes arrays of the stated lengths.
+        let unknowns = unsafe { slice(unknown, n_unknown, "vUnknown_ref") }?;
+        let knowns = unsafe { slice(known, n_known, "vKnown_ref") }?;
+        let dv_known = unsafe { slice(dv_known, n_known, "dvKnown") }?;
+        let dv_unknown = unsafe { slice_mut(dv_unknown, n_unknown, "dvUnknown") }?;
+        Ok(instance.directional_derivative(unknowns, knowns, dv_known, dv_unknown)?)
+    })
+}
+
+/// `fmi2GetRealOutputDerivatives`: orders up to the declared `maxOutputDerivativeOrder`.
+pub unsafe fn get_real_output_derivatives<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    order: *const sys::fmi2Integer,
+    value: *mut f64,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::GetRealOutputDerivatives, |instance| {
+        // SAFETY: the importer passes `n` references, orders and places for values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        let orders = unsafe { slice(order, n, "order") }?;
+        let out = unsafe { slice_mut(value, n, "value") }?;
+        Ok(instance.output_derivatives(vrs, orders, out)?)
+    })
+}
+
+/// `fmi2SetRealInputDerivatives`, where `canInterpolateInputs` is declared.
+pub unsafe fn set_real_input_derivatives<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    order: *const sys::fmi2Integer,
+    value: *const f64,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::SetRealInputDerivatives, |instance| {
+        // SAFETY: the importer passes `n` references, orders and values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        let orders = unsafe { slice(order, n, "order") }?;
+        let values = unsafe { slice(value, n, "value") }?;
+        Ok(instance.set_input_derivatives(vrs, orders, values)?)
+    })
+}
+
+/// What the capability flags say is not there: `canRunAsynchronuously` is false.
+pub unsafe fn unsupported<M: Model>(
+    c: sys::fmi2Component,
+    call: Call,
+    what: &str,
+) -> sys::fmi2Status {
+    guarded::<M>(c, call, |_| {
+        Err(format!("{what} is not supported (see the capability flags)").into())
+    })
+}
+
+/// `fmi2GetFMUstate`: a new state, or the importer's existing one overwritten.
+pub unsafe fn get_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    state: *mut sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        // SAFETY: the importer passes a place for the state pointer (checked for NULL).
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate is NULL")?;
+        let snapshot = instance.snapshot();
+        *slot = instance.snapshots.put((*slot).cast(), snapshot).cast();
+        Ok(())
+    })
+}
+
+/// `fmi2SetFMUstate`: restores a state this instance handed out.
+pub unsafe fn set_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        let snapshot = instance.snapshots.get(state.cast())?.clone();
+        instance.restore(&snapshot);
+        Ok(())
+    })
+}
+
+/// `fmi2FreeFMUstate`: frees a state this instance handed out and sets `*state` to NULL.
+pub unsafe fn free_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    state: *mut sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        // SAFETY: the importer passes a place holding the state pointer (checked for NULL).
+        let Some(slot) = (unsafe { state.as_mut() }) else {
+            return Err("FMUstate is NULL".into());
+        };
+        if slot.is_null() {
+            return Ok(()); // freeing NULL does nothing, as free() does
+        }
+        instance.snapshots.free((*slot).cast())?;
+        *slot = std::ptr::null_mut();
+        Ok(())
+    })
+}
+
+fn serialized<M: Model>(
+    instance: &Instance<M>,
+    state: sys::fmi2FMUstate,
+) -> Result<Vec<u8>, String> {
+    fmu_state::serialize::<M>(instance.snapshots.get(state.cast())?)
+}
+
+/// `fmi2SerializedFMUstateSize`.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+    size: *mut usize,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        // SAFETY: the importer passes a place for the size (checked for NULL).
+        let size = unsafe { size.as_mut() }.ok_or("size is NULL")?;
+        *size = serialized(instance, state)?.len();
+        Ok(())
+    })
+}
+
+/// `fmi2SerializeFMUstate`: into the importer's buffer of exactly that size.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+    bytes: *mut c_char,
+    size: usize,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        let data = serialized(instance, state)?;
+        if data.len() > size {
+            return Err(format!(
+                "the buffer holds {size} bytes, the state needs {}",
+                data.len()
+            )
+            .into());
+        }
+        // SAFETY: the importer passes `size` writable bytes.
+        let out = unsafe { slice_mut(bytes.cast::<u8>(), data.len(), "serializedState") }?;
+        out.copy_from_slice(&data);
+        Ok(())
+    })
+}
+
+/// `fmi2DeSerializeFMUstate`: a new state from bytes, refused unless they are exactly a
+/// state this model serialized (header, GUID, digest, validation).
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::FmuState, |instance| {
+        // SAFETY: the importer passes `size` bytes and a place for the state pointer.
+        let data = unsafe { slice(bytes.cast::<u8>(), size, "serializedState") }?;
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate is NULL")?;
+        let snapshot: Snapshot<M> = fmu_state::deserialize(data)?;
+        *slot = instance.snapshots.put((*slot).cast(), snapshot).cast();
+        Ok(())
+    })
+}
+
+/// `fmi2GetStatus` and friends: only `fmi2LastSuccessfulTime` and `fmi2Terminated` apply to a
+/// synchronous FMU; the other kinds are answered with `fmi2Discard`, as the standard says.
+pub unsafe fn get_status<M: Model, T>(
+    c: sys::fmi2Component,
+    kind: sys::fmi2StatusKind,
+    value: *mut T,
+    answer: fn(&Instance<M>, sys::fmi2StatusKind) -> Option<T>,
+) -> sys::fmi2Status {
+    guarded::<M>(c, Call::GetStatus, |instance| {
+        // SAFETY: the importer passes a place for the value (checked for NULL).
+        let out = unsafe { value.as_mut() }.ok_or("value is NULL")?;
+        match answer(instance, kind) {
+            Some(v) => {
+                *out = v;
+                Ok(())
+            }
+            None => Err(Failure {
+                status: DISCARD,
+                message: format!("status kind {kind} does not apply"),
+            }),
+        }
+    })
+}
+
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
+pub fn real_status<M: Model>(instance: &Instance<M>, kind: sys::fmi2StatusKind) -> Option<f64> {
+    (kind == sys::fmi2StatusKind_fmi2LastSuccessfulTime).then(|| instance.time())
+}
+
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the models never end a run).
+pub fn boolean_status<M: Model>(
+    _: &Instance<M>,
+    kind: sys::fmi2StatusKind,
+) -> Option<sys::fmi2Boolean> {
+    (kind == sys::fmi2StatusKind_fmi2Terminated).then_some(sys::fmi2False as sys::fmi2Boolean)
+}
+
+/// The status kinds with no answer for this type.
+pub fn no_status<M: Model, T>(_: &Instance<M>, _: sys::fmi2StatusKind) -> Option<T> {
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The quiet hook runs instead of the printing one and hands the message with its place on.
+    #[test]
+    fn a_caught_panic_is_reported_with_its_place_and_not_printed() {
+        quiet_panics();
+        let panic = catch_unwind(|| panic!("boom {}", 7)).unwrap_err();
+        let message = panic_message(&panic);
+        assert!(message.contains("boom 7"), "{message}");
+        assert!(message.contains("src/fmi2/ffi.rs"), "{message}");
+        assert_eq!(LAST_PANIC.with(|last| last.borrow().clone()), None);
+    }
+}

@@ -1,0 +1,473 @@
+//! One FMU instance in safe Rust: values, model, state machine, time, FMU states.
+//! The C entry points in [`super::ffi`] check pointers and call sequence, then call these methods.
+
+use super::fmu_state::{Snapshot, SnapshotRegistry};
+use super::logger::Logger;
+use super::state::State;
+use crate::values::Values;
+use crate::variables::{Causality, SetPhase, VarType, Variable};
+use crate::{Model, StepError};
+use std::path::PathBuf;
+
+/// The shortest communication step (s): below it, the solvers' internal steps are lost in the
+/// rounding of t.
+const MIN_STEP: f64 = 1e-12;
+/// ... and at late times, the shortest in units of t's relative precision (ε·|t|).
+const MIN_STEP_ULPS: f64 = 1e3;
+/// The longest communication step (s): with the solvers' step limits, a bound on one call's work.
+const MAX_STEP: f64 = 1e3;
+
+/// How much of the model is out of date after `fmi2Set…`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub(crate) enum Stale {
+    Nothing,
+    /// An input changed while running: outputs with direct feedthrough are recomputed.
+    Inputs,
+    /// Something changed in Initialization Mode: the model is built again.
+    Everything,
+}
+
+/// What an FMU state holds besides the model itself.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub(crate) struct Core {
+    pub state: State,
+    pub time: f64,
+    pub values: Values,
+    pub stale: Stale,
+}
+
+/// One FMU instance: the values, the model built from them, the call-sequence state, the
+/// time, the logger and the FMU states it handed out.
+pub struct Instance<M: Model> {
+    /// The model's [`ModelInfo::marker`](crate::ModelInfo::marker): tells a corrupted or
+    /// foreign `fmi2Component` (another model's instance too) from one of ours.
+    magic: u64,
+    pub(crate) logger: Logger,
+    pub(crate) core: Core,
+    model: Option<M>,
+    /// The outputs before the current step or update, to restore them if it fails; the values
+    /// before an `fmi2Set…` of inputs, to restore them if the model refuses them.
+    saved: Values,
+    outputs: Vec<u32>,
+    pub(crate) snapshots: SnapshotRegistry<M>,
+    /// Where the FMU's `resources/` folder is, when the importer told us.
+    pub resources: Option<PathBuf>,
+}
+
+impl<M: Model> Instance<M> {
+    /// A new instance at the start values, in `Instantiated`.
+    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Self {
+        let info = M::info();
+        let values = Values::from_starts(info);
+        let outputs = info
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| v.vr)
+            .collect();
+        Instance {
+            magic: info.marker,
+            logger,
+            core: Core {
+                state: State::Instantiated,
+                time: 0.0,
+                values: values.clone(),
+                stale: Stale::Everything,
+            },
+            model: None,
+            saved: values,
+            outputs,
+            snapshots: SnapshotRegistry::default(),
+            resources,
+        }
+    }
+
+    /// Whether this memory holds a live instance of this model (the marker is the GUID's).
+    pub fn is_valid(&self) -> bool {
+        self.magic == M::info().marker
+    }
+
+    /// Marks the memory as no longer an instance, just before it is freed.
+    pub fn invalidate(&mut self) {
+        self.magic = 0;
+    }
+
+    /// Where the instance is in the call sequence.
+    pub fn state(&self) -> State {
+        self.core.state
+    }
+
+    /// The current communication point.
+    pub fn time(&self) -> f64 {
+        self.core.time
+    }
+
+    /// The model, once built in Initialization Mode.
+    pub fn model(&self) -> Option<&M> {
+        self.model.as_ref()
+    }
+
+    /// `fmi2SetupExperiment`: the start time.
+    pub fn setup_experiment(&mut self, start_time: f64) -> Result<(), String> {
+        if !start_time.is_finite() {
+            return Err(format!("startTime = {start_time} is not finite"));
+        }
+        self.core.time = start_time;
+        Ok(())
+    }
+
+    /// Enters Initialization Mode and builds the model from the values set so far, so that a bad
+    /// parameter is reported at once.
+    pub fn enter_initialization_mode(&mut self) -> Result<(), String> {
+        self.core.state = State::InitializationMode;
+        self.core.stale = Stale::Everything;
+        self.refresh()
+    }
+
+    /// Leaves Initialization Mode with the model up to date; on error the instance is in `Error`.
+    pub fn exit_initialization_mode(&mut self) -> Result<(), String> {
+        self.refresh()
+            .inspect_err(|_| self.core.state = State::Error)?;
+        self.core.state = State::StepComplete;
+        Ok(())
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) {
+        self.core.state = State::Terminated;
+    }
+
+    /// Back to the state after `fmi2Instantiate`, start values restored; FMU states stay valid.
+    pub fn reset(&mut self) {
+        self.core = Core {
+            state: State::Instantiated,
+            time: 0.0,
+            values: Values::from_starts(M::info()),
+            stale: Stale::Everything,
+        };
+        self.model = None;
+    }
+
+    /// Brings the model up to date with the values set since it last ran, and checks that every
+    /// output is finite. After an error the outputs of the last good point are kept, for the
+    /// importer to inspect.
+    fn refresh(&mut self) -> Result<(), String> {
+        if self.core.stale == Stale::Nothing
+            || matches!(self.core.state, State::Instantiated | State::Error)
+        {
+            return Ok(());
+        }
+        self.saved.copy_from(&self.core.values, &self.outputs);
+        let result = self.update().and_then(|()| self.check_outputs());
+        if result.is_err() {
+            self.core.values.copy_from(&self.saved, &self.outputs);
+        }
+        result?;
+        self.core.stale = Stale::Nothing;
+        Ok(())
+    }
+
+    fn update(&mut self) -> Result<(), String> {
+        if self.core.state == State::InitializationMode {
+            self.model = Some(M::initialize(&mut self.core.values)?);
+            return Ok(());
+        }
+        let model = self
+            .model
+            .as_mut()
+            .ok_or("the model was never initialized")?;
+        model.update_outputs(&mut self.core.values)
+    }
+
+    fn variable(&self, vr: u32, ty: VarType) -> Result<&'static Variable, String> {
+        let v = M::info()
+            .variable(vr)
+            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+        let same = v.ty == ty || (ty == VarType::Integer && v.ty == VarType::Enumeration);
+        if !same {
+            return Err(format!(
+                "{} (value reference {vr}) is {:?}, not {ty:?}",
+                v.name, v.ty
+            ));
+        }
+        Ok(v)
+    }
+
+    /// `fmi2Get…`: the values of `vrs`, the model brought up to date first.
+    pub fn get(
+        &mut self,
+        vrs: &[u32],
+        ty: VarType,
+        out: &mut dyn FnMut(usize, f64),
+    ) -> Result<(), String> {
+        for &vr in vrs {
+            self.variable(vr, ty)?;
+        }
+        self.refresh()?;
+        for (i, &vr) in vrs.iter().enumerate() {
+            out(i, self.core.values.get(vr));
+        }
+        Ok(())
+    }
+
+    /// `fmi2Set…`: all values are checked before any is stored, so a rejected call changes nothing.
+    pub fn set<T: Copy>(
+        &mut self,
+        vrs: &[u32],
+        values: &[T],
+        ty: VarType,
+        convert: fn(T) -> f64,
+    ) -> Result<(), String> {
+        let phase = match self.core.state {
+            State::Instantiated | State::InitializationMode => SetPhase::BeforeStart,
+            _ => SetPhase::Running,
+        };
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.variable(vr, ty)?;
+            if !v.settable(phase) {
+                return Err(format!(
+                    "{} ({:?}, {:?}) cannot be set now",
+                    v.name, v.causality, v.variability
+                ));
+            }
+            let value = convert(value);
+            v.check(value)?;
+            check_kind(v, value)?;
+        }
+        // `saved` holds outputs only; the inputs and parameters set here have other indices.
+        self.saved.copy_from(&self.core.values, vrs);
+        for (&vr, &value) in vrs.iter().zip(values) {
+            self.core.values.set(vr, convert(value));
+        }
+        if vrs.is_empty() {
+            return Ok(());
+        }
+        if phase == SetPhase::BeforeStart {
+            self.core.stale = Stale::Everything;
+            return Ok(());
+        }
+        // Inputs while running are checked by the model at once, so that a refused one is
+        // refused here and the instance goes on with the inputs it had.
+        if let Some(Err(e)) = self
+            .model
+            .as_ref()
+            .map(|m| m.check_inputs(&self.core.values))
+        {
+            self.core.values.copy_from(&self.saved, vrs);
+            return Err(e);
+        }
+        self.core.stale = self.core.stale.max_with_inputs();
+        Ok(())
+    }
+
+    /// `fmi2DoStep`. A failed step leaves the outputs as they were and the instance in `Error`;
+    /// a discarded one leaves it in `StepFailed` at the time the model reached, its outputs there.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
+        let now = self.core.time;
+        let min = MIN_STEP.max(MIN_STEP_ULPS * f64::EPSILON * now.abs());
+        if !(min..=MAX_STEP).contains(&h) {
+            return Err(format!(
+                "communicationStepSize = {h:e} s is outside [{min:e}, {MAX_STEP:e}] s: \
+                 the smallest step the solvers resolve at t = {now} and the longest one call takes"
+            )
+            .into());
+        }
+        if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(1.0) {
+            return Err(format!(
+                "currentCommunicationPoint = {t} but the instance is at t = {now}"
+            )
+            .into());
+        }
+        let model = self
+            .model
+            .as_mut()
+            .ok_or("the model was never initialized")?;
+        self.saved.copy_from(&self.core.values, &self.outputs);
+        let result = model.do_step(&mut self.core.values, t, h);
+        let result = result.and_then(|()| self.check_outputs().map_err(StepError::Error));
+        match result {
+            Ok(()) => {
+                self.finish_step(t + h, State::StepComplete);
+                Ok(())
+            }
+            Err(StepError::Discard { reached, reason }) => {
+                self.finish_step(reached, State::StepFailed);
+                Err(StepError::Discard {
+                    reached,
+                    reason: format!("step from t = {t} to {} discarded: {reason}", t + h),
+                })
+            }
+            Err(StepError::Error(e)) => {
+                self.core.values.copy_from(&self.saved, &self.outputs);
+                self.core.state = State::Error;
+                Err(format!("step from t = {t} failed: {e}").into())
+            }
+        }
+    }
+
+    fn finish_step(&mut self, reached: f64, state: State) {
+        self.core.stale = Stale::Nothing;
+        self.core.time = reached;
+        self.core.state = state;
+    }
+
+    fn check_outputs(&self) -> Result<(), String> {
+        match self
+            .outputs
+            .iter()
+            .find(|&&vr| !self.core.values.get(vr).is_finite())
+        {
+            Some(&vr) => Err(format!(
+                "the model computed {} = {}",
+                M::info().variables[vr as usize].name,
+                self.core.values.get(vr)
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// `fmi2GetDirectionalDerivative`: dv_unknown = J · dv_known.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), String> {
+        let info = M::info();
+        if !info.provides_directional_derivative {
+            return Err("this model does not provide directional derivatives".into());
+        }
+        for &vr in unknowns.iter().chain(knowns) {
+            self.variable(vr, VarType::Real)?;
+        }
+        self.refresh()?;
+        let model = self
+            .model
+            .as_ref()
+            .ok_or("the model was never initialized")?;
+        for (i, &u) in unknowns.iter().enumerate() {
+            let mut sum = 0.0;
+            for (&k, &dk) in knowns.iter().zip(dv_known) {
+                let partial = model
+                    .partial_derivative(&self.core.values, u, k)
+                    .ok_or_else(|| {
+                        format!(
+                            "no derivative of {} with respect to {}",
+                            info.variables[u as usize].name, info.variables[k as usize].name
+                        )
+                    })?;
+                sum += partial * dk;
+            }
+            dv_unknown[i] = sum;
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetRealInputDerivatives`: every value checked before any is given to the model.
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<(), String> {
+        if !M::info().can_interpolate_inputs {
+            return Err("this model does not interpolate inputs (canInterpolateInputs)".into());
+        }
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            let v = self.variable(vr, VarType::Real)?;
+            if v.causality != Causality::Input {
+                return Err(format!("{} is not an input", v.name));
+            }
+            if order < 1 || !value.is_finite() {
+                return Err(format!(
+                    "derivative {order} of {} = {value} is not valid",
+                    v.name
+                ));
+            }
+        }
+        let model = self.model.as_mut().ok_or(
+            "input derivatives apply to steps: set them after fmi2EnterInitializationMode",
+        )?;
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            model.set_input_derivative(vr, order as u32, value)?;
+        }
+        Ok(())
+    }
+
+    /// `fmi2GetRealOutputDerivatives`: the `orders[i]`-th time derivative of output `vrs[i]`.
+    pub fn output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let max = M::info().max_output_derivative_order;
+        for (&vr, &order) in vrs.iter().zip(orders) {
+            let v = self.variable(vr, VarType::Real)?;
+            if v.causality != Causality::Output {
+                return Err(format!("{} is not an output", v.name));
+            }
+            if order < 1 || order as u32 > max {
+                return Err(format!(
+                    "derivative order {order} of {} is outside 1..={max} (maxOutputDerivativeOrder)",
+                    v.name
+                ));
+            }
+        }
+        self.refresh()?;
+        let model = self
+            .model
+            .as_ref()
+            .ok_or("the model was never initialized")?;
+        for (i, (&vr, &order)) in vrs.iter().zip(orders).enumerate() {
+            out[i] = model
+                .output_derivative(&self.core.values, vr, order as u32)
+                .ok_or_else(|| {
+                    format!(
+                        "{} provides no derivative of order {order}",
+                        M::info().variables[vr as usize].name
+                    )
+                })?;
+        }
+        Ok(())
+    }
+
+    /// Everything the instance needs to go on from here (`fmi2GetFMUstate`).
+    pub fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            core: self.core.clone(),
+            model: self.model.clone(),
+        }
+    }
+
+    /// Goes back to `snapshot` (`fmi2SetFMUstate`).
+    pub fn restore(&mut self, snapshot: &Snapshot<M>) {
+        self.core = snapshot.core.clone();
+        self.model = snapshot.model.clone();
+    }
+}
+
+impl Stale {
+    fn max_with_inputs(self) -> Stale {
+        if self == Stale::Everything {
+            Stale::Everything
+        } else {
+            Stale::Inputs
+        }
+    }
+}
+
+/// Integer, Boolean and Enumeration values must be what their type allows.
+fn check_kind(v: &Variable, value: f64) -> Result<(), String> {
+    let ok = match v.ty {
+        VarType::Real => true,
+        VarType::Integer | VarType::Enumeration => value.fract() == 0.0,
+        VarType::Boolean => value == 0.0 || value == 1.0,
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(format!("{} = {value} is not a valid {:?}", v.name, v.ty))
+    }
+}

@@ -1,0 +1,25 @@
+//! Exports a plain Rust model as an FMI co-simulation FMU.
+//!
+//! A model is a Rust type implementing [`Model`]: it declares its variables once, in a TOML
+//! declaration that the build-time crate `fmi-export-build` turns into the modelDescription, the
+//! documentation and a Rust table ([`ModelInfo`]); it builds itself from parameters, recomputes
+//! outputs and steps. This crate owns everything else: the C ABI, the call-sequence state
+//! machine, pointer and value checks, the panic boundary, logging through the importer's
+//! callback and the FMU state (save, restore, serialize).
+//!
+//! - [`Model`], [`StepError`]: the contract a model implements.
+//! - [`Values`], [`ModelInfo`], [`Variable`]: the variables, by value reference.
+//! - [`fmi2`]: the FMI 2.0 co-simulation API, [`export_fmi2!`].
+
+#![warn(missing_docs)]
+
+pub mod fmi2;
+mod model;
+mod probe;
+mod uri;
+mod values;
+mod variables;
+
+pub use model::{Model, StepError};
+pub use values::Values;
+pub use variables::{marker, Causality, ModelInfo, Unit, VarType, Variability, Variable};

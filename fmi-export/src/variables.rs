@@ -1,0 +1,169 @@
+//! The variable table each model's declaration generates.
+
+/// FMI 2.0 base type of a scalar variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    /// `fmi2Real`, a double.
+    Real,
+    /// `fmi2Integer`.
+    Integer,
+    /// `fmi2Boolean`.
+    Boolean,
+    /// An item of a declared enumeration, read and set as `fmi2Integer`.
+    Enumeration,
+}
+
+/// FMI 2.0 causality: who sets the variable and when it is visible.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    /// Set by the importer before or (if tunable) during the run.
+    Parameter,
+    /// Computed from the parameters in Initialization Mode.
+    CalculatedParameter,
+    /// Set by the importer at communication points.
+    Input,
+    /// Computed by the model for the importer.
+    Output,
+    /// Internal, visible for inspection only.
+    Local,
+}
+
+/// FMI 2.0 variability: when the value may change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    /// Never.
+    Constant,
+    /// Only before Initialization Mode ends.
+    Fixed,
+    /// Also between steps (parameters).
+    Tunable,
+    /// Only at communication points.
+    Discrete,
+    /// At any time.
+    Continuous,
+}
+
+/// One scalar variable; `vr` is also its index in [`ModelInfo::variables`].
+#[derive(Debug)]
+pub struct Variable {
+    /// Structured name, e.g. `rod.force`.
+    pub name: &'static str,
+    /// Value reference.
+    pub vr: u32,
+    /// Base type.
+    pub ty: VarType,
+    /// Causality as declared.
+    pub causality: Causality,
+    /// Variability as declared.
+    pub variability: Variability,
+    /// Declared unit (Modelica-style string); `None` for non-Real variables.
+    pub unit: Option<&'static str>,
+    /// Start value (Integer, Boolean, Enumeration as exact f64).
+    pub start: Option<f64>,
+    /// Declared lower bound, enforced by `fmi2Set…`.
+    pub min: Option<f64>,
+    /// Declared upper bound, enforced by `fmi2Set…`.
+    pub max: Option<f64>,
+}
+
+/// A unit and its SI base-unit exponents (kg, m, s, K, rad), as in `UnitDefinitions`.
+#[derive(Debug)]
+pub struct Unit {
+    /// Modelica-style unit string, e.g. `N.s/m`.
+    pub name: &'static str,
+    /// Exponents of [`Unit::BASE_NAMES`].
+    pub base: [i32; 5],
+}
+
+impl Unit {
+    /// The SI base units of [`Unit::base`], in its order (as `BaseUnit` attributes).
+    pub const BASE_NAMES: [&'static str; 5] = ["kg", "m", "s", "K", "rad"];
+}
+
+/// A model's interface as the layer needs it.
+#[derive(Debug)]
+pub struct ModelInfo {
+    /// Model name and modelIdentifier.
+    pub name: &'static str,
+    /// The GUID: a hash of the interface, so it changes when the interface does.
+    pub guid: &'static str,
+    /// Tells this model's instances from any other's: [`marker`] of the GUID.
+    pub marker: u64,
+    /// Every variable, indexed by value reference.
+    pub variables: &'static [Variable],
+    /// Every unit of `variables`, as declared in the XML's UnitDefinitions.
+    pub units: &'static [Unit],
+    /// Whether `fmi2GetDirectionalDerivative` is offered (`Model::partial_derivative`).
+    pub provides_directional_derivative: bool,
+    /// `maxOutputDerivativeOrder`: the highest order [`crate::Model::output_derivative`] answers.
+    pub max_output_derivative_order: u32,
+    /// `canInterpolateInputs`: [`crate::Model::set_input_derivative`] is provided.
+    pub can_interpolate_inputs: bool,
+    /// modelDescription.xml as packaged.
+    pub model_description: &'static str,
+    /// documentation/index.html as packaged.
+    pub documentation: &'static str,
+}
+
+/// A 64-bit FNV-1a hash of `guid`, computed at compile time into [`ModelInfo::marker`].
+pub const fn marker(guid: &str) -> u64 {
+    let bytes = guid.as_bytes();
+    let mut hash = 0xcbf2_9ce4_8422_2325_u64;
+    let mut i = 0;
+    while i < bytes.len() {
+        hash = (hash ^ bytes[i] as u64).wrapping_mul(0x0100_0000_01b3);
+        i += 1;
+    }
+    hash
+}
+
+impl ModelInfo {
+    /// The variable with value reference `vr`.
+    pub fn variable(&self, vr: u32) -> Option<&'static Variable> {
+        self.variables.get(vr as usize)
+    }
+
+    /// The variable named `name`.
+    pub fn by_name(&self, name: &str) -> Option<&'static Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+}
+
+impl Variable {
+    /// Whether `fmi2Set…` may change this variable while in `phase`.
+    pub fn settable(&self, phase: SetPhase) -> bool {
+        match (self.causality, phase) {
+            (Causality::Input, _) => true,
+            (Causality::Parameter, SetPhase::BeforeStart) => true,
+            (Causality::Parameter, SetPhase::Running) => self.variability == Variability::Tunable,
+            _ => false,
+        }
+    }
+
+    /// Checks a value against the type and the declared bounds.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        if !value.is_finite() {
+            return Err(format!("{} = {value} is not a finite number", self.name));
+        }
+        let below = self.min.is_some_and(|m| value < m);
+        let above = self.max.is_some_and(|m| value > m);
+        if below || above {
+            return Err(format!(
+                "{} = {value} is outside its range [{}, {}]",
+                self.name,
+                self.min.map_or("-inf".into(), |m| m.to_string()),
+                self.max.map_or("inf".into(), |m| m.to_string())
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Whether the instance is before the end of Initialization Mode or running.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SetPhase {
+    /// Instantiated or in Initialization Mode.
+    BeforeStart,
+    /// Stepping.
+    Running,
+}

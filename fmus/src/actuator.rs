@@ -1,0 +1,161 @@
+//! The PneumaticActuator FMU: the exporter's view of [`Actuator`].
+
+use fmi_export::{Model, ModelInfo, StepError, Values};
+use interface::vr;
+use physics::actuator::{Actuator, ActuatorParams, FrictionParams, Inputs, Outputs};
+use serde::{Deserialize, Serialize};
+
+/// Variable table, value references and GUID, generated from `modelDescription/PneumaticActuator.toml`.
+#[allow(clippy::approx_constant)] // the start values are the declared decimals, not constants
+pub mod interface {
+    include!(concat!(env!("OUT_DIR"), "/PneumaticActuator.rs"));
+}
+
+pub fn info() -> &'static ModelInfo {
+    &interface::INFO
+}
+
+/// The parameters as set in `values` (the declaration's start values are the defaults).
+pub fn params(values: &Values) -> ActuatorParams {
+    let p = |r| values.get(r);
+    ActuatorParams {
+        bore: p(vr::CYLINDER_BORE),
+        rod_diameter: p(vr::CYLINDER_ROD_DIAMETER),
+        stroke: p(vr::CYLINDER_STROKE),
+        dead_length: p(vr::CYLINDER_DEAD_LENGTH),
+        cushion_length: p(vr::CUSHION_LENGTH),
+        cushion_diameter: p(vr::CUSHION_DIAMETER),
+        cushion_effective_area: p(vr::CUSHION_EFFECTIVE_AREA),
+        valve_effective_area: p(vr::VALVE_EFFECTIVE_AREA),
+        needle1_effective_area: p(vr::NEEDLE1_EFFECTIVE_AREA),
+        needle2_effective_area: p(vr::NEEDLE2_EFFECTIVE_AREA),
+        supply_pressure: p(vr::SUPPLY_PRESSURE),
+        ambient_pressure: p(vr::AMBIENT_PRESSURE),
+        gas_temperature: p(vr::GAS_TEMPERATURE),
+        gas_r: p(vr::GAS_R),
+        gas_kappa: p(vr::GAS_KAPPA),
+        polytropic_exponent: p(vr::GAS_POLYTROPIC_EXPONENT),
+        friction: FrictionParams {
+            kv: p(vr::FRICTION_KV),
+            kc: p(vr::FRICTION_KC),
+            ks: p(vr::FRICTION_KS),
+            alpha: p(vr::FRICTION_ALPHA),
+            beta: p(vr::FRICTION_BETA),
+            delta: p(vr::FRICTION_DELTA),
+        },
+        initial_force: p(vr::INITIAL_FORCE),
+        initial_pressure2: p(vr::INITIAL_PRESSURE2),
+    }
+}
+
+fn inputs(values: &Values) -> Inputs {
+    Inputs {
+        command: values.get(vr::VALVE_COMMAND),
+        position: values.get(vr::PISTON_POSITION),
+        velocity: values.get(vr::PISTON_VELOCITY),
+        effective_mass: values.get(vr::PISTON_EFFECTIVE_MASS),
+        free_acceleration: values.get(vr::PISTON_FREE_ACCELERATION),
+    }
+}
+
+/// The known inputs of `fmi2GetDirectionalDerivative`, in the order of
+/// [`Actuator::rod_force_partials`].
+const KNOWNS: [u32; 5] = [
+    vr::VALVE_COMMAND,
+    vr::PISTON_POSITION,
+    vr::PISTON_VELOCITY,
+    vr::PISTON_EFFECTIVE_MASS,
+    vr::PISTON_FREE_ACCELERATION,
+];
+
+fn write(values: &mut Values, o: &Outputs) {
+    for (r, x) in [
+        (vr::ROD_FORCE, o.rod_force),
+        (vr::CHAMBER1_PRESSURE, o.chamber1_pressure),
+        (vr::CHAMBER2_PRESSURE, o.chamber2_pressure),
+        (vr::CUSHION1_PRESSURE, o.cushion1_pressure),
+        (vr::CUSHION2_PRESSURE, o.cushion2_pressure),
+        (vr::FRICTION_FORCE, o.friction_force),
+        (vr::CHAMBER1_MASS_FLOW, o.chamber1_mass_flow),
+        (vr::CHAMBER2_MASS_FLOW, o.chamber2_mass_flow),
+        (vr::GAS_MASS, o.gas_mass),
+        (vr::SUPPLY_MASS, o.supply_mass),
+        (vr::EXHAUST_MASS, o.exhaust_mass),
+        (vr::ROD_WORK, o.rod_work),
+    ] {
+        values.set(r, x);
+    }
+}
+
+/// The actuator as an FMU model, with the piston's acceleration over the next step
+/// (`fmi2SetRealInputDerivatives`, 0 unless set for that step).
+#[derive(Clone, Serialize, Deserialize)]
+pub struct PneumaticActuator(Actuator, f64);
+
+impl Model for PneumaticActuator {
+    fn info() -> &'static ModelInfo {
+        info()
+    }
+
+    /// The initial pressures hold `initial.force` at the `piston.position` input's value.
+    fn initialize(values: &mut Values) -> Result<Self, String> {
+        let input = inputs(values);
+        let actuator = Actuator::new(params(values), input.position)?;
+        actuator.check_inputs(&input)?;
+        write(values, &actuator.outputs(&input));
+        Ok(PneumaticActuator(actuator, 0.0))
+    }
+
+    fn validate(&self, fresh: &Self) -> Result<(), String> {
+        self.0.check_against(&fresh.0)
+    }
+
+    fn check_inputs(&self, values: &Values) -> Result<(), String> {
+        self.0.check_inputs(&inputs(values))
+    }
+
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
+        let input = inputs(values);
+        self.0.check_inputs(&input)?;
+        write(values, &self.0.outputs(&input));
+        Ok(())
+    }
+
+    /// An integration that cannot reach the end of the step is discarded at its start (the
+    /// state as it was); bad inputs are an error.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
+        let input = inputs(values);
+        self.0.check_inputs(&input)?;
+        // Actuator::step leaves the state as it was when it fails.
+        let acceleration = std::mem::take(&mut self.1);
+        self.0
+            .step_accelerating(&input, acceleration, h)
+            .map_err(|reason| StepError::Discard { reached: t, reason })?;
+        write(values, &self.0.outputs(&input));
+        Ok(())
+    }
+
+    /// The piston's acceleration over the next step: d piston.velocity/dt or
+    /// d² piston.position/dt² (the path's velocity is piston.velocity).
+    fn set_input_derivative(&mut self, input: u32, order: u32, value: f64) -> Result<(), String> {
+        match (input, order) {
+            (vr::PISTON_VELOCITY, 1) | (vr::PISTON_POSITION, 2) => {
+                self.1 = value;
+                Ok(())
+            }
+            _ => Err("PneumaticActuator interpolates the piston's motion only: \
+                      d piston.velocity/dt or d² piston.position/dt²"
+                .into()),
+        }
+    }
+
+    /// d rod.force/dt (first order only).
+    fn output_derivative(&self, values: &Values, output: u32, order: u32) -> Option<f64> {
+        (output == vr::ROD_FORCE && order == 1).then(|| self.0.rod_force_rate(&inputs(values)))
+    }
+
+    fn partial_derivative(&self, values: &Values, unknown: u32, known: u32) -> Option<f64> {
+        let k = KNOWNS.iter().position(|&r| r == known)?;
+        (unknown == vr::ROD_FORCE).then(|| self.0.rod_force_partials(&inputs(values))[k])
+    }
+}

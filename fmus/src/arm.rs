@@ -1,0 +1,183 @@
+//! The FlexibleArm FMU: the exporter's view of [`FlexibleArm`].
+
+use fmi_export::{Model, ModelInfo, StepError, Values};
+use interface::vr;
+use physics::arm::initial::InitialState;
+use physics::arm::mechanism::MechanismParams;
+use physics::arm::model::{ArmConfig, FlexibleArm};
+use physics::arm::outputs::ArmOutputs;
+use physics::arm::params::{ArmParams, ModeFamily};
+use physics::step::StepFailure;
+use serde::{Deserialize, Serialize};
+
+/// Variable table, value references and GUID, generated from `modelDescription/FlexibleArm.toml`.
+#[allow(clippy::approx_constant)] // the start values are the declared decimals, not constants
+pub mod interface {
+    include!(concat!(env!("OUT_DIR"), "/FlexibleArm.rs"));
+}
+
+pub fn info() -> &'static ModelInfo {
+    &interface::INFO
+}
+
+/// The bar and base parameters as set in `values`.
+fn arm_params(values: &Values) -> ArmParams {
+    let p = |r| values.get(r);
+    ArmParams {
+        length: p(vr::ARM_LENGTH),
+        outer_diameter: p(vr::ARM_OUTER_DIAMETER),
+        inner_diameter: p(vr::ARM_INNER_DIAMETER),
+        youngs_modulus: p(vr::ARM_YOUNGS_MODULUS),
+        density: p(vr::ARM_DENSITY),
+        damping_ratio: p(vr::ARM_DAMPING_RATIO),
+        modes: values.get_int(vr::ARM_MODES).max(0) as usize,
+        mode_family: match interface::ModeFamily::from_value(values.get_int(vr::ARM_MODE_FAMILY)) {
+            Some(interface::ModeFamily::PinnedFree) => ModeFamily::PinnedFree,
+            _ => ModeFamily::Clamped,
+        },
+        gravity: p(vr::GRAVITY),
+        base_mass: p(vr::BASE_MASS),
+        base_inertia: p(vr::BASE_INERTIA),
+        base_radius: p(vr::BASE_RADIUS),
+        base_center_of_mass: p(vr::BASE_CENTER_OF_MASS),
+        base_attachment_angle: p(vr::BASE_ATTACHMENT_ANGLE),
+    }
+}
+
+fn mechanism_params(values: &Values) -> Result<MechanismParams, String> {
+    let mut m = MechanismParams::default();
+    for &name in MechanismParams::NAMES {
+        let v = info()
+            .by_name(name)
+            .ok_or_else(|| format!("{name} is not declared"))?;
+        m.set(name, values.get(v.vr))?;
+    }
+    Ok(m)
+}
+
+/// Everything that defines the arm, as set in `values`.
+pub fn config(values: &Values) -> Result<ArmConfig, String> {
+    Ok(ArmConfig {
+        arm: arm_params(values),
+        mechanism: mechanism_params(values)?,
+        stroke: values.get(vr::CYLINDER_STROKE),
+        end_stop_stiffness: values.get(vr::END_STOP_STIFFNESS),
+        end_stop_damping: values.get(vr::END_STOP_DAMPING),
+        gauges: vr::GAUGE_POSITION.map(|r| values.get(r)),
+        initial_piston_position: values.get(vr::INITIAL_PISTON_POSITION),
+        initial_state: match interface::InitialState::from_value(values.get_int(vr::INITIAL_STATE))
+        {
+            Some(interface::InitialState::Undeformed) => InitialState::Undeformed,
+            _ => InitialState::StaticEquilibrium,
+        },
+        base_locked: values.get_bool(vr::BASE_LOCKED),
+        tolerance: values.get(vr::SOLVER_RELATIVE_TOLERANCE),
+    })
+}
+
+fn write(values: &mut Values, o: &ArmOutputs) {
+    for (r, x) in [
+        (vr::PISTON_POSITION, o.piston_position),
+        (vr::PISTON_VELOCITY, o.piston_velocity),
+        (vr::PISTON_ACCELERATION, o.piston_acceleration),
+        (vr::PISTON_EFFECTIVE_MASS, o.piston_effective_mass),
+        (vr::PISTON_FREE_ACCELERATION, o.piston_free_acceleration),
+        (vr::BASE_ANGLE, o.base_angle),
+        (vr::BASE_ANGULAR_VELOCITY, o.base_angular_velocity),
+        (vr::ARM_ANGLE, o.arm_angle),
+        (vr::FRAME_ANGLE, o.frame_angle),
+        (vr::TIP_DEFLECTION, o.tip_deflection),
+        (vr::TIP_DEFLECTION_FROM_ROOT, o.tip_deflection_from_root),
+        (vr::TIP_ACCELERATION, o.tip_acceleration),
+        (vr::CLAMP_TORQUE, o.clamp_torque),
+        (vr::CONSTRAINT_RESIDUAL, o.constraint_residual),
+        (vr::ENERGY_KINETIC, o.energy_kinetic),
+        (vr::ENERGY_POTENTIAL, o.energy_potential),
+        (vr::ENERGY_DISSIPATED, o.energy_dissipated),
+        (vr::ROD_WORK, o.rod_work),
+    ] {
+        values.set(r, x);
+    }
+    for (r, x) in vr::ARM_Q
+        .iter()
+        .zip(o.q)
+        .chain(vr::STRAIN.iter().zip(o.strain))
+    {
+        values.set(*r, x);
+    }
+}
+
+/// The arm as an FMU model, with the rod force's rate over the next step
+/// (`fmi2SetRealInputDerivatives`, 0 unless set for that step).
+#[derive(Clone, Serialize, Deserialize)]
+pub struct FlexibleArmFmu(FlexibleArm, f64);
+
+impl Model for FlexibleArmFmu {
+    fn info() -> &'static ModelInfo {
+        info()
+    }
+
+    fn initialize(values: &mut Values) -> Result<Self, String> {
+        let arm = FlexibleArm::new(config(values)?)?;
+        values.set(vr::ROD_STATIC_FORCE, arm.static_force());
+        for (r, f) in vr::ARM_NATURAL_FREQUENCY
+            .iter()
+            .zip(arm.natural_frequencies_hz())
+        {
+            values.set(*r, f);
+        }
+        write(values, &arm.outputs(values.get(vr::ROD_FORCE)));
+        Ok(FlexibleArmFmu(arm, 0.0))
+    }
+
+    fn validate(&self, fresh: &Self) -> Result<(), String> {
+        self.0.check_against(&fresh.0)
+    }
+
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
+        write(values, &self.0.outputs(values.get(vr::ROD_FORCE)));
+        Ok(())
+    }
+
+    /// First order: piston.position → piston.velocity → piston.acceleration, base.angle →
+    /// base.angularVelocity (the outputs themselves, exact at the current point).
+    fn output_derivative(&self, values: &Values, output: u32, order: u32) -> Option<f64> {
+        let rate = match output {
+            vr::PISTON_POSITION => vr::PISTON_VELOCITY,
+            vr::PISTON_VELOCITY => vr::PISTON_ACCELERATION,
+            vr::BASE_ANGLE => vr::BASE_ANGULAR_VELOCITY,
+            _ => return None,
+        };
+        (order == 1).then(|| values.get(rate))
+    }
+
+    /// d rod.force/dt (order 1) only: the force is linear over the next step.
+    fn set_input_derivative(&mut self, input: u32, order: u32, value: f64) -> Result<(), String> {
+        if input != vr::ROD_FORCE || order != 1 {
+            return Err("FlexibleArm interpolates rod.force to first order only".into());
+        }
+        self.1 = value;
+        Ok(())
+    }
+
+    /// The rod force follows its rate (if set) over the step; the outputs are written with the
+    /// force reached. On a discard the arm is at the time it reached, its outputs written there.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
+        let force = values.get(vr::ROD_FORCE);
+        let rate = std::mem::take(&mut self.1);
+        let start = self.0.time();
+        let result = self.0.step_linear(force, rate, h);
+        if let Err(StepFailure::Invalid(e)) = result {
+            return Err(StepError::Error(e));
+        }
+        let elapsed = self.0.time() - start;
+        write(values, &self.0.outputs(force + rate * elapsed));
+        result.map_err(|e| match e {
+            StepFailure::Stopped { reached, reason } => StepError::Discard {
+                reached: t + (reached - start),
+                reason,
+            },
+            StepFailure::Invalid(e) => StepError::Error(e),
+        })
+    }
+}

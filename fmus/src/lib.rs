@@ -1,0 +1,57 @@
+//! The project's FMUs: each model of the crate `physics` joined to `fmi-export` through its
+//! declaration in `modelDescription/<Model>.toml`, and the package whose cdylib is its binary.
+//!
+//! - [`actuator`]: PneumaticActuator, over `physics::actuator`.
+//! - [`arm`]: FlexibleArm, over `physics::arm`.
+//! - [`spring_damper`]: a spring-damper stand-in for the actuator that honours its contract.
+//! - [`valve_schedule`]: a piecewise-constant `valve.command` source that closes a system file.
+
+pub mod actuator;
+pub mod arm;
+pub mod spring_damper;
+pub mod valve_schedule;
+
+use fmi_export::ModelInfo;
+
+/// Whether an FMU is one of the interface contract's two, a signal source that closes a system
+/// file around them, or a stand-in that shows the contract lets one model
+/// be swapped for another (both packaged apart, in `dist/extra/`, so `dist/*.fmu` is the contract's two).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    Contract,
+    Source,
+    SwapIn,
+}
+
+/// One FMU: its interface and the workspace package whose cdylib is its binary.
+pub struct Fmu {
+    pub info: &'static ModelInfo,
+    pub package: &'static str,
+    pub role: Role,
+}
+
+/// Every FMU of the project, in packaging order.
+pub fn all() -> Vec<Fmu> {
+    vec![
+        Fmu {
+            info: crate::actuator::info(),
+            package: "PneumaticActuator",
+            role: Role::Contract,
+        },
+        Fmu {
+            info: crate::arm::info(),
+            package: "FlexibleArm",
+            role: Role::Contract,
+        },
+        Fmu {
+            info: crate::valve_schedule::info(),
+            package: "ValveSchedule",
+            role: Role::Source,
+        },
+        Fmu {
+            info: crate::spring_damper::info(),
+            package: "SpringDamperActuator",
+            role: Role::SwapIn,
+        },
+    ]
+}

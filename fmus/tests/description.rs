@@ -1,0 +1,174 @@
+//! One source of truth: each packaged modelDescription.xml agrees with the variable table the
+//! FMI layer uses (names, value references, types, causality, start values), its GUID is the
+//! library's, ModelStructure lists exactly what the standard wants, and the GUID changes with the
+//! interface and only with it.
+
+use fmi_export::{Causality, VarType};
+use fmi_export_build as generator;
+
+#[test]
+fn the_xml_and_the_variable_table_agree() {
+    for fmu in fmus::all() {
+        let info = fmu.info;
+        let doc = roxmltree::Document::parse(info.model_description).expect("well-formed XML");
+        let root = doc.root_element();
+        assert_eq!(root.attribute("guid"), Some(info.guid));
+        let vars: Vec<_> = root
+            .descendants()
+            .filter(|n| n.has_tag_name("ScalarVariable"))
+            .collect();
+        assert_eq!(vars.len(), info.variables.len());
+        for (node, v) in vars.iter().zip(info.variables) {
+            assert_eq!(node.attribute("name"), Some(v.name));
+            assert_eq!(
+                node.attribute("valueReference"),
+                Some(v.vr.to_string().as_str())
+            );
+            let causality = format!("{:?}", v.causality);
+            assert!(node
+                .attribute("causality")
+                .unwrap()
+                .eq_ignore_ascii_case(&causality));
+            let kind = node.children().find(|c| c.is_element()).unwrap();
+            assert_eq!(kind.tag_name().name(), format!("{:?}", v.ty));
+            let start = kind.attribute("start").map(|s| match v.ty {
+                VarType::Boolean => f64::from(u8::from(s == "true")),
+                _ => s.parse::<f64>().unwrap(),
+            });
+            assert_eq!(start, v.start, "{}", v.name);
+        }
+        let index = |name: &str| {
+            (vars
+                .iter()
+                .position(|n| n.attribute("name") == Some(name))
+                .unwrap()
+                + 1)
+            .to_string()
+        };
+        let listed = |section: &str| -> Vec<String> {
+            let s = root
+                .descendants()
+                .find(|n| n.has_tag_name(section))
+                .unwrap();
+            s.children()
+                .filter(|c| c.is_element())
+                .map(|c| c.attribute("index").unwrap().to_string())
+                .collect()
+        };
+        let of = |pred: &dyn Fn(Causality) -> bool| -> Vec<String> {
+            info.variables
+                .iter()
+                .filter(|v| pred(v.causality))
+                .map(|v| index(v.name))
+                .collect()
+        };
+        assert_eq!(listed("Outputs"), of(&|c| c == Causality::Output));
+        assert_eq!(
+            listed("InitialUnknowns"),
+            of(&|c| matches!(c, Causality::Output | Causality::CalculatedParameter))
+        );
+    }
+}
+
+fn spec(name: &str) -> generator::Spec {
+    let text = std::fs::read_to_string(format!(
+        "{}/../modelDescription/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    toml::from_str(&text).unwrap()
+}
+
+fn guid(s: &generator::Spec) -> String {
+    let xml = generator::generate(s).unwrap().xml;
+    let start = xml.find("guid=\"").unwrap() + 6;
+    xml[start..start + 38].to_string()
+}
+
+#[test]
+fn the_guid_follows_the_interface_and_nothing_else() {
+    for fmu in fmus::all() {
+        let original = spec(fmu.info.name);
+        assert_eq!(
+            guid(&original),
+            fmu.info.guid,
+            "the build used this declaration"
+        );
+        let mut words = spec(fmu.info.name);
+        words.description.push_str(" (reworded)");
+        words.variables[0].description.push_str(" (reworded)");
+        assert_eq!(
+            guid(&words),
+            fmu.info.guid,
+            "descriptions are not the interface"
+        );
+        let mut unit = spec(fmu.info.name);
+        let real = unit
+            .variables
+            .iter_mut()
+            .find(|v| v.unit.is_some())
+            .unwrap();
+        let other = if real.unit.as_deref() == Some("m") {
+            "m2"
+        } else {
+            "m"
+        };
+        real.unit = Some(other.into());
+        assert_ne!(guid(&unit), fmu.info.guid);
+        let mut start = spec(fmu.info.name);
+        let p = start
+            .variables
+            .iter_mut()
+            .find(|v| v.causality == "parameter" && v.ty.is_none())
+            .unwrap();
+        let value = toml::Value::Float(12.5);
+        p.start = Some(match p.size {
+            Some(n) => toml::Value::Array(vec![value; n]),
+            None => value,
+        });
+        assert_ne!(guid(&start), fmu.info.guid);
+        let mut initial = spec(fmu.info.name);
+        let first_input = initial.variables.iter().find(|v| v.causality == "input");
+        if let Some(input) = first_input.map(|v| v.name.clone()) {
+            initial.initial_inputs = match initial.initial_inputs.is_empty() {
+                true => vec![input],
+                false => vec![],
+            };
+            assert_ne!(
+                guid(&initial),
+                fmu.info.guid,
+                "initialInputs are the interface"
+            );
+        }
+        let mut fewer = spec(fmu.info.name);
+        fewer.variables.pop();
+        assert_ne!(guid(&fewer), fmu.info.guid);
+    }
+}
+
+#[test]
+fn a_bad_declaration_is_refused() {
+    let mut s = spec("PneumaticActuator");
+    s.variables[0].start = None;
+    assert!(generator::generate(&s)
+        .unwrap_err()
+        .contains("needs a start"));
+    let mut s = spec("PneumaticActuator");
+    s.variables[0].unit = Some("furlong".into());
+    assert!(generator::generate(&s).is_err());
+    let mut s = spec("PneumaticActuator");
+    let out = s
+        .variables
+        .iter_mut()
+        .find(|v| v.causality == "output")
+        .unwrap();
+    out.depends_on = vec!["rod.force".into()];
+    assert!(generator::generate(&s)
+        .unwrap_err()
+        .contains("not an input"));
+    let mut s = spec("PneumaticActuator");
+    s.initial_inputs = vec!["rod.force".into()];
+    assert!(generator::generate(&s)
+        .unwrap_err()
+        .contains("initialInputs"));
+}

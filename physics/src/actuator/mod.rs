@@ -1,0 +1,381 @@
+//! The pneumatic cylinder, valve and friction of paper section II-D.
+//!
+//! - [`flow`]: orifice flow, eqs. 27-28.
+//! - [`valve`]: the closed-centre proportional valve with free-return meter-out needles.
+//! - [`chambers`]: volumes (eqs. 33-34, split at the cushions) and the first law (eqs. 29-36).
+//! - [`friction`]: eq. 45 and its implicit solution against the load's admittance.
+//! - [`force`]: eq. 46 with the ambient term.
+//!
+//! State: the four pressures (port side and trapped cushion annulus at each end), the four
+//! gas masses, the supply and exhaust masses and the rod work. The pressures are integrated
+//! by the stiff TR-BDF2 of [`solvers`]; the masses are its quadratures, so
+//! `gas_mass - gas_mass(0) == supply_mass - exhaust_mass` to round-off.
+
+pub mod chambers;
+pub mod flow;
+pub mod force;
+pub mod friction;
+pub mod params;
+#[cfg(test)]
+mod robustness;
+#[cfg(test)]
+mod tests;
+pub mod valve;
+
+use chambers::{ChamberOde, Geometry, EXHAUST, P1A, P1C, P2A, P2C, QUADRATURES, STATES, SUPPLY};
+use flow::FlowFunction;
+use friction::FrictionSolution;
+use nalgebra::SVector;
+pub use params::{ActuatorParams, FrictionParams};
+use serde::{Deserialize, Serialize};
+use solvers::{integrate, StepReport, Tolerances};
+
+/// Interval assumed by the implicit friction before the first step, s (a typical 1 ms
+/// co-simulation step).
+pub const DEFAULT_FRICTION_STEP: f64 = 1e-3;
+/// Relative tolerance of the pressures' local error per substep.
+pub const PRESSURE_RTOL: f64 = 1e-6;
+/// Absolute tolerance of the pressures' local error per substep, Pa.
+pub const PRESSURE_ATOL: f64 = 0.1;
+
+/// Inputs of one step (contract: `valve.command`, `piston.*`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    /// Spool command, -1..1.
+    pub command: f64,
+    /// Piston position X, m.
+    pub position: f64,
+    /// dX/dt, m/s.
+    pub velocity: f64,
+    /// Load inertia at the piston, kg (0: not connected).
+    pub effective_mass: f64,
+    /// Load acceleration at zero rod force, m/s^2 (used only when `effective_mass > 0`).
+    pub free_acceleration: f64,
+}
+
+impl Inputs {
+    /// The inputs with non-finite values replaced by 0, the command clamped to -1..1 and a
+    /// negative mass taken as 0, so that outputs stay finite even for rejected inputs.
+    fn sanitized(&self) -> Self {
+        let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+        Self {
+            command: finite(self.command).clamp(-1.0, 1.0),
+            position: finite(self.position),
+            velocity: finite(self.velocity),
+            effective_mass: finite(self.effective_mass).max(0.0),
+            free_acceleration: finite(self.free_acceleration),
+        }
+    }
+}
+
+/// Outputs (contract names: `rod.force`, `chamber1.pressure`, ...), SI units.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    pub rod_force: f64,
+    pub chamber1_pressure: f64,
+    pub chamber2_pressure: f64,
+    pub cushion1_pressure: f64,
+    pub cushion2_pressure: f64,
+    pub friction_force: f64,
+    pub chamber1_mass_flow: f64,
+    pub chamber2_mass_flow: f64,
+    pub gas_mass: f64,
+    pub supply_mass: f64,
+    pub exhaust_mass: f64,
+    pub rod_work: f64,
+}
+
+/// The smallest connected `piston.effectiveMass` (kg): the implicit friction divides by it, and
+/// a lighter load would make the rod force overflow.
+pub const MIN_EFFECTIVE_MASS: f64 = 1e-6;
+
+/// The actuator: parameters, derived constants and state. Plain data, serializable as a
+/// whole (FMU state snapshots); stepping allocates nothing.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Actuator {
+    params: ActuatorParams,
+    geom: Geometry,
+    flow: FlowFunction,
+    /// p1a, p1c, p2a, p2c, Pa.
+    pressures: [f64; STATES],
+    /// Masses of the four volumes, then supply and exhaust masses, kg.
+    masses: [f64; QUADRATURES],
+    rod_work: f64,
+    /// Size of the last step, s: the interval the implicit friction looks ahead.
+    last_step: f64,
+    /// Substep proposed by the integrator's step control for the next step, s.
+    next_substep: f64,
+    /// What the integrator did in the last step (diagnostics only, not part of the state).
+    #[serde(skip)]
+    last_report: StepReport,
+}
+
+impl Actuator {
+    /// Checks an actuator decoded from an FMU state against `fresh`, the one its parameters
+    /// build: the same parameters and constants, positive pressures and step sizes.
+    pub fn check_against(&self, fresh: &Actuator) -> Result<(), String> {
+        if (self.params, self.geom, self.flow) != (fresh.params, fresh.geom, fresh.flow) {
+            return Err("the actuator's constants differ from those its parameters give".into());
+        }
+        if self.pressures.iter().any(|&p| p <= 0.0)
+            || self.masses[..STATES].iter().any(|&m| m <= 0.0)
+        {
+            return Err("a chamber pressure or gas mass is not positive".into());
+        }
+        if !(self.last_step > 0.0 && self.next_substep > 0.0) {
+            return Err("a step size is not positive".into());
+        }
+        Ok(())
+    }
+
+    /// Initial state at rest at `position`: p2 = initial_pressure2, p1 from initial_force
+    /// (eq. 46 with ambient term, no friction), cushion volumes at their chamber's pressure,
+    /// masses `p V / (R T0)`.
+    pub fn new(params: ActuatorParams, position: f64) -> Result<Self, String> {
+        params.validate()?;
+        let geom = Geometry::new(&params);
+        let p2 = params.initial_pressure2;
+        let p1 = force::holding_pressure1(&geom, params.initial_force, p2, params.ambient_pressure);
+        if p1.is_nan() || p1 <= 0.0 {
+            return Err(format!(
+                "initial.force = {} N needs a chamber 1 pressure of {p1} Pa (must be > 0)",
+                params.initial_force
+            ));
+        }
+        let mut actuator = Self {
+            flow: FlowFunction::new(params.gas_kappa, params.gas_r, params.gas_temperature),
+            params,
+            geom,
+            pressures: [p1, p1, p2, p2],
+            masses: [0.0; QUADRATURES],
+            rod_work: 0.0,
+            last_step: DEFAULT_FRICTION_STEP,
+            next_substep: DEFAULT_FRICTION_STEP,
+            last_report: StepReport::default(),
+        };
+        actuator.check_inputs(&Inputs {
+            position,
+            ..Inputs::default()
+        })?;
+        let (vol, _) = actuator.geom.volumes(position, 0.0);
+        let rt = params.gas_r * params.gas_temperature;
+        for (m, (p, v)) in actuator
+            .masses
+            .iter_mut()
+            .zip(actuator.pressures.iter().zip(vol))
+        {
+            *m = p * v / rt;
+        }
+        Ok(actuator)
+    }
+
+    /// The parameters this actuator was built with.
+    pub fn params(&self) -> &ActuatorParams {
+        &self.params
+    }
+
+    /// Input check: non-finite values, |command| > 1, position outside
+    /// [-dead_length, stroke + dead_length], an effective mass neither 0 nor at least
+    /// [`MIN_EFFECTIVE_MASS`] -> Err(message).
+    pub fn check_inputs(&self, inputs: &Inputs) -> Result<(), String> {
+        let named = [
+            ("valve.command", inputs.command),
+            ("piston.position", inputs.position),
+            ("piston.velocity", inputs.velocity),
+            ("piston.effectiveMass", inputs.effective_mass),
+            ("piston.freeAcceleration", inputs.free_acceleration),
+        ];
+        if let Some((name, v)) = named.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(format!("{name} is not finite ({v})"));
+        }
+        if inputs.command.abs() > 1.0 {
+            return Err(format!(
+                "valve.command = {} is outside -1..1",
+                inputs.command
+            ));
+        }
+        let (lo, hi) = (
+            -self.params.dead_length,
+            self.params.stroke + self.params.dead_length,
+        );
+        if inputs.position < lo || inputs.position > hi {
+            return Err(format!(
+                "piston.position = {} m is outside [{lo}, {hi}] (stroke +- deadLength)",
+                inputs.position
+            ));
+        }
+        let m = inputs.effective_mass;
+        if m < 0.0 || (m > 0.0 && m < MIN_EFFECTIVE_MASS) {
+            return Err(format!(
+                "piston.effectiveMass = {m} kg must be 0 (not connected) or at least {MIN_EFFECTIVE_MASS} kg"
+            ));
+        }
+        Ok(())
+    }
+
+    /// Pressure force of the current state (eq. 46 with ambient term, no friction), N.
+    fn pressure_force(&self) -> f64 {
+        force::pressure_force(&self.geom, &self.pressures, self.params.ambient_pressure)
+    }
+
+    /// Friction for these inputs: implicit against the admittance when a mass is given
+    /// (over the last step size), else eq. 45 at the input velocity.
+    fn friction(&self, inputs: &Inputs) -> FrictionSolution {
+        let f = &self.params.friction;
+        if inputs.effective_mass > 0.0 {
+            f.solve_implicit(
+                self.pressure_force(),
+                inputs.velocity,
+                inputs.effective_mass,
+                inputs.free_acceleration,
+                self.last_step,
+            )
+        } else {
+            FrictionSolution {
+                force: f.force(inputs.velocity),
+                velocity: inputs.velocity,
+                stuck: false,
+            }
+        }
+    }
+
+    /// Outputs now, for these inputs (non-finite inputs read as 0, so never NaN).
+    pub fn outputs(&self, inputs: &Inputs) -> Outputs {
+        let inputs = inputs.sanitized();
+        let friction = self.friction(&inputs);
+        let ode = self.ode(&inputs);
+        let flows = ode.mass_flows(inputs.position, &self.pressures);
+        let p = &self.pressures;
+        Outputs {
+            rod_force: self.pressure_force() - friction.force,
+            chamber1_pressure: p[P1A],
+            chamber2_pressure: p[P2A],
+            cushion1_pressure: p[P1C],
+            cushion2_pressure: p[P2C],
+            friction_force: friction.force,
+            chamber1_mass_flow: flows[P1A] + flows[P1C],
+            chamber2_mass_flow: flows[P2A] + flows[P2C],
+            gas_mass: self.masses[..STATES].iter().sum(),
+            supply_mass: self.masses[SUPPLY],
+            exhaust_mass: self.masses[EXHAUST],
+            rod_work: self.rod_work,
+        }
+    }
+
+    fn ode(&self, inputs: &Inputs) -> ChamberOde<'_> {
+        ChamberOde {
+            params: &self.params,
+            geom: &self.geom,
+            flow: &self.flow,
+            command: inputs.command,
+            x0: inputs.position,
+            v: inputs.velocity,
+            a: 0.0,
+        }
+    }
+
+    /// Advance the state from t to t+h with the inputs held (valve command constant, piston
+    /// moving linearly X(t+s) = position + velocity*s). On error the state is unchanged.
+    pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
+        self.step_accelerating(inputs, 0.0, h)
+    }
+
+    /// [`Self::step`] with the piston at constant acceleration over the step,
+    /// X(t+s) = position + velocity*s + acceleration*s²/2.
+    pub fn step_accelerating(
+        &mut self,
+        inputs: &Inputs,
+        acceleration: f64,
+        h: f64,
+    ) -> Result<(), String> {
+        if !acceleration.is_finite() {
+            return Err(format!(
+                "the piston's acceleration {acceleration} is not finite"
+            ));
+        }
+        self.check_inputs(inputs)?;
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!("step size {h} s must be positive and finite"));
+        }
+        let rod_force = self.outputs(inputs).rod_force;
+        let mut y = SVector::from(self.pressures);
+        let mut q = SVector::from(self.masses);
+        let tol = Tolerances {
+            rtol: PRESSURE_RTOL,
+            atol: SVector::repeat(PRESSURE_ATOL),
+            // Masses follow the pressures; supply and exhaust are plain integrals.
+            atol_q: SVector::repeat(f64::INFINITY),
+        };
+        let report = integrate(
+            &ChamberOde {
+                a: acceleration,
+                ..self.ode(inputs)
+            },
+            &tol,
+            0.0,
+            h,
+            &mut y,
+            &mut q,
+            self.next_substep,
+        )?;
+        self.pressures = y.into();
+        self.masses = q.into();
+        self.rod_work += rod_force * inputs.velocity * h;
+        self.last_step = h;
+        self.next_substep = report.next_step;
+        self.last_report = report;
+        Ok(())
+    }
+
+    /// The integrator's statistics of the last step (substeps, rejections, evaluations).
+    pub fn last_report(&self) -> StepReport {
+        self.last_report
+    }
+
+    /// d rod_force / dt now (N/s), with the inputs held: the pressure force's rate from the
+    /// pressures' (eq. 29 through eq. 46), passed through the implicit friction as it passes a
+    /// change of the pressure force (unchanged when unconnected, 0 while the piston sticks).
+    pub fn rod_force_rate(&self, inputs: &Inputs) -> f64 {
+        use solvers::StiffOde;
+        let inputs = inputs.sanitized();
+        let mut dp = SVector::<f64, STATES>::zeros();
+        let mut dq = SVector::<f64, QUADRATURES>::zeros();
+        self.ode(&inputs)
+            .rhs(0.0, &SVector::from(self.pressures), &mut dp, &mut dq);
+        let a = self.geom.face_areas();
+        let rate = dp[P1A] * a[P1A] + dp[P1C] * a[P1C] - dp[P2A] * a[P2A] - dp[P2C] * a[P2C];
+        if inputs.effective_mass <= 0.0 {
+            return rate;
+        }
+        let sol = self.friction(&inputs);
+        if sol.stuck {
+            return 0.0;
+        }
+        let fprime = self.params.friction.slope(sol.velocity);
+        let stiffness = inputs.effective_mass / self.last_step;
+        rate * stiffness / (stiffness + fprime)
+    }
+
+    /// d rod_force / d input, for command, position, velocity, effective_mass,
+    /// free_acceleration. The pressure force depends on the state only, so the command and
+    /// position partials are 0; the others come from the friction solution. Unconnected
+    /// (mass 0), the velocity partial is `-F_dv'(v)` (at rest its one-sided limit), and the
+    /// mass partial is reported as 0 (the implicit model is not continuous at mass 0).
+    pub fn rod_force_partials(&self, inputs: &Inputs) -> [f64; 5] {
+        let inputs = inputs.sanitized();
+        let f = &self.params.friction;
+        if inputs.effective_mass > 0.0 {
+            let sol = self.friction(&inputs);
+            let [dv, dm, da] = f.implicit_partials(
+                &sol,
+                inputs.velocity,
+                inputs.effective_mass,
+                inputs.free_acceleration,
+                self.last_step,
+            );
+            [0.0, 0.0, -dv, -dm, -da]
+        } else {
+            [0.0, 0.0, -f.slope(inputs.velocity), 0.0, 0.0]
+        }
+    }
+}

@@ -1,0 +1,397 @@
+//! The FlexibleArm model: bar, base, driving mechanism and end stops integrated together as
+//! one GGL system (paper eqs. 22–25) by the Radau IIA solver, with the rod force as input.
+//! Plain Rust; the FMI layer wraps it.
+
+use super::equations::{BASE, FIRST_MODE, FRAME};
+use super::initial::{start, InitialState};
+use super::mechanism::{Mechanism, MechanismParams};
+use super::outputs::{ArmOutputs, Probes, GAUGES};
+use super::params::{ArmParams, MAX_MODES};
+use super::system::{ArmSystem, EndStops, Linkage, Response, MAX_DIM};
+use super::FlexibleBar;
+use crate::step::StepFailure;
+use nalgebra::DVector;
+use serde::{Deserialize, Serialize};
+use solvers::ggl::{GglSolver, GglSystem, Stats, Tolerances};
+
+/// `piston.effectiveMass` with `base.locked` (kg): the piston cannot move, so 1/(dXddot/dF) is
+/// infinite; a finite stand-in keeps the actuator's implicit friction solve well defined and
+/// makes its velocity change per step vanish (1e12 kg against a few kg when free).
+pub const LOCKED_EFFECTIVE_MASS: f64 = 1e12;
+/// Absolute tolerance per unit of relative tolerance, in the coordinates' units (rad, m): 1e-3
+/// is the smallest size of interest of q_r (mm) and of the angles (mrad). The velocities' are
+/// this times their frequencies ([`ArmSystem`]'s `velocity_scales`).
+const ABSOLUTE_SCALE: f64 = 1e-3;
+
+/// Everything that defines a FlexibleArm (contract parameters plus the solver tolerance).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmConfig {
+    /// `arm.*`, `base.*`, `gravity`.
+    pub arm: ArmParams,
+    /// `mechanism.*`.
+    pub mechanism: MechanismParams,
+    /// `cylinder.stroke` (m).
+    pub stroke: f64,
+    /// `endStop.stiffness` (N/m).
+    pub end_stop_stiffness: f64,
+    /// `endStop.damping` (N.s/m).
+    pub end_stop_damping: f64,
+    /// `gauge.position[1…8]` (m from the root).
+    pub gauges: [f64; GAUGES],
+    /// `initial.pistonPosition` (m), inside [0, stroke].
+    pub initial_piston_position: f64,
+    /// `initial.state`.
+    pub initial_state: InitialState,
+    /// `base.locked`.
+    pub base_locked: bool,
+    /// Relative tolerance of the Radau solver (the FMU's `fmi2SetupExperiment` tolerance);
+    /// the absolute tolerance is 1e-3 of it in rad and m (see `ABSOLUTE_SCALE`). Default 1e-6.
+    pub tolerance: f64,
+}
+
+impl Default for ArmConfig {
+    /// The declared defaults of `modelDescription/FlexibleArm.toml`.
+    fn default() -> Self {
+        use crate::defaults::arm as d;
+        ArmConfig {
+            arm: ArmParams::default(),
+            mechanism: MechanismParams::default(),
+            stroke: d::CYLINDER_STROKE,
+            end_stop_stiffness: d::END_STOP_STIFFNESS,
+            end_stop_damping: d::END_STOP_DAMPING,
+            gauges: d::GAUGE_POSITION,
+            initial_piston_position: d::INITIAL_PISTON_POSITION,
+            initial_state: d::INITIAL_STATE.into(),
+            base_locked: d::BASE_LOCKED,
+            tolerance: d::SOLVER_RELATIVE_TOLERANCE,
+        }
+    }
+}
+
+impl ArmConfig {
+    /// Checks what the component constructors do not: gauges, initial position, tolerance.
+    fn validate(&self) -> Result<(), String> {
+        for (i, &x) in self.gauges.iter().enumerate() {
+            if !(x.is_finite() && (0.0..=self.arm.length).contains(&x)) {
+                return Err(format!(
+                    "gauge.position[{}] must lie on the arm, 0…arm.length = {} m, got {x}",
+                    i + 1,
+                    self.arm.length
+                ));
+            }
+        }
+        let x0 = self.initial_piston_position;
+        if !(x0.is_finite() && (0.0..=self.stroke).contains(&x0)) {
+            return Err(format!(
+                "initial.pistonPosition must lie in the stroke, 0…{} m, got {x0}",
+                self.stroke
+            ));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(format!(
+                "tolerance (solver relative tolerance) must be in (0, 1), got {}",
+                self.tolerance
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The arm at its current time and state; `step` moves it, `outputs` reads it.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct FlexibleArm {
+    system: ArmSystem,
+    solver: GglSolver,
+    probes: Probes,
+    tolerances: Tolerances,
+    static_force: f64,
+    /// The linkage and the constrained response at the current state.
+    linkage: Linkage,
+    response: Response,
+    /// Energy dissipated before the current solver was started (J).
+    dissipated_before: f64,
+    rod_work: f64,
+}
+
+/// Bar, mechanism and end stops from the configuration, with θ6 held at the initial piston
+/// position when `base.locked`: the constrained system both the FMU and the monolithic
+/// reference integrate.
+pub fn assemble(config: &ArmConfig) -> Result<ArmSystem, String> {
+    let bar = FlexibleBar::new(&config.arm)?;
+    let mechanism = Mechanism::new(config.mechanism.clone(), config.stroke)?
+        .with_gravity(config.arm.gravity)?;
+    let stops = EndStops::new(
+        config.stroke,
+        config.end_stop_stiffness,
+        config.end_stop_damping,
+    )?;
+    let locked = match config.base_locked {
+        true => Some(mechanism.theta6_at(config.initial_piston_position)?),
+        false => None,
+    };
+    Ok(ArmSystem::new(bar, mechanism, stops, locked))
+}
+
+impl FlexibleArm {
+    /// Validates every parameter and sets up the initial state at t = 0.
+    pub fn new(config: ArmConfig) -> Result<Self, String> {
+        let mut system = assemble(&config)?;
+        config.validate()?;
+        let theta6_0 = system.mechanism.theta6_at(config.initial_piston_position)?;
+        let probes = Probes::new(&system.bar, &config.gauges);
+        let initial = start(&mut system, theta6_0, config.initial_state)?;
+        let tolerances = Tolerances {
+            rtol: config.tolerance,
+            atol: config.tolerance * ABSOLUTE_SCALE,
+        };
+        let q0 = DVector::from_vec(initial.q);
+        let z0 = DVector::zeros(q0.len());
+        system.set_contact_frequency(&q0);
+        let solver = GglSolver::new(&mut system, 0.0, q0, z0, tolerances)?;
+        let mut arm = Self {
+            system,
+            solver,
+            probes,
+            tolerances,
+            static_force: initial.static_force,
+            linkage: Linkage::default(),
+            response: Response::default(),
+            dissipated_before: 0.0,
+            rod_work: 0.0,
+        };
+        arm.refresh()?;
+        Ok(arm)
+    }
+
+    /// Checks an arm decoded from an FMU state against `fresh`, the arm its parameters build:
+    /// the same constants, solver layout and tolerances (the state may differ).
+    pub fn check_against(&self, fresh: &FlexibleArm) -> Result<(), String> {
+        let constants = |a: &FlexibleArm| -> Result<_, String> {
+            let fixed = (
+                &a.probes,
+                a.tolerances,
+                a.static_force,
+                a.solver.tolerances(),
+            );
+            Ok((
+                a.system.constants()?,
+                postcard::to_allocvec(&fixed).map_err(|e| e.to_string())?,
+                a.solver.layout(),
+            ))
+        };
+        if constants(self)? != constants(fresh)? {
+            return Err("the arm's constants differ from those its parameters give".into());
+        }
+        Ok(())
+    }
+
+    /// `rod.staticForce` (N): the rod force that holds the static equilibrium at
+    /// `initial.pistonPosition` (also with the base locked, and for `undeformed`).
+    pub fn static_force(&self) -> f64 {
+        self.static_force
+    }
+
+    /// `arm.naturalFrequency[1…8]` (Hz), base locked; 0 above `arm.modes`.
+    pub fn natural_frequencies_hz(&self) -> [f64; MAX_MODES] {
+        let f = self.system.bar.locked.frequencies_hz();
+        std::array::from_fn(|r| f.get(r).copied().unwrap_or(0.0))
+    }
+
+    /// Time (s) since the start.
+    pub fn time(&self) -> f64 {
+        self.solver.t()
+    }
+
+    /// Work counters of the solver since the start (or since the last failed step).
+    pub fn solver_stats(&self) -> Stats {
+        self.solver.stats()
+    }
+
+    /// Integrates over [t, t + h] with the rod force held at `rod_force`. On
+    /// [`StepFailure::Invalid`] (bad arguments) the state is the one before the call. Where the
+    /// solver cannot go on, [`StepFailure::Stopped`]: the arm stays at the last internal step the
+    /// solver accepted (a consistent state, `reached`), or at the step's start.
+    pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), StepFailure> {
+        self.step_linear(rod_force, 0.0, h)
+    }
+
+    /// [`Self::step`] with the rod force linear over the step, `rod_force + rate s` at s after
+    /// its start; afterwards the arm holds the force at the end of the step.
+    pub fn step_linear(&mut self, rod_force: f64, rate: f64, h: f64) -> Result<(), StepFailure> {
+        if !(rod_force.is_finite() && rate.is_finite()) {
+            return Err(
+                format!("rod.force and its rate must be finite, got {rod_force}, {rate}").into(),
+            );
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("step size must be finite and positive, got {h}").into());
+        }
+        let saved = Saved::take(self);
+        self.system.rod_force = rod_force;
+        self.system.rod_force_rate = rate;
+        self.system.step_start = self.solver.t();
+        let t_end = self.solver.t() + h;
+        let advanced = self.solver.advance_to(&mut self.system, t_end);
+        let end_force = self.system.rod_force_at(self.solver.t());
+        let result = advanced.and_then(|()| {
+            self.system.rod_force = end_force;
+            self.system.rod_force_rate = 0.0;
+            self.refresh()
+        });
+        if let Err(e) = result {
+            let reason = format!("arm: {e}{}", self.diagnosis());
+            let reached = self.stop_early(&saved)?;
+            self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
+            return Err(StepFailure::Stopped { reached, reason });
+        }
+        let mean_force = 0.5 * (rod_force + end_force);
+        self.rod_work += mean_force * (self.linkage.x - saved.linkage.x);
+        Ok(())
+    }
+
+    /// After a failed solver call: a fresh solver at the last internal step the solver
+    /// accepted, when that lies past the step's start and its constrained response is
+    /// well defined, else back at the start. Returns the time the arm is at.
+    fn stop_early(&mut self, start: &Saved) -> Result<f64, String> {
+        let reached = Saved::take(self);
+        let sound = reached.t > start.t
+            && self.inertia_is_positive()
+            && reached.restore(self).and_then(|()| self.refresh()).is_ok();
+        if sound {
+            return Ok(reached.t);
+        }
+        start.restore(self)?;
+        Ok(start.t)
+    }
+
+    /// Whether M(q) at the solver's state is positive definite (Cholesky succeeds).
+    fn inertia_is_positive(&mut self) -> bool {
+        let n = self.solver.q().len();
+        let mut m = nalgebra::DMatrix::zeros(n, n);
+        self.system.mass_matrix(self.solver.q(), &mut m);
+        m.cholesky().is_some()
+    }
+
+    /// Why the solver may have stopped, when the state shows it.
+    fn diagnosis(&mut self) -> String {
+        if self.inertia_is_positive() {
+            return String::new();
+        }
+        format!(
+            "; the inertia matrix M(q) is no longer positive definite at the deflection reached \
+             (q_r = {:.3?}): the second-order model of paper eqs. 6-8 holds for small \
+             deflections only",
+            &self.solver.q().as_slice()[FIRST_MODE..]
+        )
+    }
+
+    /// Linkage and constrained response at the solver's current state.
+    fn refresh(&mut self) -> Result<(), String> {
+        self.linkage = self.system.linkage(self.solver.q()[BASE])?;
+        self.response = self.system.response(&mut self.solver)?;
+        Ok(())
+    }
+
+    /// Energy dissipated since t = 0 (J).
+    fn dissipated(&self) -> f64 {
+        self.dissipated_before + self.solver.quadratures()[0]
+    }
+
+    /// Every output at the current state, for this rod force (only the accelerations and the
+    /// clamp torque depend on it).
+    pub fn outputs(&self, rod_force: f64) -> ArmOutputs {
+        let (q, z) = (self.solver.q().as_slice(), self.solver.z().as_slice());
+        let n = q.len();
+        let r = &self.response;
+        let mut zdot = [0.0; MAX_DIM];
+        for (i, a) in zdot.iter_mut().enumerate().take(n) {
+            *a = r.acceleration(i, rod_force);
+        }
+        let l = &self.linkage;
+        let w6 = z[BASE];
+        let locked = self.system.locked_theta6.is_some();
+        let piston_acceleration = |a6: f64| {
+            if locked {
+                0.0
+            } else {
+                l.dx * a6 + l.d2x * w6 * w6
+            }
+        };
+        let (kinetic, potential) = self.system.energies(q, z, l);
+        let bar = &self.system.bar;
+        ArmOutputs {
+            piston_position: l.x,
+            piston_velocity: l.dx * w6,
+            piston_acceleration: piston_acceleration(zdot[BASE]),
+            piston_effective_mass: if locked {
+                LOCKED_EFFECTIVE_MASS
+            } else {
+                1.0 / (l.dx * r.per_newton[BASE])
+            },
+            piston_free_acceleration: piston_acceleration(r.free[BASE]),
+            base_angle: q[BASE],
+            base_angular_velocity: w6,
+            arm_angle: q[BASE] + bar.params.base_attachment_angle,
+            frame_angle: q[FRAME],
+            q: std::array::from_fn(|i| q.get(FIRST_MODE + i).copied().unwrap_or(0.0)),
+            tip_deflection: self.probes.tip_deflection(q),
+            tip_deflection_from_root: bar.tip_deflection_from_root(q),
+            tip_acceleration: self.probes.tip_acceleration(q, z, &zdot[..n]),
+            strain: self.probes.strains(q),
+            clamp_torque: -r.multiplier(0, rod_force),
+            constraint_residual: bar.constraint.residual(q),
+            energy_kinetic: kinetic,
+            energy_potential: potential,
+            energy_dissipated: self.dissipated(),
+            rod_work: self.rod_work,
+        }
+    }
+}
+
+/// What `step` needs to undo a failed call: the solver restarts from (t, q, z).
+struct Saved {
+    t: f64,
+    q: [f64; MAX_DIM],
+    z: [f64; MAX_DIM],
+    dissipated: f64,
+    rod_force: f64,
+    linkage: Linkage,
+    response: Response,
+}
+
+impl Saved {
+    fn take(arm: &FlexibleArm) -> Self {
+        let mut s = Self {
+            t: arm.solver.t(),
+            q: [0.0; MAX_DIM],
+            z: [0.0; MAX_DIM],
+            dissipated: arm.dissipated(),
+            rod_force: arm.system.rod_force,
+            linkage: arm.linkage,
+            response: arm.response,
+        };
+        let n = arm.solver.q().len();
+        s.q[..n].copy_from_slice(arm.solver.q().as_slice());
+        s.z[..n].copy_from_slice(arm.solver.z().as_slice());
+        s
+    }
+
+    /// A fresh solver at the saved state (rare: only after a failed step).
+    fn restore(&self, arm: &mut FlexibleArm) -> Result<(), String> {
+        let n = arm.solver.q().len();
+        arm.system.rod_force = self.rod_force;
+        arm.system.rod_force_rate = 0.0;
+        let q = DVector::from_column_slice(&self.q[..n]);
+        let z = DVector::from_column_slice(&self.z[..n]);
+        arm.solver = GglSolver::new(&mut arm.system, self.t, q, z, arm.tolerances)?;
+        arm.dissipated_before = self.dissipated;
+        arm.linkage = self.linkage;
+        arm.response = self.response;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod robustness;
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,12 @@
+//! The pneumatically driven flexible arm of the paper, in plain Rust: no FMI here (the crate
+//! `fmus` joins these models to the exporter).
+//!
+//! - [`actuator`]: the pneumatic cylinder, valve and friction of paper section II-D.
+//! - [`arm`]: the flexible bar by assumed modes (II-A to II-C) and the driving linkage (II-E).
+//! - [`defaults`]: the documented defaults, the start values of the FMUs' declarations.
+//! - [`step`]: how a step can fail.
+
+pub mod actuator;
+pub mod arm;
+pub mod defaults;
+pub mod step;
