@@ -150,6 +150,9 @@ fn check_spec(v: &VarSpec) -> Result<(), String> {
     if !CAUSALITIES.contains(&v.causality.as_str()) {
         return Err(format!("{}: unknown causality {:?}", v.name, v.causality));
     }
+    if v.size == Some(0) {
+        return Err(format!("{}: size must be at least 1", v.name));
+    }
     let ty = v.ty.as_deref().unwrap_or("Real");
     if !TYPES.contains(&ty) {
         return Err(format!("{}: unknown type {ty:?}", v.name));
@@ -229,4 +232,42 @@ pub(crate) fn ident(name: &str) -> String {
         }
     }
     out
+}
+
+/// One declared variable as FMI 3.0 sees it: a scalar, or an array (`size`) whose elements are
+/// the consecutive scalars `name[1]` … `name[size]` of the FMI 2.0 interface. Its FMI 3.0 value
+/// reference is its first element's, so a scalar keeps the same reference in both interfaces.
+pub(crate) struct Array<'a> {
+    pub name: &'a str,
+    pub size: Option<usize>,
+    pub elements: &'a [Var],
+}
+
+impl Array<'_> {
+    /// The FMI 3.0 value reference.
+    pub fn vr(&self) -> u32 {
+        self.elements[0].vr
+    }
+
+    /// Whether `scalar` (an FMI 2.0 name such as `arm.q[3]`) is one of its elements.
+    pub fn holds(&self, scalar: &str) -> bool {
+        self.elements.iter().any(|v| v.name == scalar)
+    }
+}
+
+/// The declaration's variables in order, each with its expanded scalars.
+pub(crate) fn arrays<'a>(spec: &'a Spec, vars: &'a [Var]) -> Vec<Array<'a>> {
+    let mut rest = vars;
+    spec.variables
+        .iter()
+        .map(|s| {
+            let (elements, tail) = rest.split_at(s.size.unwrap_or(1));
+            rest = tail;
+            Array {
+                name: &s.name,
+                size: s.size,
+                elements,
+            }
+        })
+        .collect()
 }

@@ -1,5 +1,7 @@
 //! The build-time half of `fmi-export`: one declaration per model, `<Model>.toml`, turned into
 //! - `<Model>.xml`: the FMI 2.0 modelDescription.xml (ModelStructure derived, GUID inserted),
+//! - `<Model>.fmi3.xml`: the FMI 3.0 one (arrays with `<Dimension>`, the GUID as
+//!   `instantiationToken`),
 //! - `<Model>.html`: documentation/index.html (every variable with unit, default and meaning),
 //! - `<Model>.rs`: the Rust side (variable table, value-reference constants, GUID, both texts),
 //!
@@ -15,6 +17,7 @@ mod html;
 mod rust;
 mod units;
 mod xml2;
+mod xml3;
 
 pub use declaration::{Experiment, Spec, Var, VarSpec};
 
@@ -25,7 +28,10 @@ use std::path::{Path, PathBuf};
 /// Everything generated for one model.
 #[derive(Debug)]
 pub struct Generated {
+    /// The FMI 2.0 modelDescription.xml.
     pub xml: String,
+    /// The FMI 3.0 modelDescription.xml.
+    pub xml3: String,
     pub html: String,
     pub rust: String,
 }
@@ -36,6 +42,7 @@ pub fn generate(spec: &Spec) -> Result<Generated, String> {
     let guid = guid(spec, &vars);
     Ok(Generated {
         xml: xml2::xml(spec, &vars, &guid)?,
+        xml3: xml3::xml(spec, &vars, &guid)?,
         html: html::html(spec, &vars, &guid),
         rust: rust::rust(spec, &vars, &guid),
     })
@@ -68,7 +75,13 @@ pub fn generate_dir(dir: &Path) {
         let spec = read(&path).unwrap_or_else(|e| panic!("{e}"));
         let g = generate(&spec).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let name = &spec.model_name;
-        for (ext, body) in [("xml", &g.xml), ("html", &g.html), ("rs", &g.rust)] {
+        let files = [
+            ("xml", &g.xml),
+            ("fmi3.xml", &g.xml3),
+            ("html", &g.html),
+            ("rs", &g.rust),
+        ];
+        for (ext, body) in files {
             write(&out.join(format!("{name}.{ext}")), body);
         }
     }

@@ -1,6 +1,6 @@
 //! The Rust side of a declaration: the variable table, value references and GUID as constants.
 
-use crate::declaration::{ident, Spec, Var};
+use crate::declaration::{arrays, ident, Spec, Var};
 use crate::fmt_real;
 use crate::units::base_units;
 use crate::xml2::used_units;
@@ -15,13 +15,14 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     );
     let _ = writeln!(
         r,
-        "use ::fmi_export::{{marker, Causality, ModelInfo, Unit, VarType, Variability, Variable}};"
+        "use ::fmi_export::{{marker, Causality, Fmi3Variable, ModelInfo, Unit, VarType, Variability, Variable}};"
     );
     let _ = writeln!(
         r,
         "/// The GUID of modelDescription.xml.\npub const GUID: &str = \"{guid}\";"
     );
     let _ = writeln!(r, "/// modelDescription.xml, as packaged.\npub const MODEL_DESCRIPTION: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/{name}.xml\"));");
+    let _ = writeln!(r, "/// The FMI 3.0 modelDescription.xml, as packaged.\npub const MODEL_DESCRIPTION_FMI3: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/{name}.fmi3.xml\"));");
     let _ = writeln!(r, "/// documentation/index.html, as packaged.\npub const DOCUMENTATION: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/{name}.html\"));");
     let _ = writeln!(r, "/// Every scalar variable; the value reference is the index.\npub static VARIABLES: [Variable; {}] = [", vars.len());
     for v in vars {
@@ -44,6 +45,7 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
         );
     }
     r.push_str("];\n");
+    fmi3_variables(&mut r, spec, vars);
     let units = used_units(vars);
     let _ = writeln!(r, "/// Every unit the variables use, with its SI base-unit exponents.\npub static UNITS: [Unit; {}] = [", units.len());
     for u in units {
@@ -53,7 +55,7 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r.push_str("];\n");
     let _ = writeln!(
         r,
-        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, marker: marker(GUID), variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, max_output_derivative_order: {}, can_interpolate_inputs: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
+        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, marker: marker(GUID), variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, max_output_derivative_order: {}, can_interpolate_inputs: {}, model_description: MODEL_DESCRIPTION, fmi3_variables: &FMI3_VARIABLES, model_description_fmi3: MODEL_DESCRIPTION_FMI3, documentation: DOCUMENTATION }};",
         spec.provides_directional_derivative, spec.max_output_derivative_order, spec.can_interpolate_inputs
     );
     r.push_str("/// Value references by name (`arm.q[3]` is `ARM_Q_3`; arrays also as `ARM_Q`).\n#[allow(dead_code)]\npub mod vr {\n");
@@ -77,6 +79,22 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r.push_str("}\n");
     enums(&mut r, vars);
     r
+}
+
+/// The FMI 3.0 variables: each declared variable, an array over its scalars' value references.
+fn fmi3_variables(r: &mut String, spec: &Spec, vars: &[Var]) {
+    let arrays = arrays(spec, vars);
+    let _ = writeln!(r, "/// The FMI 3.0 variables, by value reference: scalars and arrays over `VARIABLES`.\npub static FMI3_VARIABLES: [Fmi3Variable; {}] = [", arrays.len());
+    for a in arrays {
+        let size = a.size.map_or("None".into(), |n| format!("Some({n})"));
+        let _ = writeln!(
+            r,
+            "    Fmi3Variable {{ name: {:?}, vr: {}, size: {size} }},",
+            a.name,
+            a.vr()
+        );
+    }
+    r.push_str("];\n");
 }
 
 /// The start value of every parameter and input as a typed constant (`f64`, `i32`, `bool`, an

@@ -56,7 +56,7 @@ pub(crate) fn xml(spec: &Spec, vars: &[Var], guid: &str) -> Result<String, Strin
 }
 
 /// The log categories the FMI layer knows (name, meaning); kept in step with `src/fmi2/logger.rs`.
-const LOG_CATEGORIES: [(&str, &str); 3] = [
+pub(crate) const LOG_CATEGORIES: [(&str, &str); 3] = [
     (
         "logStatusError",
         "errors: bad input, illegal call sequence, failed steps",

@@ -22,4 +22,6 @@ mod variables;
 
 pub use model::{Model, StepError};
 pub use values::Values;
-pub use variables::{marker, Causality, ModelInfo, Unit, VarType, Variability, Variable};
+pub use variables::{
+    marker, Causality, Fmi3Variable, ModelInfo, Unit, VarType, Variability, Variable,
+};

@@ -66,6 +66,26 @@ pub struct Variable {
     pub max: Option<f64>,
 }
 
+/// An FMI 3.0 variable: a scalar, or an array (`<Dimension>`) over the consecutive scalars
+/// `vr .. vr + size` of [`ModelInfo::variables`] (the FMI 2.0 `name[1]` … `name[size]`). Its
+/// FMI 3.0 value reference is its first scalar's, so a scalar has the same one in both APIs.
+#[derive(Debug)]
+pub struct Fmi3Variable {
+    /// The name without index, e.g. `arm.q`.
+    pub name: &'static str,
+    /// The FMI 3.0 value reference, also the first scalar's.
+    pub vr: u32,
+    /// The array's length; `None` for a scalar.
+    pub size: Option<u32>,
+}
+
+impl Fmi3Variable {
+    /// The scalars' value references.
+    pub fn scalars(&self) -> std::ops::Range<u32> {
+        self.vr..self.vr + self.size.unwrap_or(1)
+    }
+}
+
 /// A unit and its SI base-unit exponents (kg, m, s, K, rad), as in `UnitDefinitions`.
 #[derive(Debug)]
 pub struct Unit {
@@ -101,6 +121,10 @@ pub struct ModelInfo {
     pub can_interpolate_inputs: bool,
     /// modelDescription.xml as packaged.
     pub model_description: &'static str,
+    /// The FMI 3.0 variables, sorted by value reference.
+    pub fmi3_variables: &'static [Fmi3Variable],
+    /// The FMI 3.0 modelDescription.xml as packaged.
+    pub model_description_fmi3: &'static str,
     /// documentation/index.html as packaged.
     pub documentation: &'static str,
 }
@@ -121,6 +145,15 @@ impl ModelInfo {
     /// The variable with value reference `vr`.
     pub fn variable(&self, vr: u32) -> Option<&'static Variable> {
         self.variables.get(vr as usize)
+    }
+
+    /// The FMI 3.0 variable with value reference `vr`.
+    pub fn fmi3_variable(&self, vr: u32) -> Option<&'static Fmi3Variable> {
+        let i = self
+            .fmi3_variables
+            .binary_search_by_key(&vr, |v| v.vr)
+            .ok()?;
+        self.fmi3_variables.get(i)
     }
 
     /// The variable named `name`.

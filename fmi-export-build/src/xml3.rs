@@ -1,0 +1,300 @@
+//! The FMI 3.0 `modelDescription.xml` of a declaration, written with quick-xml (every attribute
+//! escaped). Same variables, units, log categories and dependencies as the FMI 2.0 one; each
+//! `size` variable is one array with a `<Dimension>` instead of `size` scalars.
+
+use crate::declaration::{arrays, Array, Spec, Var};
+use crate::fmt_real;
+use crate::units::{base_units, display_units, BASE_UNITS};
+use crate::xml2::{used_units, LOG_CATEGORIES};
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::Writer;
+
+/// An element's attributes, in order; `None` values are left out.
+type Attrs<'a> = Vec<(&'a str, Option<String>)>;
+
+struct Xml(Writer<Vec<u8>>);
+
+impl Xml {
+    fn event(&mut self, e: Event) {
+        // Writing into memory cannot fail.
+        self.0.write_event(e).expect("a Vec takes any bytes");
+    }
+
+    fn element(tag: &str, attrs: Attrs) -> BytesStart<'static> {
+        let mut e = BytesStart::new(tag.to_string());
+        for (k, v) in attrs {
+            if let Some(v) = v {
+                e.push_attribute((k, v.as_str()));
+            }
+        }
+        e
+    }
+
+    fn open(&mut self, tag: &str, attrs: Attrs) {
+        self.event(Event::Start(Self::element(tag, attrs)));
+    }
+
+    fn empty(&mut self, tag: &str, attrs: Attrs) {
+        self.event(Event::Empty(Self::element(tag, attrs)));
+    }
+
+    fn close(&mut self, tag: &str) {
+        self.event(Event::End(BytesEnd::new(tag)));
+    }
+}
+
+/// The independent variable FMI 3.0 asks for; its value reference follows the last scalar's.
+const TIME: &str = "time";
+
+fn some(s: impl ToString) -> Option<String> {
+    Some(s.to_string())
+}
+
+pub(crate) fn xml(spec: &Spec, vars: &[Var], token: &str) -> Result<String, String> {
+    if vars.iter().any(|v| v.name == TIME) {
+        return Err(format!(
+            "{TIME:?} is FMI 3.0's independent variable: rename it"
+        ));
+    }
+    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    x.open(
+        "fmiModelDescription",
+        vec![
+            ("fmiVersion", some("3.0")),
+            ("modelName", some(&spec.model_name)),
+            ("instantiationToken", some(token)),
+            ("description", some(&spec.description)),
+            ("generationTool", some(spec.generation_tool())),
+            ("variableNamingConvention", some("structured")),
+        ],
+    );
+    co_simulation(&mut x, spec);
+    unit_definitions(&mut x, vars)?;
+    type_definitions(&mut x, vars);
+    x.open("LogCategories", vec![]);
+    for (name, what) in LOG_CATEGORIES {
+        x.empty(
+            "Category",
+            vec![("name", some(name)), ("description", some(what))],
+        );
+    }
+    x.close("LogCategories");
+    let e = &spec.default_experiment;
+    x.empty(
+        "DefaultExperiment",
+        vec![
+            ("startTime", some(fmt_real(e.start_time))),
+            ("stopTime", some(fmt_real(e.stop_time))),
+            ("stepSize", some(fmt_real(e.step_size))),
+        ],
+    );
+    let arrays = arrays(spec, vars);
+    x.open("ModelVariables", vec![]);
+    x.empty(
+        "Float64",
+        vec![
+            ("name", some(TIME)),
+            ("valueReference", some(vars.len())),
+            ("description", some("Simulation time")),
+            ("causality", some("independent")),
+            ("variability", some("continuous")),
+        ],
+    );
+    for a in &arrays {
+        variable(&mut x, a);
+    }
+    x.close("ModelVariables");
+    model_structure(&mut x, &arrays, &spec.initial_inputs);
+    x.close("fmiModelDescription");
+    let mut text = String::from_utf8(x.0.into_inner()).map_err(|e| e.to_string())?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// The capabilities: what the FMI 3.0 layer of `fmi-export` offers for every model, and what the
+/// declaration says of this one.
+fn co_simulation(x: &mut Xml, spec: &Spec) {
+    x.empty(
+        "CoSimulation",
+        vec![
+            ("modelIdentifier", some(&spec.model_name)),
+            ("needsExecutionTool", some(false)),
+            ("canBeInstantiatedOnlyOncePerProcess", some(false)),
+            ("canGetAndSetFMUState", some(true)),
+            ("canSerializeFMUState", some(true)),
+            (
+                "providesDirectionalDerivatives",
+                some(spec.provides_directional_derivative),
+            ),
+            ("providesAdjointDerivatives", some(false)),
+            ("providesPerElementDependencies", some(false)),
+            (
+                "maxOutputDerivativeOrder",
+                some(spec.max_output_derivative_order),
+            ),
+            ("providesIntermediateUpdate", some(false)),
+            ("mightReturnEarlyFromDoStep", some(false)),
+            ("canReturnEarlyAfterIntermediateUpdate", some(false)),
+            ("canHandleVariableCommunicationStepSize", some(true)),
+            ("hasEventMode", some(false)),
+        ],
+    );
+}
+
+fn unit_definitions(x: &mut Xml, vars: &[Var]) -> Result<(), String> {
+    x.open("UnitDefinitions", vec![]);
+    for u in used_units(vars) {
+        let e = base_units(u)?;
+        x.open("Unit", vec![("name", some(u))]);
+        let attrs = BASE_UNITS
+            .iter()
+            .zip(e)
+            .map(|(name, exp)| (*name, (exp != 0).then(|| exp.to_string())))
+            .collect();
+        x.empty("BaseUnit", attrs);
+        for (name, factor) in display_units(u) {
+            x.empty(
+                "DisplayUnit",
+                vec![("name", some(name)), ("factor", some(fmt_real(*factor)))],
+            );
+        }
+        x.close("Unit");
+    }
+    x.close("UnitDefinitions");
+    Ok(())
+}
+
+fn type_definitions(x: &mut Xml, vars: &[Var]) {
+    let mut seen: Vec<&str> = Vec::new();
+    let enums: Vec<&Var> = vars.iter().filter(|v| v.ty == "Enumeration").collect();
+    if enums.is_empty() {
+        return;
+    }
+    x.open("TypeDefinitions", vec![]);
+    for v in enums {
+        let name = v.declared_type.as_deref().unwrap_or_default();
+        if seen.contains(&name) {
+            continue;
+        }
+        seen.push(name);
+        x.open("EnumerationType", vec![("name", some(name))]);
+        for (i, [item, what]) in v.items.iter().enumerate() {
+            x.empty(
+                "Item",
+                vec![
+                    ("name", some(item)),
+                    ("value", some(i + 1)),
+                    ("description", some(what)),
+                ],
+            );
+        }
+        x.close("EnumerationType");
+    }
+    x.close("TypeDefinitions");
+}
+
+/// The FMI 3.0 element of an FMI 2.0 type.
+fn tag(ty: &str) -> &'static str {
+    match ty {
+        "Integer" => "Int32",
+        "Boolean" => "Boolean",
+        "Enumeration" => "Enumeration",
+        _ => "Float64",
+    }
+}
+
+/// A value as FMI 3.0 writes it for the variable's type.
+fn value_text(v: &Var, value: f64) -> String {
+    match v.ty.as_str() {
+        "Real" => fmt_real(value),
+        "Boolean" => (value != 0.0).to_string(),
+        _ => format!("{}", value as i64),
+    }
+}
+
+fn variable(x: &mut Xml, a: &Array) {
+    let v = &a.elements[0];
+    let initial = matches!(v.causality.as_str(), "calculatedParameter" | "output");
+    let bound = |b: Option<f64>| b.map(|b| value_text(v, b));
+    // Every element has a start value or none does (the declaration checks start against size).
+    let start = v.start.map(|_| {
+        let values: Vec<String> = a
+            .elements
+            .iter()
+            .map(|e| value_text(e, e.start.unwrap_or_default()))
+            .collect();
+        values.join(" ")
+    });
+    let attrs = vec![
+        ("name", some(a.name)),
+        ("valueReference", some(a.vr())),
+        ("description", some(&v.description)),
+        ("causality", some(&v.causality)),
+        ("variability", some(&v.variability)),
+        ("initial", initial.then(|| "calculated".to_string())),
+        ("declaredType", v.declared_type.clone()),
+        ("unit", v.unit.clone()),
+        ("displayUnit", v.display_unit.clone()),
+        ("min", bound(v.min)),
+        ("max", bound(v.max)),
+        ("start", start),
+    ];
+    let Some(size) = a.size else {
+        x.empty(tag(&v.ty), attrs);
+        return;
+    };
+    x.open(tag(&v.ty), attrs);
+    x.empty("Dimension", vec![("start", some(size))]);
+    x.close(tag(&v.ty));
+}
+
+/// As the FMI 2.0 ModelStructure (see `xml2::model_structure`), by value reference: outputs with
+/// their direct dependencies on inputs; initial unknowns (outputs and calculated parameters) on
+/// every parameter, the model's initial inputs and, for an output, its direct dependencies.
+fn model_structure(x: &mut Xml, arrays: &[Array], initial_inputs: &[String]) {
+    let vr_of = |scalar: &String| {
+        arrays
+            .iter()
+            .find(|a| a.holds(scalar))
+            .map_or(0, |a| a.vr())
+    };
+    let list = |mut vrs: Vec<u32>| {
+        vrs.sort_unstable();
+        vrs.dedup();
+        let text: Vec<String> = vrs.iter().map(u32::to_string).collect();
+        some(text.join(" "))
+    };
+    let causality = |a: &&Array| a.elements[0].causality.clone();
+    x.open("ModelStructure", vec![]);
+    for a in arrays.iter().filter(|a| causality(a) == "output") {
+        let deps = a.elements[0].depends_on.iter().map(vr_of).collect();
+        x.empty(
+            "Output",
+            vec![
+                ("valueReference", some(a.vr())),
+                ("dependencies", list(deps)),
+            ],
+        );
+    }
+    let parameters: Vec<u32> = arrays
+        .iter()
+        .filter(|a| causality(a) == "parameter")
+        .map(Array::vr)
+        .collect();
+    let initial = arrays
+        .iter()
+        .filter(|a| matches!(causality(a).as_str(), "output" | "calculatedParameter"));
+    for a in initial {
+        let own = initial_inputs.iter().chain(&a.elements[0].depends_on);
+        let deps = parameters.iter().copied().chain(own.map(vr_of)).collect();
+        x.empty(
+            "InitialUnknown",
+            vec![
+                ("valueReference", some(a.vr())),
+                ("dependencies", list(deps)),
+            ],
+        );
+    }
+    x.close("ModelStructure");
+}
