@@ -151,8 +151,18 @@ fn check_spec(v: &VarSpec) -> Result<(), String> {
         return Err(format!("{}: unknown causality {:?}", v.name, v.causality));
     }
     let ty = v.ty.as_deref().unwrap_or("Real");
+    if ty == "String" {
+        return Err(format!(
+            "{}: String variables are not supported by fmi-export (a model's variables are Real, Integer, Boolean or Enumeration)",
+            v.name
+        ));
+    }
     if !TYPES.contains(&ty) {
-        return Err(format!("{}: unknown type {ty:?}", v.name));
+        return Err(format!(
+            "{}: unknown type {ty:?} (known: {})",
+            v.name,
+            TYPES.join(", ")
+        ));
     }
     let needs_start = matches!(v.causality.as_str(), "parameter" | "input");
     if needs_start != v.start.is_some() {

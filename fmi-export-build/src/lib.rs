@@ -30,6 +30,22 @@ pub struct Generated {
     pub rust: String,
 }
 
+/// The log categories of every model (name, meaning), stated here once: the modelDescription
+/// lists them and the runtime's logger finds them in `ModelInfo::log_categories` by position:
+/// errors, warnings, calls, the model's own messages.
+pub const LOG_CATEGORIES: [(&str, &str); 4] = [
+    (
+        "logStatusError",
+        "errors: bad input, illegal call sequence, failed steps",
+    ),
+    ("logStatusWarning", "warnings, and steps that stopped early"),
+    ("logCalls", "every FMI function call (debug logging)"),
+    (
+        "logModel",
+        "what the model reports while it runs (debug logging)",
+    ),
+];
+
 /// Generates everything for one declaration.
 pub fn generate(spec: &Spec) -> Result<Generated, String> {
     let vars = declaration::expand(spec)?;

@@ -44,6 +44,7 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
         );
     }
     r.push_str("];\n");
+    let categories = crate::LOG_CATEGORIES.map(|(name, _)| name);
     let units = used_units(vars);
     let _ = writeln!(r, "/// Every unit the variables use, with its SI base-unit exponents.\npub static UNITS: [Unit; {}] = [", units.len());
     for u in units {
@@ -53,7 +54,7 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r.push_str("];\n");
     let _ = writeln!(
         r,
-        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, marker: marker(GUID), variables: &VARIABLES, units: &UNITS, provides_directional_derivative: {}, max_output_derivative_order: {}, can_interpolate_inputs: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
+        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, marker: marker(GUID), variables: &VARIABLES, units: &UNITS, log_categories: &{categories:?}, provides_directional_derivative: {}, max_output_derivative_order: {}, can_interpolate_inputs: {}, model_description: MODEL_DESCRIPTION, documentation: DOCUMENTATION }};",
         spec.provides_directional_derivative, spec.max_output_derivative_order, spec.can_interpolate_inputs
     );
     r.push_str("/// Value references by name (`arm.q[3]` is `ARM_Q_3`; arrays also as `ARM_Q`).\n#[allow(dead_code)]\npub mod vr {\n");

@@ -1,8 +1,8 @@
 //! The FMI 2.0 `modelDescription.xml` of a declaration.
 
 use crate::declaration::{Spec, Var};
-use crate::fmt_real;
 use crate::units::{base_units, display_units, BASE_UNITS};
+use crate::{fmt_real, LOG_CATEGORIES};
 use std::fmt::Write;
 
 pub(crate) fn escape(s: &str) -> String {
@@ -54,16 +54,6 @@ pub(crate) fn xml(spec: &Spec, vars: &[Var], guid: &str) -> Result<String, Strin
     x.push_str("</fmiModelDescription>\n");
     Ok(x)
 }
-
-/// The log categories the FMI layer knows (name, meaning); kept in step with `src/fmi2/logger.rs`.
-const LOG_CATEGORIES: [(&str, &str); 3] = [
-    (
-        "logStatusError",
-        "errors: bad input, illegal call sequence, failed steps",
-    ),
-    ("logStatusWarning", "warnings"),
-    ("logCalls", "every FMI function call (debug logging)"),
-];
 
 /// The distinct units of `vars`, sorted.
 pub(crate) fn used_units(vars: &[Var]) -> Vec<&str> {

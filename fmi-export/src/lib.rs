@@ -7,12 +7,14 @@
 //! machine, pointer and value checks, the panic boundary, logging through the importer's
 //! callback and the FMU state (save, restore, serialize).
 //!
-//! - [`Model`], [`StepError`]: the contract a model implements.
+//! - [`Model`], [`StepError`], [`ModelError`]: the contract a model implements.
+//! - [`Context`]: what the importer told the instance (logger, resources, tolerance, stop time).
 //! - [`Values`], [`ModelInfo`], [`Variable`]: the variables, by value reference.
 //! - [`fmi2`]: the FMI 2.0 co-simulation API, [`export_fmi2!`].
 
 #![warn(missing_docs)]
 
+mod context;
 pub mod fmi2;
 mod model;
 mod probe;
@@ -20,6 +22,7 @@ mod uri;
 mod values;
 mod variables;
 
-pub use model::{Model, StepError};
+pub use context::{Context, Experiment, Log, Severity, Silent};
+pub use model::{Model, ModelError, StepError};
 pub use values::Values;
 pub use variables::{marker, Causality, ModelInfo, Unit, VarType, Variability, Variable};

@@ -1,6 +1,6 @@
 //! What a model supplies to the exporter ([`Model`]) and how a step can fail ([`StepError`]).
 
-use crate::{ModelInfo, Values};
+use crate::{Context, ModelInfo, Values};
 use serde::{de::DeserializeOwned, Serialize};
 
 /// Why `do_step` did not reach the end of the step.
@@ -17,6 +17,43 @@ pub enum StepError {
     /// The inputs or the model are unusable; nothing changed: `fmi2Error`.
     Error(String),
 }
+
+/// Why a model refused its parameters or inputs, or could not compute its outputs: an error
+/// status for the call, with this message in the importer's log.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ModelError(pub String);
+
+impl From<String> for ModelError {
+    fn from(message: String) -> Self {
+        ModelError(message)
+    }
+}
+
+impl From<&str> for ModelError {
+    fn from(message: &str) -> Self {
+        ModelError(message.into())
+    }
+}
+
+impl From<ModelError> for String {
+    fn from(e: ModelError) -> Self {
+        e.0
+    }
+}
+
+impl From<ModelError> for StepError {
+    fn from(e: ModelError) -> Self {
+        StepError::Error(e.0)
+    }
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ModelError {}
 
 impl From<String> for StepError {
     fn from(message: String) -> Self {
@@ -52,29 +89,37 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
 
     /// Builds the model from the parameters and inputs in `values` and writes every output and
     /// calculated parameter. Called in Initialization Mode, again whenever a value changed there.
-    /// An error names the offending parameter.
-    fn initialize(values: &mut Values) -> Result<Self, String>;
+    /// An error names the offending parameter. `ctx` holds the importer's logger, the resource
+    /// folder and the experiment (tolerance, start and stop time).
+    fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError>;
 
     /// Checks the inputs in `values` as far as the declared ranges cannot (a range that depends
     /// on parameters), when they are set while stepping: a refused input is refused by
     /// `fmi2Set…` and not kept. The default accepts all.
-    fn check_inputs(&self, _values: &Values) -> Result<(), String> {
+    fn check_inputs(&self, _values: &Values) -> Result<(), ModelError> {
         Ok(())
     }
 
     /// Recomputes the outputs that depend directly on inputs, after an input changed.
-    fn update_outputs(&mut self, values: &mut Values) -> Result<(), String>;
+    fn update_outputs(&mut self, values: &mut Values, ctx: &Context) -> Result<(), ModelError>;
 
     /// Advances from `t` to `t + h` with the inputs in `values` (values at `t`) and writes the outputs.
     /// On [`StepError::Error`] the model must leave `self` and the outputs as they were; on
     /// [`StepError::Discard`] it is at `reached` in a consistent state, its outputs written there.
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError>;
+    /// A [`StepError::Discard`] lets a master retry from a restored state with a smaller step.
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        ctx: &Context,
+    ) -> Result<(), StepError>;
 
     /// Checks a model decoded from a serialized FMU state against `fresh`, the model its
     /// parameters build, before the instance uses it (the layer has checked already that all
     /// numbers are finite and all dimensions equal `fresh`'s). A model whose parameters are
     /// copied into it checks here that they are the same.
-    fn validate(&self, _fresh: &Self) -> Result<(), String> {
+    fn validate(&self, _fresh: &Self) -> Result<(), ModelError> {
         Ok(())
     }
 
@@ -99,7 +144,7 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
         _input: u32,
         _order: u32,
         _value: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), ModelError> {
         Err("this model does not interpolate inputs".into())
     }
 }

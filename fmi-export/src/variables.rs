@@ -93,6 +93,8 @@ pub struct ModelInfo {
     pub variables: &'static [Variable],
     /// Every unit of `variables`, as declared in the XML's UnitDefinitions.
     pub units: &'static [Unit],
+    /// The declared log categories, in this order: errors, warnings, calls, the model's own.
+    pub log_categories: &'static [&'static str; 4],
     /// Whether `fmi2GetDirectionalDerivative` is offered (`Model::partial_derivative`).
     pub provides_directional_derivative: bool,
     /// `maxOutputDerivativeOrder`: the highest order [`crate::Model::output_derivative`] answers.

@@ -1,6 +1,6 @@
 //! The PneumaticActuator FMU: the exporter's view of [`Actuator`].
 
-use fmi_export::{Model, ModelInfo, StepError, Values};
+use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
 use interface::vr;
 use physics::actuator::{Actuator, ActuatorParams, FrictionParams, Inputs, Outputs};
 use serde::{Deserialize, Serialize};
@@ -98,7 +98,7 @@ impl Model for PneumaticActuator {
     }
 
     /// The initial pressures hold `initial.force` at the `piston.position` input's value.
-    fn initialize(values: &mut Values) -> Result<Self, String> {
+    fn initialize(values: &mut Values, _ctx: &Context) -> Result<Self, ModelError> {
         let input = inputs(values);
         let actuator = Actuator::new(params(values), input.position)?;
         actuator.check_inputs(&input)?;
@@ -106,15 +106,15 @@ impl Model for PneumaticActuator {
         Ok(PneumaticActuator(actuator, 0.0))
     }
 
-    fn validate(&self, fresh: &Self) -> Result<(), String> {
-        self.0.check_against(&fresh.0)
+    fn validate(&self, fresh: &Self) -> Result<(), ModelError> {
+        Ok(self.0.check_against(&fresh.0)?)
     }
 
-    fn check_inputs(&self, values: &Values) -> Result<(), String> {
-        self.0.check_inputs(&inputs(values))
+    fn check_inputs(&self, values: &Values) -> Result<(), ModelError> {
+        Ok(self.0.check_inputs(&inputs(values))?)
     }
 
-    fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
+    fn update_outputs(&mut self, values: &mut Values, _ctx: &Context) -> Result<(), ModelError> {
         let input = inputs(values);
         self.0.check_inputs(&input)?;
         write(values, &self.0.outputs(&input));
@@ -123,7 +123,13 @@ impl Model for PneumaticActuator {
 
     /// An integration that cannot reach the end of the step is discarded at its start (the
     /// state as it was); bad inputs are an error.
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), StepError> {
         let input = inputs(values);
         self.0.check_inputs(&input)?;
         // Actuator::step leaves the state as it was when it fails.
@@ -137,7 +143,12 @@ impl Model for PneumaticActuator {
 
     /// The piston's acceleration over the next step: d piston.velocity/dt or
     /// d² piston.position/dt² (the path's velocity is piston.velocity).
-    fn set_input_derivative(&mut self, input: u32, order: u32, value: f64) -> Result<(), String> {
+    fn set_input_derivative(
+        &mut self,
+        input: u32,
+        order: u32,
+        value: f64,
+    ) -> Result<(), ModelError> {
         match (input, order) {
             (vr::PISTON_VELOCITY, 1) | (vr::PISTON_POSITION, 2) => {
                 self.1 = value;

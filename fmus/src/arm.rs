@@ -1,6 +1,6 @@
 //! The FlexibleArm FMU: the exporter's view of [`FlexibleArm`].
 
-use fmi_export::{Model, ModelInfo, StepError, Values};
+use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
 use interface::vr;
 use physics::arm::initial::InitialState;
 use physics::arm::mechanism::MechanismParams;
@@ -15,6 +15,10 @@ use serde::{Deserialize, Serialize};
 pub mod interface {
     include!(concat!(env!("OUT_DIR"), "/FlexibleArm.rs"));
 }
+
+/// The tightest relative tolerance the arm takes from a master: the declared minimum of
+/// `solver.relativeTolerance`.
+const MIN_TOLERANCE: f64 = 1e-12;
 
 pub fn info() -> &'static ModelInfo {
     &interface::INFO
@@ -117,8 +121,21 @@ impl Model for FlexibleArmFmu {
         info()
     }
 
-    fn initialize(values: &mut Values) -> Result<Self, String> {
-        let arm = FlexibleArm::new(config(values)?)?;
+    /// A tolerance the master set that is tighter than `solver.relativeTolerance` is used
+    /// instead (down to the parameter's declared minimum).
+    fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError> {
+        let mut config = config(values)?;
+        if let Some(tol) = ctx.experiment().tolerance {
+            config.tolerance = config.tolerance.min(tol.max(MIN_TOLERANCE));
+        }
+        let tolerance = config.tolerance;
+        let arm = FlexibleArm::new(config)?;
+        ctx.info(&format!(
+            "FlexibleArm: natural frequencies {:.2?} Hz (base locked), static rod force {:.1} N, relative tolerance {:e}",
+            &arm.natural_frequencies_hz()[..values.get_int(vr::ARM_MODES).max(0) as usize],
+            arm.static_force(),
+            tolerance,
+        ));
         values.set(vr::ROD_STATIC_FORCE, arm.static_force());
         for (r, f) in vr::ARM_NATURAL_FREQUENCY
             .iter()
@@ -130,11 +147,11 @@ impl Model for FlexibleArmFmu {
         Ok(FlexibleArmFmu(arm, 0.0))
     }
 
-    fn validate(&self, fresh: &Self) -> Result<(), String> {
-        self.0.check_against(&fresh.0)
+    fn validate(&self, fresh: &Self) -> Result<(), ModelError> {
+        Ok(self.0.check_against(&fresh.0)?)
     }
 
-    fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
+    fn update_outputs(&mut self, values: &mut Values, _ctx: &Context) -> Result<(), ModelError> {
         write(values, &self.0.outputs(values.get(vr::ROD_FORCE)));
         Ok(())
     }
@@ -152,7 +169,12 @@ impl Model for FlexibleArmFmu {
     }
 
     /// d rod.force/dt (order 1) only: the force is linear over the next step.
-    fn set_input_derivative(&mut self, input: u32, order: u32, value: f64) -> Result<(), String> {
+    fn set_input_derivative(
+        &mut self,
+        input: u32,
+        order: u32,
+        value: f64,
+    ) -> Result<(), ModelError> {
         if input != vr::ROD_FORCE || order != 1 {
             return Err("FlexibleArm interpolates rod.force to first order only".into());
         }
@@ -162,7 +184,13 @@ impl Model for FlexibleArmFmu {
 
     /// The rod force follows its rate (if set) over the step; the outputs are written with the
     /// force reached. On a discard the arm is at the time it reached, its outputs written there.
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), StepError> {
         let force = values.get(vr::ROD_FORCE);
         let rate = std::mem::take(&mut self.1);
         let start = self.0.time();

@@ -8,7 +8,7 @@
 //! accelerate the piston by a0 + F/m over that interval h, so v_end = v + h·(a0 + F/m), solved
 //! for F in closed form; with m = 0 it is the velocity given (the contract's fallback).
 
-use fmi_export::{Model, ModelInfo, StepError, Values};
+use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
 use interface::vr;
 use physics::actuator::DEFAULT_FRICTION_STEP;
 use serde::{Deserialize, Serialize};
@@ -82,19 +82,25 @@ impl Model for SpringDamper {
         info()
     }
 
-    fn initialize(values: &mut Values) -> Result<Self, String> {
+    fn initialize(values: &mut Values, _ctx: &Context) -> Result<Self, ModelError> {
         let model = SpringDamper::new(values);
         model.write(values);
         Ok(model)
     }
 
-    fn update_outputs(&mut self, values: &mut Values) -> Result<(), String> {
+    fn update_outputs(&mut self, values: &mut Values, _ctx: &Context) -> Result<(), ModelError> {
         self.write(values);
         Ok(())
     }
 
     /// The force acts over the step with the inputs at `t` held, as the master holds them.
-    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64) -> Result<(), StepError> {
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        _t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), StepError> {
         self.last_step = h;
         let force = self.rod_force(values);
         self.rod_work += force * values.get(vr::PISTON_VELOCITY) * h;
@@ -124,7 +130,7 @@ mod tests {
     #[test]
     fn without_admittance_the_force_is_the_spring_damper_law() {
         let mut vals = values(0.5, 0.06, 0.2, 0.0, 3.0);
-        let model = SpringDamper::initialize(&mut vals).unwrap();
+        let model = SpringDamper::initialize(&mut vals, &Context::detached(0.0)).unwrap();
         let (k, c, g, xr) = (
             model.stiffness,
             model.damping,
@@ -141,7 +147,7 @@ mod tests {
     fn with_admittance_the_force_is_consistent_with_the_velocity_it_produces() {
         let (v, mass, a0) = (0.1, 4.0, -2.0);
         let mut vals = values(-0.3, 0.04, v, mass, a0);
-        let model = SpringDamper::initialize(&mut vals).unwrap();
+        let model = SpringDamper::initialize(&mut vals, &Context::detached(0.0)).unwrap();
         let force = vals.get(vr::ROD_FORCE);
         let v_end = v + model.last_step * (a0 + force / mass);
         let spring = -0.3 * model.gain - model.stiffness * (0.04 - model.rest_position);
@@ -151,11 +157,13 @@ mod tests {
     #[test]
     fn the_work_integrates_force_times_velocity() {
         let mut vals = values(1.0, 0.051, 0.05, 0.0, 0.0);
-        let mut model = SpringDamper::initialize(&mut vals).unwrap();
+        let mut model = SpringDamper::initialize(&mut vals, &Context::detached(0.0)).unwrap();
         let force = vals.get(vr::ROD_FORCE);
         let h = 0.002;
         for i in 0..10 {
-            model.do_step(&mut vals, i as f64 * h, h).unwrap();
+            model
+                .do_step(&mut vals, i as f64 * h, h, &Context::detached(i as f64 * h))
+                .unwrap();
         }
         assert!((vals.get(vr::ROD_WORK) - force * 0.05 * 10.0 * h).abs() < 1e-12);
     }

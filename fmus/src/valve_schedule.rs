@@ -9,7 +9,7 @@
 //! this output on with the other outputs of t (Jacobi) gives the actuator command(t) over
 //! [t, t + h], as the project's master does.
 
-use fmi_export::{Model, ModelInfo, StepError, Values};
+use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
 use interface::vr;
 use serde::{Deserialize, Serialize};
 
@@ -82,17 +82,23 @@ impl Model for ValveSchedule {
     }
 
     /// The start time is the schedule's origin: the output is the command at t = 0.
-    fn initialize(values: &mut Values) -> Result<Self, String> {
+    fn initialize(values: &mut Values, _ctx: &Context) -> Result<Self, ModelError> {
         let model = ValveSchedule::new(values)?;
         values.set(vr::VALVE_COMMAND, model.command(0.0, 0.0));
         Ok(model)
     }
 
-    fn update_outputs(&mut self, _values: &mut Values) -> Result<(), String> {
+    fn update_outputs(&mut self, _values: &mut Values, _ctx: &Context) -> Result<(), ModelError> {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), StepError> {
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<(), StepError> {
         values.set(vr::VALVE_COMMAND, self.command(t + h, TIME_SLACK * h));
         Ok(())
     }
@@ -104,7 +110,7 @@ mod tests {
 
     fn defaults() -> (Values, ValveSchedule) {
         let mut values = Values::from_starts(info());
-        let model = ValveSchedule::initialize(&mut values).unwrap();
+        let model = ValveSchedule::initialize(&mut values, &Context::detached(0.0)).unwrap();
         (values, model)
     }
 
@@ -130,7 +136,9 @@ mod tests {
         assert_eq!(values.get(vr::VALVE_COMMAND), 1.0);
         let (h, mut t) = (1e-3, 0.0);
         for k in 1..=6000 {
-            model.do_step(&mut values, t, h).unwrap();
+            model
+                .do_step(&mut values, t, h, &Context::detached(t))
+                .unwrap();
             t += h; // accumulates round-off, as a master's clock does
             let passed = [1500, 3000, 4500].iter().filter(|&&s| k >= s).count();
             let want = [1.0, 0.0, -1.0, 0.0][passed];
@@ -142,9 +150,13 @@ mod tests {
     #[test]
     fn a_switch_inside_a_step_shows_at_its_end() {
         let (mut values, mut model) = defaults();
-        model.do_step(&mut values, 1.2, 0.25).unwrap();
+        model
+            .do_step(&mut values, 1.2, 0.25, &Context::detached(1.2))
+            .unwrap();
         assert_eq!(values.get(vr::VALVE_COMMAND), 1.0);
-        model.do_step(&mut values, 1.45, 0.1).unwrap();
+        model
+            .do_step(&mut values, 1.45, 0.1, &Context::detached(1.45))
+            .unwrap();
         assert_eq!(values.get(vr::VALVE_COMMAND), 0.0);
     }
 
@@ -157,8 +169,8 @@ mod tests {
         ] {
             let mut values = Values::from_starts(info());
             values.set(r, value);
-            let e = ValveSchedule::initialize(&mut values).unwrap_err();
-            assert!(e.contains(name), "{e}");
+            let e = ValveSchedule::initialize(&mut values, &Context::detached(0.0)).unwrap_err();
+            assert!(e.0.contains(name), "{e}");
         }
     }
 
@@ -166,7 +178,7 @@ mod tests {
     fn before_the_first_entry_the_command_is_zero() {
         let mut values = Values::from_starts(info());
         values.set(vr::SCHEDULE_TIME[0], 0.5);
-        let model = ValveSchedule::initialize(&mut values).unwrap();
+        let model = ValveSchedule::initialize(&mut values, &Context::detached(0.0)).unwrap();
         assert_eq!(values.get(vr::VALVE_COMMAND), 0.0);
         assert_eq!(model.command(0.5, 0.0), 1.0);
     }

@@ -216,3 +216,82 @@ fn the_rod_force_is_interpolated_over_the_step() {
     assert_eq!(ramped.get_real(x), unset);
     assert_eq!(ramped.free_state(saved), OK);
 }
+
+/// The messages in category `logModel`.
+fn model_messages(i: &common::Instance) -> Vec<String> {
+    let log = i.log.0.lock().unwrap();
+    log.iter()
+        .filter(|(_, category, _)| category == "logModel")
+        .map(|(_, _, m)| m.clone())
+        .collect()
+}
+
+#[test]
+fn the_masters_tolerance_and_logger_reach_the_model() {
+    let fmu = fmu();
+    let category = std::ffi::CString::new("logModel").unwrap();
+    let categories = [category.as_ptr()];
+    let tighter = fmu.instantiate("tighter");
+    unsafe {
+        assert_eq!(
+            fmu.lib
+                .fmi2SetDebugLogging(tighter.c, 1, 1, categories.as_ptr()),
+            OK
+        );
+        assert_eq!(
+            fmu.lib
+                .fmi2SetupExperiment(tighter.c, 1, 1e-9, 0.0, 1, 10.0),
+            OK
+        );
+    }
+    assert_eq!(tighter.enter_init(), OK, "{}", tighter.log.last());
+    let said = model_messages(&tighter);
+    assert!(
+        said.iter().any(|m| m.contains("relative tolerance 1e-9")),
+        "the arm reports the master's tighter tolerance: {said:?}"
+    );
+    let looser = fmu.instantiate("looser");
+    unsafe {
+        assert_eq!(
+            fmu.lib
+                .fmi2SetDebugLogging(looser.c, 1, 1, categories.as_ptr()),
+            OK
+        );
+        assert_eq!(
+            fmu.lib.fmi2SetupExperiment(looser.c, 1, 1e-3, 0.0, 0, 0.0),
+            OK
+        );
+    }
+    assert_eq!(looser.enter_init(), OK);
+    let said = model_messages(&looser);
+    assert!(
+        said.iter().any(|m| m.contains("relative tolerance 1e-6")),
+        "a looser master tolerance leaves solver.relativeTolerance: {said:?}"
+    );
+    let quiet = fmu.instantiate("quiet");
+    quiet.initialize();
+    assert!(
+        model_messages(&quiet).is_empty(),
+        "logModel is off by default"
+    );
+}
+
+#[test]
+fn a_bad_experiment_is_refused() {
+    let fmu = fmu();
+    for (tolerance, stop) in [
+        (f64::NAN, 1.0),
+        (-1e-6, 1.0),
+        (1e-6, -1.0),
+        (1e-6, f64::INFINITY),
+    ] {
+        let i = fmu.instantiate("bad");
+        let status = unsafe { fmu.lib.fmi2SetupExperiment(i.c, 1, tolerance, 0.0, 1, stop) };
+        assert_eq!(status, ERROR, "tolerance {tolerance}, stop {stop}");
+        assert!(
+            i.log.last().contains("fmi2SetupExperiment"),
+            "{}",
+            i.log.last()
+        );
+    }
+}

@@ -37,7 +37,7 @@ fn initial_values<M: Model>(change: Option<(u32, f64)>) -> Values {
     if let Some((vr, delta)) = change {
         values.set(vr, values.get(vr) + delta);
     }
-    M::initialize(&mut values).expect("initializes");
+    M::initialize(&mut values, &fmi_export::Context::detached(0.0)).expect("initializes");
     values
 }
 

@@ -60,8 +60,8 @@ macro_rules! export_fmi2 {
             checked!(fmi2FreeInstance: fmi2FreeInstanceTYPE);
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: sys::fmi2Component, _tolerance_defined: sys::fmi2Boolean, _tolerance: f64, start: f64, _stop_defined: sys::fmi2Boolean, _stop: f64) -> sys::fmi2Status {
-                ffi::setup_experiment::<M>(c, start)
+            pub unsafe extern "C" fn fmi2SetupExperiment(c: sys::fmi2Component, tolerance_defined: sys::fmi2Boolean, tolerance: f64, start: f64, stop_defined: sys::fmi2Boolean, stop: f64) -> sys::fmi2Status {
+                ffi::setup_experiment::<M>(c, (tolerance_defined != 0).then_some(tolerance), start, (stop_defined != 0).then_some(stop))
             }
             checked!(fmi2SetupExperiment: fmi2SetupExperimentTYPE);
 

@@ -15,7 +15,7 @@ use super::instance::Instance;
 use super::logger::Logger;
 use super::state::{Call, State};
 use crate::uri::file_uri_to_path;
-use crate::{Model, StepError, VarType};
+use crate::{Experiment, Model, StepError, VarType};
 pub use fmi_sys::fmi2 as sys;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -195,7 +195,13 @@ pub unsafe fn instantiate<M: Model>(
         return std::ptr::null_mut();
     };
     let name = str_arg(instance_name, "instanceName").unwrap_or("?");
-    let mut logger = Logger::new(functions.logger, functions.componentEnvironment, name);
+    let categories = M::info().log_categories;
+    let mut logger = Logger::new(
+        functions.logger,
+        functions.componentEnvironment,
+        name,
+        categories,
+    );
     let built = catch_unwind(AssertUnwindSafe(|| {
         check_instantiate::<M>(instance_name, fmu_type, guid)?;
         logger.set_debug_logging(logging_on != 0, &[])?;
@@ -214,8 +220,13 @@ pub unsafe fn instantiate<M: Model>(
     match built {
         Ok(Ok(instance)) => Box::into_raw(instance).cast(),
         Ok(Err(message)) => {
-            Logger::new(functions.logger, functions.componentEnvironment, name)
-                .error(&format!("fmi2Instantiate: {message}"));
+            Logger::new(
+                functions.logger,
+                functions.componentEnvironment,
+                name,
+                categories,
+            )
+            .error(&format!("fmi2Instantiate: {message}"));
             std::ptr::null_mut()
         }
         Err(_) => std::ptr::null_mut(),
@@ -272,13 +283,21 @@ pub unsafe fn set_debug_logging<M: Model>(
     })
 }
 
-/// `fmi2SetupExperiment`: the start time; tolerance and stop time are not used.
+/// `fmi2SetupExperiment`: the start time, and the tolerance and stop time where defined, which
+/// the model sees in its [`Context`](crate::Context).
 pub unsafe fn setup_experiment<M: Model>(
     c: sys::fmi2Component,
+    tolerance: Option<f64>,
     start_time: f64,
+    stop_time: Option<f64>,
 ) -> sys::fmi2Status {
     guarded::<M>(c, Call::SetupExperiment, |instance| {
-        Ok(instance.setup_experiment(start_time)?)
+        let experiment = Experiment {
+            tolerance,
+            start_time,
+            stop_time,
+        };
+        Ok(instance.setup_experiment(experiment)?)
     })
 }
 

@@ -4,7 +4,7 @@
 use super::instance::{Core, Stale};
 use crate::probe;
 use crate::variables::SetPhase;
-use crate::Model;
+use crate::{Context, Model, Silent};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -145,10 +145,12 @@ fn validate<M: Model>(snapshot: &Snapshot<M>) -> Result<(), String> {
     if snapshot.core.stale == Stale::Everything {
         return Ok(());
     }
-    let fresh = M::initialize(&mut values.clone())
+    // A throwaway build, to compare against: silent, so it logs nothing in the importer's name.
+    let ctx = Context::new(&Silent, None, snapshot.core.experiment, snapshot.core.time);
+    let fresh = M::initialize(&mut values.clone(), &ctx)
         .map_err(|e| format!("its parameters do not build the model: {e}"))?;
     if shape != probe::check(&fresh, "model")? {
         return Err("the model's dimensions differ from those its parameters give".into());
     }
-    model.validate(&fresh)
+    Ok(model.validate(&fresh)?)
 }

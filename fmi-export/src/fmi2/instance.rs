@@ -6,7 +6,7 @@ use super::logger::Logger;
 use super::state::State;
 use crate::values::Values;
 use crate::variables::{Causality, SetPhase, VarType, Variable};
-use crate::{Model, StepError};
+use crate::{Context, Experiment, Model, StepError};
 use std::path::PathBuf;
 
 /// The shortest communication step (s): below it, the solvers' internal steps are lost in the
@@ -34,6 +34,8 @@ pub(crate) struct Core {
     pub time: f64,
     pub values: Values,
     pub stale: Stale,
+    /// What `fmi2SetupExperiment` said: part of the state, as the model was built with it.
+    pub experiment: Experiment,
 }
 
 /// One FMU instance: the values, the model built from them, the call-sequence state, the
@@ -73,6 +75,7 @@ impl<M: Model> Instance<M> {
                 time: 0.0,
                 values: values.clone(),
                 stale: Stale::Everything,
+                experiment: Experiment::default(),
             },
             model: None,
             saved: values,
@@ -107,12 +110,26 @@ impl<M: Model> Instance<M> {
         self.model.as_ref()
     }
 
-    /// `fmi2SetupExperiment`: the start time.
-    pub fn setup_experiment(&mut self, start_time: f64) -> Result<(), String> {
+    /// `fmi2SetupExperiment`: the start time, the tolerance and the stop time.
+    pub fn setup_experiment(&mut self, experiment: Experiment) -> Result<(), String> {
+        let Experiment {
+            tolerance,
+            start_time,
+            stop_time,
+        } = experiment;
         if !start_time.is_finite() {
             return Err(format!("startTime = {start_time} is not finite"));
         }
+        if let Some(tol) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(format!("tolerance = {tol} is not finite and positive"));
+        }
+        if let Some(stop) = stop_time.filter(|s| !(s.is_finite() && *s >= start_time)) {
+            return Err(format!(
+                "stopTime = {stop} is not finite or before startTime = {start_time}"
+            ));
+        }
         self.core.time = start_time;
+        self.core.experiment = experiment;
         Ok(())
     }
 
@@ -144,6 +161,7 @@ impl<M: Model> Instance<M> {
             time: 0.0,
             values: Values::from_starts(M::info()),
             stale: Stale::Everything,
+            experiment: Experiment::default(),
         };
         self.model = None;
     }
@@ -168,15 +186,21 @@ impl<M: Model> Instance<M> {
     }
 
     fn update(&mut self) -> Result<(), String> {
+        let ctx = Context::new(
+            &self.logger,
+            self.resources.as_deref(),
+            self.core.experiment,
+            self.core.time,
+        );
         if self.core.state == State::InitializationMode {
-            self.model = Some(M::initialize(&mut self.core.values)?);
+            self.model = Some(M::initialize(&mut self.core.values, &ctx)?);
             return Ok(());
         }
         let model = self
             .model
             .as_mut()
             .ok_or("the model was never initialized")?;
-        model.update_outputs(&mut self.core.values)
+        Ok(model.update_outputs(&mut self.core.values, &ctx)?)
     }
 
     fn variable(&self, vr: u32, ty: VarType) -> Result<&'static Variable, String> {
@@ -254,7 +278,7 @@ impl<M: Model> Instance<M> {
             .map(|m| m.check_inputs(&self.core.values))
         {
             self.core.values.copy_from(&self.saved, vrs);
-            return Err(e);
+            return Err(e.into());
         }
         self.core.stale = self.core.stale.max_with_inputs();
         Ok(())
@@ -278,12 +302,18 @@ impl<M: Model> Instance<M> {
             )
             .into());
         }
+        let ctx = Context::new(
+            &self.logger,
+            self.resources.as_deref(),
+            self.core.experiment,
+            now,
+        );
         let model = self
             .model
             .as_mut()
             .ok_or("the model was never initialized")?;
         self.saved.copy_from(&self.core.values, &self.outputs);
-        let result = model.do_step(&mut self.core.values, t, h);
+        let result = model.do_step(&mut self.core.values, t, h, &ctx);
         let result = result.and_then(|()| self.check_outputs().map_err(StepError::Error));
         match result {
             Ok(()) => {

@@ -1,19 +1,25 @@
 //! Messages to the importer's logger callback, with its `componentEnvironment`.
 
+use crate::context::{Log, Severity};
 use fmi_sys::fmi2 as sys;
 use std::ffi::CString;
 
-/// Log categories, as declared in every modelDescription.xml (see `modelDescription/generator.rs`).
-pub const CATEGORIES: [&str; 3] = ["logStatusError", "logStatusWarning", "logCalls"];
+/// Positions in [`ModelInfo::log_categories`](crate::ModelInfo::log_categories).
+const ERROR: usize = 0;
+const WARNING: usize = 1;
 const CALLS: usize = 2;
+const MODEL: usize = 3;
 
 /// The importer's logger and what it asked to see.
 pub struct Logger {
     callback: sys::fmi2CallbackLogger,
     environment: sys::fmi2ComponentEnvironment,
     instance_name: CString,
-    /// `logCalls` is reported only when debug logging is on for it.
+    /// The model's declared categories.
+    categories: &'static [&'static str; 4],
+    /// `logCalls` and `logModel` are reported only when debug logging is on for them.
     calls_enabled: bool,
+    model_enabled: bool,
 }
 
 // The callback and environment belong to the importer, which calls this instance from one thread
@@ -27,12 +33,15 @@ impl Logger {
         callback: sys::fmi2CallbackLogger,
         environment: sys::fmi2ComponentEnvironment,
         instance_name: &str,
+        categories: &'static [&'static str; 4],
     ) -> Self {
         Logger {
             callback,
             environment,
             instance_name: c_string(instance_name),
+            categories,
             calls_enabled: false,
+            model_enabled: false,
         }
     }
 
@@ -43,46 +52,50 @@ impl Logger {
 
     /// `fmi2SetDebugLogging`: no categories means all of them.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
-        if let Some(bad) = categories.iter().find(|c| !CATEGORIES.contains(c)) {
+        if let Some(bad) = categories.iter().find(|c| !self.categories.contains(c)) {
             return Err(format!(
                 "unknown log category {bad:?}; known: {}",
-                CATEGORIES.join(", ")
+                self.categories.join(", ")
             ));
         }
-        if categories.is_empty() || categories.contains(&CATEGORIES[CALLS]) {
+        let asked = |i: usize| categories.is_empty() || categories.contains(&self.categories[i]);
+        if asked(CALLS) {
             self.calls_enabled = on;
+        }
+        if asked(MODEL) {
+            self.model_enabled = on;
         }
         Ok(())
     }
 
     /// An error, category `logStatusError`.
     pub fn error(&self, message: &str) {
-        self.send(sys::fmi2Status_fmi2Error, CATEGORIES[0], message);
+        self.send(sys::fmi2Status_fmi2Error, ERROR, message);
     }
 
     /// A warning, category `logStatusWarning`.
     pub fn warning(&self, message: &str) {
-        self.send(sys::fmi2Status_fmi2Warning, CATEGORIES[1], message);
+        self.send(sys::fmi2Status_fmi2Warning, WARNING, message);
     }
 
     /// A step that stopped early (`fmi2Discard`), in the warning category.
     pub fn discard(&self, message: &str) {
-        self.send(sys::fmi2Status_fmi2Discard, CATEGORIES[1], message);
+        self.send(sys::fmi2Status_fmi2Discard, WARNING, message);
     }
 
     /// A trace of a call, when the importer switched `logCalls` on.
     pub fn call(&self, message: impl FnOnce() -> String) {
         if self.calls_enabled {
-            self.send(sys::fmi2Status_fmi2OK, CATEGORIES[CALLS], &message());
+            self.send(sys::fmi2Status_fmi2OK, CALLS, &message());
         }
     }
 
     /// The message is formatted here; `%` is escaped because the callback treats it as a format.
-    fn send(&self, status: sys::fmi2Status, category: &str, message: &str) {
+    fn send(&self, status: sys::fmi2Status, category: usize, message: &str) {
         let Some(callback) = self.callback else {
             return;
         };
-        let category = c_string(category);
+        let category = c_string(self.categories[category]);
         let message = c_string(&message.replace('%', "%%"));
         // SAFETY: the importer gave us this callback for this purpose; all strings are valid and
         // NUL-terminated for the duration of the call.
@@ -95,6 +108,18 @@ impl Logger {
                 message.as_ptr(),
             )
         };
+    }
+}
+
+impl Log for Logger {
+    fn log(&self, severity: Severity, message: &str) {
+        match severity {
+            Severity::Info if self.model_enabled => {
+                self.send(sys::fmi2Status_fmi2OK, MODEL, message)
+            }
+            Severity::Info => {}
+            Severity::Warning => self.warning(message),
+        }
     }
 }
 

@@ -44,7 +44,7 @@ pub struct ArmConfig {
     pub initial_state: InitialState,
     /// `base.locked`.
     pub base_locked: bool,
-    /// Relative tolerance of the Radau solver (the FMU's `fmi2SetupExperiment` tolerance);
+    /// Relative tolerance of the Radau solver (`solver.relativeTolerance`, or the master's if tighter);
     /// the absolute tolerance is 1e-3 of it in rad and m (see `ABSOLUTE_SCALE`). Default 1e-6.
     pub tolerance: f64,
 }
