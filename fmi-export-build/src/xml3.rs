@@ -5,7 +5,8 @@
 use crate::declaration::{arrays, Array, Spec, Var};
 use crate::fmt_real;
 use crate::units::{base_units, display_units, BASE_UNITS};
-use crate::xml2::{used_units, LOG_CATEGORIES};
+use crate::xml2::used_units;
+use crate::LOG_CATEGORIES;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
