@@ -11,19 +11,30 @@
 //! - [`Context`]: what the importer told the instance (logger, resources, tolerance, stop time).
 //! - [`Values`], [`ModelInfo`], [`Variable`]: the variables, by value reference.
 //! - [`fmi2`]: the FMI 2.0 co-simulation API, [`export_fmi2!`].
+//! - [`fmi3`]: the FMI 3.0 co-simulation API, [`export_fmi3!`].
+//! - [`Instance`], [`Logger`], [`abi`]: what both APIs share.
 
 #![warn(missing_docs)]
 
+pub mod abi;
 mod context;
 pub mod fmi2;
+pub mod fmi3;
+mod fmu_state;
+mod instance;
+mod logger;
 mod model;
 mod probe;
+mod state;
 mod uri;
 mod values;
 mod variables;
 
 pub use context::{Context, Experiment, Log, Severity, Silent};
+pub use instance::Instance;
+pub use logger::Logger;
 pub use model::{Model, ModelError, StepError};
+pub use state::State;
 pub use values::Values;
 pub use variables::{
     marker, Causality, Fmi3Variable, ModelInfo, Unit, VarType, Variability, Variable,

@@ -9,6 +9,7 @@ macro_rules! export_fmi2 {
         mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use super::*;
+            use $crate::abi;
             use $crate::fmi2::ffi::{self, sys};
             use $crate::fmi2::state::Call;
             use $crate::VarType;
@@ -139,37 +140,37 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: sys::fmi2Component, state: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-                ffi::get_fmu_state::<M>(c, state)
+                abi::get_fmu_state::<M, Call>(Call::FmuState, c, state)
             }
             checked!(fmi2GetFMUstate: fmi2GetFMUstateTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: sys::fmi2Component, state: sys::fmi2FMUstate) -> sys::fmi2Status {
-                ffi::set_fmu_state::<M>(c, state)
+                abi::set_fmu_state::<M, Call>(Call::FmuState, c, state)
             }
             checked!(fmi2SetFMUstate: fmi2SetFMUstateTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: sys::fmi2Component, state: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-                ffi::free_fmu_state::<M>(c, state)
+                abi::free_fmu_state::<M, Call>(Call::FmuState, c, state)
             }
             checked!(fmi2FreeFMUstate: fmi2FreeFMUstateTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: sys::fmi2Component, state: sys::fmi2FMUstate, size: *mut usize) -> sys::fmi2Status {
-                ffi::serialized_fmu_state_size::<M>(c, state, size)
+                abi::serialized_fmu_state_size::<M, Call>(Call::FmuState, c, state, size)
             }
             checked!(fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(c: sys::fmi2Component, state: sys::fmi2FMUstate, bytes: *mut sys::fmi2Byte, size: usize) -> sys::fmi2Status {
-                ffi::serialize_fmu_state::<M>(c, state, bytes, size)
+                abi::serialize_fmu_state::<M, Call>(Call::FmuState, c, state, bytes.cast(), size)
             }
             checked!(fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: sys::fmi2Component, bytes: *const sys::fmi2Byte, size: usize, state: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-                ffi::deserialize_fmu_state::<M>(c, bytes, size, state)
+                abi::deserialize_fmu_state::<M, Call>(Call::FmuState, c, bytes.cast(), size, state)
             }
             checked!(fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE);
 

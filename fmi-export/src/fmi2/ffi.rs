@@ -10,165 +10,15 @@
 //! standard lets a careless master pass it); the exported wrappers pass the importer's through.
 #![allow(clippy::missing_safety_doc)]
 
-use super::fmu_state::{self, Snapshot};
-use super::instance::Instance;
-use super::logger::Logger;
-use super::state::{Call, State};
+use super::state::Call;
+use crate::abi::{guarded, quiet_panics, slice, slice_mut, str_arg, Failure, OK};
+use crate::instance::Instance;
+use crate::logger::Logger;
 use crate::uri::file_uri_to_path;
-use crate::{Experiment, Model, StepError, VarType};
+use crate::{Experiment, Model, VarType};
 pub use fmi_sys::fmi2 as sys;
-use std::ffi::{c_char, CStr};
+use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-
-const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
-const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
-const DISCARD: sys::fmi2Status = sys::fmi2Status_fmi2Discard;
-
-/// Why a call did not return `fmi2OK`.
-pub struct Failure {
-    status: sys::fmi2Status,
-    message: String,
-}
-
-impl From<String> for Failure {
-    fn from(message: String) -> Self {
-        Failure {
-            status: ERROR,
-            message,
-        }
-    }
-}
-
-impl From<StepError> for Failure {
-    fn from(e: StepError) -> Self {
-        match e {
-            StepError::Discard { .. } => Failure {
-                status: sys::fmi2Status_fmi2Discard,
-                message: e.to_string(),
-            },
-            StepError::Error(message) => message.into(),
-        }
-    }
-}
-
-impl From<&str> for Failure {
-    fn from(message: &str) -> Self {
-        message.to_string().into()
-    }
-}
-
-type Outcome = Result<(), Failure>;
-
-/// The instance behind `c`, if it is one.
-///
-/// # Safety
-/// `c` is NULL or a pointer the importer got from `fmi2Instantiate` of this library.
-unsafe fn instance<'a, M: Model>(c: sys::fmi2Component) -> Option<&'a mut Instance<M>> {
-    let instance = unsafe { (c as *mut Instance<M>).as_mut() }?;
-    instance.is_valid().then_some(instance)
-}
-
-/// Runs `body` for the instance behind `c` when `call` is allowed now, and turns its outcome,
-/// or a panic, into a status and a log message.
-pub unsafe fn guarded<M: Model>(
-    c: sys::fmi2Component,
-    call: Call,
-    body: impl FnOnce(&mut Instance<M>) -> Outcome,
-) -> sys::fmi2Status {
-    // SAFETY: the importer passes what fmi2Instantiate returned, or NULL (checked).
-    let Some(instance) = (unsafe { instance::<M>(c) }) else {
-        return ERROR;
-    };
-    if !call.allowed_in(instance.state()) {
-        instance.logger.error(&format!(
-            "fmi2{call:?} is not allowed in state {:?}",
-            instance.state()
-        ));
-        return ERROR;
-    }
-    instance
-        .logger
-        .call(|| format!("fmi2{call:?} at t = {}", instance.time()));
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
-        Ok(Ok(())) => OK,
-        Ok(Err(failure)) => {
-            let message = format!("fmi2{call:?}: {}", failure.message);
-            match failure.status {
-                ERROR => instance.logger.error(&message),
-                DISCARD if call == Call::DoStep => instance.logger.discard(&message),
-                _ => {}
-            }
-            failure.status
-        }
-        Err(panic) => {
-            instance.core.state = State::Error;
-            instance.logger.error(&format!(
-                "fmi2{call:?}: internal error: {}",
-                panic_message(&panic)
-            ));
-            ERROR
-        }
-    }
-}
-
-thread_local! {
-    /// What the last panic on this thread said, with its place (see [`quiet_panics`]).
-    static LAST_PANIC: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
-}
-
-/// Replaces the printing panic hook by one that keeps the message for the importer's logger:
-/// an FMU must not write to the importer's stderr. The hook belongs to this library's copy of
-/// the standard library, so the importer's own panics are not affected.
-fn quiet_panics() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        std::panic::set_hook(Box::new(|info| {
-            LAST_PANIC.with(|last| *last.borrow_mut() = Some(info.to_string()));
-        }))
-    });
-}
-
-fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
-    LAST_PANIC
-        .with(|last| last.borrow_mut().take())
-        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-        .or_else(|| panic.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "panic".into())
-}
-
-/// A slice from a C array; NULL is accepted only for an empty array.
-///
-/// # Safety
-/// When not NULL, `p` points to `n` valid values.
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
-    match (n, p.is_null()) {
-        (0, _) => Ok(&[]),
-        (_, true) => Err(format!("{what} is NULL")),
-        // SAFETY: the caller guarantees `n` values at `p`.
-        (_, false) => Ok(unsafe { std::slice::from_raw_parts(p, n) }),
-    }
-}
-
-/// # Safety
-/// As [`slice`], writable.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
-    match (n, p.is_null()) {
-        (0, _) => Ok(&mut []),
-        (_, true) => Err(format!("{what} is NULL")),
-        // SAFETY: the caller guarantees `n` writable values at `p`.
-        (_, false) => Ok(unsafe { std::slice::from_raw_parts_mut(p, n) }),
-    }
-}
-
-fn str_arg<'a>(p: sys::fmi2String, what: &str) -> Result<&'a str, String> {
-    if p.is_null() {
-        return Err(format!("{what} is NULL"));
-    }
-    // SAFETY: FMI strings are NUL-terminated.
-    unsafe { CStr::from_ptr(p) }
-        .to_str()
-        .map_err(|_| format!("{what} is not UTF-8"))
-}
 
 /// `fmi2GetTypesPlatform`: the standard's "default".
 pub fn types_platform() -> *const c_char {
@@ -255,7 +105,7 @@ fn check_instantiate<M: Model>(
 /// `fmi2FreeInstance`: frees the instance and every FMU state it handed out; a NULL or foreign
 /// pointer is left alone.
 pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
-    let freed = guarded::<M>(c, Call::FreeInstance, |instance| {
+    let freed = guarded::<M, Call>(c, Call::FreeInstance, |instance| {
         instance.invalidate();
         Ok(())
     });
@@ -272,7 +122,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const sys::fmi2String,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, Call::SetDebugLogging, |instance| {
+    guarded::<M, Call>(c, Call::SetDebugLogging, |instance| {
         // SAFETY: the importer passes `n` category strings.
         let names = unsafe { slice(categories, n, "categories") }?;
         let names = names
@@ -291,7 +141,7 @@ pub unsafe fn setup_experiment<M: Model>(
     start_time: f64,
     stop_time: Option<f64>,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, Call::SetupExperiment, |instance| {
+    guarded::<M, Call>(c, Call::SetupExperiment, |instance| {
         let experiment = Experiment {
             tolerance,
             start_time,
@@ -303,21 +153,21 @@ pub unsafe fn setup_experiment<M: Model>(
 
 /// `fmi2EnterInitializationMode`: builds the model, so a bad parameter is reported here.
 pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    guarded::<M>(c, Call::EnterInitializationMode, |instance| {
+    guarded::<M, Call>(c, Call::EnterInitializationMode, |instance| {
         Ok(instance.enter_initialization_mode()?)
     })
 }
 
 /// `fmi2ExitInitializationMode`.
 pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    guarded::<M>(c, Call::ExitInitializationMode, |instance| {
+    guarded::<M, Call>(c, Call::ExitInitializationMode, |instance| {
         Ok(instance.exit_initialization_mode()?)
     })
 }
 
 /// `fmi2Terminate`.
 pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    guarded::<M>(c, Call::Terminate, |instance| {
+    guarded::<M, Call>(c, Call::Terminate, |instance| {
         instance.terminate();
         Ok(())
     })
@@ -325,7 +175,7 @@ pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
 
 /// `fmi2Reset`: back to the instantiated state with the start values.
 pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    guarded::<M>(c, Call::Reset, |instance| {
+    guarded::<M, Call>(c, Call::Reset, |instance| {
         instance.reset();
         Ok(())
     })
@@ -340,7 +190,7 @@ pub unsafe fn get<M: Model, T>(
     ty: VarType,
     convert: fn(f64) -> T,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, Call::Get, |instance| {
+    guarded::<M, Call>(c, Call::Get, |instance| {
         // SAFETY: the importer passes `n` references and room for `n` values.
         let vrs = unsafe { slice(vr, n, "vr") }?;
         let out = unsafe { slice_mut(value, n, "value") }?;
@@ -357,7 +207,7 @@ pub unsafe fn set<M: Model, T: Copy>(
     ty: VarType,
     convert: fn(T) -> f64,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, Call::Set, |instance| {
+    guarded::<M, Call>(c, Call::Set, |instance| {
         // SAFETY: the importer passes `n` references and `n` values.
         let vrs = unsafe { slice(vr, n, "vr") }?;
         let values = unsafe { slice(value, n, "value") }?;
@@ -372,7 +222,7 @@ pub unsafe fn strings<M: Model>(
     vr: *const u32,
     n: usize,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, call, |_| {
+    guarded::<M, Call>(c, call, |_| {
         // SAFETY: the importer passes `n` references.
         match unsafe { slice(vr, n, "vr") }?.first() {
             Some(vr) => Err(format!("unknown String value reference {vr}").into()),
@@ -384,7 +234,7 @@ pub unsafe fn strings<M: Model>(
 /// `fmi2DoStep`: `fmi2OK`, `fmi2Discard` (the step ended early, see
 /// `fmi2LastSuccessfulTime`) or `fmi2Error`.
 pub unsafe fn do_step<M: Model>(c: sys::fmi2Component, t: f64, h: f64) -> sys::fmi2Status {
-    guarded::<M>(c, Call::DoStep, |instance| Ok(instance.do_step(t, h)?))
+    guarded::<M, Call>(c, Call::DoStep, |instance| Ok(instance.do_step(t, h)?))
 }
 
 /// `fmi2GetDirectionalDerivative`: `dv_unknown = J · dv_known` over the given references.
@@ -397,7 +247,7 @@ pub unsafe fn get_directional_derivative<M: Model>(
     dv_known: *const f64,
     dv_unknown: *mut f64,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, Call::GetDirectionalDerivative, |instance| {
+    guarded::<M, Call>(c, Call::GetDirectionalDerivative, |instance| {
         // SAFETY: the importer passes arrays of the stated lengths.
         let unknowns = unsafe { slice(unknown, n_unknown, "vUnknown_ref") }?;
         let knowns = unsafe { slice(known, n_known, "vKnown_ref") }?;
@@ -415,7 +265,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     order: *const sys::fmi2Integer,
     value: *mut f64,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, Call::GetRealOutputDerivatives, |instance| {
+    guarded::<M, Call>(c, Call::GetRealOutputDerivatives, |instance| {
         // SAFETY: the importer passes `n` references, orders and places for values.
         let vrs = unsafe { slice(vr, n, "vr") }?;
         let orders = unsafe { slice(order, n, "order") }?;
@@ -432,7 +282,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     order: *const sys::fmi2Integer,
     value: *const f64,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, Call::SetRealInputDerivatives, |instance| {
+    guarded::<M, Call>(c, Call::SetRealInputDerivatives, |instance| {
         // SAFETY: the importer passes `n` references, orders and values.
         let vrs = unsafe { slice(vr, n, "vr") }?;
         let orders = unsafe { slice(order, n, "order") }?;
@@ -447,115 +297,8 @@ pub unsafe fn unsupported<M: Model>(
     call: Call,
     what: &str,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, call, |_| {
+    guarded::<M, Call>(c, call, |_| {
         Err(format!("{what} is not supported (see the capability flags)").into())
-    })
-}
-
-/// `fmi2GetFMUstate`: a new state, or the importer's existing one overwritten.
-pub unsafe fn get_fmu_state<M: Model>(
-    c: sys::fmi2Component,
-    state: *mut sys::fmi2FMUstate,
-) -> sys::fmi2Status {
-    guarded::<M>(c, Call::FmuState, |instance| {
-        // SAFETY: the importer passes a place for the state pointer (checked for NULL).
-        let slot = unsafe { state.as_mut() }.ok_or("FMUstate is NULL")?;
-        let snapshot = instance.snapshot();
-        *slot = instance.snapshots.put((*slot).cast(), snapshot).cast();
-        Ok(())
-    })
-}
-
-/// `fmi2SetFMUstate`: restores a state this instance handed out.
-pub unsafe fn set_fmu_state<M: Model>(
-    c: sys::fmi2Component,
-    state: sys::fmi2FMUstate,
-) -> sys::fmi2Status {
-    guarded::<M>(c, Call::FmuState, |instance| {
-        let snapshot = instance.snapshots.get(state.cast())?.clone();
-        instance.restore(&snapshot);
-        Ok(())
-    })
-}
-
-/// `fmi2FreeFMUstate`: frees a state this instance handed out and sets `*state` to NULL.
-pub unsafe fn free_fmu_state<M: Model>(
-    c: sys::fmi2Component,
-    state: *mut sys::fmi2FMUstate,
-) -> sys::fmi2Status {
-    guarded::<M>(c, Call::FmuState, |instance| {
-        // SAFETY: the importer passes a place holding the state pointer (checked for NULL).
-        let Some(slot) = (unsafe { state.as_mut() }) else {
-            return Err("FMUstate is NULL".into());
-        };
-        if slot.is_null() {
-            return Ok(()); // freeing NULL does nothing, as free() does
-        }
-        instance.snapshots.free((*slot).cast())?;
-        *slot = std::ptr::null_mut();
-        Ok(())
-    })
-}
-
-fn serialized<M: Model>(
-    instance: &Instance<M>,
-    state: sys::fmi2FMUstate,
-) -> Result<Vec<u8>, String> {
-    fmu_state::serialize::<M>(instance.snapshots.get(state.cast())?)
-}
-
-/// `fmi2SerializedFMUstateSize`.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: sys::fmi2Component,
-    state: sys::fmi2FMUstate,
-    size: *mut usize,
-) -> sys::fmi2Status {
-    guarded::<M>(c, Call::FmuState, |instance| {
-        // SAFETY: the importer passes a place for the size (checked for NULL).
-        let size = unsafe { size.as_mut() }.ok_or("size is NULL")?;
-        *size = serialized(instance, state)?.len();
-        Ok(())
-    })
-}
-
-/// `fmi2SerializeFMUstate`: into the importer's buffer of exactly that size.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: sys::fmi2Component,
-    state: sys::fmi2FMUstate,
-    bytes: *mut c_char,
-    size: usize,
-) -> sys::fmi2Status {
-    guarded::<M>(c, Call::FmuState, |instance| {
-        let data = serialized(instance, state)?;
-        if data.len() > size {
-            return Err(format!(
-                "the buffer holds {size} bytes, the state needs {}",
-                data.len()
-            )
-            .into());
-        }
-        // SAFETY: the importer passes `size` writable bytes.
-        let out = unsafe { slice_mut(bytes.cast::<u8>(), data.len(), "serializedState") }?;
-        out.copy_from_slice(&data);
-        Ok(())
-    })
-}
-
-/// `fmi2DeSerializeFMUstate`: a new state from bytes, refused unless they are exactly a
-/// state this model serialized (header, GUID, digest, validation).
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: sys::fmi2Component,
-    bytes: *const c_char,
-    size: usize,
-    state: *mut sys::fmi2FMUstate,
-) -> sys::fmi2Status {
-    guarded::<M>(c, Call::FmuState, |instance| {
-        // SAFETY: the importer passes `size` bytes and a place for the state pointer.
-        let data = unsafe { slice(bytes.cast::<u8>(), size, "serializedState") }?;
-        let slot = unsafe { state.as_mut() }.ok_or("FMUstate is NULL")?;
-        let snapshot: Snapshot<M> = fmu_state::deserialize(data)?;
-        *slot = instance.snapshots.put((*slot).cast(), snapshot).cast();
-        Ok(())
     })
 }
 
@@ -567,7 +310,7 @@ pub unsafe fn get_status<M: Model, T>(
     value: *mut T,
     answer: fn(&Instance<M>, sys::fmi2StatusKind) -> Option<T>,
 ) -> sys::fmi2Status {
-    guarded::<M>(c, Call::GetStatus, |instance| {
+    guarded::<M, Call>(c, Call::GetStatus, |instance| {
         // SAFETY: the importer passes a place for the value (checked for NULL).
         let out = unsafe { value.as_mut() }.ok_or("value is NULL")?;
         match answer(instance, kind) {
@@ -575,10 +318,7 @@ pub unsafe fn get_status<M: Model, T>(
                 *out = v;
                 Ok(())
             }
-            None => Err(Failure {
-                status: DISCARD,
-                message: format!("status kind {kind} does not apply"),
-            }),
+            None => Err(Failure::quiet_discard()),
         }
     })
 }
@@ -599,20 +339,4 @@ pub fn boolean_status<M: Model>(
 /// The status kinds with no answer for this type.
 pub fn no_status<M: Model, T>(_: &Instance<M>, _: sys::fmi2StatusKind) -> Option<T> {
     None
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The quiet hook runs instead of the printing one and hands the message with its place on.
-    #[test]
-    fn a_caught_panic_is_reported_with_its_place_and_not_printed() {
-        quiet_panics();
-        let panic = catch_unwind(|| panic!("boom {}", 7)).unwrap_err();
-        let message = panic_message(&panic);
-        assert!(message.contains("boom 7"), "{message}");
-        assert!(message.contains("src/fmi2/ffi.rs"), "{message}");
-        assert_eq!(LAST_PANIC.with(|last| last.borrow().clone()), None);
-    }
 }

@@ -7,10 +7,4 @@
 
 mod export;
 pub mod ffi;
-mod fmu_state;
-mod instance;
-mod logger;
 pub mod state;
-
-pub use instance::Instance;
-pub use logger::Logger;

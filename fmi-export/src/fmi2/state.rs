@@ -1,25 +1,7 @@
 //! The FMI 2.0 co-simulation state machine: which function each state allows
 //! (FMI 2.0.4 standard, section 4.2.4, the table of allowed calling sequences).
 
-use serde::{Deserialize, Serialize};
-
-/// The states of a co-simulation instance (`startAndEnd` is "no instance").
-/// `stepInProgress` and `stepCanceled` never occur: `fmi2DoStep` is synchronous.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum State {
-    /// After `fmi2Instantiate` (or `fmi2Reset`).
-    Instantiated,
-    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
-    InitializationMode,
-    /// Ready for the next `fmi2DoStep`.
-    StepComplete,
-    /// A step ended with `fmi2Discard`: the importer may inspect, restore a state or terminate.
-    StepFailed,
-    /// After `fmi2Terminate`.
-    Terminated,
-    /// After an error: only inspection, reset and freeing are allowed.
-    Error,
-}
+pub use crate::state::State;
 
 /// Every FMI function that takes an instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,9 +40,10 @@ pub enum Call {
     GetStatus,
 }
 
-impl Call {
-    /// Whether the standard allows this call in `state`.
-    pub fn allowed_in(self, state: State) -> bool {
+impl crate::abi::ApiCall for Call {
+    const PREFIX: &'static str = "fmi2";
+
+    fn allowed_in(self, state: State) -> bool {
         use State::*;
         match self {
             Call::SetDebugLogging | Call::FreeInstance | Call::Reset | Call::FmuState => true,
@@ -84,6 +67,7 @@ impl Call {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::abi::ApiCall;
 
     #[test]
     fn the_normal_sequence_is_allowed_and_shortcuts_are_not() {

@@ -1,9 +1,10 @@
-//! One FMU instance in safe Rust: values, model, state machine, time, FMU states.
-//! The C entry points in [`super::ffi`] check pointers and call sequence, then call these methods.
+//! One FMU instance in safe Rust, for FMI 2.0 and 3.0 alike: values, model, state machine, time,
+//! FMU states. The C entry points (`fmi2::ffi`, `fmi3::ffi`) check pointers and call sequence,
+//! then call these methods.
 
-use super::fmu_state::{Snapshot, SnapshotRegistry};
-use super::logger::Logger;
-use super::state::State;
+use crate::fmu_state::{Snapshot, SnapshotRegistry};
+use crate::logger::Logger;
+use crate::state::State;
 use crate::values::Values;
 use crate::variables::{Causality, SetPhase, VarType, Variable};
 use crate::{Context, Experiment, Model, StepError};
