@@ -10,11 +10,13 @@
 
 use crate::fmu_state::{self, Snapshot};
 use crate::instance::Instance;
+use crate::logger::Logger;
 use crate::state::State;
 use crate::{Model, StepError};
 use std::ffi::{c_char, c_uint, c_void, CStr};
 use std::fmt::Debug;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
 
 /// A status code: `fmi2Status` and `fmi3Status` are the same C enum values.
 pub type Status = c_uint;
@@ -212,6 +214,112 @@ pub fn str_arg<'a>(p: *const c_char, what: &str) -> Result<&'a str, String> {
     unsafe { CStr::from_ptr(p) }
         .to_str()
         .map_err(|_| format!("{what} is not UTF-8"))
+}
+
+/// The common part of `fmi2Instantiate` and `fmi3InstantiateCoSimulation`: `check` looks at the
+/// arguments and returns the resource folder; then the instance is built with debug logging as
+/// asked. NULL on any error, reported through a logger from `logger`.
+pub fn instantiate<M: Model>(
+    function: &str,
+    logger: impl Fn() -> Logger,
+    logging_on: bool,
+    check: impl FnOnce(&Logger) -> Result<Option<PathBuf>, String>,
+) -> *mut c_void {
+    quiet_panics();
+    let mut log = logger();
+    let built = catch_unwind(AssertUnwindSafe(|| {
+        let resources = check(&log)?;
+        log.set_debug_logging(logging_on, &[])?;
+        Ok::<_, String>(resources)
+    }));
+    match built {
+        Ok(Ok(resources)) => Box::into_raw(Box::new(Instance::<M>::new(log, resources))).cast(),
+        Ok(Err(message)) => {
+            logger().error(&format!("{function}: {message}"));
+            std::ptr::null_mut()
+        }
+        Err(_) => std::ptr::null_mut(),
+    }
+}
+
+/// `fmi2FreeInstance`, `fmi3FreeInstance`: frees the instance and every FMU state it handed
+/// out; a NULL or foreign pointer is left alone.
+pub unsafe fn free_instance<M: Model, C: ApiCall>(call: C, c: *mut c_void) {
+    let freed = guarded::<M, C>(c, call, |instance| {
+        instance.invalidate();
+        Ok(())
+    });
+    if freed == OK {
+        // SAFETY: `c` came from Box::into_raw in `instantiate` and is valid (checked above).
+        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
+    }
+}
+
+/// `fmi2SetDebugLogging`, `fmi3SetDebugLogging`: which categories the importer wants (none
+/// given: all).
+pub unsafe fn set_debug_logging<M: Model, C: ApiCall>(
+    call: C,
+    c: *mut c_void,
+    on: bool,
+    n: usize,
+    categories: *const *const c_char,
+) -> Status {
+    guarded::<M, C>(c, call, |instance| {
+        // SAFETY: the importer passes `n` category strings.
+        let names = unsafe { slice(categories, n, "categories") }?;
+        let names = names
+            .iter()
+            .map(|&p| str_arg(p, "category"))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(instance.logger.set_debug_logging(on, &names)?)
+    })
+}
+
+/// `fmi2ExitInitializationMode`, `fmi3ExitInitializationMode`.
+pub unsafe fn exit_initialization_mode<M: Model, C: ApiCall>(call: C, c: *mut c_void) -> Status {
+    guarded::<M, C>(c, call, |instance| Ok(instance.exit_initialization_mode()?))
+}
+
+/// `fmi2Terminate`, `fmi3Terminate`.
+pub unsafe fn terminate<M: Model, C: ApiCall>(call: C, c: *mut c_void) -> Status {
+    guarded::<M, C>(c, call, |instance| {
+        instance.terminate();
+        Ok(())
+    })
+}
+
+/// `fmi2Reset`, `fmi3Reset`: back to the instantiated state with the start values.
+pub unsafe fn reset<M: Model, C: ApiCall>(call: C, c: *mut c_void) -> Status {
+    guarded::<M, C>(c, call, |instance| {
+        instance.reset();
+        Ok(())
+    })
+}
+
+/// Getting or setting a type no model variable has (FMI 2.0 String; FMI 3.0 Float32, the small
+/// and unsigned integers, String, Binary, Clock): every value reference is unknown, an empty call
+/// does nothing.
+pub unsafe fn no_variables<M: Model, C: ApiCall>(
+    call: C,
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    ty: &str,
+) -> Status {
+    guarded::<M, C>(c, call, |_| {
+        // SAFETY: the importer passes `n` references.
+        match unsafe { slice(vr, n, "vr") }?.first() {
+            Some(vr) => Err(format!("unknown {ty} value reference {vr}").into()),
+            None => Ok(()),
+        }
+    })
+}
+
+/// A function whose capability flag says it is not there.
+pub unsafe fn unsupported<M: Model, C: ApiCall>(call: C, c: *mut c_void, what: &str) -> Status {
+    guarded::<M, C>(c, call, |_| {
+        Err(format!("{what} is not supported (see the capability flags)").into())
+    })
 }
 
 /// `fmi2GetFMUstate`, `fmi3GetFMUState`: a new state, or the importer's existing one overwritten.

@@ -36,7 +36,7 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetDebugLogging(c: sys::fmi2Component, on: sys::fmi2Boolean, n: usize, categories: *const sys::fmi2String) -> sys::fmi2Status {
-                ffi::set_debug_logging::<M>(c, on, n, categories)
+                abi::set_debug_logging::<M, Call>(Call::SetDebugLogging, c, on != 0, n, categories)
             }
             checked!(fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE);
 
@@ -56,7 +56,7 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: sys::fmi2Component) {
-                ffi::free_instance::<M>(c)
+                abi::free_instance::<M, Call>(Call::FreeInstance, c)
             }
             checked!(fmi2FreeInstance: fmi2FreeInstanceTYPE);
 
@@ -74,19 +74,19 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: sys::fmi2Component) -> sys::fmi2Status {
-                ffi::exit_initialization_mode::<M>(c)
+                abi::exit_initialization_mode::<M, Call>(Call::ExitInitializationMode, c)
             }
             checked!(fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Terminate(c: sys::fmi2Component) -> sys::fmi2Status {
-                ffi::terminate::<M>(c)
+                abi::terminate::<M, Call>(Call::Terminate, c)
             }
             checked!(fmi2Terminate: fmi2TerminateTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Reset(c: sys::fmi2Component) -> sys::fmi2Status {
-                ffi::reset::<M>(c)
+                abi::reset::<M, Call>(Call::Reset, c)
             }
             checked!(fmi2Reset: fmi2ResetTYPE);
 
@@ -110,7 +110,7 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(c: sys::fmi2Component, vr: *const u32, n: usize, _value: *mut sys::fmi2String) -> sys::fmi2Status {
-                ffi::strings::<M>(c, Call::Get, vr, n)
+                abi::no_variables::<M, Call>(Call::Get, c, vr, n, "String")
             }
             checked!(fmi2GetString: fmi2GetStringTYPE);
 
@@ -134,7 +134,7 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(c: sys::fmi2Component, vr: *const u32, n: usize, _value: *const sys::fmi2String) -> sys::fmi2Status {
-                ffi::strings::<M>(c, Call::Set, vr, n)
+                abi::no_variables::<M, Call>(Call::Set, c, vr, n, "String")
             }
             checked!(fmi2SetString: fmi2SetStringTYPE);
 
@@ -208,7 +208,7 @@ macro_rules! export_fmi2 {
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: sys::fmi2Component) -> sys::fmi2Status {
-                ffi::unsupported::<M>(c, Call::CancelStep, "cancelling a step (fmi2DoStep is synchronous)")
+                abi::unsupported::<M, Call>(Call::CancelStep, c, "cancelling a step (fmi2DoStep is synchronous)")
             }
             checked!(fmi2CancelStep: fmi2CancelStepTYPE);
 

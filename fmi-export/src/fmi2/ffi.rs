@@ -11,14 +11,13 @@
 #![allow(clippy::missing_safety_doc)]
 
 use super::state::Call;
-use crate::abi::{guarded, quiet_panics, slice, slice_mut, str_arg, Failure, OK};
+use crate::abi::{self, guarded, slice, slice_mut, str_arg, Failure};
 use crate::instance::Instance;
 use crate::logger::Logger;
 use crate::uri::file_uri_to_path;
 use crate::{Experiment, Model, VarType};
 pub use fmi_sys::fmi2 as sys;
 use std::ffi::c_char;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// `fmi2GetTypesPlatform`: the standard's "default".
 pub fn types_platform() -> *const c_char {
@@ -39,48 +38,32 @@ pub unsafe fn instantiate<M: Model>(
     functions: *const sys::fmi2CallbackFunctions,
     logging_on: sys::fmi2Boolean,
 ) -> sys::fmi2Component {
-    quiet_panics();
     // SAFETY: the importer passes NULL or a valid callback struct.
     let Some(functions) = (unsafe { functions.as_ref() }) else {
         return std::ptr::null_mut();
     };
     let name = str_arg(instance_name, "instanceName").unwrap_or("?");
-    let categories = M::info().log_categories;
-    let mut logger = Logger::new(
-        functions.logger,
-        functions.componentEnvironment,
-        name,
-        categories,
-    );
-    let built = catch_unwind(AssertUnwindSafe(|| {
+    let logger = || {
+        let categories = M::info().log_categories;
+        Logger::new(
+            functions.logger,
+            functions.componentEnvironment,
+            name,
+            categories,
+        )
+    };
+    abi::instantiate::<M>("fmi2Instantiate", logger, logging_on != 0, |logger| {
         check_instantiate::<M>(instance_name, fmu_type, guid)?;
-        logger.set_debug_logging(logging_on != 0, &[])?;
         let resources =
-            match str_arg(resource_location, "fmuResourceLocation").and_then(file_uri_to_path) {
-                Ok(path) => Some(path),
-                Err(e) => {
-                    logger.warning(&format!(
-                        "fmi2Instantiate: {e}; continuing without resources"
-                    ));
-                    None
-                }
-            };
-        Ok::<_, String>(Box::new(Instance::<M>::new(logger, resources)))
-    }));
-    match built {
-        Ok(Ok(instance)) => Box::into_raw(instance).cast(),
-        Ok(Err(message)) => {
-            Logger::new(
-                functions.logger,
-                functions.componentEnvironment,
-                name,
-                categories,
-            )
-            .error(&format!("fmi2Instantiate: {message}"));
-            std::ptr::null_mut()
-        }
-        Err(_) => std::ptr::null_mut(),
-    }
+            str_arg(resource_location, "fmuResourceLocation").and_then(file_uri_to_path);
+        Ok(resources
+            .inspect_err(|e| {
+                logger.warning(&format!(
+                    "fmi2Instantiate: {e}; continuing without resources"
+                ))
+            })
+            .ok())
+    })
 }
 
 fn check_instantiate<M: Model>(
@@ -100,37 +83,6 @@ fn check_instantiate<M: Model>(
         return Err(format!("fmuGUID {guid} does not match this binary's {} (is modelDescription.xml of another version?)", M::info().guid));
     }
     Ok(())
-}
-
-/// `fmi2FreeInstance`: frees the instance and every FMU state it handed out; a NULL or foreign
-/// pointer is left alone.
-pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
-    let freed = guarded::<M, Call>(c, Call::FreeInstance, |instance| {
-        instance.invalidate();
-        Ok(())
-    });
-    if freed == OK {
-        // SAFETY: `c` came from Box::into_raw in `instantiate` and is valid (checked above).
-        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
-    }
-}
-
-/// `fmi2SetDebugLogging`: which categories the importer wants (none given: all).
-pub unsafe fn set_debug_logging<M: Model>(
-    c: sys::fmi2Component,
-    on: sys::fmi2Boolean,
-    n: usize,
-    categories: *const sys::fmi2String,
-) -> sys::fmi2Status {
-    guarded::<M, Call>(c, Call::SetDebugLogging, |instance| {
-        // SAFETY: the importer passes `n` category strings.
-        let names = unsafe { slice(categories, n, "categories") }?;
-        let names = names
-            .iter()
-            .map(|&p| str_arg(p, "category"))
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(instance.logger.set_debug_logging(on != 0, &names)?)
-    })
 }
 
 /// `fmi2SetupExperiment`: the start time, and the tolerance and stop time where defined, which
@@ -155,29 +107,6 @@ pub unsafe fn setup_experiment<M: Model>(
 pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     guarded::<M, Call>(c, Call::EnterInitializationMode, |instance| {
         Ok(instance.enter_initialization_mode()?)
-    })
-}
-
-/// `fmi2ExitInitializationMode`.
-pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    guarded::<M, Call>(c, Call::ExitInitializationMode, |instance| {
-        Ok(instance.exit_initialization_mode()?)
-    })
-}
-
-/// `fmi2Terminate`.
-pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    guarded::<M, Call>(c, Call::Terminate, |instance| {
-        instance.terminate();
-        Ok(())
-    })
-}
-
-/// `fmi2Reset`: back to the instantiated state with the start values.
-pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    guarded::<M, Call>(c, Call::Reset, |instance| {
-        instance.reset();
-        Ok(())
     })
 }
 
@@ -212,22 +141,6 @@ pub unsafe fn set<M: Model, T: Copy>(
         let vrs = unsafe { slice(vr, n, "vr") }?;
         let values = unsafe { slice(value, n, "value") }?;
         Ok(instance.set(vrs, values, ty, convert)?)
-    })
-}
-
-/// No model has String variables: any reference is unknown.
-pub unsafe fn strings<M: Model>(
-    c: sys::fmi2Component,
-    call: Call,
-    vr: *const u32,
-    n: usize,
-) -> sys::fmi2Status {
-    guarded::<M, Call>(c, call, |_| {
-        // SAFETY: the importer passes `n` references.
-        match unsafe { slice(vr, n, "vr") }?.first() {
-            Some(vr) => Err(format!("unknown String value reference {vr}").into()),
-            None => Ok(()),
-        }
     })
 }
 
@@ -288,17 +201,6 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
         let orders = unsafe { slice(order, n, "order") }?;
         let values = unsafe { slice(value, n, "value") }?;
         Ok(instance.set_input_derivatives(vrs, orders, values)?)
-    })
-}
-
-/// What the capability flags say is not there: `canRunAsynchronuously` is false.
-pub unsafe fn unsupported<M: Model>(
-    c: sys::fmi2Component,
-    call: Call,
-    what: &str,
-) -> sys::fmi2Status {
-    guarded::<M, Call>(c, call, |_| {
-        Err(format!("{what} is not supported (see the capability flags)").into())
     })
 }
 

@@ -1,5 +1,6 @@
-//! The PneumaticActuator FMU's shared library: the FMI 2.0 co-simulation API over
-//! [`fmus::actuator::PneumaticActuator`].
+//! The PneumaticActuator FMU's shared library: the FMI 2.0 and the FMI 3.0 co-simulation API over
+//! [`fmus::actuator::PneumaticActuator`], one binary for both (the two share no symbol).
 #![allow(non_snake_case)]
 
 fmi_export::export_fmi2!(fmus::actuator::PneumaticActuator);
+fmi_export::export_fmi3!(fmus::actuator::PneumaticActuator);

@@ -1,5 +1,6 @@
-//! The SpringDamperActuator FMU's shared library: the FMI 2.0 co-simulation API over
-//! [`fmus::spring_damper::SpringDamper`].
+//! The SpringDamperActuator FMU's shared library: the FMI 2.0 and the FMI 3.0 co-simulation API over
+//! [`fmus::spring_damper::SpringDamper`], one binary for both (the two share no symbol).
 #![allow(non_snake_case)]
 
 fmi_export::export_fmi2!(fmus::spring_damper::SpringDamper);
+fmi_export::export_fmi3!(fmus::spring_damper::SpringDamper);
