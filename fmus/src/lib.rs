@@ -28,6 +28,8 @@ pub struct Fmu {
     pub info: &'static ModelInfo,
     pub package: &'static str,
     pub role: Role,
+    /// Whether its library also exports FMI 3.0 (`export_fmi3!`), packaged under `dist/fmi3/`.
+    pub fmi3: bool,
 }
 
 /// Every FMU of the project, in packaging order.
@@ -37,21 +39,25 @@ pub fn all() -> Vec<Fmu> {
             info: crate::actuator::info(),
             package: "PneumaticActuator",
             role: Role::Contract,
+            fmi3: true,
         },
         Fmu {
             info: crate::arm::info(),
             package: "FlexibleArm",
             role: Role::Contract,
+            fmi3: true,
         },
         Fmu {
             info: crate::valve_schedule::info(),
             package: "ValveSchedule",
             role: Role::Source,
+            fmi3: false,
         },
         Fmu {
             info: crate::spring_damper::info(),
             package: "SpringDamperActuator",
             role: Role::SwapIn,
+            fmi3: true,
         },
     ]
 }

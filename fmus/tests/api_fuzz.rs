@@ -1,20 +1,22 @@
-//! Property test of the C API surface over the release builds of the three FMUs: random call
+//! Property test of the C API surface over the release builds of the FMUs, through the FMI 2.0
+//! symbols of all four and the FMI 3.0 symbols of the three that export them: random call
 //! sequences with random arguments (unknown references, NaN, infinities, subnormal and huge
 //! values, step sizes from 1e-300 to 1e20, calls in any state, FMU states saved, restored,
 //! serialized and corrupted) never crash or hang an FMU, every call returns a defined status,
 //! every value an FMU reports as OK is finite, and every output read after an accepted call is
-//! finite. At least 100,000 calls per run.
+//! finite. At least 100,000 calls per run and API.
 
 mod common;
 
-use common::{Fmu, Instance, ERROR, OK};
-use fmi_sys::fmi2 as sys;
+use common::fmi3::Fmu3;
+use common::{Driver, Fmu, DISCARD, ERROR, OK};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use std::cell::Cell;
+use std::ffi::c_void;
 use std::time::{Duration, Instant};
 
-/// Sequences per run and their lengths: about 130,000 calls over the three FMUs.
+/// Sequences per run and their lengths: about 130,000 calls over the FMUs of each API.
 const CASES: u32 = 100;
 const LENGTH: std::ops::Range<usize> = 100..300;
 const MIN_CALLS: usize = 100_000;
@@ -118,14 +120,19 @@ fn op(n_vars: u32) -> impl Strategy<Value = Op> {
     ]
 }
 
-fn defined(status: sys::fmi2Status) -> bool {
-    matches!(status, OK | ERROR | common::DISCARD)
+fn defined(status: u32) -> bool {
+    matches!(status, OK | ERROR | DISCARD)
+}
+
+/// An FMU's library, through one API's symbols.
+enum Library {
+    Fmi2(Fmu),
+    Fmi3(Fmu3),
 }
 
 /// One FMU under test and the number of calls made into it.
 struct Subject {
-    fmu: Fmu,
-    outputs: Vec<u32>,
+    lib: Library,
     calls: Cell<usize>,
     longest: Cell<Duration>,
 }
@@ -136,13 +143,8 @@ impl Subject {
     }
 
     /// Every output, read at once: finite if the read is OK.
-    fn check_outputs(&self, i: &Instance, after: &Op) {
-        let mut v = vec![f64::NAN; self.outputs.len()];
-        let s = unsafe {
-            self.fmu
-                .lib
-                .fmi2GetReal(i.c, self.outputs.as_ptr(), v.len(), v.as_mut_ptr())
-        };
+    fn check_outputs(&self, i: &dyn Driver, after: &Op) {
+        let (s, v) = i.try_get_reals(&i.outputs());
         self.count(1);
         assert!(
             s != OK || v.iter().all(|x| x.is_finite()),
@@ -151,62 +153,62 @@ impl Subject {
     }
 
     fn play(&self, ops: &[Op]) {
-        let fmu = &self.fmu;
-        let i = fmu.instantiate("fuzz");
-        let mut state: sys::fmi2FMUstate = std::ptr::null_mut();
+        match &self.lib {
+            Library::Fmi2(fmu) => self.play_on(&fmu.instantiate("fuzz"), ops),
+            Library::Fmi3(fmu) => self.play_on(&fmu.instantiate("fuzz"), ops),
+        }
+    }
+
+    fn play_on(&self, i: &dyn Driver, ops: &[Op]) {
+        let mut state: *mut c_void = std::ptr::null_mut();
         self.count(1);
         for op in ops {
             let started = Instant::now();
-            let status = self.call(&i, op, &mut state);
+            let status = self.call(i, op, &mut state);
             let took = started.elapsed();
             assert!(took < MAX_CALL, "{op:?} took {took:?}");
             self.longest.set(self.longest.get().max(took));
             assert!(defined(status), "{op:?} returned {status}");
             if status == OK {
-                self.check_outputs(&i, op);
+                self.check_outputs(i, op);
             }
         }
     }
 
-    fn call(&self, i: &Instance, op: &Op, state: &mut sys::fmi2FMUstate) -> sys::fmi2Status {
-        let lib = &self.fmu.lib;
+    fn call(&self, i: &dyn Driver, op: &Op, state: &mut *mut c_void) -> u32 {
         self.count(1);
         match *op {
-            Op::Setup(start) => unsafe { lib.fmi2SetupExperiment(i.c, 0, 0.0, start, 0, 0.0) },
+            Op::Setup(start) => i.setup(start),
             Op::Enter => i.enter_init(),
             Op::Exit => i.exit_init(),
             Op::Step { at_now, h } => {
-                let mut now = 0.0;
-                unsafe {
-                    lib.fmi2GetRealStatus(i.c, sys::fmi2StatusKind_fmi2LastSuccessfulTime, &mut now)
-                };
+                let now = i.now();
                 self.count(1);
                 i.do_step(if at_now { now } else { now + 0.5 }, h)
             }
             Op::Set { vr, value } => i.set_real(vr, value),
             Op::SetInteger { vr, value } => i.set_integer(vr, value),
             Op::Get { vr } => {
-                let mut v = f64::NAN;
-                let s = unsafe { lib.fmi2GetReal(i.c, &vr, 1, &mut v) };
-                assert!(s != OK || v.is_finite(), "reported {v} for {vr}");
+                let (s, v) = i.try_get_reals(&[vr]);
+                assert!(
+                    s != OK || v.iter().all(|x| x.is_finite()),
+                    "reported {v:?} for {vr}"
+                );
                 s
             }
-            Op::SaveState => unsafe { lib.fmi2GetFMUstate(i.c, state) },
+            Op::SaveState => i.get_state(state),
             Op::RestoreState => i.set_state(*state),
-            Op::FreeState => unsafe { lib.fmi2FreeFMUstate(i.c, state) },
+            Op::FreeState => i.free_state(state),
             Op::RoundTrip => self.round_trip(i, *state),
             Op::Corrupt { at, xor } => self.corrupt(i, *state, at, xor),
             Op::Derivative { unknown, known } => {
-                let (dk, mut du) = (1.0, f64::NAN);
-                let s = unsafe {
-                    lib.fmi2GetDirectionalDerivative(i.c, &unknown, 1, &known, 1, &dk, &mut du)
-                };
+                let (s, du) = i.derivative(unknown, known);
                 assert!(s != OK || du.is_finite());
                 s
             }
-            Op::Terminate => unsafe { lib.fmi2Terminate(i.c) },
+            Op::Terminate => i.terminate(),
             Op::Reset { again } => {
-                let s = unsafe { lib.fmi2Reset(i.c) };
+                let s = i.reset();
                 if again {
                     self.count(3);
                     i.setup(0.0);
@@ -218,38 +220,26 @@ impl Subject {
         }
     }
 
-    /// The serialized saved state, if there is one.
-    fn bytes(&self, i: &Instance, state: sys::fmi2FMUstate) -> Option<Vec<u8>> {
-        let mut size = 0;
-        let s = unsafe {
-            self.fmu
-                .lib
-                .fmi2SerializedFMUstateSize(i.c, state, &mut size)
-        };
+    fn round_trip(&self, i: &dyn Driver, state: *mut c_void) -> u32 {
         self.count(2);
-        (s == OK).then(|| i.serialize(state))
-    }
-
-    fn round_trip(&self, i: &Instance, state: sys::fmi2FMUstate) -> sys::fmi2Status {
-        let Some(bytes) = self.bytes(i, state) else {
+        let Some(bytes) = i.serialized(state) else {
             return ERROR;
         };
-        let copy = i.deserialize(&bytes).expect("own bytes deserialize");
-        assert_eq!(i.serialize(copy), bytes, "the copy is exactly the state");
+        let mut copy = i.deserialize(&bytes).expect("own bytes deserialize");
+        assert_eq!(
+            i.serialized(copy),
+            Some(bytes),
+            "the copy is exactly the state"
+        );
         assert_eq!(i.set_state(copy), OK);
-        assert_eq!(i.free_state(copy), OK);
-        self.count(5);
+        assert_eq!(i.free_state(&mut copy), OK);
+        self.count(6);
         OK
     }
 
-    fn corrupt(
-        &self,
-        i: &Instance,
-        state: sys::fmi2FMUstate,
-        at: usize,
-        xor: u8,
-    ) -> sys::fmi2Status {
-        let Some(mut bytes) = self.bytes(i, state) else {
+    fn corrupt(&self, i: &dyn Driver, state: *mut c_void, at: usize, xor: u8) -> u32 {
+        self.count(2);
+        let Some(mut bytes) = i.serialized(state) else {
             return ERROR;
         };
         let at = at % bytes.len();
@@ -264,23 +254,8 @@ impl Subject {
     }
 }
 
-#[test]
-fn random_call_sequences_never_crash_hang_or_report_non_finite_values() {
-    let subjects: Vec<Subject> = fmus::all()
-        .into_iter()
-        .map(|f| Subject {
-            fmu: Fmu::load_release(f.package, f.info.guid),
-            outputs: f
-                .info
-                .variables
-                .iter()
-                .filter(|v| v.causality == fmi_export::Causality::Output)
-                .map(|v| v.vr)
-                .collect(),
-            calls: Cell::new(0),
-            longest: Cell::new(Duration::ZERO),
-        })
-        .collect();
+/// Runs the property over `subjects` and returns the number of calls made.
+fn fuzz(subjects: &[Subject]) -> usize {
     let mut runner = TestRunner::new(Config {
         cases: CASES,
         failure_persistence: None,
@@ -299,7 +274,7 @@ fn random_call_sequences_never_crash_hang_or_report_non_finite_values() {
         });
     runner
         .run(&sequences, |seq| {
-            for s in &subjects {
+            for s in subjects {
                 s.play(&seq);
             }
             Ok(())
@@ -312,5 +287,35 @@ fn random_call_sequences_never_crash_hang_or_report_non_finite_values() {
         "{total} calls ({calls:?}) in {:.1} s; the longest call of each FMU {longest:?}",
         started.elapsed().as_secs_f64()
     );
+    total
+}
+
+fn subject(lib: Library) -> Subject {
+    Subject {
+        lib,
+        calls: Cell::new(0),
+        longest: Cell::new(Duration::ZERO),
+    }
+}
+
+#[test]
+fn random_call_sequences_never_crash_hang_or_report_non_finite_values() {
+    let subjects: Vec<Subject> = fmus::all()
+        .into_iter()
+        .map(|f| subject(Library::Fmi2(Fmu::load_release(f.package, f.info.guid))))
+        .collect();
+    let total = fuzz(&subjects);
+    assert!(total >= MIN_CALLS, "only {total} calls");
+}
+
+/// The same through the FMI 3.0 symbols (value references of arrays set and read whole).
+#[test]
+fn random_fmi3_call_sequences_never_crash_hang_or_report_non_finite_values() {
+    let subjects: Vec<Subject> = fmus::all()
+        .into_iter()
+        .filter(|f| f.fmi3)
+        .map(|f| subject(Library::Fmi3(Fmu3::load_release(f.package, f.info))))
+        .collect();
+    let total = fuzz(&subjects);
     assert!(total >= MIN_CALLS, "only {total} calls");
 }

@@ -24,19 +24,55 @@ impl Entry {
     }
 }
 
-/// Writes `path` with the model's description, documentation and `binaries` (platform, file).
+/// The FMI version of an archive: which modelDescription it holds and how its binaries' platform
+/// folders are named.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Version {
+    Fmi2,
+    Fmi3,
+}
+
+impl Version {
+    fn model_description(self, info: &ModelInfo) -> &'static str {
+        match self {
+            Version::Fmi2 => info.model_description,
+            Version::Fmi3 => info.model_description_fmi3,
+        }
+    }
+
+    /// The platform folder for an FMI 2.0 platform name (`linux64`, `win64`, …): FMI 3.0 names
+    /// it by architecture and system (`x86_64-linux`, `x86_64-windows`, …).
+    fn platform(self, fmi2: &str) -> Result<&str, String> {
+        if self == Version::Fmi2 {
+            return Ok(fmi2);
+        }
+        Ok(match fmi2 {
+            "linux64" => "x86_64-linux",
+            "linux32" => "x86-linux",
+            "win64" => "x86_64-windows",
+            "win32" => "x86-windows",
+            "darwin64" => "x86_64-darwin",
+            _ => return Err(format!("platform {fmi2:?} has no FMI 3.0 name here")),
+        })
+    }
+}
+
+/// Writes `path` with the model's description (of `version`), documentation and `binaries`
+/// (FMI 2.0 platform name, file).
 pub fn write_fmu(
     path: &Path,
     info: &ModelInfo,
+    version: Version,
     binaries: &[(String, PathBuf)],
 ) -> Result<(), String> {
     let mut entries = vec![
-        Entry::file("modelDescription.xml", info.model_description),
+        Entry::file("modelDescription.xml", version.model_description(info)),
         Entry::file("documentation/index.html", info.documentation),
     ];
     for (platform, file) in binaries {
         let bytes = read_binary(file, info)?;
         let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("so");
+        let platform = version.platform(platform)?;
         entries.push(Entry {
             name: format!("binaries/{platform}/{}.{ext}", info.name),
             bytes,

@@ -1,6 +1,9 @@
 //! The interface contract check of a packaged FMU (`docs/contract.md`, machine-readable in
 //! `docs/contract.json`): every variable the contract names is declared with its causality, type,
-//! unit (its own or its declared type's) and, for an enumeration, its items in order.
+//! unit (its own or its declared type's) and, for an enumeration, its items in order. An FMI 3.0
+//! FMU is checked by the same contract: its types by their FMI 2.0 names (`Float64` is `Real`,
+//! `Int32` is `Integer`), an array `arm.q` with `<Dimension start="8"/>` as `arm.q[1]` …
+//! `arm.q[8]`.
 
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -48,6 +51,14 @@ struct SimpleType {
 }
 
 const TYPES: [&str; 5] = ["Real", "Integer", "Boolean", "String", "Enumeration"];
+/// FMI 3.0's variable elements and the FMI 2.0 type each stands for.
+const TYPES3: [(&str, &str); 5] = [
+    ("Float64", "Real"),
+    ("Int32", "Integer"),
+    ("Boolean", "Boolean"),
+    ("String", "String"),
+    ("Enumeration", "Enumeration"),
+];
 
 impl Contract {
     /// The repository's contract.
@@ -157,9 +168,14 @@ fn type_element<'a>(node: roxmltree::Node<'a, 'a>) -> Option<roxmltree::Node<'a,
 
 fn simple_types(root: roxmltree::Node) -> BTreeMap<String, SimpleType> {
     root.descendants()
-        .filter(|n| n.has_tag_name("SimpleType"))
+        .filter(|n| n.has_tag_name("SimpleType") || n.has_tag_name("EnumerationType"))
         .filter_map(|t| {
-            let kind = type_element(t)?;
+            // FMI 3.0's EnumerationType holds its items itself.
+            let kind = if t.has_tag_name("EnumerationType") {
+                t
+            } else {
+                type_element(t)?
+            };
             let items = kind
                 .children()
                 .filter(|i| i.has_tag_name("Item"))
@@ -172,19 +188,62 @@ fn simple_types(root: roxmltree::Node) -> BTreeMap<String, SimpleType> {
 }
 
 fn variables(root: roxmltree::Node) -> BTreeMap<String, Declared> {
+    if root
+        .attribute("fmiVersion")
+        .is_some_and(|v| v.starts_with('3'))
+    {
+        return variables3(root);
+    }
     root.descendants()
         .filter(|n| n.has_tag_name("ScalarVariable"))
         .filter_map(|v| {
             let kind = type_element(v);
-            let declared = Declared {
-                causality: v.attribute("causality").unwrap_or("local").to_string(),
-                kind: kind.map_or("none", |k| k.tag_name().name()).to_string(),
-                unit: kind.and_then(|k| k.attribute("unit")).map(str::to_string),
-                declared_type: kind
-                    .and_then(|k| k.attribute("declaredType"))
-                    .map(str::to_string),
-            };
-            Some((v.attribute("name")?.to_string(), declared))
+            let name = kind.map_or("none", |k| k.tag_name().name());
+            Some((v.attribute("name")?.to_string(), declared(v, kind, name)))
         })
         .collect()
+}
+
+/// A variable's causality, type name, unit and declared type; `kind` holds the last two.
+fn declared(v: roxmltree::Node, kind: Option<roxmltree::Node>, type_name: &str) -> Declared {
+    Declared {
+        causality: v.attribute("causality").unwrap_or("local").to_string(),
+        kind: type_name.to_string(),
+        unit: kind.and_then(|k| k.attribute("unit")).map(str::to_string),
+        declared_type: kind
+            .and_then(|k| k.attribute("declaredType"))
+            .map(str::to_string),
+    }
+}
+
+/// FMI 3.0: each variable is its type's element; an array stands for its elements `name[i]`.
+fn variables3(root: roxmltree::Node) -> BTreeMap<String, Declared> {
+    let Some(list) = child(root, "ModelVariables") else {
+        return BTreeMap::new();
+    };
+    let mut out = BTreeMap::new();
+    for v in list.children().filter(|n| n.is_element()) {
+        let Some(name) = v.attribute("name") else {
+            continue;
+        };
+        let tag = v.tag_name().name();
+        let ty = TYPES3
+            .iter()
+            .find(|(t, _)| *t == tag)
+            .map_or(tag, |(_, t)| *t);
+        let size: Option<usize> = child(v, "Dimension")
+            .and_then(|d| d.attribute("start"))
+            .and_then(|s| s.parse().ok());
+        match size {
+            None => {
+                out.insert(name.to_string(), declared(v, Some(v), ty));
+            }
+            Some(n) => {
+                for i in 1..=n {
+                    out.insert(format!("{name}[{i}]"), declared(v, Some(v), ty));
+                }
+            }
+        }
+    }
+    out
 }

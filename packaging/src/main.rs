@@ -5,7 +5,10 @@
 //! paper's experiment, 10 s), and the swap-in FMUs that prove
 //! the contract with their system, `dist/extra/SpringDamperActuator.fmu` and
 //! `dist/extra/SpringDamperSystem.ssp`, with the signal source `dist/extra/ValveSchedule.fmu`
-//! (apart, as they are not the contract's FMUs).
+//! (apart, as they are not the contract's FMUs). The FMUs whose library also exports FMI 3.0
+//! (all but the signal source) are written again as FMI 3.0 FMUs under `dist/fmi3/` in the same
+//! layout (`binaries/x86_64-linux/`), with the systems made of them (`dist/fmi3/FlexibleArmSystem.ssp`,
+//! `dist/fmi3/extra/SpringDamperSystem.ssp`).
 //!
 //! Each `.fmu` holds `modelDescription.xml` and `documentation/index.html` as generated from the
 //! model's declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, plus any
@@ -15,6 +18,7 @@
 mod archive;
 mod ssp;
 
+use archive::Version;
 use clap::Parser;
 use fmus::{Fmu, Role};
 use physics::arm::model::{ArmConfig, FlexibleArm};
@@ -72,12 +76,14 @@ fn run(args: Args) -> Result<(), String> {
                 .filter(|(m, _, _)| m == name)
                 .map(|(_, p, path)| (p.clone(), path.clone())),
         );
-        let dir = folder(&args.out, fmu.role)?;
-        let path = dir.join(format!("{name}.fmu"));
-        archive::write_fmu(&path, fmu.info, &binaries)?;
-        println!("packaging: wrote {}", path.display());
-        if fmu.role == Role::Contract {
-            check_contract(&path)?;
+        for version in versions(fmu) {
+            let dir = folder(&args.out, fmu.role, version)?;
+            let path = dir.join(format!("{name}.fmu"));
+            archive::write_fmu(&path, fmu.info, version, &binaries)?;
+            println!("packaging: wrote {}", path.display());
+            if fmu.role == Role::Contract {
+                check_contract(&path)?;
+            }
         }
     }
     write_systems(&args.out, &fmus)
@@ -97,10 +103,20 @@ fn check_contract(path: &Path) -> Result<(), String> {
     ))
 }
 
-/// Where an FMU of `role` and its system go.
-fn folder(out: &Path, role: Role) -> Result<PathBuf, String> {
+/// The FMI versions an FMU is packaged in.
+fn versions(fmu: &Fmu) -> Vec<Version> {
+    let fmi3 = fmu.fmi3.then_some(Version::Fmi3);
+    std::iter::once(Version::Fmi2).chain(fmi3).collect()
+}
+
+/// Where an FMU of `role` and its system go: FMI 3.0 ones under `fmi3/`, in the same layout.
+fn folder(out: &Path, role: Role, version: Version) -> Result<PathBuf, String> {
+    let out = match version {
+        Version::Fmi2 => out.to_path_buf(),
+        Version::Fmi3 => out.join("fmi3"),
+    };
     let dir = match role {
-        Role::Contract => out.to_path_buf(),
+        Role::Contract => out,
         // Apart, so that `dist/*.fmu` is exactly the contract's two.
         Role::SwapIn | Role::Source => out.join("extra"),
     };
@@ -134,25 +150,32 @@ fn write_systems(out: &Path, fmus: &[Fmu]) -> Result<(), String> {
     for (name, source, actuator, stop_time) in SYSTEMS {
         let actuator = find(actuator)?;
         let source = source.map(find).transpose()?;
-        let parts = ssp::Parts {
-            name,
-            source: source.map(|s| s.info),
-            actuator: actuator.info,
-            arm: arm.info,
-            stop_time,
-        };
-        let system = ssp::System::new(parts, static_force)?;
-        let path = folder(out, actuator.role)?.join(format!("{name}.ssp"));
-        let mut files = Vec::new();
-        for f in source.into_iter().chain([actuator, arm]) {
-            let file = folder(out, f.role)?.join(format!("{}.fmu", f.info.name));
-            files.push((f.info.name, file));
+        let members: Vec<&Fmu> = source.into_iter().chain([actuator, arm]).collect();
+        for version in versions(actuator) {
+            if version == Version::Fmi3 && !members.iter().all(|f| f.fmi3) {
+                continue;
+            }
+            let parts = ssp::Parts {
+                name,
+                source: source.map(|s| s.info),
+                actuator: actuator.info,
+                arm: arm.info,
+                stop_time,
+                version,
+            };
+            let system = ssp::System::new(parts, static_force)?;
+            let path = folder(out, actuator.role, version)?.join(format!("{name}.ssp"));
+            let mut files = Vec::new();
+            for f in &members {
+                let file = folder(out, f.role, version)?.join(format!("{}.fmu", f.info.name));
+                files.push((f.info.name, file));
+            }
+            system.write(&path, |info| {
+                let file = files.iter().find(|(n, _)| *n == info.name);
+                file.map(|(_, p)| p.clone()).unwrap_or_default()
+            })?;
+            println!("packaging: wrote {}", path.display());
         }
-        system.write(&path, |info| {
-            let file = files.iter().find(|(n, _)| *n == info.name);
-            file.map(|(_, p)| p.clone()).unwrap_or_default()
-        })?;
-        println!("packaging: wrote {}", path.display());
     }
     Ok(())
 }

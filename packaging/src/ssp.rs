@@ -22,7 +22,7 @@
 //!   declare (`cylinder.stroke`) gets the same value in both, and the actuator's `initial.force`
 //!   gets the arm's `rod.staticForce` at the default parameters, so the pair starts at rest.
 
-use crate::archive::{self, Entry};
+use crate::archive::{self, Entry, Version};
 use fmi_export::{Causality, ModelInfo, VarType, Variable};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -66,6 +66,8 @@ pub struct System {
     pub bindings: Vec<Binding>,
     /// `DefaultExperiment`'s stop time, s.
     pub stop_time: f64,
+    /// The FMI version of its FMUs.
+    pub version: Version,
 }
 
 /// What a system is made of: its name, the actuator's and the arm's FMU, the valve source's if
@@ -76,6 +78,9 @@ pub struct Parts {
     pub actuator: &'static ModelInfo,
     pub arm: &'static ModelInfo,
     pub stop_time: f64,
+    /// The FMI version of the FMUs: an FMI 3.0 component exposes no array (SSP 1.0 connectors
+    /// are scalars; FMI 3.0 has no `name[i]` variables).
+    pub version: Version,
 }
 
 impl System {
@@ -107,6 +112,7 @@ impl System {
             connections,
             bindings,
             stop_time: parts.stop_time,
+            version: parts.version,
         };
         system.check_names()?;
         Ok(system)
@@ -198,11 +204,16 @@ impl System {
             .iter()
             .filter(|b| b.component == c.name)
             .collect();
+        let scalar = |v: &Variable| {
+            self.version == Version::Fmi2
+                || c.info.fmi3_variable(v.vr).is_some_and(|a| a.size.is_none())
+        };
         let exposed = c.info.variables.iter().filter(|v| {
-            matches!(
+            let kind = matches!(
                 v.causality,
                 Causality::Input | Causality::Output | Causality::CalculatedParameter
-            ) || bound.iter().any(|b| b.parameter == v.name)
+            );
+            (kind || bound.iter().any(|b| b.parameter == v.name)) && scalar(v)
         });
         connectors(
             x,

@@ -1,5 +1,8 @@
-//! Drives an FMU's shared library only through the FMI 2.0 C API (libloading via `fmi-sys`).
+//! Drives an FMU's shared library only through the FMI 2.0 C API (libloading via `fmi-sys`), or
+//! through the FMI 3.0 one ([`fmi3`]); [`Driver`] is what both offer a test.
 #![allow(dead_code)]
+
+pub mod fmi3;
 
 use fmi_sys::fmi2::{self as sys, Fmi2Binding};
 use std::ffi::{c_char, c_void, CStr, CString};
@@ -270,6 +273,106 @@ impl Instance<'_> {
 impl Drop for Instance<'_> {
     fn drop(&mut self) {
         unsafe { self.fmu.lib.fmi2FreeInstance(self.c) }
+    }
+}
+
+/// The calls a test makes through either FMI version's symbols (the status codes are the same
+/// numbers in both; FMU states are opaque pointers in both).
+pub trait Driver {
+    /// FMI 2.0 `fmi2SetupExperiment`; FMI 3.0 keeps `start` for `fmi3EnterInitializationMode`.
+    fn setup(&self, start: f64) -> u32;
+    fn enter_init(&self) -> u32;
+    fn exit_init(&self) -> u32;
+    /// The instance's time (`fmi2LastSuccessfulTime`, FMI 3.0's `time` variable).
+    fn now(&self) -> f64;
+    fn do_step(&self, t: f64, h: f64) -> u32;
+    fn set_real(&self, vr: u32, value: f64) -> u32;
+    fn set_integer(&self, vr: u32, value: i32) -> u32;
+    /// The status and values of a read of `vrs` (FMI 3.0: all elements of each).
+    fn try_get_reals(&self, vrs: &[u32]) -> (u32, Vec<f64>);
+    /// The value references of every output, in this API's numbering.
+    fn outputs(&self) -> Vec<u32>;
+    fn get_state(&self, s: &mut *mut c_void) -> u32;
+    fn set_state(&self, s: *mut c_void) -> u32;
+    fn free_state(&self, s: &mut *mut c_void) -> u32;
+    /// The serialized state, `None` if the FMU refuses.
+    fn serialized(&self, s: *mut c_void) -> Option<Vec<u8>>;
+    fn deserialize(&self, bytes: &[u8]) -> Result<*mut c_void, u32>;
+    /// d unknown / d known, with its status.
+    fn derivative(&self, unknown: u32, known: u32) -> (u32, f64);
+    fn terminate(&self) -> u32;
+    fn reset(&self) -> u32;
+}
+
+impl Driver for Instance<'_> {
+    fn setup(&self, start: f64) -> u32 {
+        Instance::setup(self, start)
+    }
+    fn enter_init(&self) -> u32 {
+        Instance::enter_init(self)
+    }
+    fn exit_init(&self) -> u32 {
+        Instance::exit_init(self)
+    }
+    fn now(&self) -> f64 {
+        let mut now = f64::NAN;
+        let kind = sys::fmi2StatusKind_fmi2LastSuccessfulTime;
+        unsafe { self.lib().fmi2GetRealStatus(self.c, kind, &mut now) };
+        now
+    }
+    fn do_step(&self, t: f64, h: f64) -> u32 {
+        Instance::do_step(self, t, h)
+    }
+    fn set_real(&self, vr: u32, value: f64) -> u32 {
+        Instance::set_real(self, vr, value)
+    }
+    fn set_integer(&self, vr: u32, value: i32) -> u32 {
+        Instance::set_integer(self, vr, value)
+    }
+    fn try_get_reals(&self, vrs: &[u32]) -> (u32, Vec<f64>) {
+        let mut v = vec![f64::NAN; vrs.len()];
+        let s = unsafe {
+            self.lib()
+                .fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr())
+        };
+        (s, v)
+    }
+    fn outputs(&self) -> Vec<u32> {
+        let fmu = fmus::all()
+            .into_iter()
+            .find(|f| f.info.guid == self.fmu.guid);
+        fmu.map(|f| outputs(f.info)).unwrap_or_default()
+    }
+    fn get_state(&self, s: &mut *mut c_void) -> u32 {
+        unsafe { self.lib().fmi2GetFMUstate(self.c, s) }
+    }
+    fn set_state(&self, s: *mut c_void) -> u32 {
+        Instance::set_state(self, s)
+    }
+    fn free_state(&self, s: &mut *mut c_void) -> u32 {
+        unsafe { self.lib().fmi2FreeFMUstate(self.c, s) }
+    }
+    fn serialized(&self, s: *mut c_void) -> Option<Vec<u8>> {
+        let mut size = 0;
+        let status = unsafe { self.lib().fmi2SerializedFMUstateSize(self.c, s, &mut size) };
+        (status == OK).then(|| self.serialize(s))
+    }
+    fn deserialize(&self, bytes: &[u8]) -> Result<*mut c_void, u32> {
+        Instance::deserialize(self, bytes)
+    }
+    fn derivative(&self, unknown: u32, known: u32) -> (u32, f64) {
+        let (dk, mut du) = (1.0, f64::NAN);
+        let s = unsafe {
+            self.lib()
+                .fmi2GetDirectionalDerivative(self.c, &unknown, 1, &known, 1, &dk, &mut du)
+        };
+        (s, du)
+    }
+    fn terminate(&self) -> u32 {
+        unsafe { self.lib().fmi2Terminate(self.c) }
+    }
+    fn reset(&self) -> u32 {
+        unsafe { self.lib().fmi2Reset(self.c) }
     }
 }
 

@@ -9,6 +9,7 @@ fn system(source: Option<&'static ModelInfo>, actuator: &'static ModelInfo) -> S
         actuator,
         arm: fmus::arm::info(),
         stop_time: 10.0,
+        version: Version::Fmi2,
     };
     System::new(parts, 34.5).unwrap()
 }
@@ -124,6 +125,7 @@ fn an_input_fed_by_two_components_is_refused() {
         actuator: fmus::actuator::info(),
         arm: fmus::arm::info(),
         stop_time: 1.0,
+        version: Version::Fmi2,
     };
     let e = System::new(parts, 0.0).err().unwrap();
     assert!(e.contains("arm.rod.force"), "{e}");
