@@ -1,6 +1,8 @@
 //! The FMI 3.0 `modelDescription.xml` of a declaration, written with quick-xml (every attribute
 //! escaped). Same variables, units, log categories and dependencies as the FMI 2.0 one; each
-//! `size` variable is one array with a `<Dimension>` instead of `size` scalars.
+//! `size` variable is one array with a `<Dimension>` instead of `size` scalars. A Float64's unit
+//! and display unit are those of its declared type, one `Float64Type` per pair, as the Reference
+//! FMUs write them (importers such as `fmi-sim` read units only there).
 
 use crate::declaration::{arrays, Array, Spec, Var};
 use crate::fmt_real;
@@ -166,20 +168,39 @@ fn unit_definitions(x: &mut Xml, vars: &[Var]) -> Result<(), String> {
     Ok(())
 }
 
+/// The declared type of a Float64 with `unit` and `display_unit`: named by the unit, and the
+/// display unit in brackets.
+fn float_type(v: &Var) -> Option<String> {
+    let unit = v.unit.as_deref().filter(|_| v.ty == "Real")?;
+    Some(match &v.display_unit {
+        Some(d) => format!("{unit} [{d}]"),
+        None => unit.to_string(),
+    })
+}
+
 fn type_definitions(x: &mut Xml, vars: &[Var]) {
-    let mut seen: Vec<&str> = Vec::new();
-    let enums: Vec<&Var> = vars.iter().filter(|v| v.ty == "Enumeration").collect();
-    if enums.is_empty() {
+    let mut floats: Vec<&Var> = vars.iter().filter(|v| float_type(v).is_some()).collect();
+    floats.sort_by_key(|v| float_type(v));
+    floats.dedup_by_key(|v| float_type(v));
+    let mut enums: Vec<&Var> = vars.iter().filter(|v| v.ty == "Enumeration").collect();
+    enums.sort_by_key(|v| v.declared_type.clone());
+    enums.dedup_by_key(|v| v.declared_type.clone());
+    if floats.is_empty() && enums.is_empty() {
         return;
     }
     x.open("TypeDefinitions", vec![]);
+    for v in floats {
+        x.empty(
+            "Float64Type",
+            vec![
+                ("name", float_type(v)),
+                ("unit", v.unit.clone()),
+                ("displayUnit", v.display_unit.clone()),
+            ],
+        );
+    }
     for v in enums {
-        let name = v.declared_type.as_deref().unwrap_or_default();
-        if seen.contains(&name) {
-            continue;
-        }
-        seen.push(name);
-        x.open("EnumerationType", vec![("name", some(name))]);
+        x.open("EnumerationType", vec![("name", v.declared_type.clone())]);
         for (i, [item, what]) in v.items.iter().enumerate() {
             x.empty(
                 "Item",
@@ -234,9 +255,10 @@ fn variable(x: &mut Xml, a: &Array) {
         ("causality", some(&v.causality)),
         ("variability", some(&v.variability)),
         ("initial", initial.then(|| "calculated".to_string())),
-        ("declaredType", v.declared_type.clone()),
-        ("unit", v.unit.clone()),
-        ("displayUnit", v.display_unit.clone()),
+        (
+            "declaredType",
+            v.declared_type.clone().or_else(|| float_type(v)),
+        ),
         ("min", bound(v.min)),
         ("max", bound(v.max)),
         ("start", start),

@@ -51,6 +51,8 @@ struct SimpleType {
 }
 
 const TYPES: [&str; 5] = ["Real", "Integer", "Boolean", "String", "Enumeration"];
+/// FMI 3.0's declared types of the variables above.
+const TYPES3_DECLARED: [&str; 2] = ["Float64Type", "EnumerationType"];
 /// FMI 3.0's variable elements and the FMI 2.0 type each stands for.
 const TYPES3: [(&str, &str); 5] = [
     ("Float64", "Real"),
@@ -168,13 +170,15 @@ fn type_element<'a>(node: roxmltree::Node<'a, 'a>) -> Option<roxmltree::Node<'a,
 
 fn simple_types(root: roxmltree::Node) -> BTreeMap<String, SimpleType> {
     root.descendants()
-        .filter(|n| n.has_tag_name("SimpleType") || n.has_tag_name("EnumerationType"))
+        .filter(|n| {
+            n.has_tag_name("SimpleType") || TYPES3_DECLARED.iter().any(|t| n.has_tag_name(*t))
+        })
         .filter_map(|t| {
-            // FMI 3.0's EnumerationType holds its items itself.
-            let kind = if t.has_tag_name("EnumerationType") {
-                t
-            } else {
+            // FMI 3.0's types hold their unit and items themselves.
+            let kind = if t.has_tag_name("SimpleType") {
                 type_element(t)?
+            } else {
+                t
             };
             let items = kind
                 .children()

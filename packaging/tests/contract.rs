@@ -37,6 +37,42 @@ fn the_contract_fmus_honour_the_contract() {
     }
 }
 
+/// The FMI 3.0 descriptions too: arrays stand for the contract's `name[i]`, units come from the
+/// declared types.
+#[test]
+fn the_fmi3_descriptions_honour_the_contract() {
+    for fmu in contract_fmus() {
+        let xml = fmu.info.model_description_fmi3;
+        assert_eq!(breaches(xml), Vec::<String>::new(), "{}", fmu.info.name);
+    }
+}
+
+/// An FMI 3.0 array one element short breaches the contract at the missing element, and a unit
+/// changed in a declared type is found at every variable of that type.
+#[test]
+fn fmi3_arrays_and_declared_units_are_checked() {
+    let xml = contract_fmus()[1].info.model_description_fmi3;
+    assert!(xml.contains("name=\"strain\""));
+    let short = xml.replacen("<Dimension start=\"8\"/>", "<Dimension start=\"7\"/>", 2);
+    assert_eq!(
+        breaches(&short),
+        [
+            "FlexibleArm: missing output arm.q[8]",
+            "FlexibleArm: missing output strain[8]"
+        ]
+    );
+    let unit = xml.replace(
+        "<Float64Type name=\"Hz\" unit=\"Hz\"/>",
+        "<Float64Type name=\"Hz\" unit=\"1/s\"/>",
+    );
+    let found = breaches(&unit);
+    assert_eq!(found.len(), 8, "{found:?}");
+    assert!(
+        found[0].contains("arm.naturalFrequency[1] has unit Some(\"1/s\")"),
+        "{found:?}"
+    );
+}
+
 #[test]
 fn a_renamed_variable_is_missing() {
     let xml = description("FlexibleArm").replace("name=\"base.angle\"", "name=\"base.theta\"");

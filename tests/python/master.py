@@ -1,5 +1,5 @@
-"""Our reference FMPy master: a Gauss-Seidel loop over `fmpy.fmi2.FMU2Slave` with the admittance
-ports, the same sequence as the Rust master's Gauss-Seidel scheme (cosim/): at each macro step
+"""Our reference FMPy master: a Gauss-Seidel loop over `fmpy.fmi2.FMU2Slave` (or, for the FMI 3.0
+FMUs, `fmpy.fmi3.FMU3Slave`: `Slave3`) with the admittance ports, the same sequence as the Rust master's Gauss-Seidel scheme (cosim/): at each macro step
 t -> t + h the actuator gets the arm's outputs at t and the valve command, steps, and its rod.force
 (now the force over the interval) goes to the arm, which steps.
 
@@ -11,6 +11,7 @@ starts at rest. The scenario is the valve schedule +1 for 1.5 s, 0 for 1.5 s, -1
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
 STEP = 1e-3
 STOP = 6.0
@@ -47,6 +48,25 @@ class Slave:
         self.fmu.freeInstance()
 
 
+class Slave3(Slave):
+    """The same through FMI 3.0: an FMU3Slave, Float64 access by name, Initialization Mode
+    entered with the start time."""
+
+    def __init__(self, path, name):
+        md = read_model_description(path)
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=extract(path),
+                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        self.fmu.instantiate()
+        self.fmu.enterInitializationMode(startTime=0.0)
+
+    def get(self, *names):
+        return self.fmu.getFloat64([self.vr[n] for n in names])
+
+    def set(self, names, values):
+        self.fmu.setFloat64([self.vr[n] for n in names], list(values))
+
+
 def initialize(act, arm):
     """The actuator starts holding the arm's static force at the arm's piston position."""
     force, = arm.get("rod.staticForce")
@@ -56,9 +76,10 @@ def initialize(act, arm):
     return force
 
 
-def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.rod.force")):
-    """Runs the scenario; returns {"time": ..., name: ...} sampled at every communication point."""
-    act, arm = Slave(actuator_path, "actuator"), Slave(arm_path, "arm")
+def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.rod.force"), slave=Slave):
+    """Runs the scenario; returns {"time": ..., name: ...} sampled at every communication point.
+    `slave` is `Slave` for FMI 2.0 FMUs, `Slave3` for FMI 3.0 ones."""
+    act, arm = slave(actuator_path, "actuator"), slave(arm_path, "arm")
     slaves = {"actuator": act, "arm": arm}
     try:
         initialize(act, arm)
