@@ -18,6 +18,7 @@
 
 pub mod abi;
 mod context;
+mod exports;
 pub mod fmi2;
 pub mod fmi3;
 mod fmu_state;

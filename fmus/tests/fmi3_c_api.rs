@@ -7,7 +7,8 @@
 mod common;
 
 use common::fmi3::{Fmu3, Instance3};
-use common::{vr, Driver, Fmu, DISCARD, ERROR, OK};
+use common::{vr, Driver, Fmu, Instance, DISCARD, ERROR, OK};
+use fmi_export::ModelInfo;
 use std::ptr::{null, null_mut};
 
 fn arm() -> Fmu3 {
@@ -153,14 +154,22 @@ fn bad_arguments_are_errors_with_a_message() {
 
 /// Arrays come whole, in order, the same values as FMI 2.0's `name[i]` scalars; the
 /// independent variable reads the instance's time; lastSuccessfulTime is the step's end.
-#[test]
-fn arrays_and_time_match_the_fmi2_scalars() {
-    let info = fmus::arm::info();
-    let fmu2 = Fmu::load("FlexibleArm", info.guid);
-    let fmu3 = arm();
+/// Runs `body` on an initialized instance of `package` through each API.
+fn both(package: &str, info: &'static ModelInfo, body: impl FnOnce(&Instance, &Instance3)) {
+    let (fmu2, fmu3) = (Fmu::load(package, info.guid), Fmu3::load(package, info));
     let (a, b) = (fmu2.instantiate("fmi2"), fmu3.instantiate("fmi3"));
     a.initialize();
     b.initialize();
+    body(&a, &b);
+}
+
+#[test]
+fn arrays_and_time_match_the_fmi2_scalars() {
+    both("FlexibleArm", fmus::arm::info(), arrays_and_time);
+}
+
+fn arrays_and_time(a: &Instance, b: &Instance3) {
+    let info = fmus::arm::info();
     let force = vr(info, "rod.force");
     assert_eq!(a.set_real(force, 400.0), OK);
     assert_eq!(b.set_real(b.var("rod.force").vr, 400.0), OK);
@@ -255,16 +264,15 @@ fn fmu_states_restore_exactly_and_corrupt_bytes_are_refused() {
     assert_eq!(i.set_state(s), ERROR, "a freed state is refused");
 }
 
-/// The actuator's directional derivative and the arm's output derivatives are FMI 2.0's,
-/// arrays expanded; counts that do not match are refused.
+/// The actuator's directional derivatives are FMI 2.0's, bit for bit; a seed of the wrong
+/// count is refused.
 #[test]
-fn derivatives_match_fmi2() {
+fn directional_derivatives_match_fmi2() {
+    both("PneumaticActuator", fmus::actuator::info(), directional);
+}
+
+fn directional(a: &Instance, b: &Instance3) {
     let info = fmus::actuator::info();
-    let fmu2 = Fmu::load("PneumaticActuator", info.guid);
-    let fmu3 = actuator();
-    let (a, b) = (fmu2.instantiate("fmi2"), fmu3.instantiate("fmi3"));
-    a.initialize();
-    b.initialize();
     let force = vr(info, "rod.force");
     let mut nonzero = 0;
     for known in ["valve.command", "piston.position", "piston.velocity"].map(|n| vr(info, n)) {
@@ -278,7 +286,7 @@ fn derivatives_match_fmi2() {
     let x = vr(info, "piston.position");
     let (seed, mut out) = ([1.0, 1.0], [0.0]);
     let two = unsafe {
-        fmu3.lib.fmi3GetDirectionalDerivative(
+        b.lib().fmi3GetDirectionalDerivative(
             b.c,
             &force,
             1,
@@ -291,7 +299,12 @@ fn derivatives_match_fmi2() {
         )
     };
     assert_eq!(two, ERROR, "nSeed must be the knowns' count");
+}
 
+/// The arm's output derivatives are FMI 2.0's, arrays expanded; counts that do not match and
+/// orders beyond the declared one are refused.
+#[test]
+fn output_derivatives_are_the_rates() {
     let arm = arm();
     let i = arm.instantiate("output derivatives");
     i.initialize();

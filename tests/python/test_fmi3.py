@@ -2,7 +2,6 @@
 each, the FMI 3.0 layout and token, arrays where FMI 2.0 has `name[i]` scalars, the system file
 of the FMI 3.0 pair, and the scenario through the FMI 3.0 pair equal to the FMI 2.0 pair's (the same
 model code underneath)."""
-import csv
 import subprocess
 import zipfile
 
@@ -15,7 +14,7 @@ from fmpy.validation import validate_fmu
 
 import master
 from conftest import DIST, fmu_path, ssp_parameter_set
-from test_importers import fmi_sim
+from test_importers import fmi_sim_rows
 
 FMI3 = DIST / "fmi3"
 MODELS = {"PneumaticActuator": FMI3, "FlexibleArm": FMI3, "SpringDamperActuator": FMI3 / "extra"}
@@ -101,14 +100,8 @@ def test_fmi_sim_holds_each_fmu_at_rest(name, tmp_path):
                               if p.name == "actuator.initial.force"))
     setting, watched = {"FlexibleArm": ("rod.force", "base.angle")}.get(name, ("initial.force", "rod.force"))
     value = 0.0 if name == "FlexibleArm" else static_force
-    out_csv = tmp_path / f"{name}.csv"
-    run = subprocess.run([fmi_sim(), "--model", fmi3_path(name), "-o", str(out_csv), "co-simulation",
-                          "--step", str(master.STEP), "-f", "1.0", "-n", "0",
-                          "--init-values", f"{setting}={static_force!r}"],
-                         capture_output=True, text=True, timeout=600)
-    assert run.returncode == 0, run.stdout + run.stderr
-    with open(out_csv, newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = fmi_sim_rows(fmi3_path(name), tmp_path / f"{name}.csv", "1.0",
+                        "--init-values", f"{setting}={static_force!r}")
     assert len(rows) == 1001
     drift = max(abs(float(row[watched]) - value) for row in rows)
     print(f"fmi-sim FMI 3.0 {name}: {watched} within {drift:.1e} of {value:.6g} over 1 s")

@@ -235,6 +235,16 @@ def fmi_sim():
     return str(tool)
 
 
+def fmi_sim_rows(path, out_csv, stop, *args):
+    """fmi-sim's co-simulation of the FMU at `path` alone at 1 ms up to `stop`: its CSV rows."""
+    run = subprocess.run([fmi_sim(), "--model", path, "-o", str(out_csv), "co-simulation",
+                          "--step", str(master.STEP), "-f", stop, "-n", "0", *args],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    with open(out_csv, newline="") as f:
+        return list(csv.DictReader(f))
+
+
 # Each FMU alone, held at rest by the force of the system's binding: (FMU, what is set, the output
 # that must stay put and its value).
 AT_REST = {
@@ -254,14 +264,8 @@ def test_fmi_sim_holds_each_fmu_at_rest(name, tmp_path):
                               if p.name == "actuator.initial.force"))
     setting, watched, value = AT_REST[name]
     value = static_force if value is None else value
-    out_csv = tmp_path / f"{name}.csv"
-    run = subprocess.run([fmi_sim(), "--model", fmu_path(name), "-o", str(out_csv), "co-simulation",
-                          "--step", str(master.STEP), "-f", "1.0", "-n", "0",
-                          "--init-values", f"{setting}={static_force!r}"],
-                         capture_output=True, text=True, timeout=600)
-    assert run.returncode == 0, run.stdout + run.stderr
-    with open(out_csv, newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = fmi_sim_rows(fmu_path(name), tmp_path / f"{name}.csv", "1.0",
+                        "--init-values", f"{setting}={static_force!r}")
     assert len(rows) == 1001
     assert all(math.isfinite(float(x)) for row in rows for x in row.values())
     drift = max(abs(float(row[watched]) - value) for row in rows)
@@ -273,13 +277,7 @@ def test_fmi_sim_runs_the_valve_schedule(tmp_path):
     """fmi-sim steps the ValveSchedule alone for 10 s at 1 ms on its own clock: every row holds
     the command in force at the row's time, each switch exactly at its time (found on an integer
     clock here)."""
-    out_csv = tmp_path / "schedule.csv"
-    run = subprocess.run([fmi_sim(), "--model", fmu_path("ValveSchedule"), "-o", str(out_csv), "co-simulation",
-                          "--step", str(master.STEP), "-f", "10.0", "-n", "0"],
-                         capture_output=True, text=True, timeout=600)
-    assert run.returncode == 0, run.stdout + run.stderr
-    with open(out_csv, newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = fmi_sim_rows(fmu_path("ValveSchedule"), tmp_path / "schedule.csv", "10.0")
     assert len(rows) == 10_001
     for k, row in enumerate(rows):
         want = master.SCHEDULE[min(k // 1500, len(master.SCHEDULE) - 1)]

@@ -55,12 +55,6 @@ macro_rules! export_fmi2 {
             checked!(fmi2Instantiate: fmi2InstantiateTYPE);
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: sys::fmi2Component) {
-                abi::free_instance::<M, Call>(Call::FreeInstance, c)
-            }
-            checked!(fmi2FreeInstance: fmi2FreeInstanceTYPE);
-
-            #[no_mangle]
             pub unsafe extern "C" fn fmi2SetupExperiment(c: sys::fmi2Component, tolerance_defined: sys::fmi2Boolean, tolerance: f64, start: f64, stop_defined: sys::fmi2Boolean, stop: f64) -> sys::fmi2Status {
                 ffi::setup_experiment::<M>(c, (tolerance_defined != 0).then_some(tolerance), start, (stop_defined != 0).then_some(stop))
             }
@@ -71,24 +65,6 @@ macro_rules! export_fmi2 {
                 ffi::enter_initialization_mode::<M>(c)
             }
             checked!(fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: sys::fmi2Component) -> sys::fmi2Status {
-                abi::exit_initialization_mode::<M, Call>(Call::ExitInitializationMode, c)
-            }
-            checked!(fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: sys::fmi2Component) -> sys::fmi2Status {
-                abi::terminate::<M, Call>(Call::Terminate, c)
-            }
-            checked!(fmi2Terminate: fmi2TerminateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: sys::fmi2Component) -> sys::fmi2Status {
-                abi::reset::<M, Call>(Call::Reset, c)
-            }
-            checked!(fmi2Reset: fmi2ResetTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(c: sys::fmi2Component, vr: *const u32, n: usize, value: *mut f64) -> sys::fmi2Status {
@@ -138,41 +114,14 @@ macro_rules! export_fmi2 {
             }
             checked!(fmi2SetString: fmi2SetStringTYPE);
 
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: sys::fmi2Component, state: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-                abi::get_fmu_state::<M, Call>(Call::FmuState, c, state)
-            }
-            checked!(fmi2GetFMUstate: fmi2GetFMUstateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: sys::fmi2Component, state: sys::fmi2FMUstate) -> sys::fmi2Status {
-                abi::set_fmu_state::<M, Call>(Call::FmuState, c, state)
-            }
-            checked!(fmi2SetFMUstate: fmi2SetFMUstateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: sys::fmi2Component, state: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-                abi::free_fmu_state::<M, Call>(Call::FmuState, c, state)
-            }
-            checked!(fmi2FreeFMUstate: fmi2FreeFMUstateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: sys::fmi2Component, state: sys::fmi2FMUstate, size: *mut usize) -> sys::fmi2Status {
-                abi::serialized_fmu_state_size::<M, Call>(Call::FmuState, c, state, size)
-            }
-            checked!(fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: sys::fmi2Component, state: sys::fmi2FMUstate, bytes: *mut sys::fmi2Byte, size: usize) -> sys::fmi2Status {
-                abi::serialize_fmu_state::<M, Call>(Call::FmuState, c, state, bytes.cast(), size)
-            }
-            checked!(fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: sys::fmi2Component, bytes: *const sys::fmi2Byte, size: usize, state: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-                abi::deserialize_fmu_state::<M, Call>(Call::FmuState, c, bytes.cast(), size, state)
-            }
-            checked!(fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE);
+            $crate::__shared_exports!(
+                instance: sys::fmi2Component, state: sys::fmi2FMUstate, byte: sys::fmi2Byte, status: sys::fmi2Status,
+                fmi2FreeInstance: fmi2FreeInstanceTYPE, fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
+                fmi2Terminate: fmi2TerminateTYPE, fmi2Reset: fmi2ResetTYPE,
+                fmi2GetFMUstate: fmi2GetFMUstateTYPE, fmi2SetFMUstate: fmi2SetFMUstateTYPE, fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
+                fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE, fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
+                fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE
+            );
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(

@@ -82,34 +82,10 @@ macro_rules! export_fmi3 {
             checked!(fmi3InstantiateScheduledExecution: fmi3InstantiateScheduledExecutionTYPE);
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeInstance(c: sys::fmi3Instance) {
-                abi::free_instance::<M, Call>(Call::FreeInstance, c)
-            }
-            checked!(fmi3FreeInstance: fmi3FreeInstanceTYPE);
-
-            #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterInitializationMode(c: sys::fmi3Instance, tolerance_defined: bool, tolerance: f64, start: f64, stop_defined: bool, stop: f64) -> sys::fmi3Status {
                 ffi::enter_initialization_mode::<M>(c, tolerance_defined.then_some(tolerance), start, stop_defined.then_some(stop))
             }
             checked!(fmi3EnterInitializationMode: fmi3EnterInitializationModeTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(c: sys::fmi3Instance) -> sys::fmi3Status {
-                abi::exit_initialization_mode::<M, Call>(Call::ExitInitializationMode, c)
-            }
-            checked!(fmi3ExitInitializationMode: fmi3ExitInitializationModeTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Terminate(c: sys::fmi3Instance) -> sys::fmi3Status {
-                abi::terminate::<M, Call>(Call::Terminate, c)
-            }
-            checked!(fmi3Terminate: fmi3TerminateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Reset(c: sys::fmi3Instance) -> sys::fmi3Status {
-                abi::reset::<M, Call>(Call::Reset, c)
-            }
-            checked!(fmi3Reset: fmi3ResetTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFloat64(c: sys::fmi3Instance, vr: *const u32, n: usize, values: *mut f64, n_values: usize) -> sys::fmi3Status {
@@ -180,41 +156,14 @@ macro_rules! export_fmi3 {
             $crate::__fmi3_no_variables!(Get, "Clock", fmi3GetClock: fmi3GetClockTYPE, *mut bool);
             $crate::__fmi3_no_variables!(Set, "Clock", fmi3SetClock: fmi3SetClockTYPE, *const bool);
 
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFMUState(c: sys::fmi3Instance, state: *mut sys::fmi3FMUState) -> sys::fmi3Status {
-                abi::get_fmu_state::<M, Call>(Call::FmuState, c, state)
-            }
-            checked!(fmi3GetFMUState: fmi3GetFMUStateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFMUState(c: sys::fmi3Instance, state: sys::fmi3FMUState) -> sys::fmi3Status {
-                abi::set_fmu_state::<M, Call>(Call::FmuState, c, state)
-            }
-            checked!(fmi3SetFMUState: fmi3SetFMUStateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeFMUState(c: sys::fmi3Instance, state: *mut sys::fmi3FMUState) -> sys::fmi3Status {
-                abi::free_fmu_state::<M, Call>(Call::FmuState, c, state)
-            }
-            checked!(fmi3FreeFMUState: fmi3FreeFMUStateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SerializedFMUStateSize(c: sys::fmi3Instance, state: sys::fmi3FMUState, size: *mut usize) -> sys::fmi3Status {
-                abi::serialized_fmu_state_size::<M, Call>(Call::FmuState, c, state, size)
-            }
-            checked!(fmi3SerializedFMUStateSize: fmi3SerializedFMUStateSizeTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SerializeFMUState(c: sys::fmi3Instance, state: sys::fmi3FMUState, bytes: *mut u8, size: usize) -> sys::fmi3Status {
-                abi::serialize_fmu_state::<M, Call>(Call::FmuState, c, state, bytes, size)
-            }
-            checked!(fmi3SerializeFMUState: fmi3SerializeFMUStateTYPE);
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3DeserializeFMUState(c: sys::fmi3Instance, bytes: *const u8, size: usize, state: *mut sys::fmi3FMUState) -> sys::fmi3Status {
-                abi::deserialize_fmu_state::<M, Call>(Call::FmuState, c, bytes, size, state)
-            }
-            checked!(fmi3DeserializeFMUState: fmi3DeserializeFMUStateTYPE);
+            $crate::__shared_exports!(
+                instance: sys::fmi3Instance, state: sys::fmi3FMUState, byte: sys::fmi3Byte, status: sys::fmi3Status,
+                fmi3FreeInstance: fmi3FreeInstanceTYPE, fmi3ExitInitializationMode: fmi3ExitInitializationModeTYPE,
+                fmi3Terminate: fmi3TerminateTYPE, fmi3Reset: fmi3ResetTYPE,
+                fmi3GetFMUState: fmi3GetFMUStateTYPE, fmi3SetFMUState: fmi3SetFMUStateTYPE, fmi3FreeFMUState: fmi3FreeFMUStateTYPE,
+                fmi3SerializedFMUStateSize: fmi3SerializedFMUStateSizeTYPE, fmi3SerializeFMUState: fmi3SerializeFMUStateTYPE,
+                fmi3DeserializeFMUState: fmi3DeserializeFMUStateTYPE
+            );
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetDirectionalDerivative(

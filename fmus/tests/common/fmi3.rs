@@ -4,7 +4,7 @@ use super::{library, library_in, Driver, Log, OK};
 use fmi_export::{Fmi3Variable, ModelInfo};
 use fmi_sys::fmi3::{self as sys, Fmi3Binding};
 use std::cell::Cell;
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_void, CString};
 use std::path::PathBuf;
 
 /// The FMI 3.0 logger callback: not variadic, the message as it is.
@@ -14,12 +14,7 @@ pub unsafe extern "C" fn record(
     category: sys::fmi3String,
     message: sys::fmi3String,
 ) {
-    let log = unsafe { &*(env as *const Log) };
-    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    log.0
-        .lock()
-        .unwrap()
-        .push((status, text(category), text(message)));
+    unsafe { Log::record(env, status, category, message) }
 }
 
 /// One loaded FMU binary, through its FMI 3.0 symbols.

@@ -66,6 +66,24 @@ impl Log {
     pub fn last(&self) -> String {
         self.messages().last().cloned().unwrap_or_default()
     }
+
+    /// What a logger callback of either version was given, kept in the `Log` at `env`.
+    ///
+    /// # Safety
+    /// `env` is a `Log`; `category` and `message` are C strings.
+    pub unsafe fn record(
+        env: *mut c_void,
+        status: u32,
+        category: *const c_char,
+        message: *const c_char,
+    ) {
+        let log = unsafe { &*(env as *const Log) };
+        let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+        log.0
+            .lock()
+            .unwrap()
+            .push((status, text(category), text(message)));
+    }
 }
 
 /// The logger callback. FMI declares it variadic; stable Rust cannot define a variadic function,
@@ -78,12 +96,7 @@ unsafe extern "C" fn record(
     category: sys::fmi2String,
     message: sys::fmi2String,
 ) {
-    let log = unsafe { &*(env as *const Log) };
-    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    log.0
-        .lock()
-        .unwrap()
-        .push((status, text(category), text(message)));
+    unsafe { Log::record(env, status, category, message) }
 }
 
 pub fn callbacks(log: &Log) -> sys::fmi2CallbackFunctions {
