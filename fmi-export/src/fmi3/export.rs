@@ -21,23 +21,17 @@ macro_rules! export_fmi3 {
             use ::std::ffi::c_char;
             type M = $model;
 
-            macro_rules! checked {
-                ($name:ident : $ty:ident) => {
-                    const _: sys::$ty = Some($name);
-                };
-            }
-
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetVersion() -> *const c_char {
                 ffi::version()
             }
-            checked!(fmi3GetVersion: fmi3GetVersionTYPE);
+            $crate::__checked!(fmi3GetVersion: fmi3GetVersionTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetDebugLogging(c: sys::fmi3Instance, on: bool, n: usize, categories: *const sys::fmi3String) -> sys::fmi3Status {
                 abi::set_debug_logging::<M, Call>(Call::SetDebugLogging, c, on, n, categories)
             }
-            checked!(fmi3SetDebugLogging: fmi3SetDebugLoggingTYPE);
+            $crate::__checked!(fmi3SetDebugLogging: fmi3SetDebugLoggingTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
@@ -56,13 +50,13 @@ macro_rules! export_fmi3 {
             ) -> sys::fmi3Instance {
                 ffi::instantiate::<M>(name, token, resources, logging_on, event_mode_used, n_required_intermediate, environment, log_message)
             }
-            checked!(fmi3InstantiateCoSimulation: fmi3InstantiateCoSimulationTYPE);
+            $crate::__checked!(fmi3InstantiateCoSimulation: fmi3InstantiateCoSimulationTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateModelExchange(name: sys::fmi3String, _token: sys::fmi3String, _resources: sys::fmi3String, _visible: bool, _logging_on: bool, environment: sys::fmi3InstanceEnvironment, log_message: sys::fmi3LogMessageCallback) -> sys::fmi3Instance {
                 ffi::instantiate_other::<M>("fmi3InstantiateModelExchange", name, environment, log_message)
             }
-            checked!(fmi3InstantiateModelExchange: fmi3InstantiateModelExchangeTYPE);
+            $crate::__checked!(fmi3InstantiateModelExchange: fmi3InstantiateModelExchangeTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
@@ -79,61 +73,61 @@ macro_rules! export_fmi3 {
             ) -> sys::fmi3Instance {
                 ffi::instantiate_other::<M>("fmi3InstantiateScheduledExecution", name, environment, log_message)
             }
-            checked!(fmi3InstantiateScheduledExecution: fmi3InstantiateScheduledExecutionTYPE);
+            $crate::__checked!(fmi3InstantiateScheduledExecution: fmi3InstantiateScheduledExecutionTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterInitializationMode(c: sys::fmi3Instance, tolerance_defined: bool, tolerance: f64, start: f64, stop_defined: bool, stop: f64) -> sys::fmi3Status {
                 ffi::enter_initialization_mode::<M>(c, tolerance_defined.then_some(tolerance), start, stop_defined.then_some(stop))
             }
-            checked!(fmi3EnterInitializationMode: fmi3EnterInitializationModeTYPE);
+            $crate::__checked!(fmi3EnterInitializationMode: fmi3EnterInitializationModeTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFloat64(c: sys::fmi3Instance, vr: *const u32, n: usize, values: *mut f64, n_values: usize) -> sys::fmi3Status {
                 ffi::get::<M, f64>(c, vr, n, values, n_values, VarType::Real, |v| v)
             }
-            checked!(fmi3GetFloat64: fmi3GetFloat64TYPE);
+            $crate::__checked!(fmi3GetFloat64: fmi3GetFloat64TYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetFloat64(c: sys::fmi3Instance, vr: *const u32, n: usize, values: *const f64, n_values: usize) -> sys::fmi3Status {
                 ffi::set::<M, f64>(c, vr, n, values, n_values, VarType::Real, |v| v)
             }
-            checked!(fmi3SetFloat64: fmi3SetFloat64TYPE);
+            $crate::__checked!(fmi3SetFloat64: fmi3SetFloat64TYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetInt32(c: sys::fmi3Instance, vr: *const u32, n: usize, values: *mut i32, n_values: usize) -> sys::fmi3Status {
                 ffi::get::<M, i32>(c, vr, n, values, n_values, VarType::Integer, |v| v as i32)
             }
-            checked!(fmi3GetInt32: fmi3GetInt32TYPE);
+            $crate::__checked!(fmi3GetInt32: fmi3GetInt32TYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetInt32(c: sys::fmi3Instance, vr: *const u32, n: usize, values: *const i32, n_values: usize) -> sys::fmi3Status {
                 ffi::set::<M, i32>(c, vr, n, values, n_values, VarType::Integer, f64::from)
             }
-            checked!(fmi3SetInt32: fmi3SetInt32TYPE);
+            $crate::__checked!(fmi3SetInt32: fmi3SetInt32TYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetInt64(c: sys::fmi3Instance, vr: *const u32, n: usize, values: *mut i64, n_values: usize) -> sys::fmi3Status {
                 ffi::get::<M, i64>(c, vr, n, values, n_values, VarType::Enumeration, |v| v as i64)
             }
-            checked!(fmi3GetInt64: fmi3GetInt64TYPE);
+            $crate::__checked!(fmi3GetInt64: fmi3GetInt64TYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetInt64(c: sys::fmi3Instance, vr: *const u32, n: usize, values: *const i64, n_values: usize) -> sys::fmi3Status {
                 ffi::set::<M, i64>(c, vr, n, values, n_values, VarType::Enumeration, |v| v as f64)
             }
-            checked!(fmi3SetInt64: fmi3SetInt64TYPE);
+            $crate::__checked!(fmi3SetInt64: fmi3SetInt64TYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetBoolean(c: sys::fmi3Instance, vr: *const u32, n: usize, values: *mut bool, n_values: usize) -> sys::fmi3Status {
                 ffi::get::<M, bool>(c, vr, n, values, n_values, VarType::Boolean, |v| v != 0.0)
             }
-            checked!(fmi3GetBoolean: fmi3GetBooleanTYPE);
+            $crate::__checked!(fmi3GetBoolean: fmi3GetBooleanTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetBoolean(c: sys::fmi3Instance, vr: *const u32, n: usize, values: *const bool, n_values: usize) -> sys::fmi3Status {
                 ffi::set::<M, bool>(c, vr, n, values, n_values, VarType::Boolean, |v| f64::from(u8::from(v)))
             }
-            checked!(fmi3SetBoolean: fmi3SetBooleanTYPE);
+            $crate::__checked!(fmi3SetBoolean: fmi3SetBooleanTYPE);
 
             $crate::__fmi3_no_variables!(Get, "Float32", fmi3GetFloat32: fmi3GetFloat32TYPE, *mut f32, usize);
             $crate::__fmi3_no_variables!(Set, "Float32", fmi3SetFloat32: fmi3SetFloat32TYPE, *const f32, usize);
@@ -179,13 +173,13 @@ macro_rules! export_fmi3 {
             ) -> sys::fmi3Status {
                 ffi::get_directional_derivative::<M>(c, unknowns, n_unknowns, knowns, n_knowns, seed, n_seed, sensitivity, n_sensitivity)
             }
-            checked!(fmi3GetDirectionalDerivative: fmi3GetDirectionalDerivativeTYPE);
+            $crate::__checked!(fmi3GetDirectionalDerivative: fmi3GetDirectionalDerivativeTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetOutputDerivatives(c: sys::fmi3Instance, vr: *const u32, n: usize, orders: *const i32, values: *mut f64, n_values: usize) -> sys::fmi3Status {
                 ffi::get_output_derivatives::<M>(c, vr, n, orders, values, n_values)
             }
-            checked!(fmi3GetOutputDerivatives: fmi3GetOutputDerivativesTYPE);
+            $crate::__checked!(fmi3GetOutputDerivatives: fmi3GetOutputDerivativesTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DoStep(
@@ -200,13 +194,13 @@ macro_rules! export_fmi3 {
             ) -> sys::fmi3Status {
                 ffi::do_step::<M>(c, t, h, event_handling_needed, terminate_simulation, early_return, last_successful_time)
             }
-            checked!(fmi3DoStep: fmi3DoStepTYPE);
+            $crate::__checked!(fmi3DoStep: fmi3DoStepTYPE);
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterStepMode(c: sys::fmi3Instance) -> sys::fmi3Status {
                 abi::unsupported::<M, Call>(Call::EnterStepMode, c, "Event Mode (hasEventMode), so entering Step Mode from it,")
             }
-            checked!(fmi3EnterStepMode: fmi3EnterStepModeTYPE);
+            $crate::__checked!(fmi3EnterStepMode: fmi3EnterStepModeTYPE);
 
             $crate::__fmi3_unsupported!(fmi3EnterEventMode: fmi3EnterEventModeTYPE, "Event Mode (hasEventMode)");
             $crate::__fmi3_unsupported!(fmi3EvaluateDiscreteStates: fmi3EvaluateDiscreteStatesTYPE, "Event Mode (hasEventMode)");
@@ -249,7 +243,7 @@ macro_rules! __fmi3_no_variables {
         pub unsafe extern "C" fn $fn(c: sys::fmi3Instance, vr: *const u32, n: usize $(, _: $t)*) -> sys::fmi3Status {
             abi::no_variables::<M, Call>(Call::$call($name), c, vr, n, $name)
         }
-        const _: sys::$fty = Some($fn);
+        $crate::__checked!($fn: $fty);
     };
 }
 
@@ -262,6 +256,6 @@ macro_rules! __fmi3_unsupported {
         pub unsafe extern "C" fn $fn(c: sys::fmi3Instance $(, _: $t)*) -> sys::fmi3Status {
             abi::unsupported::<M, Call>(Call::Unsupported(&stringify!($fn)[4..]), c, $what)
         }
-        const _: sys::$fty = Some($fn);
+        $crate::__checked!($fn: $fty);
     };
 }
