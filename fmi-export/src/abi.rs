@@ -195,7 +195,7 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
 /// A writable slice from a C array; NULL is accepted only for an empty array.
 ///
 /// # Safety
-/// As [`slice`], writable.
+/// As [`slice()`], writable.
 pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
     match (n, p.is_null()) {
         (0, _) => Ok(&mut []),
@@ -206,7 +206,7 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mu
 }
 
 /// A string argument; NULL and invalid UTF-8 are errors naming `what`.
-pub fn str_arg<'a>(p: *const c_char, what: &str) -> Result<&'a str, String> {
+pub(crate) fn str_arg<'a>(p: *const c_char, what: &str) -> Result<&'a str, String> {
     if p.is_null() {
         return Err(format!("{what} is NULL"));
     }

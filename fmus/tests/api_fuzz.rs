@@ -126,8 +126,8 @@ fn defined(status: u32) -> bool {
 
 /// An FMU's library, through one API's symbols.
 enum Library {
-    Fmi2(Fmu),
-    Fmi3(Fmu3),
+    Fmi2(Box<Fmu>),
+    Fmi3(Box<Fmu3>),
 }
 
 /// One FMU under test and the number of calls made into it.
@@ -302,7 +302,12 @@ fn subject(lib: Library) -> Subject {
 fn random_call_sequences_never_crash_hang_or_report_non_finite_values() {
     let subjects: Vec<Subject> = fmus::all()
         .into_iter()
-        .map(|f| subject(Library::Fmi2(Fmu::load_release(f.package, f.info.guid))))
+        .map(|f| {
+            subject(Library::Fmi2(Box::new(Fmu::load_release(
+                f.package,
+                f.info.guid,
+            ))))
+        })
         .collect();
     let total = fuzz(&subjects);
     assert!(total >= MIN_CALLS, "only {total} calls");
@@ -314,7 +319,11 @@ fn random_fmi3_call_sequences_never_crash_hang_or_report_non_finite_values() {
     let subjects: Vec<Subject> = fmus::all()
         .into_iter()
         .filter(|f| f.fmi3)
-        .map(|f| subject(Library::Fmi3(Fmu3::load_release(f.package, f.info))))
+        .map(|f| {
+            subject(Library::Fmi3(Box::new(Fmu3::load_release(
+                f.package, f.info,
+            ))))
+        })
         .collect();
     let total = fuzz(&subjects);
     assert!(total >= MIN_CALLS, "only {total} calls");
