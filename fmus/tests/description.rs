@@ -6,6 +6,53 @@
 use fmi_export::{Causality, VarType};
 use fmi_export_build as generator;
 
+/// The FMI 3.0 description and the FMI 3.0 table agree: the token is the GUID, each variable
+/// (after `time`) is the table's in order, with its value reference, its array's length and a
+/// start value per element equal to the scalars' start values.
+#[test]
+fn the_fmi3_xml_and_the_fmi3_table_agree() {
+    for fmu in fmus::all() {
+        let info = fmu.info;
+        let doc = roxmltree::Document::parse(info.model_description_fmi3).expect("well-formed XML");
+        let root = doc.root_element();
+        assert_eq!(root.attribute("instantiationToken"), Some(info.guid));
+        let list = root
+            .children()
+            .find(|n| n.has_tag_name("ModelVariables"))
+            .unwrap();
+        let vars: Vec<_> = list.children().filter(|n| n.is_element()).collect();
+        assert_eq!(vars[0].attribute("causality"), Some("independent"));
+        let time = info.variables.len().to_string();
+        assert_eq!(vars[0].attribute("valueReference"), Some(time.as_str()));
+        assert_eq!(vars.len() - 1, info.fmi3_variables.len());
+        for (node, v) in vars[1..].iter().zip(info.fmi3_variables) {
+            assert_eq!(node.attribute("name"), Some(v.name));
+            let vr = v.vr.to_string();
+            assert_eq!(node.attribute("valueReference"), Some(vr.as_str()));
+            let size = node.children().find(|c| c.has_tag_name("Dimension"));
+            let size = size
+                .and_then(|d| d.attribute("start"))
+                .map(|s| s.parse().unwrap());
+            assert_eq!(size, v.size, "{}", v.name);
+            let Some(start) = node.attribute("start") else {
+                continue;
+            };
+            let starts: Vec<f64> = start
+                .split(' ')
+                .map(|s| match s {
+                    "true" | "false" => f64::from(u8::from(s == "true")),
+                    _ => s.parse().unwrap(),
+                })
+                .collect();
+            let scalars: Vec<f64> = v
+                .scalars()
+                .map(|k| info.variables[k as usize].start.unwrap())
+                .collect();
+            assert_eq!(starts, scalars, "{}", v.name);
+        }
+    }
+}
+
 #[test]
 fn the_xml_and_the_variable_table_agree() {
     for fmu in fmus::all() {
