@@ -21,6 +21,8 @@ pub enum Role {
     Contract,
     Source,
     SwapIn,
+    /// A model of someone else's, exported with the same crates to show how (`examples/`).
+    Example,
 }
 
 /// One FMU: its interface and the workspace package whose cdylib is its binary.

@@ -1,4 +1,21 @@
-//! The packaging tool's library side: the interface contract check of packaged FMUs, shared by
+//! The packaging tool's library side: [`archive`], which zips a model's generated interface and
+//! its binaries into a `.fmu` (for the FMUs of this project and for anyone's exported with
+//! `fmi-export`), and [`contract`], the interface contract check of packaged FMUs, shared by
 //! the packaging run (which checks what it wrote) and the `check-contract` command.
 
+pub mod archive;
 pub mod contract;
+
+use fmus::{Fmu, Role};
+
+/// Everything the packaging writes: the project's FMUs and the example of exporting one's own
+/// model (`examples/pneumatic-spring`).
+pub fn fmus() -> Vec<Fmu> {
+    let mut all = fmus::all();
+    all.push(Fmu {
+        info: &PneumaticSpring::interface::INFO,
+        package: "PneumaticSpring",
+        role: Role::Example,
+    });
+    all
+}

@@ -12,11 +12,11 @@
 //! built elsewhere and given with `--binary`. A binary that does not carry the model's GUID is stale
 //! (built from another interface) and refused. The same sources give a byte-identical `.fmu`.
 
-mod archive;
 mod ssp;
 
 use clap::Parser;
 use fmus::{Fmu, Role};
+use packaging::archive;
 use physics::arm::model::{ArmConfig, FlexibleArm};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -48,7 +48,7 @@ fn main() -> ExitCode {
 
 fn run(args: Args) -> Result<(), String> {
     let root = workspace_root();
-    let fmus = fmus::all();
+    let fmus = packaging::fmus();
     if !args.no_build {
         build(&root, fmus.iter().map(|f| f.package))?;
     }
@@ -103,6 +103,7 @@ fn folder(out: &Path, role: Role) -> Result<PathBuf, String> {
         Role::Contract => out.to_path_buf(),
         // Apart, so that `dist/*.fmu` is exactly the contract's two.
         Role::SwapIn | Role::Source => out.join("extra"),
+        Role::Example => out.join("examples"),
     };
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     Ok(dir)

@@ -22,8 +22,8 @@
 //!   declare (`cylinder.stroke`) gets the same value in both, and the actuator's `initial.force`
 //!   gets the arm's `rod.staticForce` at the default parameters, so the pair starts at rest.
 
-use crate::archive::{self, Entry};
 use fmi_export::{Causality, ModelInfo, VarType, Variable};
+use packaging::archive::{self, Entry};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 

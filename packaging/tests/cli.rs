@@ -18,7 +18,7 @@ fn package(target: &Path, out: &Path, extra: &[&str]) -> Output {
 /// A stand-in shared library that carries each model's GUID, as a real build does.
 fn fake_binaries(target: &Path, with_guid: bool) {
     std::fs::create_dir_all(target.join("release")).unwrap();
-    for fmu in fmus::all() {
+    for fmu in packaging::fmus() {
         let body = if with_guid {
             format!("ELF...{}...", fmu.info.guid)
         } else {
@@ -48,7 +48,7 @@ fn the_same_inputs_give_byte_identical_fmus() {
     assert!(package(dir.path(), &a, &[]).status.success());
     std::thread::sleep(std::time::Duration::from_millis(1100)); // a different wall-clock second
     assert!(package(dir.path(), &b, &[]).status.success());
-    for fmu in fmus::all() {
+    for fmu in packaging::fmus() {
         let name = fmu_path(&fmu);
         let (x, y) = (
             std::fs::read(a.join(&name)).unwrap(),
@@ -113,6 +113,7 @@ const SYSTEMS: [(&str, &[&str]); 3] = [
 fn fmu_path(fmu: &fmus::Fmu) -> String {
     match fmu.role {
         fmus::Role::Contract => format!("{}.fmu", fmu.info.name),
+        fmus::Role::Example => format!("examples/{}.fmu", fmu.info.name),
         fmus::Role::SwapIn | fmus::Role::Source => {
             format!("extra/{}.fmu", fmu.info.name)
         }
