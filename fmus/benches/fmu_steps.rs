@@ -1,5 +1,8 @@
 //! What one `fmi2DoStep` costs, through the C API of the release libraries (libloading), as a
-//! master pays it. `cargo bench --bench fmu_steps`; the figures are in docs/performance.md.
+//! master pays it. `cargo bench -p fmus --bench fmu_steps`; the figures are in
+//! docs/performance.md. With `FMU_BASELINE=DIR` (a folder holding `libPneumaticActuator.so` and
+//! `libFlexibleArm.so` built from another commit, same interface) each one-step figure is also
+//! measured for those libraries in the same run, so the two compare under the same load.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -43,6 +46,16 @@ impl<const N: usize> Run<'_, N> {
 /// Simulated time after which a run starts again from its initial state (s).
 const RESTART: f64 = 10.0;
 
+/// The libraries of `package`: this build's, and the baseline's when `FMU_BASELINE` names one.
+fn libraries(package: &str, guid: &str) -> Vec<(&'static str, Fmu)> {
+    let mut all = vec![("", Fmu::load(package, guid))];
+    if let Some(dir) = std::env::var_os("FMU_BASELINE") {
+        let path = std::path::Path::new(&dir).join(format!("lib{package}.so"));
+        all.push((" [baseline]", Fmu::load_from(path, guid)));
+    }
+    all
+}
+
 /// One 1 ms `fmi2DoStep` of the runs `new` makes, restarted every `RESTART` s of simulated time
 /// (the restarts are not timed).
 fn per_step<'a, const N: usize>(c: &mut Criterion, name: &str, new: impl Fn() -> Run<'a, N>) {
@@ -83,15 +96,17 @@ fn new_actuator(fmu: &Fmu) -> Run<'_, 3> {
 
 fn actuator(c: &mut Criterion) {
     let info = fmus::actuator::info();
-    let fmu = Fmu::load("PneumaticActuator", info.guid);
-    per_step(c, "actuator: one 1 ms fmi2DoStep, valve switching", || {
-        new_actuator(&fmu)
-    });
+    let all = libraries("PneumaticActuator", info.guid);
+    for (tag, fmu) in &all {
+        let name = format!("actuator: one 1 ms fmi2DoStep, valve switching{tag}");
+        per_step(c, &name, || new_actuator(fmu));
+    }
+    let fmu = &all[0].1;
     c.bench_function(
         "actuator: 10 s run, prescribed motion (10 000 steps)",
         |b| {
             b.iter(|| {
-                let mut a = new_actuator(&fmu);
+                let mut a = new_actuator(fmu);
                 for _ in 0..10_000 {
                     a.step();
                 }
@@ -125,10 +140,12 @@ fn new_arm(fmu: &Fmu, modes: i32) -> Run<'_, 1> {
 
 fn arm(c: &mut Criterion) {
     let info = fmus::arm::info();
-    let fmu = Fmu::load("FlexibleArm", info.guid);
+    let all = libraries("FlexibleArm", info.guid);
     for modes in [1, 4, 8] {
-        let name = format!("arm: one 1 ms fmi2DoStep, {modes} modes, swinging");
-        per_step(c, &name, || new_arm(&fmu, modes));
+        for (tag, fmu) in &all {
+            let name = format!("arm: one 1 ms fmi2DoStep, {modes} modes, swinging{tag}");
+            per_step(c, &name, || new_arm(fmu, modes));
+        }
     }
 }
 

@@ -127,7 +127,7 @@ impl Fmu {
         Self::load_from(library_in(package, false), guid)
     }
 
-    fn load_from(path: PathBuf, guid: &str) -> Fmu {
+    pub fn load_from(path: PathBuf, guid: &str) -> Fmu {
         // SAFETY: the library is this project's FMU.
         let lib = unsafe { Fmi2Binding::new(path) }.expect("the FMU library loads");
         Fmu {
