@@ -1,25 +1,38 @@
 //! Loading a `.fmu`: unzip it into a temporary folder, parse its modelDescription.xml, open its
-//! shared library for this platform through fmi-sys' `Fmi2Binding` (libloading).
+//! shared library for this platform through fmi-sys' `Fmi2Binding` or `Fmi3Binding`
+//! (libloading), by the FMU's FMI version.
 
 mod description;
+mod description3;
 mod instance;
 mod logger;
 
-pub use description::{ModelDescription, VarType, Variable};
+pub use description::{FmiVersion, ModelDescription, VarType, Variable};
 pub use instance::{Instance, State};
 
 use crate::error::{Error, Result};
 use fmi_sys::fmi2::Fmi2Binding;
-use std::path::{Path, PathBuf};
+use fmi_sys::fmi3::Fmi3Binding;
+use std::path::Path;
 use std::sync::Arc;
 
-/// FMI 2.0 platform folder and library extension of this build.
-#[cfg(all(target_os = "linux", target_pointer_width = "64"))]
-const PLATFORM: (&str, &str) = ("linux64", "so");
+/// FMI 2.0 and FMI 3.0 platform folders and the library extension of this build.
+#[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+const PLATFORM: (&str, &str, &str) = ("linux64", "x86_64-linux", "so");
+#[cfg(all(target_os = "linux", target_arch = "aarch64"))]
+const PLATFORM: (&str, &str, &str) = ("linux64", "aarch64-linux", "so");
 #[cfg(all(target_os = "macos", target_pointer_width = "64"))]
-const PLATFORM: (&str, &str) = ("darwin64", "dylib");
+const PLATFORM: (&str, &str, &str) = ("darwin64", "x86_64-darwin", "dylib");
 #[cfg(all(target_os = "windows", target_pointer_width = "64"))]
-const PLATFORM: (&str, &str) = ("win64", "dll");
+const PLATFORM: (&str, &str, &str) = ("win64", "x86_64-windows", "dll");
+
+/// The library, opened with the binding of its FMI version (one per FMU, so their sizes do
+/// not matter).
+#[allow(clippy::large_enum_variant)]
+enum Binding {
+    V2(Fmi2Binding),
+    V3(Fmi3Binding),
+}
 
 /// An unpacked, loaded FMU; cheap to clone (instances hold a clone, so the library stays loaded
 /// and the folder stays on disk while any instance lives).
@@ -30,7 +43,7 @@ pub struct Fmu(Arc<Loaded>);
 struct Loaded {
     label: String,
     description: ModelDescription,
-    binding: Fmi2Binding,
+    binding: Binding,
     folder: tempfile::TempDir,
 }
 
@@ -48,11 +61,18 @@ impl Fmu {
         let xml = std::fs::read_to_string(&xml_path)
             .map_err(|e| Error::Load(format!("{label}: modelDescription.xml: {e}")))?;
         let description = ModelDescription::parse(&xml, &label)?;
-        let library = binary(folder.path(), &description.model_identifier);
+        let platform = match description.fmi_version {
+            FmiVersion::V2 => PLATFORM.0,
+            FmiVersion::V3 => PLATFORM.1,
+        };
+        let library = folder
+            .path()
+            .join("binaries")
+            .join(platform)
+            .join(format!("{}.{}", description.model_identifier, PLATFORM.2));
         if !library.is_file() {
             return Err(Error::Load(format!(
-                "{label} has no binary for {}: {} missing",
-                PLATFORM.0,
+                "{label} has no binary for {platform}: {} missing",
                 library
                     .strip_prefix(folder.path())
                     .unwrap_or(&library)
@@ -61,8 +81,12 @@ impl Fmu {
         }
         // SAFETY: loading a shared library runs its initializers; an FMU is trusted code by the
         // nature of FMI. Missing FMI functions are reported when called.
-        let binding = unsafe { Fmi2Binding::new(&library) }
-            .map_err(|e| Error::Load(format!("{label}: {}: {e}", library.display())))?;
+        let opened = match description.fmi_version {
+            FmiVersion::V2 => unsafe { Fmi2Binding::new(&library) }.map(Binding::V2),
+            FmiVersion::V3 => unsafe { Fmi3Binding::new(&library) }.map(Binding::V3),
+        };
+        let binding =
+            opened.map_err(|e| Error::Load(format!("{label}: {}: {e}", library.display())))?;
         Ok(Fmu(Arc::new(Loaded {
             label,
             description,
@@ -80,8 +104,27 @@ impl Fmu {
         &self.0.description
     }
 
-    pub(crate) fn binding(&self) -> &Fmi2Binding {
-        &self.0.binding
+    /// The FMI 2.0 binding, for an FMI 2.0 FMU.
+    pub(crate) fn v2(&self) -> Option<&Fmi2Binding> {
+        match &self.0.binding {
+            Binding::V2(b) => Some(b),
+            Binding::V3(_) => None,
+        }
+    }
+
+    /// The FMI 3.0 binding, for an FMI 3.0 FMU.
+    pub(crate) fn v3(&self) -> Option<&Fmi3Binding> {
+        match &self.0.binding {
+            Binding::V3(b) => Some(b),
+            Binding::V2(_) => None,
+        }
+    }
+
+    /// Absolute path of the unpacked `resources` folder with a trailing separator (FMI 3.0
+    /// section 2.3.1).
+    pub fn resources_path(&self) -> String {
+        let path = self.0.folder.path().join("resources");
+        format!("{}{}", path.display(), std::path::MAIN_SEPARATOR)
     }
 
     /// `file:` URI of the unpacked `resources` folder (FMI 2.0 section 2.1.5).
@@ -103,11 +146,4 @@ impl Fmu {
     pub fn instantiate(&self, name: &str) -> Result<Instance> {
         Instance::new(self, name)
     }
-}
-
-fn binary(folder: &Path, id: &str) -> PathBuf {
-    folder
-        .join("binaries")
-        .join(PLATFORM.0)
-        .join(format!("{id}.{}", PLATFORM.1))
 }

@@ -1,4 +1,6 @@
-//! The parts of modelDescription.xml (FMI 2.0) that a co-simulation master needs.
+//! The parts of modelDescription.xml (FMI 2.0 or 3.0) that a co-simulation master needs. An
+//! FMI 3.0 array is seen as its scalars `name[1]`, `name[2]`, … (the FMI 2.0 naming), each with
+//! a value reference of its own in the master (see [`Element`]).
 
 use crate::error::{Error, Result};
 use std::collections::HashMap;
@@ -26,11 +28,31 @@ impl VarType {
     }
 }
 
-/// One `ScalarVariable`.
+/// The FMI version of a description.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    V2,
+    V3,
+}
+
+/// Where an FMI 3.0 scalar lives: element `index` (from 0) of the variable with value reference
+/// `vr`, which holds `len` values (1 for a scalar).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Element {
+    pub vr: u32,
+    pub index: usize,
+    pub len: usize,
+}
+
+/// One scalar variable.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variable {
     pub name: String,
+    /// The value reference the master uses: the FMU's in FMI 2.0; in FMI 3.0 the scalar's
+    /// position in [`ModelDescription::variables`], the FMU's being in `element`.
     pub vr: u32,
+    /// FMI 3.0 only: the FMU's variable and element behind `vr`.
+    pub element: Option<Element>,
     /// `input`, `output`, `parameter`, `calculatedParameter`, `local`, `independent`.
     pub causality: String,
     pub kind: VarType,
@@ -41,7 +63,9 @@ pub struct Variable {
 /// What a master needs of modelDescription.xml.
 #[derive(Debug, Clone)]
 pub struct ModelDescription {
+    pub fmi_version: FmiVersion,
     pub model_name: String,
+    /// FMI 2.0 `guid`, FMI 3.0 `instantiationToken`.
     pub guid: String,
     pub model_identifier: String,
     pub can_get_and_set_state: bool,
@@ -55,31 +79,44 @@ impl ModelDescription {
         let bad = |m: String| Error::Load(format!("{origin}: {m}"));
         let doc = roxmltree::Document::parse(xml).map_err(|e| bad(e.to_string()))?;
         let root = doc.root_element();
-        if root.attribute("fmiVersion") != Some("2.0") {
-            return Err(bad(format!(
-                "fmiVersion {:?}, expected \"2.0\"",
-                root.attribute("fmiVersion").unwrap_or("none")
-            )));
-        }
+        let version = match root.attribute("fmiVersion") {
+            Some("2.0") => FmiVersion::V2,
+            Some(v) if v.starts_with("3.") => FmiVersion::V3,
+            other => {
+                return Err(bad(format!(
+                    "fmiVersion {:?}, expected \"2.0\" or \"3.0\"",
+                    other.unwrap_or("none")
+                )))
+            }
+        };
         let cs = child(root, "CoSimulation")
             .ok_or_else(|| bad("no <CoSimulation> element: not a co-simulation FMU".into()))?;
         let enums = enumerations(root);
-        let variables = child(root, "ModelVariables")
-            .ok_or_else(|| bad("no <ModelVariables>".into()))?
-            .children()
-            .filter(|n| n.has_tag_name("ScalarVariable"))
-            .map(|n| variable(n, &enums).map_err(&bad))
-            .collect::<Result<Vec<_>>>()?;
+        let list =
+            child(root, "ModelVariables").ok_or_else(|| bad("no <ModelVariables>".into()))?;
+        let variables = match version {
+            FmiVersion::V2 => list
+                .children()
+                .filter(|n| n.has_tag_name("ScalarVariable"))
+                .map(|n| variable(n, &enums).map_err(&bad))
+                .collect::<Result<Vec<_>>>()?,
+            FmiVersion::V3 => super::description3::variables(list, &enums).map_err(&bad)?,
+        };
+        let (token, state) = match version {
+            FmiVersion::V2 => ("guid", "canGetAndSetFMUstate"),
+            FmiVersion::V3 => ("instantiationToken", "canGetAndSetFMUState"),
+        };
         let by_name = variables
             .iter()
             .enumerate()
             .map(|(i, v)| (v.name.clone(), i))
             .collect();
         Ok(ModelDescription {
+            fmi_version: version,
             model_name: root.attribute("modelName").unwrap_or_default().to_string(),
-            guid: required(root, "guid").map_err(&bad)?,
+            guid: required(root, token).map_err(&bad)?,
             model_identifier: required(cs, "modelIdentifier").map_err(&bad)?,
-            can_get_and_set_state: cs.attribute("canGetAndSetFMUstate") == Some("true"),
+            can_get_and_set_state: cs.attribute(state) == Some("true"),
             variables,
             by_name,
         })
@@ -91,26 +128,38 @@ impl ModelDescription {
     }
 }
 
-fn child<'a>(node: roxmltree::Node<'a, 'a>, tag: &str) -> Option<roxmltree::Node<'a, 'a>> {
+pub(super) fn child<'a>(
+    node: roxmltree::Node<'a, 'a>,
+    tag: &str,
+) -> Option<roxmltree::Node<'a, 'a>> {
     node.children().find(|n| n.has_tag_name(tag))
 }
 
-fn required(node: roxmltree::Node, attribute: &str) -> std::result::Result<String, String> {
+pub(super) fn required(
+    node: roxmltree::Node,
+    attribute: &str,
+) -> std::result::Result<String, String> {
     node.attribute(attribute)
         .map(str::to_string)
         .ok_or_else(|| format!("<{}> has no {attribute}", node.tag_name().name()))
 }
 
-/// Enumeration `SimpleType`s by name: their items.
+/// Enumeration types by name: their items (FMI 2.0 `SimpleType`/`Enumeration`, FMI 3.0
+/// `EnumerationType`).
 fn enumerations(root: roxmltree::Node) -> HashMap<String, Vec<(String, i32)>> {
     let Some(types) = child(root, "TypeDefinitions") else {
         return HashMap::new();
     };
     types
         .children()
-        .filter(|n| n.has_tag_name("SimpleType"))
+        .filter(|n| n.has_tag_name("SimpleType") || n.has_tag_name("EnumerationType"))
         .filter_map(|t| {
-            let items = child(t, "Enumeration")?
+            let list = if t.has_tag_name("EnumerationType") {
+                t
+            } else {
+                child(t, "Enumeration")?
+            };
+            let items = list
                 .children()
                 .filter(|i| i.has_tag_name("Item"))
                 .filter_map(|i| {
@@ -153,6 +202,7 @@ fn variable(
         unit: ty.attribute("unit").map(str::to_string),
         name,
         vr,
+        element: None,
         kind,
     })
 }
@@ -194,7 +244,7 @@ mod tests {
     }
 
     #[test]
-    fn refuses_model_exchange_only_and_fmi3() {
+    fn refuses_model_exchange_only_and_fmi1() {
         let me = XML.replace(
             "<CoSimulation modelIdentifier=\"Mid\" canGetAndSetFMUstate=\"true\"/>",
             "",
@@ -202,9 +252,9 @@ mod tests {
         assert!(
             matches!(ModelDescription::parse(&me, "t"), Err(Error::Load(m)) if m.contains("CoSimulation"))
         );
-        let v3 = XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"");
+        let v1 = XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"");
         assert!(
-            matches!(ModelDescription::parse(&v3, "t"), Err(Error::Load(m)) if m.contains("3.0"))
+            matches!(ModelDescription::parse(&v1, "t"), Err(Error::Load(m)) if m.contains("1.0"))
         );
     }
 }

@@ -1,75 +1,71 @@
-//! A safe wrapper of one FMI 2.0 co-simulation instance: every call goes through the C API and
-//! every non-OK status becomes an `Error` carrying the FMU's last log message.
+//! A safe wrapper of one FMI 2.0 or 3.0 co-simulation instance: every call goes through the C
+//! API ([`calls::Calls`], one implementation per version) and every non-OK status becomes an
+//! `Error` carrying the FMU's last log message.
 
-use super::logger::{callbacks, Log};
+mod calls;
+mod v2;
+mod v3;
+
+use super::description::FmiVersion;
+use super::logger::Log;
 use super::Fmu;
 use crate::error::{Error, Result};
-use fmi_sys::fmi2 as sys;
-use std::ffi::CString;
+use calls::{Call, Calls};
+use std::ffi::{c_void, CString};
 
-/// One instantiated FMU. Dropping it frees the instance.
+/// One instantiated FMU. Dropping it frees the instance (before its log, which the FMU may
+/// still write to while freed).
 pub struct Instance {
     fmu: Fmu,
     name: String,
-    c: sys::fmi2Component,
+    calls: Box<dyn Calls>,
     log: Box<Log>,
-    _functions: Box<sys::fmi2CallbackFunctions>,
 }
 
-/// A saved FMU state (`fmi2GetFMUstate`), freed with `Instance::free_state`.
-pub struct State(sys::fmi2FMUstate);
+/// A saved FMU state (`fmi2GetFMUstate`, `fmi3GetFMUState`), freed with `Instance::free_state`.
+pub struct State(*mut c_void);
 
-fn status_name(s: sys::fmi2Status) -> &'static str {
-    match s {
-        sys::fmi2Status_fmi2OK => "fmi2OK",
-        sys::fmi2Status_fmi2Warning => "fmi2Warning",
-        sys::fmi2Status_fmi2Discard => "fmi2Discard",
-        sys::fmi2Status_fmi2Error => "fmi2Error",
-        sys::fmi2Status_fmi2Fatal => "fmi2Fatal",
-        sys::fmi2Status_fmi2Pending => "fmi2Pending",
-        _ => "an unknown status",
+fn status_name(status: u32) -> &'static str {
+    match status {
+        0 => "OK",
+        1 => "Warning",
+        2 => "Discard",
+        3 => "Error",
+        4 => "Fatal",
+        5 => "Pending",
+        _ => " with an unknown status",
     }
 }
 
 impl Instance {
-    /// `fmi2Instantiate` as a co-simulation slave named `name`.
+    /// `fmi2Instantiate` or `fmi3InstantiateCoSimulation`, by the FMU's version, named `name`.
     pub fn new(fmu: &Fmu, name: &str) -> Result<Self> {
         let log = Box::new(Log::default());
-        let functions = Box::new(callbacks(&log));
-        let cstr =
-            |s: &str| CString::new(s).map_err(|_| Error::Load(format!("{name}: NUL in {s:?}")));
-        let (cname, guid, resources) = (
-            cstr(name)?,
-            cstr(&fmu.description().guid)?,
-            cstr(&fmu.resources_uri())?,
-        );
-        // SAFETY: all strings are valid C strings; the callbacks and log are boxed and live as
-        // long as the instance.
-        let c = unsafe {
-            fmu.binding().fmi2Instantiate(
-                cname.as_ptr(),
-                sys::fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                resources.as_ptr(),
-                &*functions,
-                0,
-                0,
-            )
+        let cname =
+            CString::new(name).map_err(|_| Error::Load(format!("{name}: NUL in {name:?}")))?;
+        let (calls, function): (Option<Box<dyn Calls>>, _) = match fmu.description().fmi_version {
+            FmiVersion::V2 => (
+                v2::V2::new(fmu, &cname, &log).map(|c| Box::new(c) as _),
+                "fmi2Instantiate",
+            ),
+            FmiVersion::V3 => (
+                v3::V3::new(fmu, &cname, &log).map(|c| Box::new(c) as _),
+                "fmi3InstantiateCoSimulation",
+            ),
         };
-        if c.is_null() {
+        let Some(calls) = calls else {
             return Err(Error::Fmu {
                 instance: name.to_string(),
-                call: "fmi2Instantiate".into(),
+                call: function.into(),
                 status: "NULL".into(),
                 log: log.last(),
             });
-        }
+        };
         Ok(Instance {
             fmu: fmu.clone(),
             name: name.to_string(),
-            c,
+            calls,
             log,
-            _functions: functions,
         })
     }
 
@@ -88,39 +84,31 @@ impl Instance {
         self.log.messages()
     }
 
-    fn check(&self, status: sys::fmi2Status, call: impl FnOnce() -> String) -> Result<()> {
-        match status {
-            sys::fmi2Status_fmi2OK | sys::fmi2Status_fmi2Warning => Ok(()),
+    /// OK for OK and Warning, else an error naming the call (`function(args)`) and the status.
+    fn check(&self, call: Call, args: impl FnOnce() -> String) -> Result<()> {
+        match call.status {
+            0 | 1 => Ok(()),
             s => Err(Error::Fmu {
                 instance: self.name.clone(),
-                call: call(),
-                status: status_name(s).into(),
+                call: format!("{}{}", call.function, args()),
+                status: format!("{}{}", self.calls.prefix(), status_name(s)),
                 log: self.log.last(),
             }),
         }
     }
 
-    /// `fmi2SetupExperiment` without tolerance and stop time.
+    /// Start time of the experiment, without tolerance and stop time (FMI 3.0: passed on in
+    /// `enter_initialization`).
     pub fn setup(&self, start: f64) -> Result<()> {
-        // SAFETY: `c` is a live instance of this binding.
-        let s = unsafe {
-            self.fmu
-                .binding()
-                .fmi2SetupExperiment(self.c, 0, 0.0, start, 0, 0.0)
-        };
-        self.check(s, || "fmi2SetupExperiment".into())
+        self.check(self.calls.setup(start), String::new)
     }
 
     pub fn enter_initialization(&self) -> Result<()> {
-        // SAFETY: as in `setup`.
-        let s = unsafe { self.fmu.binding().fmi2EnterInitializationMode(self.c) };
-        self.check(s, || "fmi2EnterInitializationMode".into())
+        self.check(self.calls.enter_initialization(), String::new)
     }
 
     pub fn exit_initialization(&self) -> Result<()> {
-        // SAFETY: as in `setup`.
-        let s = unsafe { self.fmu.binding().fmi2ExitInitializationMode(self.c) };
-        self.check(s, || "fmi2ExitInitializationMode".into())
+        self.check(self.calls.exit_initialization(), String::new)
     }
 
     /// The value reference of a variable, an error naming the FMU when it is not declared.
@@ -134,133 +122,85 @@ impl Instance {
             })
     }
 
-    /// `fmi2GetReal` of several value references into `out`.
+    /// Reals (`fmi2GetReal`, `fmi3GetFloat64`) of several value references into `out`.
     pub fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
         assert_eq!(vrs.len(), out.len(), "one value per reference");
-        // SAFETY: both buffers hold `vrs.len()` elements.
-        let s = unsafe {
-            self.fmu
-                .binding()
-                .fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
-        };
-        self.check(s, || format!("fmi2GetReal({})", self.names(vrs)))
+        let call = self.calls.get_reals(vrs, out);
+        self.check(call, || format!("({})", self.names(vrs)))
     }
 
-    /// `fmi2SetReal` of several value references.
+    /// Reals (`fmi2SetReal`, `fmi3SetFloat64`) of several value references.
     pub fn set_reals(&self, vrs: &[u32], values: &[f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len(), "one value per reference");
-        // SAFETY: both buffers hold `vrs.len()` elements.
-        let s = unsafe {
-            self.fmu
-                .binding()
-                .fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
-        };
-        self.check(s, || {
-            format!("fmi2SetReal({} = {values:?})", self.names(vrs))
-        })
+        let call = self.calls.set_reals(vrs, values);
+        self.check(call, || format!("({} = {values:?})", self.names(vrs)))
     }
 
-    /// `fmi2GetRealOutputDerivatives` of first order.
+    /// First derivatives of outputs (`fmi2GetRealOutputDerivatives`,
+    /// `fmi3GetOutputDerivatives`).
     pub fn output_rates(&self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len(), "one value per reference");
-        let orders = vec![1; vrs.len()];
-        // SAFETY: the three buffers hold `vrs.len()` elements.
-        let s = unsafe {
-            self.fmu.binding().fmi2GetRealOutputDerivatives(
-                self.c,
-                vrs.as_ptr(),
-                vrs.len(),
-                orders.as_ptr(),
-                values.as_mut_ptr(),
-            )
-        };
-        self.check(s, || {
-            format!("fmi2GetRealOutputDerivatives({})", self.names(vrs))
-        })
+        let call = self.calls.output_rates(vrs, values);
+        self.check(call, || format!("({})", self.names(vrs)))
     }
 
-    /// `fmi2SetRealInputDerivatives` of first order.
+    /// First derivatives of inputs over the next step (`fmi2SetRealInputDerivatives`; FMI 3.0
+    /// has none: an error).
     pub fn set_input_rates(&self, vrs: &[u32], values: &[f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len(), "one value per reference");
-        let orders = vec![1; vrs.len()];
-        // SAFETY: the three buffers hold `vrs.len()` elements.
-        let s = unsafe {
-            self.fmu.binding().fmi2SetRealInputDerivatives(
-                self.c,
-                vrs.as_ptr(),
-                vrs.len(),
-                orders.as_ptr(),
-                values.as_ptr(),
-            )
-        };
-        self.check(s, || {
-            format!(
-                "fmi2SetRealInputDerivatives({} = {values:?})",
-                self.names(vrs)
-            )
-        })
+        let call = self.calls.set_input_rates(vrs, values);
+        self.check(call, || format!("({} = {values:?})", self.names(vrs)))
     }
 
     /// One real by name.
     pub fn get_real(&self, name: &str) -> Result<f64> {
         let mut v = [f64::NAN];
-        self.get_reals(&[self.vr(name)?], &mut v)
-            .map_err(|e| self.rename(e, || format!("fmi2GetReal({name})")))?;
+        let call = self.calls.get_reals(&[self.vr(name)?], &mut v);
+        self.check(call, || format!("({name})"))?;
         Ok(v[0])
     }
 
     /// One real by name.
     pub fn set_real(&self, name: &str, value: f64) -> Result<()> {
-        self.set_reals(&[self.vr(name)?], &[value])
-            .map_err(|e| self.rename(e, || format!("fmi2SetReal({name} = {value})")))
+        let call = self.calls.set_reals(&[self.vr(name)?], &[value]);
+        self.check(call, || format!("({name} = {value})"))
     }
 
-    /// `fmi2SetInteger` (also for enumerations) by name.
+    /// An integer (also an enumeration) by name.
     pub fn set_integer(&self, name: &str, value: i32) -> Result<()> {
-        let vr = self.vr(name)?;
-        // SAFETY: one reference, one value.
-        let s = unsafe { self.fmu.binding().fmi2SetInteger(self.c, &vr, 1, &value) };
-        self.check(s, || format!("fmi2SetInteger({name} = {value})"))
+        let call = self.calls.set_integer(self.vr(name)?, value);
+        self.check(call, || format!("({name} = {value})"))
     }
 
-    /// `fmi2SetBoolean` by name.
+    /// A Boolean by name.
     pub fn set_boolean(&self, name: &str, value: bool) -> Result<()> {
-        let vr = self.vr(name)?;
-        let v = sys::fmi2Boolean::from(value);
-        // SAFETY: one reference, one value.
-        let s = unsafe { self.fmu.binding().fmi2SetBoolean(self.c, &vr, 1, &v) };
-        self.check(s, || format!("fmi2SetBoolean({name} = {value})"))
+        let call = self.calls.set_boolean(self.vr(name)?, value);
+        self.check(call, || format!("({name} = {value})"))
     }
 
-    /// `fmi2DoStep(t, h)`; the master never rolls back behind `t` without a saved state.
+    /// One step from `t` by `h`; the master never rolls back behind `t` without a saved state.
     pub fn do_step(&self, t: f64, h: f64) -> Result<()> {
-        // SAFETY: as in `setup`.
-        let s = unsafe { self.fmu.binding().fmi2DoStep(self.c, t, h, 0) };
-        self.check(s, || format!("fmi2DoStep(t = {t}, h = {h})"))
+        let call = self.calls.do_step(t, h);
+        self.check(call, || format!("(t = {t}, h = {h})"))
     }
 
-    /// `fmi2GetFMUstate`: a new saved state, or `reuse` overwritten.
+    /// A new saved state, or `reuse` overwritten.
     pub fn get_state(&self, reuse: Option<State>) -> Result<State> {
         let mut p = reuse.map_or(std::ptr::null_mut(), |s| s.0);
-        // SAFETY: `p` is null or a state of this instance.
-        let s = unsafe { self.fmu.binding().fmi2GetFMUstate(self.c, &mut p) };
-        self.check(s, || "fmi2GetFMUstate".into())?;
+        let call = self.calls.get_state(&mut p);
+        self.check(call, String::new)?;
         Ok(State(p))
     }
 
-    /// `fmi2SetFMUstate`.
+    /// Back to a state saved by `get_state`.
     pub fn set_state(&self, state: &State) -> Result<()> {
-        // SAFETY: the state came from `get_state` of this instance.
-        let s = unsafe { self.fmu.binding().fmi2SetFMUstate(self.c, state.0) };
-        self.check(s, || "fmi2SetFMUstate".into())
+        self.check(self.calls.set_state(state.0), String::new)
     }
 
-    /// `fmi2FreeFMUstate`.
+    /// Frees a state saved by `get_state`.
     pub fn free_state(&self, state: State) -> Result<()> {
         let mut p = state.0;
-        // SAFETY: the state came from `get_state` of this instance.
-        let s = unsafe { self.fmu.binding().fmi2FreeFMUstate(self.c, &mut p) };
-        self.check(s, || "fmi2FreeFMUstate".into())
+        self.check(self.calls.free_state(&mut p), String::new)
     }
 
     /// Variable names of value references, for messages.
@@ -272,29 +212,5 @@ impl Instance {
                 .map_or(format!("#{vr}"), |v| v.name.clone())
         };
         vrs.iter().map(name).collect::<Vec<_>>().join(", ")
-    }
-
-    fn rename(&self, e: Error, call: impl FnOnce() -> String) -> Error {
-        match e {
-            Error::Fmu {
-                instance,
-                status,
-                log,
-                ..
-            } => Error::Fmu {
-                instance,
-                call: call(),
-                status,
-                log,
-            },
-            other => other,
-        }
-    }
-}
-
-impl Drop for Instance {
-    fn drop(&mut self) {
-        // SAFETY: `c` is live and freed once; the binding outlives it (the `Fmu` is held).
-        unsafe { self.fmu.binding().fmi2FreeInstance(self.c) }
     }
 }

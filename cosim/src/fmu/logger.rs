@@ -1,12 +1,15 @@
-//! The logger callback handed to `fmi2Instantiate`: it keeps every message of one instance.
+//! The logger callbacks handed to `fmi2Instantiate` and `fmi3InstantiateCoSimulation`: they keep
+//! every message of one instance.
 
 use fmi_sys::fmi2 as sys;
+use fmi_sys::fmi3 as sys3;
 use std::ffi::{c_char, c_void, CStr};
 use std::sync::Mutex;
 
-/// Messages an instance sent: (status, category, text).
+/// Messages an instance sent: (status, category, text); the status numbers of FMI 2.0 and 3.0
+/// agree from OK to Fatal.
 #[derive(Default)]
-pub struct Log(Mutex<Vec<(sys::fmi2Status, String, String)>>);
+pub struct Log(Mutex<Vec<(u32, String, String)>>);
 
 impl Log {
     /// The latest message, empty when there is none.
@@ -38,6 +41,33 @@ unsafe extern "C" fn record(
     category: sys::fmi2String,
     message: sys::fmi2String,
 ) {
+    // SAFETY: as in `keep`.
+    unsafe { keep(env, status, category, message, true) }
+}
+
+/// The FMI 3.0 logger: a plain message, no format.
+pub unsafe extern "C" fn record3(
+    env: sys3::fmi3InstanceEnvironment,
+    status: sys3::fmi3Status,
+    category: sys3::fmi3String,
+    message: sys3::fmi3String,
+) {
+    // SAFETY: as in `keep`.
+    unsafe { keep(env, status, category, message, false) }
+}
+
+/// Stores one message in the `Log` at `env`.
+///
+/// # Safety
+/// `env` is the `Log` the instance was given, alive for the instance's life; the strings are
+/// NULL or NUL-terminated and valid for the call.
+unsafe fn keep(
+    env: *mut c_void,
+    status: u32,
+    category: *const c_char,
+    message: *const c_char,
+    format: bool,
+) {
     let text = |p: *const c_char| {
         if p.is_null() {
             String::new()
@@ -46,10 +76,16 @@ unsafe extern "C" fn record(
             unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
         }
     };
-    // SAFETY: `env` is the `Log` that `callbacks` was given; it outlives the instance.
+    let message = text(message);
+    let message = if format {
+        message.replace("%%", "%")
+    } else {
+        message
+    };
+    // SAFETY: see the function's contract.
     let log = unsafe { &*(env as *const Log) };
     if let Ok(mut m) = log.0.lock() {
-        m.push((status, text(category), text(message).replace("%%", "%")));
+        m.push((status, text(category), message));
     }
 }
 
