@@ -71,7 +71,8 @@ fn actuator(c: &mut Criterion) {
         act.step(&actuator_inputs(k as f64 * H), H)
             .expect("actuator step");
         let r = act.last_report();
-        (substeps, jacobians) = (substeps + r.substeps, jacobians + r.jacobians);
+        substeps += r.stats.steps;
+        jacobians += r.stats.jacobian_evaluations;
     }
     println!(
         "actuator, per 1 ms step: {:.3} TR-BDF2 substeps, {:.3} Jacobians",

@@ -25,6 +25,7 @@
 //! Everything lives on the stack (fixed-size nalgebra types): no allocation.
 
 use super::ode::StiffOde;
+use crate::{SolverError, Stats};
 use nalgebra::{Const, DimMin, SMatrix, SVector};
 use std::f64::consts::SQRT_2;
 
@@ -71,14 +72,8 @@ pub struct Tolerances<const N: usize, const Q: usize> {
 /// What one call of [`integrate`] did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepReport {
-    /// Accepted substeps.
-    pub substeps: usize,
-    /// Rejected substeps (error test or Newton failure).
-    pub rejected: usize,
-    /// Right-hand side evaluations, Jacobian evaluations excluded.
-    pub rhs_evals: usize,
-    /// Jacobian evaluations.
-    pub jacobians: usize,
+    /// Its work: accepted and rejected substeps, right-hand sides, Jacobians.
+    pub stats: Stats,
     /// Substep the controller proposes for the next call.
     pub next_step: f64,
 }
@@ -196,7 +191,7 @@ where
             return Err(Failure::Newton);
         }
         sys.rhs(t, &stage.y, &mut stage.f, &mut stage.g);
-        rep.rhs_evals += 1;
+        rep.stats.rhs_evaluations += 1;
         let dy = it.solve(&(base + stage.f * (h * D) - stage.y))?;
         let w = weights(tol, &stage.y, &stage.y);
         stage.y += dy;
@@ -209,7 +204,7 @@ where
                 return Err(Failure::Newton);
             }
             sys.rhs(t, &stage.y, &mut stage.f, &mut stage.g);
-            rep.rhs_evals += 1;
+            rep.stats.rhs_evaluations += 1;
             return Ok(stage);
         }
         last = size;
@@ -286,19 +281,21 @@ pub fn integrate<S, const N: usize, const Q: usize>(
     y: &mut SVector<f64, N>,
     q: &mut SVector<f64, Q>,
     first_step: f64,
-) -> Result<StepReport, String>
+) -> Result<StepReport, SolverError>
 where
     S: StiffOde<N, Q>,
     Const<N>: DimMin<Const<N>, Output = Const<N>>,
 {
     let span = t1 - t0;
     if !(span > 0.0 && span.is_finite()) {
-        return Err(format!(
+        return Err(SolverError::Invalid(format!(
             "integrate: interval [{t0}, {t1}] is empty or not finite"
-        ));
+        )));
     }
     if !sys.admissible(y) {
-        return Err("integrate: initial state outside the model's domain".to_string());
+        return Err(SolverError::Invalid(
+            "integrate: initial state outside the model's domain".to_string(),
+        ));
     }
     let mut rep = StepReport::default();
     let mut start = Stage {
@@ -307,9 +304,9 @@ where
         g: SVector::zeros(),
     };
     sys.rhs(t0, &start.y, &mut start.f, &mut start.g);
-    rep.rhs_evals += 1;
+    rep.stats.rhs_evaluations += 1;
     let mut it = Iteration::new(sys, t0, &start.y);
-    rep.jacobians += 1;
+    rep.stats.jacobian_evaluations += 1;
     let mut t = t0;
     let mut h = if first_step > 0.0 {
         first_step.min(span)
@@ -318,11 +315,14 @@ where
     };
     while t < t1 {
         let hs = fit_to_end(t, t1, h);
-        if t + hs <= t || rep.substeps + rep.rejected >= MAX_SUBSTEPS {
-            return Err(format!(
-                "integrate: no progress at t = {t} (substep {hs:e} s, {} substeps)",
-                rep.substeps + rep.rejected
-            ));
+        if t + hs <= t {
+            return Err(SolverError::StepTooSmall { t, h: hs });
+        }
+        if rep.stats.steps + rep.stats.rejected_steps >= MAX_SUBSTEPS as u64 {
+            return Err(SolverError::StepLimit {
+                t,
+                steps: MAX_SUBSTEPS,
+            });
         }
         match attempt(sys, &mut it, tol, t, hs, &start, &mut rep) {
             Ok(trial) if trial.error <= 1.0 => {
@@ -330,26 +330,28 @@ where
                 *q += trial.dq;
                 start = trial.end;
                 it.fresh = false;
-                rep.substeps += 1;
+                rep.stats.steps += 1;
                 h = hs * step_factor(trial.error);
             }
             Ok(trial) => {
-                rep.rejected += 1;
+                rep.stats.rejected_steps += 1;
                 h = hs * step_factor(trial.error).min(1.0);
             }
             Err(Failure::Newton) if !it.fresh => {
-                rep.rejected += 1;
+                rep.stats.rejected_steps += 1;
+                rep.stats.newton_failures += 1;
                 it.refresh(sys, t, &start.y);
-                rep.jacobians += 1;
+                rep.stats.jacobian_evaluations += 1;
                 h = hs;
             }
             Err(Failure::Newton) => {
-                rep.rejected += 1;
+                rep.stats.rejected_steps += 1;
+                rep.stats.newton_failures += 1;
                 h = hs * NEWTON_FAIL_FACTOR;
             }
         }
         if h < MIN_STEP_FRACTION * span {
-            return Err(format!("integrate: step size underflow at t = {t}"));
+            return Err(SolverError::StepTooSmall { t, h });
         }
     }
     *y = start.y;
@@ -495,13 +497,13 @@ mod tests {
             y[0] - 2f64.sin()
         );
         // The quadrature's global error is the sum of its controlled local errors.
-        let bound = rep.substeps as f64 * 1e-8;
+        let bound = rep.stats.steps as f64 * 1e-8;
         assert!(
             (q[0] - 2f64.sin()).abs() < bound,
             "quadrature err {} {rep:?}",
             q[0] - 2f64.sin()
         );
-        assert!(rep.substeps > 1 && rep.next_step > 0.0);
+        assert!(rep.stats.steps > 1 && rep.next_step > 0.0);
     }
 
     #[test]
@@ -560,8 +562,8 @@ mod tests {
         let mut q = SVector::<f64, 1>::zeros();
         let e =
             integrate(&Inadmissible, &tol1(1e-6), 0.0, 5e-324, &mut y, &mut q, 0.0).unwrap_err();
-        assert!(e.contains("no progress"), "{e}");
+        assert!(matches!(e, SolverError::StepTooSmall { .. }), "{e}");
         let e = integrate(&Inadmissible, &tol1(1e-6), 1.0, 2.0, &mut y, &mut q, 0.0).unwrap_err();
-        assert!(e.contains("underflow"), "{e}");
+        assert!(matches!(e, SolverError::StepTooSmall { .. }), "{e}");
     }
 }

@@ -2,7 +2,7 @@
 //! FMU variables (plus the reference's own energy and mass bookkeeping).
 
 use physics::arm::params::MAX_MODES;
-use solvers::ggl::Stats;
+use solvers::Stats;
 
 /// Everything recorded at one output time, SI units, absolute pressures.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -12,7 +12,8 @@ use super::FlexibleBar;
 use crate::step::StepFailure;
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
-use solvers::ggl::{GglSolver, GglSystem, Stats, Tolerances};
+use solvers::ggl::{GglSolver, GglSystem, Tolerances};
+use solvers::Stats;
 
 /// `piston.effectiveMass` with `base.locked` (kg): the piston cannot move, so 1/(dXddot/dF) is
 /// infinite; a finite stand-in keeps the actuator's implicit friction solve well defined and
@@ -233,7 +234,7 @@ impl FlexibleArm {
         let t_end = self.solver.t() + h;
         let advanced = self.solver.advance_to(&mut self.system, t_end);
         let end_force = self.system.rod_force_at(self.solver.t());
-        let result = advanced.and_then(|()| {
+        let result = advanced.map_err(String::from).and_then(|()| {
             self.system.rod_force = end_force;
             self.system.rod_force_rate = 0.0;
             self.refresh()

@@ -136,18 +136,3 @@ pub struct Tolerances {
     pub rtol: f64,
     pub atol: f64,
 }
-
-/// Work counters since construction.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Stats {
-    /// Accepted steps.
-    pub steps: u64,
-    /// Steps rejected by the error test.
-    pub rejected_steps: u64,
-    /// Steps retried because Newton did not converge.
-    pub newton_failures: u64,
-    pub newton_iterations: u64,
-    pub jacobian_evaluations: u64,
-    /// LU factorizations of the pair of iteration matrices.
-    pub factorizations: u64,
-}

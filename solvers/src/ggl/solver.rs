@@ -7,7 +7,8 @@ use super::newton::{IterationMatrices, Newton, NEWTON_MAX_ITER, THETA_REUSE};
 use super::radau::Radau5;
 use super::step_control::{History, Internal};
 use super::work::Work;
-use super::{GglSystem, Stats, Tolerances};
+use super::{GglSystem, Tolerances};
+use crate::{SolverError, Stats};
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
@@ -72,12 +73,12 @@ impl GglSolver {
         q0: DVector<f64>,
         z0: DVector<f64>,
         tol: Tolerances,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, SolverError> {
         let lay = Layout {
             n: sys.dim(),
             m: sys.constraints(),
         };
-        validate(lay, t0, &q0, &z0, tol)?;
+        validate(lay, t0, &q0, &z0, tol).map_err(SolverError::Invalid)?;
         let s = State {
             q: q0,
             z: z0,
@@ -113,12 +114,12 @@ impl GglSolver {
 
     /// Integrates to exactly `t_end` with adaptive internal steps, the inputs of `sys` held as
     /// they are. On error the state stays at the last accepted internal step.
-    pub fn advance_to(&mut self, sys: &mut impl GglSystem, t_end: f64) -> Result<(), String> {
+    pub fn advance_to(&mut self, sys: &mut impl GglSystem, t_end: f64) -> Result<(), SolverError> {
         if !t_end.is_finite() || t_end < self.t {
-            return Err(format!(
+            return Err(SolverError::Invalid(format!(
                 "t_end = {t_end} is not a finite time after t = {}",
                 self.t
-            ));
+            )));
         }
         if t_end == self.t {
             return Ok(());
@@ -129,14 +130,14 @@ impl GglSolver {
         }
         for _ in 0..MAX_STEPS_PER_CALL {
             if self.t >= t_end {
-                return self.settle(sys);
+                return Ok(self.settle(sys)?);
             }
             self.step(sys, t_end)?;
         }
-        Err(format!(
-            "{MAX_STEPS_PER_CALL} internal steps did not reach t = {t_end} (at t = {})",
-            self.t
-        ))
+        Err(SolverError::StepLimit {
+            t: self.t,
+            steps: MAX_STEPS_PER_CALL,
+        })
     }
 
     /// Forgets step-size history, Jacobian and predictor: call after the inputs of the system
@@ -151,9 +152,9 @@ impl GglSolver {
 
     /// Recomputes ż and λ1 at the current state for the system's present inputs (e.g. after
     /// the caller changed them, before reading accelerations at t).
-    pub fn update_accelerations(&mut self, sys: &mut impl GglSystem) -> Result<(), String> {
+    pub fn update_accelerations(&mut self, sys: &mut impl GglSystem) -> Result<(), SolverError> {
         self.ensure_work();
-        self.accelerations(sys)
+        Ok(self.accelerations(sys)?)
     }
 
     pub fn t(&self) -> f64 {
@@ -211,14 +212,14 @@ impl GglSolver {
     }
 
     /// One accepted step (with as many rejected attempts as needed).
-    fn step<S: GglSystem + ?Sized>(&mut self, sys: &mut S, t_end: f64) -> Result<(), String> {
+    fn step<S: GglSystem + ?Sized>(&mut self, sys: &mut S, t_end: f64) -> Result<(), SolverError> {
         let remaining = t_end - self.t;
         let mut h = self.landing_step(remaining);
         self.scale(sys)?;
         self.evaluate_start(sys)?;
         for _ in 0..MAX_ATTEMPTS {
             if h.is_nan() || h <= MIN_STEP_RELATIVE * self.t.abs() {
-                return Err(format!("step size {h:e} too small at t = {}", self.t));
+                return Err(SolverError::StepTooSmall { t: self.t, h });
             }
             self.prepare_matrices(sys, h)?;
             match self.newton(sys, h) {
@@ -244,10 +245,10 @@ impl GglSolver {
                 self.jac_valid = false;
             }
         }
-        Err(format!(
+        Err(SolverError::Failed(format!(
             "no acceptable step after {MAX_ATTEMPTS} attempts at t = {}",
             self.t
-        ))
+        )))
     }
 
     /// Evaluates the Jacobian and factors the iteration matrices where needed for a step h.

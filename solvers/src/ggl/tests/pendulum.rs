@@ -103,7 +103,7 @@ fn rejects_inconsistent_or_invalid_input() {
     };
     let off = DVector::from_vec(vec![0.0, -1.1]);
     let err = GglSolver::new(&mut sys, 0.0, off, DVector::zeros(2), tol).unwrap_err();
-    assert!(err.contains("not consistent"), "{err}");
+    assert!(err.to_string().contains("not consistent"), "{err}");
     let q0 = DVector::from_vec(vec![0.0, -1.0]);
     let bad = Tolerances {
         rtol: -1.0,

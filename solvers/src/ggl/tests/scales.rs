@@ -107,7 +107,7 @@ fn scales_that_are_not_positive_are_refused() {
         let z0 = DVector::zeros(2);
         let mut s = GglSolver::new(&mut sys, 0.0, q0, z0, TOL).expect("consistent start");
         let err = s.advance_to(&mut sys, 0.1).unwrap_err();
-        assert!(err.contains("velocity scales"), "{err}");
+        assert!(err.to_string().contains("velocity scales"), "{err}");
         assert_eq!(s.t(), 0.0, "no step was taken");
     }
 }
