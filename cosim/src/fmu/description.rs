@@ -100,7 +100,7 @@ impl ModelDescription {
                 .filter(|n| n.has_tag_name("ScalarVariable"))
                 .map(|n| variable(n, &enums).map_err(&bad))
                 .collect::<Result<Vec<_>>>()?,
-            FmiVersion::V3 => super::description3::variables(list, &enums).map_err(&bad)?,
+            FmiVersion::V3 => super::description3::variables(root, list, &enums).map_err(&bad)?,
         };
         let (token, state) = match version {
             FmiVersion::V2 => ("guid", "canGetAndSetFMUstate"),

@@ -1,13 +1,19 @@
 //! FMI 3.0 `<ModelVariables>`: typed elements (`Float64`, `Int32`, `Boolean`, `Enumeration`, …),
-//! arrays with `<Dimension start="n"/>` expanded into scalars named `name[1]` … `name[n]`.
+//! arrays with `<Dimension start="n"/>` expanded into scalars named `name[1]` … `name[n]`; a
+//! unit given directly or through the variable's declared type (`Float64Type`).
 
-use super::description::{required, Element, VarType, Variable};
+use super::description::{child, required, Element, VarType, Variable};
 use std::collections::HashMap;
 
 type Enums = HashMap<String, Vec<(String, i32)>>;
 
 /// Every scalar of the list, in order; each one's master value reference is its position.
-pub(super) fn variables(list: roxmltree::Node, enums: &Enums) -> Result<Vec<Variable>, String> {
+pub(super) fn variables(
+    root: roxmltree::Node,
+    list: roxmltree::Node,
+    enums: &Enums,
+) -> Result<Vec<Variable>, String> {
+    let units = type_units(root);
     let mut out = Vec::new();
     for node in list.children().filter(|n| n.is_element()) {
         let name = required(node, "name")?;
@@ -27,11 +33,25 @@ pub(super) fn variables(list: roxmltree::Node, enums: &Enums) -> Result<Vec<Vari
                 element: Some(Element { vr, index, len }),
                 causality: node.attribute("causality").unwrap_or("local").to_string(),
                 kind: kind.clone(),
-                unit: node.attribute("unit").map(str::to_string),
+                unit: node
+                    .attribute("unit")
+                    .or_else(|| units.get(node.attribute("declaredType")?).copied())
+                    .map(str::to_string),
             });
         }
     }
     Ok(out)
+}
+
+/// The unit of each declared numeric type (`Float64Type name="Pressure" unit="Pa"`).
+fn type_units<'a>(root: roxmltree::Node<'a, 'a>) -> HashMap<&'a str, &'a str> {
+    let Some(types) = child(root, "TypeDefinitions") else {
+        return HashMap::new();
+    };
+    types
+        .children()
+        .filter_map(|t| Some((t.attribute("name")?, t.attribute("unit")?)))
+        .collect()
 }
 
 fn kind(node: roxmltree::Node, enums: &Enums) -> Result<VarType, String> {
@@ -72,10 +92,12 @@ mod tests {
 <fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}">
   <CoSimulation modelIdentifier="Mid" canGetAndSetFMUState="true"/>
   <TypeDefinitions><EnumerationType name="E">
-    <Item name="a" value="1"/><Item name="b" value="2"/></EnumerationType></TypeDefinitions>
+    <Item name="a" value="1"/><Item name="b" value="2"/></EnumerationType>
+    <Float64Type name="Length" unit="m"/></TypeDefinitions>
   <ModelVariables>
     <Float64 name="time" valueReference="0" causality="independent"/>
-    <Float64 name="q" valueReference="7" causality="output" unit="m"><Dimension start="3"/></Float64>
+    <Float64 name="q" valueReference="7" causality="output" declaredType="Length"><Dimension start="3"/></Float64>
+    <Float64 name="p" valueReference="8" causality="output" unit="Pa"/>
     <Enumeration name="e" valueReference="9" causality="parameter" declaredType="E" start="1"/>
   </ModelVariables>
 </fmiModelDescription>"#;
@@ -97,6 +119,7 @@ mod tests {
         );
         assert_eq!(q2.unit.as_deref(), Some("m"));
         assert!(d.variable("q").is_none() && d.variable("q[4]").is_none());
+        assert_eq!(d.variable("p").unwrap().unit.as_deref(), Some("Pa"));
         let e = d.variable("e").unwrap();
         assert_eq!(
             e.kind,
