@@ -14,7 +14,7 @@ from fmpy.validation import validate_fmu
 
 import master
 from conftest import DIST, fmu_path, ssp_parameter_set
-from test_importers import fmi_sim_rows
+from test_importers import fmi_sim_rows, rust_master
 
 FMI3 = DIST / "fmi3"
 MODELS = {"PneumaticActuator": FMI3, "FlexibleArm": FMI3, "SpringDamperActuator": FMI3 / "extra"}
@@ -152,3 +152,21 @@ def test_the_contract_check_passes_the_fmi3_fmus():
                          capture_output=True, text=True, timeout=1200, cwd=DIST.parent)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "contract: 0 problem(s) in 2 FMU(s)" in run.stdout
+
+
+@pytest.fixture(scope="module")
+def rust_fmi2(tmp_path_factory):
+    return rust_master(fmu_path("PneumaticActuator"), fmu_path("FlexibleArm"), tmp_path_factory.mktemp("fmi2"))
+
+
+@pytest.mark.parametrize("actuator", ["fmi3", "fmi2"])
+def test_the_rust_master_drives_fmi3_and_mixed_pairs_as_the_fmi2_pair(rust_fmi2, actuator, tmp_path):
+    """flexarm-cosim on the scenario with the FMI 3.0 arm and the FMI 3.0 or the FMI 2.0
+    actuator: base.angle and rod.force as with the FMI 2.0 pair to 1e-12 relative at every point."""
+    act = fmi3_path("PneumaticActuator") if actuator == "fmi3" else fmu_path("PneumaticActuator")
+    angle, force = rust_master(act, fmi3_path("FlexibleArm"), tmp_path)
+    for got, want, name in ((angle, rust_fmi2[0], "base.angle"), (force, rust_fmi2[1], "rod.force")):
+        assert got.shape == want.shape == (6001,)
+        worst = np.max(np.abs(got - want)) / np.max(np.abs(want))
+        print(f"Rust master, {actuator} actuator + fmi3 arm, {name}: largest difference {worst:.1e} of its largest value")
+        assert worst <= 1e-12, name

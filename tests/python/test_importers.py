@@ -286,12 +286,10 @@ def test_fmi_sim_runs_the_valve_schedule(tmp_path):
 
 # ---------------------------------------------------------------- the Rust master
 
-def test_rust_master_matches_the_fmpy_loop(reference, tmp_path):
-    """The Rust master of cosim/ (flexarm-cosim) with Gauss-Seidel and the admittance ports on
-    this scenario: the same scheme and order as master.py, so base.angle agrees bit for bit.
-    rod.force depends directly on the admittance inputs (its friction is solved against them), and
-    the two masters sample it at a different point of the exchange (before and after the next
-    inputs are set), so its phase means agree to the size of the friction's change over a step."""
+def rust_master(actuator, arm, tmp_path):
+    """The Rust master of cosim/ (flexarm-cosim) on the scenario with Gauss-Seidel and the
+    admittance ports, for the FMUs at `actuator` and `arm`: base.angle and rod.force at every
+    communication point."""
     schedule = [[master.PHASE * i, c] for i, c in enumerate(master.SCHEDULE)]
     scenario = tmp_path / "importers.toml"
     scenario.write_text(f"""description = "the importer comparison scenario"
@@ -305,11 +303,21 @@ csv = "rust.csv"
 plots = "rust"
 """)
     subprocess.run(["cargo", "run", "--release", "--locked", "-q", "-p", "cosim", "--bin", "flexarm-cosim", "--",
-                    "run", str(scenario), "--actuator", fmu_path("PneumaticActuator"), "--arm", fmu_path("FlexibleArm"),
+                    "run", str(scenario), "--actuator", actuator, "--arm", arm,
                     "--out", str(tmp_path), "--no-plots"], check=True, cwd=ROOT, capture_output=True)
     with open(tmp_path / "rust.csv") as f:
         rows = list(csv.DictReader(f))
     angle = [float(r["arm.base.angle"]) for r in rows]
     force = [float(r["actuator.rod.force"]) for r in rows]
+    return np.array(angle), np.array(force)
+
+
+def test_rust_master_matches_the_fmpy_loop(reference, tmp_path):
+    """The Rust master of cosim/ (flexarm-cosim) with Gauss-Seidel and the admittance ports on
+    this scenario: the same scheme and order as master.py, so base.angle agrees bit for bit.
+    rod.force depends directly on the admittance inputs (its friction is solved against them), and
+    the two masters sample it at a different point of the exchange (before and after the next
+    inputs are set), so its phase means agree to the size of the friction's change over a step."""
+    angle, force = rust_master(fmu_path("PneumaticActuator"), fmu_path("FlexibleArm"), tmp_path)
     assert len(angle) == len(reference["arm.base.angle"])
     compare("Rust master", reference, angle, force, whole=1e-12, ends=1e-12, force_rel=1e-3)
