@@ -109,7 +109,7 @@ fn bad_arguments_are_errors_with_a_message() {
     assert_eq!(values, ERROR);
     let family = i.var("arm.modeFamily").vr;
     assert_eq!(
-        i.set_integer(family, 2),
+        unsafe { fmu.lib.fmi3SetInt32(i.c, &family, 1, &2, 1) },
         ERROR,
         "an enumeration is set as Int64"
     );

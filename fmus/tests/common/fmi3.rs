@@ -1,7 +1,7 @@
 //! Drives an FMU's shared library only through the FMI 3.0 C API (libloading via `fmi-sys`).
 
 use super::{library, library_in, Driver, Log, OK};
-use fmi_export::{Fmi3Variable, ModelInfo};
+use fmi_export::{Fmi3Variable, ModelInfo, VarType};
 use fmi_sys::fmi3::{self as sys, Fmi3Binding};
 use std::cell::Cell;
 use std::ffi::{c_void, CString};
@@ -223,11 +223,18 @@ impl Driver for Instance3<'_> {
     fn set_real(&self, vr: u32, value: f64) -> u32 {
         self.set_f64(&[vr], &vec![value; self.count(&[vr])])
     }
+    /// `fmi3SetInt64` for an enumeration (as FMI 3.0 sets them), `fmi3SetInt32` otherwise.
     fn set_integer(&self, vr: u32, value: i32) -> u32 {
-        let values = vec![value; self.count(&[vr])];
+        let n = self.count(&[vr]);
+        let enumeration = self.fmu.info.variable(vr).map(|v| v.ty) == Some(VarType::Enumeration);
         unsafe {
-            self.lib()
-                .fmi3SetInt32(self.c, &vr, 1, values.as_ptr(), values.len())
+            if enumeration {
+                let values = vec![i64::from(value); n];
+                self.lib().fmi3SetInt64(self.c, &vr, 1, values.as_ptr(), n)
+            } else {
+                let values = vec![value; n];
+                self.lib().fmi3SetInt32(self.c, &vr, 1, values.as_ptr(), n)
+            }
         }
     }
     fn try_get_reals(&self, vrs: &[u32]) -> (u32, Vec<f64>) {
