@@ -10,7 +10,7 @@ pub(crate) fn html(spec: &Spec, vars: &[Var], guid: &str) -> String {
     let mut h = String::new();
     let _ = writeln!(
         h,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}</style></head><body>\n<h1>{0}</h1>\n<p>{1}</p>\n<p>FMI 2.0 co-simulation, GUID <code>{guid}</code>. All quantities SI; pressures absolute.</p>",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}</style></head><body>\n<h1>{0}</h1>\n<p>{1}</p>\n<p>FMI 2.0 co-simulation, GUID <code>{guid}</code>; as FMI 3.0 co-simulation (where packaged so) the same variables, this GUID the instantiationToken, each <code>name[i]</code> below an element of the array <code>name</code>. All quantities SI; pressures absolute.</p>",
         spec.model_name,
         escape(&spec.description)
     );
