@@ -28,12 +28,17 @@ def command(t):
 class Slave:
     """An FMU2Slave with access by variable name."""
 
+    SLAVE = FMU2Slave
+
     def __init__(self, path, name):
         md = read_model_description(path)
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
-                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        self.fmu = self.SLAVE(guid=md.guid, unzipDirectory=extract(path),
+                              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
         self.fmu.instantiate()
+        self.enter()
+
+    def enter(self):
         self.fmu.setupExperiment(startTime=0.0)
         self.fmu.enterInitializationMode()
 
@@ -52,12 +57,9 @@ class Slave3(Slave):
     """The same through FMI 3.0: an FMU3Slave, Float64 access by name, Initialization Mode
     entered with the start time."""
 
-    def __init__(self, path, name):
-        md = read_model_description(path)
-        self.vr = {v.name: v.valueReference for v in md.modelVariables}
-        self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=extract(path),
-                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        self.fmu.instantiate()
+    SLAVE = FMU3Slave
+
+    def enter(self):
         self.fmu.enterInitializationMode(startTime=0.0)
 
     def get(self, *names):
