@@ -9,13 +9,14 @@ pub mod contract;
 use fmus::{Fmu, Role};
 
 /// Everything the packaging writes: the project's FMUs and the example of exporting one's own
-/// model (`examples/pneumatic-spring`).
+/// model (`examples/pneumatic-spring`), in FMI 2.0 and FMI 3.0.
 pub fn fmus() -> Vec<Fmu> {
     let mut all = fmus::all();
     all.push(Fmu {
         info: &PneumaticSpring::interface::INFO,
         package: "PneumaticSpring",
         role: Role::Example,
+        fmi3: true,
     });
     all
 }

@@ -91,3 +91,4 @@ impl Model for PneumaticSpring {
 }
 
 fmi_export::export_fmi2!(PneumaticSpring);
+fmi_export::export_fmi3!(PneumaticSpring);
