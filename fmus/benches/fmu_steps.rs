@@ -1,13 +1,15 @@
-//! What one `fmi2DoStep` costs, through the C API of the release libraries (libloading), as a
-//! master pays it. `cargo bench -p fmus --bench fmu_steps`; the figures are in
-//! docs/performance.md. With `FMU_BASELINE=DIR` (a folder holding `libPneumaticActuator.so` and
-//! `libFlexibleArm.so` built from another commit, same interface) each one-step figure is also
-//! measured for those libraries in the same run, so the two compare under the same load.
+//! What one `fmi2DoStep` or `fmi3DoStep` costs, through the C API of the release libraries
+//! (libloading), as a master pays it. `cargo bench -p fmus --bench fmu_steps`; the figures are
+//! in docs/performance.md. With `FMU_BASELINE=DIR` (a folder holding `libPneumaticActuator.so`
+//! and `libFlexibleArm.so` built from another commit, same interface) each one-step figure is
+//! also measured for those libraries (FMI 2.0) in the same run, so they compare under the same
+//! load.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{vr, Fmu, Instance, OK};
+use common::fmi3::{Fmu3, Instance3};
+use common::{vr, Driver, Fmu, Instance, OK};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::f64::consts::PI;
 use std::time::{Duration, Instant};
@@ -27,9 +29,61 @@ fn actuator_inputs(t: f64) -> [f64; 3] {
     ]
 }
 
+/// A library through one API (the scalars' value references are the same in both).
+enum Lib {
+    V2(Box<Fmu>),
+    V3(Box<Fmu3>),
+}
+
+/// An instance through one API.
+enum Inst<'a> {
+    V2(Instance<'a>),
+    V3(Instance3<'a>),
+}
+
+impl Lib {
+    fn instantiate(&self) -> Inst<'_> {
+        match self {
+            Lib::V2(f) => Inst::V2(f.instantiate("bench")),
+            Lib::V3(f) => Inst::V3(f.instantiate("bench")),
+        }
+    }
+}
+
+impl Inst<'_> {
+    fn driver(&self) -> &dyn Driver {
+        match self {
+            Inst::V2(i) => i,
+            Inst::V3(i) => i,
+        }
+    }
+
+    fn set(&self, vrs: &[u32], values: &[f64]) {
+        let s = match self {
+            Inst::V2(i) => i.set_reals(vrs, values),
+            Inst::V3(i) => i.set_f64(vrs, values),
+        };
+        assert_eq!(s, OK);
+    }
+
+    fn step(&self, t: f64) {
+        let s = match self {
+            Inst::V2(i) => i.do_step(t, H),
+            Inst::V3(i) => i.step(t, H).0,
+        };
+        assert_eq!(s, OK);
+    }
+
+    fn get(&self, vr: u32) -> f64 {
+        let (s, v) = self.driver().try_get_reals(&[vr]);
+        assert_eq!(s, OK);
+        v[0]
+    }
+}
+
 /// An initialized instance stepped by 1 ms with inputs that are a function of time.
 struct Run<'a, const N: usize> {
-    i: Instance<'a>,
+    i: Inst<'a>,
     inputs: [u32; N],
     at: Box<dyn Fn(f64) -> [f64; N] + 'a>,
     t: f64,
@@ -37,8 +91,8 @@ struct Run<'a, const N: usize> {
 
 impl<const N: usize> Run<'_, N> {
     fn step(&mut self) {
-        assert_eq!(self.i.set_reals(&self.inputs, &(self.at)(self.t)), OK);
-        assert_eq!(self.i.do_step(self.t, H), OK, "{}", self.i.log.last());
+        self.i.set(&self.inputs, &(self.at)(self.t));
+        self.i.step(self.t);
         self.t += H;
     }
 }
@@ -46,17 +100,24 @@ impl<const N: usize> Run<'_, N> {
 /// Simulated time after which a run starts again from its initial state (s).
 const RESTART: f64 = 10.0;
 
-/// The libraries of `package`: this build's, and the baseline's when `FMU_BASELINE` names one.
-fn libraries(package: &str, guid: &str) -> Vec<(&'static str, Fmu)> {
-    let mut all = vec![("", Fmu::load(package, guid))];
+/// The libraries of `package`: this build's through FMI 2.0 and FMI 3.0, and the baseline's
+/// (FMI 2.0) when `FMU_BASELINE` names one.
+fn libraries(package: &str, info: &'static fmi_export::ModelInfo) -> Vec<(&'static str, Lib)> {
+    let mut all = vec![
+        ("", Lib::V2(Box::new(Fmu::load(package, info.guid)))),
+        (" [FMI 3.0]", Lib::V3(Box::new(Fmu3::load(package, info)))),
+    ];
     if let Some(dir) = std::env::var_os("FMU_BASELINE") {
         let path = std::path::Path::new(&dir).join(format!("lib{package}.so"));
-        all.push((" [baseline]", Fmu::load_from(path, guid)));
+        all.push((
+            " [baseline]",
+            Lib::V2(Box::new(Fmu::load_from(path, info.guid))),
+        ));
     }
     all
 }
 
-/// One 1 ms `fmi2DoStep` of the runs `new` makes, restarted every `RESTART` s of simulated time
+/// One 1 ms step of the runs `new` makes, restarted every `RESTART` s of simulated time
 /// (the restarts are not timed).
 fn per_step<'a, const N: usize>(c: &mut Criterion, name: &str, new: impl Fn() -> Run<'a, N>) {
     c.bench_function(name, |b| {
@@ -81,11 +142,14 @@ fn per_step<'a, const N: usize>(c: &mut Criterion, name: &str, new: impl Fn() ->
     });
 }
 
-fn new_actuator(fmu: &Fmu) -> Run<'_, 3> {
+fn new_actuator(fmu: &Lib) -> Run<'_, 3> {
     let info = fmus::actuator::info();
     let inputs = ["valve.command", "piston.position", "piston.velocity"].map(|n| vr(info, n));
-    let i = fmu.instantiate("bench");
-    i.initialize();
+    let i = fmu.instantiate();
+    let d = i.driver();
+    assert_eq!(d.setup(0.0), OK);
+    assert_eq!(d.enter_init(), OK);
+    assert_eq!(d.exit_init(), OK);
     Run {
         i,
         inputs,
@@ -96,9 +160,9 @@ fn new_actuator(fmu: &Fmu) -> Run<'_, 3> {
 
 fn actuator(c: &mut Criterion) {
     let info = fmus::actuator::info();
-    let all = libraries("PneumaticActuator", info.guid);
+    let all = libraries("PneumaticActuator", info);
     for (tag, fmu) in &all {
-        let name = format!("actuator: one 1 ms fmi2DoStep, valve switching{tag}");
+        let name = format!("actuator: one 1 ms step, valve switching{tag}");
         per_step(c, &name, || new_actuator(fmu));
     }
     let fmu = &all[0].1;
@@ -122,14 +186,15 @@ const SWING_FORCE: f64 = 10.0;
 const SWING_HZ: f64 = 1.0;
 
 /// A FlexibleArm with `modes` assumed modes, at rest, driven by the swinging rod force.
-fn new_arm(fmu: &Fmu, modes: i32) -> Run<'_, 1> {
+fn new_arm(fmu: &Lib, modes: i32) -> Run<'_, 1> {
     let info = fmus::arm::info();
-    let i = fmu.instantiate("bench");
-    assert_eq!(i.setup(0.0), OK);
-    assert_eq!(i.enter_init(), OK, "{}", i.log.last());
-    assert_eq!(i.set_integer(vr(info, "arm.modes"), modes), OK);
-    assert_eq!(i.exit_init(), OK, "{}", i.log.last());
-    let rest = i.get_real(vr(info, "rod.staticForce"));
+    let i = fmu.instantiate();
+    let d = i.driver();
+    assert_eq!(d.setup(0.0), OK);
+    assert_eq!(d.enter_init(), OK);
+    assert_eq!(d.set_integer(vr(info, "arm.modes"), modes), OK);
+    assert_eq!(d.exit_init(), OK);
+    let rest = i.get(vr(info, "rod.staticForce"));
     Run {
         i,
         inputs: [vr(info, "rod.force")],
@@ -140,10 +205,10 @@ fn new_arm(fmu: &Fmu, modes: i32) -> Run<'_, 1> {
 
 fn arm(c: &mut Criterion) {
     let info = fmus::arm::info();
-    let all = libraries("FlexibleArm", info.guid);
+    let all = libraries("FlexibleArm", info);
     for modes in [1, 4, 8] {
         for (tag, fmu) in &all {
-            let name = format!("arm: one 1 ms fmi2DoStep, {modes} modes, swinging{tag}");
+            let name = format!("arm: one 1 ms step, {modes} modes, swinging{tag}");
             per_step(c, &name, || new_arm(fmu, modes));
         }
     }
