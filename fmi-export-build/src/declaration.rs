@@ -3,11 +3,15 @@
 use crate::units::base_units;
 use serde::Deserialize;
 
+/// A model's declaration, as written in `<Model>.toml` (the field names in camelCase there).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "camelCase")]
 pub struct Spec {
+    /// `modelName`, also the modelIdentifier: the name of the model's shared library.
     pub model_name: String,
+    /// What the model is, for the modelDescription.
     pub description: String,
+    /// Whether the model answers `Model::partial_derivative`.
     pub provides_directional_derivative: bool,
     /// Inputs the model reads when it builds its start state in Initialization Mode (the
     /// actuator's initial pressures hold its force at `piston.position`): every initial unknown
@@ -19,10 +23,12 @@ pub struct Spec {
     /// `canInterpolateInputs`: `fmi2SetRealInputDerivatives` is accepted.
     #[serde(default)]
     pub can_interpolate_inputs: bool,
+    /// `[defaultExperiment]`.
     pub default_experiment: Experiment,
     /// `generationTool` of the modelDescription; default: this crate and its version.
     #[serde(default)]
     pub generation_tool: Option<String>,
+    /// The `[[variable]]` entries, in value-reference order.
     #[serde(rename = "variable")]
     pub variables: Vec<VarSpec>,
 }
@@ -36,27 +42,43 @@ impl Spec {
     }
 }
 
+/// The modelDescription's DefaultExperiment.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "camelCase")]
 pub struct Experiment {
+    /// `startTime` (s).
     pub start_time: f64,
+    /// `stopTime` (s).
     pub stop_time: f64,
+    /// `stepSize` (s): the communication step the model is meant for.
     pub step_size: f64,
 }
 
+/// One `[[variable]]` of the declaration (an array when it has a `size`).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "camelCase")]
 pub struct VarSpec {
+    /// The structured name (`arm.length`; an array's elements add `[i]`).
     pub name: String,
+    /// `parameter`, `calculatedParameter`, `input`, `output` or `local`.
     pub causality: String,
+    /// Default: `fixed` for parameters, `continuous` for Reals, else `discrete`.
     pub variability: Option<String>,
+    /// `Real` (default), `Integer`, `Boolean` or `Enumeration`.
     #[serde(rename = "type")]
     pub ty: Option<String>,
+    /// The SI unit (required for a Real), one of those the crate knows.
     pub unit: Option<String>,
+    /// The unit a tool shows by default (`bar`, `mm`, `deg`, …).
     pub display_unit: Option<String>,
+    /// The start value (an array for a sized variable, an item name for an enumeration):
+    /// required for parameters and inputs, refused for the others.
     pub start: Option<toml::Value>,
+    /// The smallest value the model accepts.
     pub min: Option<f64>,
+    /// The largest value the model accepts.
     pub max: Option<f64>,
+    /// What the variable is, for the modelDescription and the documentation.
     pub description: String,
     /// Expands `name` into `name[1]` … `name[size]`.
     pub size: Option<usize>,
@@ -65,6 +87,7 @@ pub struct VarSpec {
     pub depends_on: Vec<String>,
     /// Enumeration type name and items.
     pub declared_type: Option<String>,
+    /// The enumeration's items, `[name, meaning]`, valued 1, 2, … in order.
     #[serde(default)]
     pub items: Vec<[String; 2]>,
     /// Where the default comes from (documentation only).
@@ -72,7 +95,7 @@ pub struct VarSpec {
 }
 
 /// One scalar variable after expansion of arrays; its value reference is its index.
-pub struct Var {
+pub(crate) struct Var {
     pub name: String,
     pub ident: String,
     pub vr: u32,

@@ -12,6 +12,8 @@
 //!
 //! Call [`generate_dir`] from a model crate's `build.rs`.
 
+#![warn(missing_docs)]
+
 mod declaration;
 mod html;
 mod rust;
@@ -19,7 +21,8 @@ mod units;
 mod xml2;
 mod xml3;
 
-pub use declaration::{Experiment, Spec, Var, VarSpec};
+use declaration::Var;
+pub use declaration::{Experiment, Spec, VarSpec};
 
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
@@ -32,7 +35,9 @@ pub struct Generated {
     pub xml: String,
     /// The FMI 3.0 modelDescription.xml.
     pub xml3: String,
+    /// documentation/index.html.
     pub html: String,
+    /// The Rust table (`include!`d by the model's crate).
     pub rust: String,
 }
 
