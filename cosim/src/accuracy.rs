@@ -2,8 +2,8 @@
 //! (one Radau solver over arm and pneumatics), matched sample by sample in time. The reference
 //! differs from a co-simulation only by the coupling, so this is the error the splitting costs.
 
-use crate::reference::{run_reference, ReferenceResults, ReferenceSample};
-use crate::{run, Error, Fmus, Results, Scenario, Scheme};
+use crate::reference::{run_reference, run_reference_at, ReferenceResults, ReferenceSample};
+use crate::{run, Error, ErrorEstimate, Fmus, Results, Scenario, Scheme, Stats};
 use flexarm::actuator::ActuatorParams;
 use flexarm::arm::model::ArmConfig;
 
@@ -45,37 +45,16 @@ pub struct Row {
     pub deviation: Deviation,
     /// The error that stopped the run and the time it got to, if it failed.
     pub failure: Option<(String, f64)>,
-    /// Wall time of the co-simulation's time loop (s).
-    pub wall_time: f64,
-    /// Steps of the iterative scheme that hit its pass limit.
-    pub unconverged: usize,
+    /// Cost: steps, rollbacks, step sizes, wall time of the time loop.
+    pub stats: Stats,
+    /// The run's own error estimate.
+    pub estimate: ErrorEstimate,
 }
 
 /// The reference run of a scenario: its schedule, stop time and actuator parameters
 /// (`supply.pressure` only: the reference takes no other overrides, so others are refused).
 pub fn reference_for(scenario: &Scenario) -> Result<ReferenceResults, Error> {
-    let mut actuator = ActuatorParams::default();
-    for (name, value) in &scenario.actuator.parameters {
-        match (name.as_str(), value.as_float()) {
-            ("supply.pressure", Some(p)) => actuator.supply_pressure = p,
-            _ => {
-                return Err(Error::Scenario(format!(
-                    "[actuator.parameters] `{name}`: the reference comparison supports only a float supply.pressure"
-                )))
-            }
-        }
-    }
-    if let Some(name) = scenario.arm.parameters.keys().next() {
-        return Err(Error::Scenario(format!(
-            "[arm.parameters] `{name}`: the reference comparison runs the default arm only"
-        )));
-    }
-    let schedule: Vec<(f64, f64)> = scenario
-        .valve
-        .schedule
-        .iter()
-        .map(|[t, c]| (*t, *c))
-        .collect();
+    let (schedule, actuator) = reference_inputs(scenario)?;
     run_reference(
         &schedule,
         scenario.stop_time,
@@ -87,8 +66,62 @@ pub fn reference_for(scenario: &Scenario) -> Result<ReferenceResults, Error> {
     .map_err(|e| Error::Scenario(format!("reference run: {e}")))
 }
 
-/// The reference sample at time `t`, which must lie on the reference's output grid.
-fn sample_at(reference: &ReferenceResults, t: f64) -> Result<&ReferenceSample, Error> {
+/// [`reference_for`] sampled at `times` (after 0, increasing) instead of its grid.
+pub fn reference_at(scenario: &Scenario, times: &[f64]) -> Result<ReferenceResults, Error> {
+    let (schedule, actuator) = reference_inputs(scenario)?;
+    run_reference_at(
+        &schedule,
+        times,
+        actuator,
+        ArmConfig::default(),
+        REFERENCE_TOLERANCE,
+    )
+    .map_err(|e| Error::Scenario(format!("reference run: {e}")))
+}
+
+/// The valve schedule and actuator parameters of the reference for `scenario`.
+fn reference_inputs(scenario: &Scenario) -> Result<(Vec<(f64, f64)>, ActuatorParams), Error> {
+    let mut actuator = ActuatorParams::default();
+    for (name, value) in &scenario.actuator.parameters {
+        match (name.as_str(), value.as_float()) {
+            ("supply.pressure", Some(p)) => actuator.supply_pressure = p,
+            _ => {
+                return Err(Error::Scenario(format!(
+                    "[actuator.parameters] `{name}`: the reference comparison supports only a float supply.pressure"
+                )))
+            }
+        }
+    }
+    // The arm's solver tolerance is numerics, not physics: the reference keeps its own.
+    let physics = |name: &&String| name.as_str() != "solver.relativeTolerance";
+    if let Some(name) = scenario.arm.parameters.keys().find(physics) {
+        return Err(Error::Scenario(format!(
+            "[arm.parameters] `{name}`: the reference comparison runs the default arm only"
+        )));
+    }
+    let schedule = scenario
+        .valve
+        .schedule
+        .iter()
+        .map(|[t, c]| (*t, *c))
+        .collect();
+    Ok((schedule, actuator))
+}
+
+/// The reference sample at time `t`: its `index`-th when that one is at `t` (a reference
+/// sampled at the run's own times), else the one on the reference's output grid.
+fn sample_at(
+    reference: &ReferenceResults,
+    index: usize,
+    t: f64,
+) -> Result<&ReferenceSample, Error> {
+    if let Some(s) = reference
+        .samples
+        .get(index)
+        .filter(|s| (s.time - t).abs() <= 1e-12)
+    {
+        return Ok(s);
+    }
     let k = (t / REFERENCE_INTERVAL).round() as usize;
     reference
         .samples
@@ -125,7 +158,7 @@ pub fn deviation(results: &Results, reference: &ReferenceResults) -> Result<Devi
         ),
     };
     for (k, &t) in time.iter().enumerate() {
-        let s = sample_at(reference, t)?;
+        let s = sample_at(reference, k, t)?;
         d.base_angle = d.base_angle.max((angle[k] - s.base_angle).abs());
         d.rod_force = d.rod_force.max((force[k] - s.rod_force).abs());
         d.tip_deflection = d.tip_deflection.max((tip[k] - s.tip_deflection).abs());
@@ -155,17 +188,23 @@ pub fn compare(
 ) -> Result<Row, Error> {
     let scenario = scenario.clone().with_macro_step(h)?;
     let results = run(&scenario, fmus, scheme);
-    let reached = results
-        .column("time")
-        .and_then(|t| t.last().copied())
-        .unwrap_or(0.0);
+    let time = results.require("time")?;
+    let reached = time.last().copied().unwrap_or(0.0);
+    let own;
+    let matched = match time.iter().all(|&t| sample_at(reference, 0, t).is_ok()) {
+        true => reference,
+        false => {
+            own = reference_at(&scenario, &time[1..])?;
+            &own
+        }
+    };
     Ok(Row {
         scheme,
         macro_step: h,
-        deviation: deviation(&results, reference)?,
+        deviation: deviation(&results, matched)?,
         failure: results.error.map(|e| (e.to_string(), reached)),
-        wall_time: results.stats.wall_time,
-        unconverged: results.stats.unconverged,
+        stats: results.stats,
+        estimate: results.estimate,
     })
 }
 
@@ -196,14 +235,16 @@ pub fn table(rows: &[Row], reference: &ReferenceResults) -> String {
         };
         let outcome = match &r.failure {
             Some((message, t)) => format!("failed at t = {t:.3} s: {message}"),
-            None if r.unconverged > 0 => format!("ok, {} steps not converged", r.unconverged),
+            None if r.stats.unconverged > 0 => {
+                format!("ok, {} steps not converged", r.stats.unconverged)
+            }
             None => "ok".to_string(),
         };
         out.push_str(&format!(
             "| {} | {} ms | {errors} | {:.2} s | {} |\n",
             r.scheme.name(),
             r.macro_step * 1e3,
-            r.wall_time,
+            r.stats.wall_time,
             outcome.replace('|', "\\|")
         ));
     }

@@ -1,12 +1,14 @@
 //! The master: initialization as the paper starts (at rest), then fixed macro steps under one of
-//! the schemes of `Scheme`. Every exchange goes through the FMI 2.0 C API.
+//! the schemes of `Scheme`, or variable ones under `Scheme::Adaptive` (`adaptive`). Every
+//! exchange goes through the FMI 2.0 C API. Every step reports the power bond's energy residual.
 
+mod adaptive;
 mod setup;
 
 use crate::contract;
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, Instance, State};
-use crate::results::{Results, Stats};
+use crate::results::{ErrorEstimate, Results, Stats};
 use crate::scenario::{Iteration, Scenario, Scheme};
 use setup::{initialize, Ports};
 use std::path::Path;
@@ -31,6 +33,19 @@ impl Fmus {
     }
 }
 
+/// Called with the simulated time after every macro step.
+type Progress<'a> = &'a mut dyn FnMut(f64);
+
+/// The master's own columns, after the FMUs' outputs: the macro step that ended at the
+/// sample, the bond's energy residual over it (J) and their running sum (J).
+pub const MASTER_COLUMNS: [&str; 3] = [
+    "master.macroStep",
+    "master.errorEstimate",
+    "master.errorEstimateSum",
+];
+
+pub use adaptive::Controller;
+
 /// Runs `scenario` under `scheme` (which overrides the scenario's own).
 pub fn run(scenario: &Scenario, fmus: &Fmus, scheme: Scheme) -> Results {
     run_with_progress(scenario, fmus, scheme, &mut |_| {})
@@ -41,7 +56,7 @@ pub fn run_with_progress(
     scenario: &Scenario,
     fmus: &Fmus,
     scheme: Scheme,
-    progress: &mut dyn FnMut(f64),
+    progress: Progress,
 ) -> Results {
     let mut results = Results::default();
     let started = std::time::Instant::now();
@@ -57,10 +72,10 @@ fn simulate(
     fmus: &Fmus,
     scheme: Scheme,
     results: &mut Results,
-    progress: &mut dyn FnMut(f64),
+    progress: Progress,
 ) -> Result<()> {
-    if scheme == Scheme::Iterative {
-        require_rollback(fmus)?;
+    if matches!(scheme, Scheme::Iterative | Scheme::Adaptive) {
+        require_rollback(fmus, scheme)?;
     }
     let (act, arm) = (
         fmus.actuator.instantiate("actuator")?,
@@ -74,30 +89,26 @@ fn simulate(
     let valve = |t| scenario.valve.command(t, scenario.macro_step);
     initialize(&master.act, &master.arm, &master.ports, valve(0.0))?;
     master.piston_to_actuator(valve(0.0))?;
+    master.force_to_arm()?;
     master.record(0.0, valve(0.0), results)?;
-    let n = scenario.steps();
-    for i in 0..n {
-        let t = i as f64 * scenario.macro_step;
-        let h = scenario.macro_step.min(scenario.stop_time - t);
-        master.step(t, h)?;
-        master.piston_to_actuator(valve(t + h))?;
-        master.record(t + h, valve(t + h), results)?;
-        results.stats = Stats {
-            steps: i + 1,
-            ..master.stats
-        };
-        progress(t + h);
-    }
+    let outcome = match scheme {
+        Scheme::Adaptive => master.run_adaptive(scenario, results, progress),
+        _ => master.run_fixed(scenario, results, progress),
+    };
+    results.stats = master.stats;
+    results.estimate = master.estimate;
+    outcome?;
     master.free_states()
 }
 
-fn require_rollback(fmus: &Fmus) -> Result<()> {
+fn require_rollback(fmus: &Fmus, scheme: Scheme) -> Result<()> {
     for fmu in [&fmus.actuator, &fmus.arm] {
         if !fmu.description().can_get_and_set_state {
             return Err(Error::Contract(format!(
-                "{}: the iterative scheme rolls back with fmi2GetFMUstate/SetFMUstate, \
+                "{}: the {} scheme rolls back with fmi2GetFMUstate/SetFMUstate, \
                  but canGetAndSetFMUstate is not true",
-                fmu.label()
+                fmu.label(),
+                scheme.name()
             )));
         }
     }
@@ -115,6 +126,15 @@ struct Master {
     /// effective mass, free acceleration), as given to the actuator.
     piston: [f64; 4],
     saved: Option<(State, State)>,
+    /// The rod.force the arm holds now (the end of its last ramp).
+    arm_force: f64,
+    /// The arm's piston acceleration at the last communication point.
+    acceleration: f64,
+    /// The piston acceleration given to the actuator for its next step (input derivative).
+    piston_rate: f64,
+    /// The energy through the bond over the actuator's last step, by its own values (J).
+    act_work: f64,
+    estimate: ErrorEstimate,
     act_outputs: (Vec<u32>, Vec<f64>),
     arm_outputs: (Vec<u32>, Vec<f64>),
     row: Vec<f64>,
@@ -130,13 +150,18 @@ impl Master {
             (vrs, vec![0.0; n])
         };
         let (act_outputs, arm_outputs) = (outputs(&act), outputs(&arm));
-        let width = 2 + act_outputs.0.len() + arm_outputs.0.len();
+        let width = 2 + act_outputs.0.len() + arm_outputs.0.len() + MASTER_COLUMNS.len();
         Ok(Master {
             ports,
             scheme,
             iteration: scenario.iteration,
             piston: [0.0; 4],
             saved: None,
+            arm_force: 0.0,
+            acceleration: 0.0,
+            piston_rate: 0.0,
+            act_work: 0.0,
+            estimate: ErrorEstimate::default(),
             act_outputs,
             arm_outputs,
             row: vec![0.0; width],
@@ -156,7 +181,31 @@ impl Master {
         let mut c = vec!["time".to_string(), "valve.command".to_string()];
         c.extend(named("actuator", &self.act));
         c.extend(named("arm", &self.arm));
+        c.extend(MASTER_COLUMNS.map(String::from));
         c
+    }
+
+    /// The time loop of the fixed-step schemes.
+    fn run_fixed(
+        &mut self,
+        scenario: &Scenario,
+        results: &mut Results,
+        progress: Progress,
+    ) -> Result<()> {
+        let valve = |t| scenario.valve.command(t, scenario.macro_step);
+        for i in 0..scenario.steps() {
+            let t = i as f64 * scenario.macro_step;
+            let h = scenario.macro_step.min(scenario.stop_time - t);
+            let work = self.arm_work()?;
+            self.step(t, h)?;
+            let residual = self.bond_residual(work)?;
+            self.piston_to_actuator(valve(t + h))?;
+            self.note_step(h, residual);
+            self.record(t + h, valve(t + h), results)?;
+            results.stats = self.stats;
+            progress(t + h);
+        }
+        Ok(())
     }
 
     /// One macro step from `t`; the actuator's inputs hold the arm's outputs at `t`.
@@ -164,33 +213,76 @@ impl Master {
         self.stats.fmu_steps += 1;
         match self.scheme {
             Scheme::GaussSeidel { .. } => {
-                self.act.do_step(t, h)?;
+                self.act_step(t, h)?;
                 self.force_to_arm()?;
                 self.arm.do_step(t, h)
             }
             Scheme::ArmFirst { .. } => {
                 self.arm.do_step(t, h)?;
                 self.piston_inputs()?;
-                self.act.do_step(t, h)?;
+                self.act_step(t, h)?;
                 self.force_to_arm().map(|_| ())
             }
             Scheme::Jacobi { .. } => {
-                self.act.do_step(t, h)?;
+                self.act_step(t, h)?;
                 self.arm.do_step(t, h)?;
                 self.force_to_arm().map(|_| ())
             }
             Scheme::JacobiExtrapolated => {
-                self.act.do_step(t, h)?;
+                self.act_step(t, h)?;
                 self.arm.do_step(t, h)?;
                 self.extrapolate(h)
             }
             Scheme::JacobiInterpolated => {
-                self.act.do_step(t, h)?;
+                self.act_step(t, h)?;
                 self.arm.do_step(t, h)?;
                 self.interpolate()
             }
             Scheme::Iterative => self.iterate(t, h),
+            Scheme::Adaptive => unreachable!("the adaptive scheme has its own time loop"),
         }
+    }
+
+    /// The actuator's step, noting the energy it says crossed the bond: the trapezoid of its
+    /// rod.force at both ends times the displacement it moved its volumes along. (Its own
+    /// rod.work books the force at the step's start only, a quadrature bias of half the
+    /// force's change times the displacement that is no coupling error.)
+    fn act_step(&mut self, t: f64, h: f64) -> Result<()> {
+        let before = self.actuator_force()?;
+        let mut v = [0.0];
+        self.act.get_reals(&self.ports.act_piston[1..2], &mut v)?;
+        let a = std::mem::take(&mut self.piston_rate);
+        self.act.do_step(t, h)?;
+        self.act_work = 0.5 * (before + self.actuator_force()?) * (v[0] * h + 0.5 * a * h * h);
+        Ok(())
+    }
+
+    fn actuator_force(&self) -> Result<f64> {
+        let mut f = [0.0];
+        self.act.get_reals(&[self.ports.act_force], &mut f)?;
+        Ok(f[0])
+    }
+
+    /// The arm's rod.work now (J).
+    fn arm_work(&self) -> Result<f64> {
+        let mut w = [0.0];
+        self.arm.get_reals(&[self.ports.arm_work], &mut w)?;
+        Ok(w[0])
+    }
+
+    /// The power bond's energy residual over the step just taken: the energy the actuator
+    /// says crossed it (`act_step`) against the arm's rod.work increment since `work_before`.
+    fn bond_residual(&self, work_before: f64) -> Result<f64> {
+        Ok((self.act_work - (self.arm_work()? - work_before)).abs())
+    }
+
+    /// Books an accepted step of `h` with its residual.
+    fn note_step(&mut self, h: f64, residual: f64) {
+        let s = &mut self.stats;
+        s.min_step = if s.steps == 0 { h } else { s.min_step.min(h) };
+        s.max_step = s.max_step.max(h);
+        s.steps += 1;
+        self.estimate.add(h, residual);
     }
 
     /// The exchange of `Scheme::JacobiExtrapolated` after both stepped h: rod.force advanced by
@@ -216,16 +308,17 @@ impl Master {
         self.arm.set_input_rates(&[self.ports.arm_force], &rate)?;
         self.arm
             .output_rates(&self.ports.arm_piston[1..2], &mut rate)?;
+        self.piston_rate = rate[0];
         self.act
             .set_input_rates(&self.ports.act_piston[1..2], &rate)
     }
 
     /// The actuator's rod.force, as it reads now, to the arm's input.
-    fn force_to_arm(&self) -> Result<f64> {
-        let mut f = [0.0];
-        self.act.get_reals(&[self.ports.act_force], &mut f)?;
-        self.arm.set_reals(&[self.ports.arm_force], &f)?;
-        Ok(f[0])
+    fn force_to_arm(&mut self) -> Result<f64> {
+        let f = self.actuator_force()?;
+        self.arm.set_reals(&[self.ports.arm_force], &[f])?;
+        self.arm_force = f;
+        Ok(f)
     }
 
     /// The arm's piston outputs and the valve command to the actuator's inputs.
@@ -261,7 +354,7 @@ impl Master {
                 self.act.set_reals(&self.ports.act_piston, &inputs)?;
                 self.stats.fmu_steps += 1;
             }
-            self.act.do_step(t, h)?;
+            self.act_step(t, h)?;
             let force = self.force_to_arm()?;
             self.arm.do_step(t, h)?;
             let mut end = [0.0; 2];
@@ -319,6 +412,8 @@ impl Master {
         self.row[1] = command;
         self.row[2..2 + a].copy_from_slice(&self.act_outputs.1);
         self.row[2 + a..2 + a + b].copy_from_slice(&self.arm_outputs.1);
+        let e = &self.estimate;
+        self.row[2 + a + b..].copy_from_slice(&[e.last_step, e.last, e.sum]);
         results.push(&self.row);
         Ok(())
     }

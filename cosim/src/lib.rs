@@ -15,5 +15,5 @@ pub mod results;
 pub mod scenario;
 
 pub use coupling::{run, run_with_progress, Fmus};
-pub use results::{Results, Stats};
+pub use results::{ErrorEstimate, Results, Stats};
 pub use scenario::{Scenario, Scheme};

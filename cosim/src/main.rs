@@ -188,7 +188,7 @@ fn coupling_error(
                 "flexarm-cosim: {} at {} ms: {:.2} s wall",
                 scheme.name(),
                 h * 1e3,
-                row.wall_time
+                row.stats.wall_time
             );
             rows.push(row);
         }
@@ -208,34 +208,60 @@ fn coupling_error(
 }
 
 fn simulate(scenario: &Scenario, fmus: &Fmus, scheme: Scheme) -> Results {
+    let ms = |t: f64| (t * 1e3).round() as u64;
     let bar =
-        ProgressBar::with_draw_target(Some(scenario.steps() as u64), ProgressDrawTarget::stderr());
+        ProgressBar::with_draw_target(Some(ms(scenario.stop_time)), ProgressDrawTarget::stderr());
     bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} steps, t = {msg} s, eta {eta}")
+        ProgressStyle::with_template("{bar:40} t = {msg} s, eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let h = scenario.macro_step;
     let results = cosim::run_with_progress(scenario, fmus, scheme, &mut |t| {
-        bar.set_position((t / h).round() as u64);
+        bar.set_position(ms(t));
         bar.set_message(format!("{t:.3}"));
     });
     bar.finish_and_clear();
-    let s = results.stats;
-    eprintln!(
-        "flexarm-cosim: {} ({}): {} steps to t = {:.3} s in {:.2} s wall ({:.1}x real time){}",
+    eprintln!("flexarm-cosim: {}", summary(scenario, scheme, &results));
+    results
+}
+
+/// The run in one line: what ran, how far, at what cost, and its own error estimate.
+fn summary(scenario: &Scenario, scheme: Scheme, results: &Results) -> String {
+    let (s, e) = (results.stats, results.estimate);
+    let reached = results
+        .column("time")
+        .and_then(|t| t.last().copied())
+        .unwrap_or(0.0);
+    let mut line = format!(
+        "{} ({}): {} steps to t = {reached:.3} s in {:.3} s wall ({:.1}x real time)",
         scenario.description,
         scheme.name(),
         s.steps,
-        s.steps as f64 * h,
         s.wall_time,
-        s.steps as f64 * h / s.wall_time.max(1e-12),
-        if s.unconverged > 0 {
-            format!(", {} steps not converged", s.unconverged)
-        } else {
-            String::new()
-        }
+        reached / s.wall_time.max(1e-12),
     );
-    results
+    if scheme == Scheme::Adaptive {
+        line += &format!(
+            ", macro step {:.2e} s mean ({:.2e} to {:.2e}), {} rollbacks",
+            reached / s.steps.max(1) as f64,
+            s.min_step,
+            s.max_step,
+            s.rollbacks
+        );
+        if s.forced > 0 {
+            line += &format!(", {} steps at min_step above tolerance", s.forced);
+        }
+    }
+    if s.unconverged > 0 {
+        line += &format!(", {} steps not converged", s.unconverged);
+    }
+    line += &format!(
+        "; error estimate: bond energy residual {:.3e} J in all ({:.3e} J at most per step)",
+        e.sum, e.largest
+    );
+    if scheme == Scheme::Adaptive {
+        line += &format!(", rod.force residual {:.3} N at most", e.force);
+    }
+    line
 }
 
 /// Writes what there is (also after a failure), saying where.

@@ -14,17 +14,53 @@ pub struct Stats {
     pub fmu_steps: usize,
     /// Macro steps whose iteration did not converge within `max_iterations`.
     pub unconverged: usize,
+    /// Steps of the adaptive scheme rolled back and retried (tolerance, discard, contact).
+    pub rollbacks: usize,
+    /// Steps of the adaptive scheme accepted at `min_step` above the tolerance.
+    pub forced: usize,
+    /// Smallest and largest macro step taken, s.
+    pub min_step: f64,
+    pub max_step: f64,
     /// Wall time of the time loop, s.
     pub wall_time: f64,
 }
 
+/// The run's own estimate of its coupling error: the power bond's energy residual per step
+/// (the energy the actuator says crossed the bond against the arm's rod.work increment).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ErrorEstimate {
+    /// Residual of the last step, J.
+    pub last: f64,
+    /// The last step's length, s.
+    pub last_step: f64,
+    /// Sum over all steps, J.
+    pub sum: f64,
+    /// Largest residual of one step, J.
+    pub largest: f64,
+    /// Largest rod.force residual of one step (adaptive scheme: the actuator stepped again
+    /// along the arm's path against the force the arm was given), N.
+    pub force: f64,
+}
+
+impl ErrorEstimate {
+    /// Books one step of `h` with residual `e`.
+    pub fn add(&mut self, h: f64, e: f64) {
+        self.last = e;
+        self.last_step = h;
+        self.sum += e;
+        self.largest = self.largest.max(e);
+    }
+}
+
 /// What a run produced: `time`, `valve.command`, then `actuator.<output>` and `arm.<output>`
-/// for every Real output of each FMU, sampled at every communication point.
+/// for every Real output of each FMU, then the master's columns (`coupling::MASTER_COLUMNS`),
+/// sampled at every communication point.
 #[derive(Debug, Clone, Default)]
 pub struct Results {
     pub columns: Vec<String>,
     pub data: Vec<Vec<f64>>,
     pub stats: Stats,
+    pub estimate: ErrorEstimate,
     /// Set when the run stopped early; `data` holds everything up to the failure.
     pub error: Option<Error>,
 }

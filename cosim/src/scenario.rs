@@ -29,11 +29,16 @@ pub enum Scheme {
     /// Gauss-Seidel with admittance, repeated with state rollback until rod.force and
     /// piston.velocity converge (tolerances in `Scenario::iteration`).
     Iterative,
+    /// Gauss-Seidel with admittance at variable macro steps (bounds and tolerance in
+    /// `Scenario::adaptive`): rod.force linear over each step, the piston's path from its
+    /// acceleration, the step chosen from the power bond's energy residual, rolled back when it
+    /// fails, ending on every end-stop contact and valve change.
+    Adaptive,
 }
 
 impl Scheme {
     /// Every scheme, in the order of the coupling-error table (docs/results/coupling-error.md).
-    pub const ALL: [Scheme; 9] = [
+    pub const ALL: [Scheme; 10] = [
         Scheme::GaussSeidel { admittance: false },
         Scheme::GaussSeidel { admittance: true },
         Scheme::ArmFirst { admittance: false },
@@ -43,6 +48,7 @@ impl Scheme {
         Scheme::JacobiExtrapolated,
         Scheme::JacobiInterpolated,
         Scheme::Iterative,
+        Scheme::Adaptive,
     ];
 
     /// Whether the actuator is given the arm's admittance.
@@ -51,7 +57,10 @@ impl Scheme {
             Scheme::GaussSeidel { admittance }
             | Scheme::ArmFirst { admittance }
             | Scheme::Jacobi { admittance } => admittance,
-            Scheme::JacobiExtrapolated | Scheme::JacobiInterpolated | Scheme::Iterative => true,
+            Scheme::JacobiExtrapolated
+            | Scheme::JacobiInterpolated
+            | Scheme::Iterative
+            | Scheme::Adaptive => true,
         }
     }
 
@@ -67,6 +76,7 @@ impl Scheme {
             Scheme::JacobiExtrapolated => "jacobi-extrapolated-admittance",
             Scheme::JacobiInterpolated => "jacobi-interpolated-admittance",
             Scheme::Iterative => "iterative",
+            Scheme::Adaptive => "adaptive",
         }
     }
 }
@@ -110,6 +120,36 @@ impl Default for Iteration {
             force_tolerance: 1e-3,
             velocity_tolerance: 1e-6,
             max_iterations: 8,
+        }
+    }
+}
+
+/// Step-size control of the adaptive scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub struct Adaptive {
+    /// Smallest macro step, s: a step this short is accepted whatever its error (and counted).
+    pub min_step: f64,
+    /// Largest macro step, s.
+    pub max_step: f64,
+    /// Energy residual of the power bond allowed per step, J (absolute part).
+    pub tolerance: f64,
+    /// ... plus this fraction of the energy that crossed the bond in the step.
+    #[serde(default)]
+    pub relative_tolerance: f64,
+    /// The change of the actuator's rod.force at the step's end allowed when it is stepped
+    /// again along the path the arm's piston took, N.
+    pub force_tolerance: f64,
+}
+
+impl Default for Adaptive {
+    fn default() -> Self {
+        Adaptive {
+            min_step: 1e-5,
+            max_step: 0.1,
+            tolerance: 1e-4,
+            relative_tolerance: 1e-2,
+            force_tolerance: 1.0,
         }
     }
 }
@@ -175,6 +215,8 @@ pub struct Scenario {
     pub scheme: Scheme,
     #[serde(default)]
     pub iteration: Iteration,
+    #[serde(default)]
+    pub adaptive: Adaptive,
     pub valve: Valve,
     #[serde(default)]
     pub actuator: FmuSettings,
@@ -246,6 +288,21 @@ impl Scenario {
             self.iteration.velocity_tolerance,
             "iteration.velocity_tolerance",
         )?;
+        positive(self.adaptive.min_step, "adaptive.min_step")?;
+        positive(self.adaptive.tolerance, "adaptive.tolerance")?;
+        positive(self.adaptive.force_tolerance, "adaptive.force_tolerance")?;
+        if !(self.adaptive.relative_tolerance.is_finite()
+            && self.adaptive.relative_tolerance >= 0.0)
+        {
+            return Err("adaptive.relative_tolerance must be finite and >= 0".into());
+        }
+        if !(self.adaptive.max_step.is_finite() && self.adaptive.max_step >= self.adaptive.min_step)
+        {
+            return Err(format!(
+                "adaptive.max_step = {} must be finite and >= adaptive.min_step = {}",
+                self.adaptive.max_step, self.adaptive.min_step
+            ));
+        }
         if self.iteration.max_iterations == 0 {
             return Err("iteration.max_iterations must be at least 1".into());
         }

@@ -20,6 +20,7 @@ pub struct Ports {
     pub act_force: u32,
     pub arm_force: u32,
     pub act_command: u32,
+    pub arm_work: u32,
     /// Whether the admittance ports are connected (else the actuator gets mass 0).
     pub admittance: bool,
 }
@@ -40,6 +41,7 @@ impl Ports {
             act_force: act.vr("rod.force")?,
             arm_force: arm.vr("rod.force")?,
             act_command: act.vr("valve.command")?,
+            arm_work: arm.vr("rod.work")?,
             admittance,
         })
     }

@@ -56,13 +56,50 @@ pub fn run_reference(
     tolerance: f64,
 ) -> Result<ReferenceResults, String> {
     validate_run(schedule, stop, output_interval, tolerance)?;
-    let mut run = Run::new(actuator, arm, tolerance, TIME_SLACK * output_interval)?;
+    let outputs = (stop / output_interval - TIME_SLACK).ceil() as usize;
+    let times: Vec<f64> = (1..=outputs)
+        .map(|k| (k as f64 * output_interval).min(stop))
+        .collect();
+    sample_run(
+        schedule,
+        &times,
+        Run::new(actuator, arm, tolerance, TIME_SLACK * output_interval)?,
+    )
+}
+
+/// [`run_reference`] sampled at t = 0 and at each of `times` (increasing, after 0), e.g. the
+/// communication points of a variable-step co-simulation.
+pub fn run_reference_at(
+    schedule: &[(f64, f64)],
+    times: &[f64],
+    actuator: ActuatorParams,
+    arm: ArmConfig,
+    tolerance: f64,
+) -> Result<ReferenceResults, String> {
+    let stop = times.last().copied().unwrap_or(0.0);
+    validate_run(schedule, stop, stop, tolerance)?;
+    if times.windows(2).any(|w| w[1] <= w[0]) || times[0] <= 0.0 {
+        return Err("sample times must increase from after t = 0".into());
+    }
+    sample_run(
+        schedule,
+        times,
+        Run::new(actuator, arm, tolerance, TIME_SLACK * MIN_SPACING)?,
+    )
+}
+
+/// The spacing of sample times below which [`run_reference_at`] may merge two of them (s).
+const MIN_SPACING: f64 = 1e-6;
+
+fn sample_run(
+    schedule: &[(f64, f64)],
+    times: &[f64],
+    mut run: Run,
+) -> Result<ReferenceResults, String> {
     let mut results = ReferenceResults::default();
     results.samples.push(run.sample());
     let mut changes = schedule.iter().peekable();
-    let outputs = (stop / output_interval - TIME_SLACK).ceil() as usize;
-    for k in 1..=outputs {
-        let target = (k as f64 * output_interval).min(stop);
+    for &target in times {
         while let Some(&&(t, command)) = changes.peek().filter(|c| c.0 <= target) {
             run.advance(t)?;
             run.set_command(command);
