@@ -2,6 +2,8 @@
 //! (one Radau solver over arm and pneumatics), matched sample by sample in time. The reference
 //! differs from a co-simulation only by the coupling, so this is the error the splitting costs.
 
+pub mod adaptive;
+
 use crate::reference::{run_reference, run_reference_at, ReferenceResults, ReferenceSample};
 use crate::{run, Error, ErrorEstimate, Fmus, Results, Scenario, Scheme, Stats};
 use flexarm::actuator::ActuatorParams;
@@ -52,7 +54,8 @@ pub struct Row {
 }
 
 /// The reference run of a scenario: its schedule, stop time and actuator parameters
-/// (`supply.pressure` only: the reference takes no other overrides, so others are refused).
+/// (`supply.pressure` and the needles' `effectiveArea`s only: the reference takes no other
+/// overrides, so others are refused).
 pub fn reference_for(scenario: &Scenario) -> Result<ReferenceResults, Error> {
     let (schedule, actuator) = reference_inputs(scenario)?;
     run_reference(
@@ -85,9 +88,11 @@ fn reference_inputs(scenario: &Scenario) -> Result<(Vec<(f64, f64)>, ActuatorPar
     for (name, value) in &scenario.actuator.parameters {
         match (name.as_str(), value.as_float()) {
             ("supply.pressure", Some(p)) => actuator.supply_pressure = p,
+            ("needle1.effectiveArea", Some(a)) => actuator.needle1_effective_area = a,
+            ("needle2.effectiveArea", Some(a)) => actuator.needle2_effective_area = a,
             _ => {
                 return Err(Error::Scenario(format!(
-                    "[actuator.parameters] `{name}`: the reference comparison supports only a float supply.pressure"
+                    "[actuator.parameters] `{name}`: the reference comparison supports only float supply.pressure, needle1.effectiveArea and needle2.effectiveArea"
                 )))
             }
         }
@@ -219,40 +224,93 @@ pub fn table(rows: &[Row], reference: &ReferenceResults) -> String {
         force_range
     );
     for r in rows {
-        let d = r.deviation;
-        let errors = match &r.failure {
-            // The deviations of a diverged run up to its failure say nothing more.
-            Some(_) => "— | — | — | —".to_string(),
-            None => format!(
-                "{:.3}° ({:.2} %) | {:.1} N ({:.2} %) | {:.2} mm | {}",
-                d.base_angle.to_degrees(),
-                100.0 * d.base_angle / swing,
-                d.rod_force,
-                100.0 * d.rod_force / force_range,
-                d.tip_deflection * MM,
-                d.chatter
-            ),
-        };
-        let outcome = match &r.failure {
-            Some((message, t)) => format!("failed at t = {t:.3} s: {message}"),
-            None if r.stats.unconverged > 0 => {
-                format!("ok, {} steps not converged", r.stats.unconverged)
-            }
-            None => "ok".to_string(),
-        };
         out.push_str(&format!(
-            "| {} | {} ms | {errors} | {:.2} s | {} |\n",
+            "| {} | {} ms | {} | {} | {:.2} s | {} |\n",
             r.scheme.name(),
             r.macro_step * 1e3,
+            errors(r, swing, force_range),
+            chatter(r),
             r.stats.wall_time,
-            outcome.replace('|', "\\|")
+            outcome(r)
         ));
     }
     out
 }
 
-/// The page of [`RESULTS_PAGE`]: what was run, what the columns mean, the [`table`].
-pub fn page(scenario: &Scenario, rows: &[Row], reference: &ReferenceResults) -> String {
+/// The cells of `base.angle`, `rod.force` and `tip.deflection` errors of a row.
+fn errors(r: &Row, swing: f64, force_range: f64) -> String {
+    let d = r.deviation;
+    match &r.failure {
+        // The deviations of a diverged run up to its failure say nothing more.
+        Some(_) => "— | — | —".to_string(),
+        None => format!(
+            "{:.3}° ({:.2} %) | {:.1} N ({:.2} %) | {:.2} mm",
+            d.base_angle.to_degrees(),
+            100.0 * d.base_angle / swing,
+            d.rod_force,
+            100.0 * d.rod_force / force_range,
+            d.tip_deflection * MM,
+        ),
+    }
+}
+
+fn chatter(r: &Row) -> String {
+    match r.failure {
+        Some(_) => "—".into(),
+        None => r.deviation.chatter.to_string(),
+    }
+}
+
+/// The outcome cell of a row.
+fn outcome(r: &Row) -> String {
+    let text = match &r.failure {
+        Some((message, t)) => format!("failed at t = {t:.3} s: {message}"),
+        None if r.stats.unconverged > 0 => {
+            format!("ok, {} steps not converged", r.stats.unconverged)
+        }
+        None if r.stats.forced > 0 => {
+            format!("ok, {} steps at min_step above tolerance", r.stats.forced)
+        }
+        None => "ok".to_string(),
+    };
+    text.replace('|', "\\|")
+}
+
+/// Every row of the page: each of `schemes` (but the adaptive one) at each of `steps`, then the
+/// adaptive scheme at each of [`adaptive::FORCE_TOLERANCES`] when `schemes` holds it.
+pub fn all_rows(
+    scenario: &Scenario,
+    fmus: &Fmus,
+    steps: &[f64],
+    schemes: &[Scheme],
+    reference: &ReferenceResults,
+    report: &mut dyn FnMut(&Row),
+) -> Result<(Vec<Row>, Vec<adaptive::AdaptiveRow>), Error> {
+    let mut rows = Vec::new();
+    for &h in steps {
+        for &scheme in schemes.iter().filter(|&&s| s != Scheme::Adaptive) {
+            rows.push(compare(scenario, fmus, scheme, h, reference)?);
+            report(rows.last().expect("pushed"));
+        }
+    }
+    let mut adaptive_rows = Vec::new();
+    if schemes.contains(&Scheme::Adaptive) {
+        for force in adaptive::FORCE_TOLERANCES {
+            adaptive_rows.push(adaptive::compare(scenario, fmus, force, reference)?);
+            report(&adaptive_rows.last().expect("pushed").row);
+        }
+    }
+    Ok((rows, adaptive_rows))
+}
+
+/// The page of [`RESULTS_PAGE`]: what was run, what the columns mean, the [`table`] and the
+/// adaptive scheme's [`adaptive::table`].
+pub fn page(
+    scenario: &Scenario,
+    rows: &[Row],
+    adaptive_rows: &[adaptive::AdaptiveRow],
+    reference: &ReferenceResults,
+) -> String {
     format!(
         "# Coupling error against the monolithic reference
 
@@ -271,10 +329,12 @@ rest*: steps with the valve closed at which the actuator's friction force change
 changes back at the next step; the wall time of the co-simulation's time loop on the machine
 that wrote this page; the outcome. A failed run shows no errors (it diverged before failing).
 
+{}
 {}",
         scenario.description,
         scenario.stop_time,
         REFERENCE_INTERVAL * 1e3,
-        table(rows, reference)
+        table(rows, reference),
+        adaptive::table(scenario, adaptive_rows, reference)
     )
 }

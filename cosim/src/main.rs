@@ -43,7 +43,8 @@ enum Command {
         /// Coupling scheme, overriding the scenario's: gauss-seidel, gauss-seidel-admittance,
         /// gauss-seidel-arm-first, gauss-seidel-arm-first-admittance, jacobi,
         /// jacobi-admittance, jacobi-extrapolated-admittance, jacobi-interpolated-admittance,
-        /// iterative.
+        /// iterative, adaptive (variable steps, bounds and tolerances in the scenario's
+        /// `[adaptive]`; `--step` is then its first step).
         #[arg(long)]
         scheme: Option<Scheme>,
         /// Macro step in s, overriding the scenario's.
@@ -65,8 +66,8 @@ enum Command {
         #[arg(long, default_value_t = 4)]
         modes: usize,
     },
-    /// Runs every scheme at macro steps 0.1 to 20 ms and tabulates the error against the
-    /// monolithic reference (markdown).
+    /// Runs every scheme at macro steps 0.1 to 20 ms, and the adaptive one at three force
+    /// tolerances, and tabulates the error against the monolithic reference (markdown).
     CouplingError {
         /// Scenario file (TOML); default: the paper's experiment.
         scenario: Option<PathBuf>,
@@ -180,20 +181,16 @@ fn coupling_error(
         "flexarm-cosim: reference in {:.2} s wall",
         clock.elapsed().as_secs_f64()
     );
-    let mut rows = Vec::new();
-    for &h in steps {
-        for &scheme in schemes {
-            let row = accuracy::compare(&scenario, &fmus, scheme, h, &reference)?;
+    let (rows, adaptive_rows) =
+        accuracy::all_rows(&scenario, &fmus, steps, schemes, &reference, &mut |row| {
             eprintln!(
                 "flexarm-cosim: {} at {} ms: {:.2} s wall",
-                scheme.name(),
-                h * 1e3,
+                row.scheme.name(),
+                row.macro_step * 1e3,
                 row.stats.wall_time
-            );
-            rows.push(row);
-        }
-    }
-    let page = accuracy::page(&scenario, &rows, &reference);
+            )
+        })?;
+    let page = accuracy::page(&scenario, &rows, &adaptive_rows, &reference);
     if out == Path::new("-") {
         print!("{page}");
         return Ok(());

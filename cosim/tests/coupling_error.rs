@@ -6,7 +6,7 @@
 
 mod common;
 
-use cosim::accuracy::{compare, page, range, reference_for, MACRO_STEPS, RESULTS_PAGE};
+use cosim::accuracy::{all_rows, compare, page, range, reference_for, MACRO_STEPS, RESULTS_PAGE};
 use cosim::reference::ReferenceResults;
 use cosim::{Fmus, Scenario, Scheme};
 use std::path::Path;
@@ -93,14 +93,17 @@ fn the_committed_coupling_error_page_is_current() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let committed = std::fs::read_to_string(root.join(RESULTS_PAGE)).expect("committed page");
     let (scenario, fmus, reference) = (Scenario::paper(), fmus(), paper_reference());
-    let mut rows = Vec::new();
-    for h in MACRO_STEPS {
-        for scheme in Scheme::ALL {
-            rows.push(compare(&scenario, &fmus, scheme, h, reference).expect("comparison"));
-        }
-    }
+    let (rows, adaptive_rows) = all_rows(
+        &scenario,
+        &fmus,
+        &MACRO_STEPS,
+        &Scheme::ALL,
+        reference,
+        &mut |_| {},
+    )
+    .expect("comparison");
     let want = without_wall_time(&committed);
-    let got = without_wall_time(&page(&scenario, &rows, reference));
+    let got = without_wall_time(&page(&scenario, &rows, &adaptive_rows, reference));
     for (k, (w, g)) in want.iter().zip(&got).enumerate() {
         assert_eq!(
             w,
