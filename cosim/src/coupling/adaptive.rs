@@ -30,6 +30,8 @@ const DISCARD_SHRINK: f64 = 0.25;
 enum Attempt {
     /// Both FMUs reached t + h; the bond's energy residual (J) and the piston at the end.
     Done {
+        /// The rod.force the arm reached.
+        force: f64,
         residual: f64,
         force_residual: f64,
         work: f64,
@@ -136,6 +138,7 @@ impl Master {
                 }
                 Attempt::Done {
                     residual,
+                    force,
                     force_residual,
                     work,
                     position,
@@ -158,7 +161,7 @@ impl Master {
                     }
                     t = end;
                     self.estimate.force = self.estimate.force.max(force_residual);
-                    self.accept(t, h_try, residual, scenario, results)?;
+                    self.accept(t, h_try, residual, force, scenario, results)?;
                     h = control.accept(h_try, ratio);
                     progress(t);
                 }
@@ -188,6 +191,7 @@ impl Master {
             return Ok(Attempt::Discarded);
         }
         Ok(Attempt::Done {
+            force,
             residual: self.bond_residual(work)?,
             force_residual: (self.actuator_force()? - force).abs(),
             work: self.arm_work()? - work,
@@ -216,22 +220,26 @@ impl Master {
         Ok(())
     }
 
-    /// An accepted step ending at `t`: the arm holds the force it reached, the actuator gets
-    /// the piston and command at t, and the sample is recorded.
+    /// An accepted step ending at `t`: the sample is recorded (the actuator's outputs those
+    /// of its corrected step, consistent with the arm's motion), the arm holds the force it
+    /// reached (`force`, so the next ramp starts there), and the actuator gets the piston and
+    /// command at t.
     fn accept(
         &mut self,
         t: f64,
         h: f64,
         residual: f64,
+        force: f64,
         scenario: &Scenario,
         results: &mut Results,
     ) -> Result<()> {
-        self.force_to_arm()?;
         let command = scenario.valve.command(t, h);
-        self.piston_to_actuator(command)?;
-        self.read_acceleration()?;
         self.note_step(h, residual);
-        self.record(t, command, results)
+        self.record(t, command, results)?;
+        self.arm.set_reals(&[self.ports.arm_force], &[force])?;
+        self.arm_force = force;
+        self.piston_to_actuator(command)?;
+        self.read_acceleration()
     }
 
     /// The arm's piston acceleration now, the actuator's path for the next step.
