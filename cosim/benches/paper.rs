@@ -1,5 +1,7 @@
-//! The paper's experiment (10 s at 1 ms, Gauss-Seidel with admittance) through the master and
-//! the packaged FMUs' C API: wall time per run; the real-time factor is 10 s / that. Beside it,
+//! The paper's experiment through the master and the packaged FMUs' C API: Gauss-Seidel with
+//! admittance at 1 ms, the iterative scheme at 1 ms, and the adaptive scheme with the
+//! scenario's `[adaptive]` bounds, side by side; wall time per run (the real-time factor is
+//! 10 s / that). Beside them,
 //! the monolithic reference on the same 10 s (tolerance 1e-6, sampled every 0.1 ms), which the
 //! coupling-error table is measured against. Needs dist/*.fmu (`bash scripts/build.sh`).
 
@@ -16,8 +18,17 @@ fn paper(c: &mut Criterion) {
     let s = cosim::Scenario::paper();
     let mut group = c.benchmark_group("cosim");
     group.sample_size(10);
-    for scheme in [s.scheme, cosim::Scheme::Iterative] {
-        group.bench_function(format!("paper_10s_1ms_{}", scheme.name()), |b| {
+    let schemes = [
+        cosim::Scheme::GaussSeidel { admittance: true },
+        cosim::Scheme::Iterative,
+        cosim::Scheme::Adaptive,
+    ];
+    for scheme in schemes {
+        let name = match scheme {
+            cosim::Scheme::Adaptive => "paper_10s_adaptive".to_string(),
+            _ => format!("paper_10s_1ms_{}", scheme.name()),
+        };
+        group.bench_function(name, |b| {
             b.iter(|| {
                 let r = cosim::run(&s, &fmus, scheme);
                 assert!(r.error.is_none(), "{:?}", r.error);
