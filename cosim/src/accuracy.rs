@@ -269,7 +269,7 @@ fn outcome(r: &Row) -> String {
             format!("ok, {} steps not converged", r.stats.unconverged)
         }
         None if r.stats.forced > 0 => {
-            format!("ok, {} steps at min_step above tolerance", r.stats.forced)
+            format!("ok, {} steps accepted above tolerance", r.stats.forced)
         }
         None => "ok".to_string(),
     };

@@ -245,7 +245,7 @@ fn summary(scenario: &Scenario, scheme: Scheme, results: &Results) -> String {
             s.rollbacks
         );
         if s.forced > 0 {
-            line += &format!(", {} steps at min_step above tolerance", s.forced);
+            line += &format!(", {} steps accepted above tolerance", s.forced);
         }
     }
     if s.unconverged > 0 {

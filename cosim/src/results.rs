@@ -16,7 +16,8 @@ pub struct Stats {
     pub unconverged: usize,
     /// Steps of the adaptive scheme rolled back and retried (tolerance, discard, contact).
     pub rollbacks: usize,
-    /// Steps of the adaptive scheme accepted at `min_step` above the tolerance.
+    /// Steps of the adaptive scheme accepted above the tolerance: at `min_step`, or where a
+    /// shorter retry did not halve the error ratio.
     pub forced: usize,
     /// Smallest and largest macro step taken, s.
     pub min_step: f64,

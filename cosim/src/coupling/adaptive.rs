@@ -23,6 +23,8 @@ const KP: f64 = 0.4 / ORDER;
 const SAFETY: f64 = 0.8;
 const MAX_GROWTH: f64 = 2.0;
 const MIN_SHRINK: f64 = 0.2;
+/// Retries in a row that do not halve the error ratio before a step is accepted above it.
+const STALLS: u32 = 2;
 /// A step is cut this much after an `fmi2Discard`.
 const DISCARD_SHRINK: f64 = 0.25;
 
@@ -123,6 +125,10 @@ impl Master {
         let mut control = Controller::new(bounds);
         let mut h = scenario.macro_step.clamp(bounds.min_step, bounds.max_step);
         let mut t = 0.0;
+        // The error ratio (and step) of the last attempt if it was rejected for its
+        // tolerance, and how many retries in a row did not halve it.
+        let mut rejected: Option<(f64, f64)> = None;
+        let mut stalls = 0;
         self.read_acceleration()?;
         while t < scenario.stop_time {
             let end = step_end(scenario, t, h, bounds.min_step);
@@ -151,18 +157,35 @@ impl Master {
                         h = (h_try - late + 0.5 * bounds.min_step).max(bounds.min_step);
                         continue;
                     }
-                    if ratio > 1.0 && h_try > bounds.min_step {
+                    // A residual that shorter steps did not halve, twice in a row, does not
+                    // shrink with the step: step control cannot reduce it, so the step is
+                    // accepted and counted.
+                    if rejected.is_some_and(|(r, _)| ratio <= 0.5 * r) {
+                        stalls = 0;
+                    } else if rejected.is_some() {
+                        stalls += 1;
+                    }
+                    let irreducible = h_try <= bounds.min_step || stalls >= STALLS;
+                    if ratio > 1.0 && !irreducible {
                         self.roll_back()?;
                         h = control.reject(h_try, ratio);
+                        rejected = Some((ratio, h_try));
                         continue;
                     }
                     if ratio > 1.0 {
                         self.stats.forced += 1;
                     }
+                    (rejected, stalls) = (None, 0);
                     t = end;
                     self.estimate.force = self.estimate.force.max(force_residual);
                     self.accept(t, h_try, residual, force, scenario, results)?;
                     h = control.accept(h_try, ratio);
+                    // The actuator's input jumps with a new command: start again at the
+                    // scenario's first step, as after t = 0.
+                    let valve = |t| scenario.valve.command(t, bounds.min_step);
+                    if valve(t) != valve(t - h_try) {
+                        h = h.min(scenario.macro_step);
+                    }
                     progress(t);
                 }
             }
