@@ -123,12 +123,9 @@ impl Master {
             self.act.get_real("cushion.length")?,
         );
         let mut control = Controller::new(bounds);
+        let mut stall = Stall::default();
         let mut h = scenario.macro_step.clamp(bounds.min_step, bounds.max_step);
         let mut t = 0.0;
-        // The error ratio (and step) of the last attempt if it was rejected for its
-        // tolerance, and how many retries in a row did not halve it.
-        let mut rejected: Option<(f64, f64)> = None;
-        let mut stalls = 0;
         self.read_acceleration()?;
         while t < scenario.stop_time {
             let end = step_end(scenario, t, h, bounds.min_step);
@@ -157,35 +154,19 @@ impl Master {
                         h = (h_try - late + 0.5 * bounds.min_step).max(bounds.min_step);
                         continue;
                     }
-                    // A residual that shorter steps did not halve, twice in a row, does not
-                    // shrink with the step: step control cannot reduce it, so the step is
-                    // accepted and counted.
-                    if rejected.is_some_and(|(r, _)| ratio <= 0.5 * r) {
-                        stalls = 0;
-                    } else if rejected.is_some() {
-                        stalls += 1;
-                    }
-                    let irreducible = h_try <= bounds.min_step || stalls >= STALLS;
+                    let irreducible = stall.irreducible(ratio) || h_try <= bounds.min_step;
                     if ratio > 1.0 && !irreducible {
                         self.roll_back()?;
                         h = control.reject(h_try, ratio);
-                        rejected = Some((ratio, h_try));
+                        stall.rejected(ratio);
                         continue;
                     }
-                    if ratio > 1.0 {
-                        self.stats.forced += 1;
-                    }
-                    (rejected, stalls) = (None, 0);
+                    self.stats.forced += usize::from(ratio > 1.0);
+                    stall = Stall::default();
                     t = end;
                     self.estimate.force = self.estimate.force.max(force_residual);
                     self.accept(t, h_try, residual, force, scenario, results)?;
-                    h = control.accept(h_try, ratio);
-                    // The actuator's input jumps with a new command: start again at the
-                    // scenario's first step, as after t = 0.
-                    let valve = |t| scenario.valve.command(t, bounds.min_step);
-                    if valve(t) != valve(t - h_try) {
-                        h = h.min(scenario.macro_step);
-                    }
+                    h = next_step(scenario, &mut control, t, h_try, ratio);
                     progress(t);
                 }
             }
@@ -195,6 +176,7 @@ impl Master {
 
     /// One step of `h` from `t` (the actuator's inputs hold the arm's outputs at t).
     fn attempt(&mut self, t: f64, h: f64) -> Result<Attempt> {
+        self.stats.fmu_steps += 1;
         let work = self.arm_work()?;
         self.piston_rate = self.acceleration;
         self.act
@@ -232,7 +214,6 @@ impl Master {
         }
         let inputs = super::corrected(self.piston, end, 0.5 * (self.arm_force + force), h);
         self.act.set_reals(&self.ports.act_piston, &inputs)?;
-        self.stats.fmu_steps += 1;
         self.act_step(t, h)
     }
 
@@ -272,6 +253,45 @@ impl Master {
             .output_rates(&self.ports.arm_piston[1..2], &mut a)?;
         self.acceleration = a[0];
         Ok(())
+    }
+}
+
+/// The step after one of `h` that ended at `t` with error ratio `ratio`: the controller's, and
+/// at most the scenario's first step after a valve change (the actuator's input jumps, as at
+/// t = 0).
+fn next_step(scenario: &Scenario, control: &mut Controller, t: f64, h: f64, ratio: f64) -> f64 {
+    let next = control.accept(h, ratio);
+    let valve = |t| scenario.valve.command(t, control.bounds.min_step);
+    match valve(t) != valve(t - h) {
+        true => next.min(scenario.macro_step),
+        false => next,
+    }
+}
+
+/// Retries of one step for its tolerance: a residual that shorter steps did not halve,
+/// `STALLS` times in a row, does not shrink with the step (the friction switching between
+/// stick and slip within it); step control cannot reduce it, so the step is accepted and
+/// counted.
+#[derive(Debug, Default)]
+struct Stall {
+    /// The error ratio of the last retry rejected for its tolerance.
+    last: Option<f64>,
+    count: u32,
+}
+
+impl Stall {
+    /// Books a retry's error ratio; whether it is irreducible.
+    fn irreducible(&mut self, ratio: f64) -> bool {
+        match self.last {
+            Some(r) if ratio <= 0.5 * r => self.count = 0,
+            Some(_) => self.count += 1,
+            None => {}
+        }
+        self.count >= STALLS
+    }
+
+    fn rejected(&mut self, ratio: f64) {
+        self.last = Some(ratio);
     }
 }
 
@@ -332,6 +352,18 @@ mod tests {
         assert!(c.accept(h, 1e-2) > h);
         assert!(c.reject(h, 1e2) < h);
         assert!(c.reject(h, 1e2) >= MIN_SHRINK * h);
+    }
+
+    #[test]
+    fn a_residual_that_shorter_steps_do_not_halve_twice_is_irreducible() {
+        let mut s = Stall::default();
+        assert!(!s.irreducible(8.0));
+        s.rejected(8.0);
+        assert!(!s.irreducible(3.0), "halved: step control works");
+        s.rejected(3.0);
+        assert!(!s.irreducible(2.5));
+        s.rejected(2.5);
+        assert!(s.irreducible(2.0));
     }
 
     #[test]
