@@ -1,7 +1,7 @@
 //! The co-simulation's goal against the monolithic reference (an independent solution of the
 //! same equations, one solver, no splitting): at 1 ms, Gauss-Seidel with admittance, actuator or
 //! arm first, keeps base.angle within 1 % of its swing, and nothing chatters when the piston
-//! stops. And the committed coupling-error page is what `flexarm-cosim coupling-error` writes
+//! stops; the adaptive scheme at a 0.1 N force tolerance keeps it within 0.1 %. And the committed coupling-error page is what `flexarm-cosim coupling-error` writes
 //! today.
 
 mod common;
@@ -70,6 +70,28 @@ fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing_in_either_or
 #[test]
 fn jacobi_with_derivatives_at_1_ms_is_within_1_percent_of_the_swing() {
     assert_goal_at_1_ms(&[Scheme::JacobiExtrapolated, Scheme::JacobiInterpolated]);
+}
+
+/// The adaptive scheme at its tightest tabulated force tolerance keeps base.angle within 0.1 %
+/// of the swing, compared at its own communication points, and reports its residuals.
+#[test]
+fn the_adaptive_scheme_at_0_1_n_is_within_0_1_percent_of_the_swing() {
+    let reference = paper_reference();
+    let swing = range(reference, |s| s.base_angle);
+    let row = cosim::accuracy::adaptive::compare(&Scenario::paper(), &fmus(), 0.1, reference)
+        .expect("comparison")
+        .row;
+    assert!(row.failure.is_none(), "{:?}", row.failure);
+    let share = row.deviation.base_angle / swing;
+    println!(
+        "adaptive, 0.1 N: {} steps, {} rollbacks, base.angle {:.3} % of the swing, estimate {:.3e} J",
+        row.stats.steps,
+        row.stats.rollbacks,
+        100.0 * share,
+        row.estimate.sum
+    );
+    assert!(share < 1e-3, "{share}");
+    assert!(row.estimate.sum > 0.0 && row.estimate.force <= 1.0);
 }
 
 /// The page's lines with the wall-time cell of every table row left out.
