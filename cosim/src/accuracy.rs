@@ -2,8 +2,10 @@
 //! (one Radau solver over arm and pneumatics), matched sample by sample in time. The reference
 //! differs from a co-simulation only by the coupling, so this is the error the splitting costs.
 
-use crate::reference::{run_reference, ReferenceResults, ReferenceSample};
-use crate::{run, Error, Fmus, Results, Scenario, Scheme};
+pub mod adaptive;
+
+use crate::reference::{run_reference, run_reference_at, ReferenceResults, ReferenceSample};
+use crate::{run, Error, ErrorEstimate, Fmus, Results, Scenario, Scheme, Stats};
 use physics::actuator::ActuatorParams;
 use physics::arm::model::ArmConfig;
 
@@ -45,37 +47,17 @@ pub struct Row {
     pub deviation: Deviation,
     /// The error that stopped the run and the time it got to, if it failed.
     pub failure: Option<(String, f64)>,
-    /// Wall time of the co-simulation's time loop (s).
-    pub wall_time: f64,
-    /// Steps of the iterative scheme that hit its pass limit.
-    pub unconverged: usize,
+    /// Cost: steps, rollbacks, step sizes, wall time of the time loop.
+    pub stats: Stats,
+    /// The run's own error estimate.
+    pub estimate: ErrorEstimate,
 }
 
 /// The reference run of a scenario: its schedule, stop time and actuator parameters
-/// (`supply.pressure` only: the reference takes no other overrides, so others are refused).
+/// (`supply.pressure` and the needles' `effectiveArea`s only: the reference takes no other
+/// overrides, so others are refused).
 pub fn reference_for(scenario: &Scenario) -> Result<ReferenceResults, Error> {
-    let mut actuator = ActuatorParams::default();
-    for (name, value) in &scenario.actuator.parameters {
-        match (name.as_str(), value.as_float()) {
-            ("supply.pressure", Some(p)) => actuator.supply_pressure = p,
-            _ => {
-                return Err(Error::Scenario(format!(
-                    "[actuator.parameters] `{name}`: the reference comparison supports only a float supply.pressure"
-                )))
-            }
-        }
-    }
-    if let Some(name) = scenario.arm.parameters.keys().next() {
-        return Err(Error::Scenario(format!(
-            "[arm.parameters] `{name}`: the reference comparison runs the default arm only"
-        )));
-    }
-    let schedule: Vec<(f64, f64)> = scenario
-        .valve
-        .schedule
-        .iter()
-        .map(|[t, c]| (*t, *c))
-        .collect();
+    let (schedule, actuator) = reference_inputs(scenario)?;
     run_reference(
         &schedule,
         scenario.stop_time,
@@ -87,8 +69,64 @@ pub fn reference_for(scenario: &Scenario) -> Result<ReferenceResults, Error> {
     .map_err(|e| Error::Scenario(format!("reference run: {e}")))
 }
 
-/// The reference sample at time `t`, which must lie on the reference's output grid.
-fn sample_at(reference: &ReferenceResults, t: f64) -> Result<&ReferenceSample, Error> {
+/// [`reference_for`] sampled at `times` (after 0, increasing) instead of its grid.
+pub fn reference_at(scenario: &Scenario, times: &[f64]) -> Result<ReferenceResults, Error> {
+    let (schedule, actuator) = reference_inputs(scenario)?;
+    run_reference_at(
+        &schedule,
+        times,
+        actuator,
+        ArmConfig::default(),
+        REFERENCE_TOLERANCE,
+    )
+    .map_err(|e| Error::Scenario(format!("reference run: {e}")))
+}
+
+/// The valve schedule and actuator parameters of the reference for `scenario`.
+fn reference_inputs(scenario: &Scenario) -> Result<(Vec<(f64, f64)>, ActuatorParams), Error> {
+    let mut actuator = ActuatorParams::default();
+    for (name, value) in &scenario.actuator.parameters {
+        match (name.as_str(), value.as_float()) {
+            ("supply.pressure", Some(p)) => actuator.supply_pressure = p,
+            ("needle1.effectiveArea", Some(a)) => actuator.needle1_effective_area = a,
+            ("needle2.effectiveArea", Some(a)) => actuator.needle2_effective_area = a,
+            _ => {
+                return Err(Error::Scenario(format!(
+                    "[actuator.parameters] `{name}`: the reference comparison supports only float supply.pressure, needle1.effectiveArea and needle2.effectiveArea"
+                )))
+            }
+        }
+    }
+    // The arm's solver tolerance is numerics, not physics: the reference keeps its own.
+    let physics = |name: &&String| name.as_str() != "solver.relativeTolerance";
+    if let Some(name) = scenario.arm.parameters.keys().find(physics) {
+        return Err(Error::Scenario(format!(
+            "[arm.parameters] `{name}`: the reference comparison runs the default arm only"
+        )));
+    }
+    let schedule = scenario
+        .valve
+        .schedule
+        .iter()
+        .map(|[t, c]| (*t, *c))
+        .collect();
+    Ok((schedule, actuator))
+}
+
+/// The reference sample at time `t`: its `index`-th when that one is at `t` (a reference
+/// sampled at the run's own times), else the one on the reference's output grid.
+fn sample_at(
+    reference: &ReferenceResults,
+    index: usize,
+    t: f64,
+) -> Result<&ReferenceSample, Error> {
+    if let Some(s) = reference
+        .samples
+        .get(index)
+        .filter(|s| (s.time - t).abs() <= 1e-12)
+    {
+        return Ok(s);
+    }
     let k = (t / REFERENCE_INTERVAL).round() as usize;
     reference
         .samples
@@ -125,7 +163,7 @@ pub fn deviation(results: &Results, reference: &ReferenceResults) -> Result<Devi
         ),
     };
     for (k, &t) in time.iter().enumerate() {
-        let s = sample_at(reference, t)?;
+        let s = sample_at(reference, k, t)?;
         d.base_angle = d.base_angle.max((angle[k] - s.base_angle).abs());
         d.rod_force = d.rod_force.max((force[k] - s.rod_force).abs());
         d.tip_deflection = d.tip_deflection.max((tip[k] - s.tip_deflection).abs());
@@ -155,17 +193,23 @@ pub fn compare(
 ) -> Result<Row, Error> {
     let scenario = scenario.clone().with_macro_step(h)?;
     let results = run(&scenario, fmus, scheme);
-    let reached = results
-        .column("time")
-        .and_then(|t| t.last().copied())
-        .unwrap_or(0.0);
+    let time = results.require("time")?;
+    let reached = time.last().copied().unwrap_or(0.0);
+    let own;
+    let matched = match time.iter().all(|&t| sample_at(reference, 0, t).is_ok()) {
+        true => reference,
+        false => {
+            own = reference_at(&scenario, &time[1..])?;
+            &own
+        }
+    };
     Ok(Row {
         scheme,
         macro_step: h,
-        deviation: deviation(&results, reference)?,
+        deviation: deviation(&results, matched)?,
         failure: results.error.map(|e| (e.to_string(), reached)),
-        wall_time: results.stats.wall_time,
-        unconverged: results.stats.unconverged,
+        stats: results.stats,
+        estimate: results.estimate,
     })
 }
 
@@ -180,38 +224,93 @@ pub fn table(rows: &[Row], reference: &ReferenceResults) -> String {
         force_range
     );
     for r in rows {
-        let d = r.deviation;
-        let errors = match &r.failure {
-            // The deviations of a diverged run up to its failure say nothing more.
-            Some(_) => "— | — | — | —".to_string(),
-            None => format!(
-                "{:.3}° ({:.2} %) | {:.1} N ({:.2} %) | {:.2} mm | {}",
-                d.base_angle.to_degrees(),
-                100.0 * d.base_angle / swing,
-                d.rod_force,
-                100.0 * d.rod_force / force_range,
-                d.tip_deflection * MM,
-                d.chatter
-            ),
-        };
-        let outcome = match &r.failure {
-            Some((message, t)) => format!("failed at t = {t:.3} s: {message}"),
-            None if r.unconverged > 0 => format!("ok, {} steps not converged", r.unconverged),
-            None => "ok".to_string(),
-        };
         out.push_str(&format!(
-            "| {} | {} ms | {errors} | {:.2} s | {} |\n",
+            "| {} | {} ms | {} | {} | {:.2} s | {} |\n",
             r.scheme.name(),
             r.macro_step * 1e3,
-            r.wall_time,
-            outcome.replace('|', "\\|")
+            errors(r, swing, force_range),
+            chatter(r),
+            r.stats.wall_time,
+            outcome(r)
         ));
     }
     out
 }
 
-/// The page of [`RESULTS_PAGE`]: what was run, what the columns mean, the [`table`].
-pub fn page(scenario: &Scenario, rows: &[Row], reference: &ReferenceResults) -> String {
+/// The cells of `base.angle`, `rod.force` and `tip.deflection` errors of a row.
+fn errors(r: &Row, swing: f64, force_range: f64) -> String {
+    let d = r.deviation;
+    match &r.failure {
+        // The deviations of a diverged run up to its failure say nothing more.
+        Some(_) => "— | — | —".to_string(),
+        None => format!(
+            "{:.3}° ({:.2} %) | {:.1} N ({:.2} %) | {:.2} mm",
+            d.base_angle.to_degrees(),
+            100.0 * d.base_angle / swing,
+            d.rod_force,
+            100.0 * d.rod_force / force_range,
+            d.tip_deflection * MM,
+        ),
+    }
+}
+
+fn chatter(r: &Row) -> String {
+    match r.failure {
+        Some(_) => "—".into(),
+        None => r.deviation.chatter.to_string(),
+    }
+}
+
+/// The outcome cell of a row.
+fn outcome(r: &Row) -> String {
+    let text = match &r.failure {
+        Some((message, t)) => format!("failed at t = {t:.3} s: {message}"),
+        None if r.stats.unconverged > 0 => {
+            format!("ok, {} steps not converged", r.stats.unconverged)
+        }
+        None if r.stats.forced > 0 => {
+            format!("ok, {} steps accepted above tolerance", r.stats.forced)
+        }
+        None => "ok".to_string(),
+    };
+    text.replace('|', "\\|")
+}
+
+/// Every row of the page: each of `schemes` (but the adaptive one) at each of `steps`, then the
+/// adaptive scheme at each of [`adaptive::FORCE_TOLERANCES`] when `schemes` holds it.
+pub fn all_rows(
+    scenario: &Scenario,
+    fmus: &Fmus,
+    steps: &[f64],
+    schemes: &[Scheme],
+    reference: &ReferenceResults,
+    report: &mut dyn FnMut(&Row),
+) -> Result<(Vec<Row>, Vec<adaptive::AdaptiveRow>), Error> {
+    let mut rows = Vec::new();
+    for &h in steps {
+        for &scheme in schemes.iter().filter(|&&s| s != Scheme::Adaptive) {
+            rows.push(compare(scenario, fmus, scheme, h, reference)?);
+            report(rows.last().expect("pushed"));
+        }
+    }
+    let mut adaptive_rows = Vec::new();
+    if schemes.contains(&Scheme::Adaptive) {
+        for force in adaptive::FORCE_TOLERANCES {
+            adaptive_rows.push(adaptive::compare(scenario, fmus, force, reference)?);
+            report(&adaptive_rows.last().expect("pushed").row);
+        }
+    }
+    Ok((rows, adaptive_rows))
+}
+
+/// The page of [`RESULTS_PAGE`]: what was run, what the columns mean, the [`table`] and the
+/// adaptive scheme's [`adaptive::table`].
+pub fn page(
+    scenario: &Scenario,
+    rows: &[Row],
+    adaptive_rows: &[adaptive::AdaptiveRow],
+    reference: &ReferenceResults,
+) -> String {
     format!(
         "# Coupling error against the monolithic reference
 
@@ -230,10 +329,12 @@ rest*: steps with the valve closed at which the actuator's friction force change
 changes back at the next step; the wall time of the co-simulation's time loop on the machine
 that wrote this page; the outcome. A failed run shows no errors (it diverged before failing).
 
+{}
 {}",
         scenario.description,
         scenario.stop_time,
         REFERENCE_INTERVAL * 1e3,
-        table(rows, reference)
+        table(rows, reference),
+        adaptive::table(scenario, adaptive_rows, reference)
     )
 }

@@ -43,7 +43,8 @@ enum Command {
         /// Coupling scheme, overriding the scenario's: gauss-seidel, gauss-seidel-admittance,
         /// gauss-seidel-arm-first, gauss-seidel-arm-first-admittance, jacobi,
         /// jacobi-admittance, jacobi-extrapolated-admittance, jacobi-interpolated-admittance,
-        /// iterative.
+        /// iterative, adaptive (variable steps, bounds and tolerances in the scenario's
+        /// `[adaptive]`; `--step` is then its first step).
         #[arg(long)]
         scheme: Option<Scheme>,
         /// Macro step in s, overriding the scenario's.
@@ -65,8 +66,8 @@ enum Command {
         #[arg(long, default_value_t = 4)]
         modes: usize,
     },
-    /// Runs every scheme at macro steps 0.1 to 20 ms and tabulates the error against the
-    /// monolithic reference (markdown).
+    /// Runs every scheme at macro steps 0.1 to 20 ms, and the adaptive one at three force
+    /// tolerances, and tabulates the error against the monolithic reference (markdown).
     CouplingError {
         /// Scenario file (TOML); default: the paper's experiment.
         scenario: Option<PathBuf>,
@@ -180,20 +181,16 @@ fn coupling_error(
         "flexarm-cosim: reference in {:.2} s wall",
         clock.elapsed().as_secs_f64()
     );
-    let mut rows = Vec::new();
-    for &h in steps {
-        for &scheme in schemes {
-            let row = accuracy::compare(&scenario, &fmus, scheme, h, &reference)?;
+    let (rows, adaptive_rows) =
+        accuracy::all_rows(&scenario, &fmus, steps, schemes, &reference, &mut |row| {
             eprintln!(
                 "flexarm-cosim: {} at {} ms: {:.2} s wall",
-                scheme.name(),
-                h * 1e3,
-                row.wall_time
-            );
-            rows.push(row);
-        }
-    }
-    let page = accuracy::page(&scenario, &rows, &reference);
+                row.scheme.name(),
+                row.macro_step * 1e3,
+                row.stats.wall_time
+            )
+        })?;
+    let page = accuracy::page(&scenario, &rows, &adaptive_rows, &reference);
     if out == Path::new("-") {
         print!("{page}");
         return Ok(());
@@ -208,34 +205,60 @@ fn coupling_error(
 }
 
 fn simulate(scenario: &Scenario, fmus: &Fmus, scheme: Scheme) -> Results {
+    let ms = |t: f64| (t * 1e3).round() as u64;
     let bar =
-        ProgressBar::with_draw_target(Some(scenario.steps() as u64), ProgressDrawTarget::stderr());
+        ProgressBar::with_draw_target(Some(ms(scenario.stop_time)), ProgressDrawTarget::stderr());
     bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} steps, t = {msg} s, eta {eta}")
+        ProgressStyle::with_template("{bar:40} t = {msg} s, eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let h = scenario.macro_step;
     let results = cosim::run_with_progress(scenario, fmus, scheme, &mut |t| {
-        bar.set_position((t / h).round() as u64);
+        bar.set_position(ms(t));
         bar.set_message(format!("{t:.3}"));
     });
     bar.finish_and_clear();
-    let s = results.stats;
-    eprintln!(
-        "flexarm-cosim: {} ({}): {} steps to t = {:.3} s in {:.2} s wall ({:.1}x real time){}",
+    eprintln!("flexarm-cosim: {}", summary(scenario, scheme, &results));
+    results
+}
+
+/// The run in one line: what ran, how far, at what cost, and its own error estimate.
+fn summary(scenario: &Scenario, scheme: Scheme, results: &Results) -> String {
+    let (s, e) = (results.stats, results.estimate);
+    let reached = results
+        .column("time")
+        .and_then(|t| t.last().copied())
+        .unwrap_or(0.0);
+    let mut line = format!(
+        "{} ({}): {} steps to t = {reached:.3} s in {:.3} s wall ({:.1}x real time)",
         scenario.description,
         scheme.name(),
         s.steps,
-        s.steps as f64 * h,
         s.wall_time,
-        s.steps as f64 * h / s.wall_time.max(1e-12),
-        if s.unconverged > 0 {
-            format!(", {} steps not converged", s.unconverged)
-        } else {
-            String::new()
-        }
+        reached / s.wall_time.max(1e-12),
     );
-    results
+    if scheme == Scheme::Adaptive {
+        line += &format!(
+            ", macro step {:.2e} s mean ({:.2e} to {:.2e}), {} rollbacks",
+            reached / s.steps.max(1) as f64,
+            s.min_step,
+            s.max_step,
+            s.rollbacks
+        );
+        if s.forced > 0 {
+            line += &format!(", {} steps accepted above tolerance", s.forced);
+        }
+    }
+    if s.unconverged > 0 {
+        line += &format!(", {} steps not converged", s.unconverged);
+    }
+    line += &format!(
+        "; error estimate: bond energy residual {:.3e} J in all ({:.3e} J at most per step)",
+        e.sum, e.largest
+    );
+    if scheme == Scheme::Adaptive {
+        line += &format!(", rod.force residual {:.3} N at most", e.force);
+    }
+    line
 }
 
 /// Writes what there is (also after a failure), saying where.
