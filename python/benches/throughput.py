@@ -37,9 +37,10 @@ def main():
     with LocalCluster(n_workers=WORKERS, threads_per_worker=1, dashboard_address=None) as cluster, \
             Client(cluster) as client:
         flexarm.sweep(GRID, ["air_used"], client=client, stop_time=0.01)  # warm the workers
-        swept = timed(lambda: flexarm.sweep(GRID, ["air_used"], client=client))
+        # The machine is noisy: the median of three sweeps.
+        swept = sorted(timed(lambda: flexarm.sweep(GRID, ["air_used"], client=client)) for _ in range(3))[1]
         print(f"{WORKERS} Dask workers: {RUNS / swept:.2f} runs/s, {serial / swept:.2f}x serial, "
-              f"{pooled / swept:.2f}x the processes without Dask")
+              f"{pooled / swept:.2f}x the processes without Dask (median of 3 sweeps)")
         tiny = {"actuator.supply.pressure": [3.1e5 + i for i in range(10 * RUNS)]}
         overhead = timed(lambda: flexarm.sweep(tiny, ["air_used"], client=client, stop_time=0.001))
         print(f"per-task overhead: {overhead / len(tiny['actuator.supply.pressure']) * 1e3:.1f} ms "

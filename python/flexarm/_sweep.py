@@ -1,9 +1,12 @@
-"""Parameter sweeps on a Dask distributed client: one task per sample, each worker process
-opening the FMU pair once and reusing it (every run instantiates it afresh)."""
+"""Parameter sweeps on a Dask distributed client: the samples in a few chunks per worker (one
+task each, so that Dask's own cost per task is paid a few times per worker, not once per run),
+each worker process opening the FMU pair once and reusing it (every run instantiates it
+afresh)."""
 
 from __future__ import annotations
 
 import itertools
+import math
 import os
 import sys
 import uuid
@@ -66,6 +69,22 @@ def run_sample(sample: dict, metrics: dict, options: dict) -> dict:
     return row
 
 
+def run_samples(chunk: list[dict], metrics: dict, options: dict) -> list[dict]:
+    """The rows of a chunk of samples, in order."""
+    return [run_sample(sample, metrics, options) for sample in chunk]
+
+
+#: Tasks per worker: enough that workers finishing at different times idle little at the end,
+#: few enough that Dask's cost per task (about 5 ms) is a small part of a chunk.
+CHUNKS_PER_WORKER = 4
+
+
+def chunks(records: list, workers: int) -> list[list]:
+    """`records` in consecutive chunks, `CHUNKS_PER_WORKER` per worker (fewer when short)."""
+    size = max(1, math.ceil(len(records) / (CHUNKS_PER_WORKER * max(1, workers))))
+    return [records[i:i + size] for i in range(0, len(records), size)]
+
+
 def local_client():
     """A LocalCluster of one single-threaded worker process per core this process may use."""
     from distributed import Client, LocalCluster
@@ -99,23 +118,24 @@ def sweep(grid, metrics, client=None, parquet=None, **options) -> pd.DataFrame:
 
 def _run_all(client, frame: pd.DataFrame, metrics: dict, options: dict) -> list[dict]:
     tag = uuid.uuid4().hex
-    records = frame.to_dict("records")
+    workers = len(client.scheduler_info().get("workers", {}))
+    parts = chunks(frame.to_dict("records"), workers)
     futures = [
-        client.submit(run_sample, r, metrics, options, key=f"flexarm-sample-{i}-{tag}")
-        for i, r in enumerate(records)
+        client.submit(run_samples, c, metrics, options, key=f"flexarm-samples-{i}-{tag}")
+        for i, c in enumerate(parts)
     ]
     if sys.stderr.isatty():
         from distributed import progress
 
         progress(futures)
-    return [_result(f, metrics) for f in futures]
+    return [row for f, c in zip(futures, parts) for row in _result(f, c, metrics)]
 
 
-def _result(future, metrics: dict) -> dict:
-    """A task's row; a task Dask gave up on (its workers kept dying) is an error row too."""
+def _result(future, chunk: list, metrics: dict) -> list[dict]:
+    """A task's rows; a task Dask gave up on (its workers kept dying) gives error rows too."""
     try:
         return future.result()
     except Exception as e:
         row = {name: None for name in metrics}
         row["error"] = f"{type(e).__name__}: {e}"
-        return row
+        return [dict(row) for _ in chunk]
