@@ -1,7 +1,7 @@
 //! FMU states (`fmi2GetFMUstate` and friends): a snapshot of everything that affects the future,
 //! handed to the importer as an opaque pointer and checked when it comes back.
 
-use crate::instance::{Core, Stale};
+use crate::instance_core::{Core, Stale};
 use crate::probe;
 use crate::variables::SetPhase;
 use crate::{Context, Model, Silent};

@@ -3,6 +3,7 @@
 //! then call these methods.
 
 use crate::fmu_state::{Snapshot, SnapshotRegistry};
+use crate::instance_core::{Core, Stale};
 use crate::logger::Logger;
 use crate::state::State;
 use crate::values::Values;
@@ -17,27 +18,6 @@ const MIN_STEP: f64 = 1e-12;
 const MIN_STEP_ULPS: f64 = 1e3;
 /// The longest communication step (s): with the solvers' step limits, a bound on one call's work.
 const MAX_STEP: f64 = 1e3;
-
-/// How much of the model is out of date after `fmi2Set…`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub(crate) enum Stale {
-    Nothing,
-    /// An input changed while running: outputs with direct feedthrough are recomputed.
-    Inputs,
-    /// Something changed in Initialization Mode: the model is built again.
-    Everything,
-}
-
-/// What an FMU state holds besides the model itself.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-pub(crate) struct Core {
-    pub state: State,
-    pub time: f64,
-    pub values: Values,
-    pub stale: Stale,
-    /// What `fmi2SetupExperiment` said: part of the state, as the model was built with it.
-    pub experiment: Experiment,
-}
 
 /// One FMU instance: the values, the model built from them, the call-sequence state, the
 /// time, the logger and the FMU states it handed out.
@@ -476,16 +456,6 @@ impl<M: Model> Instance<M> {
     pub fn restore(&mut self, snapshot: &Snapshot<M>) {
         self.core = snapshot.core.clone();
         self.model = snapshot.model.clone();
-    }
-}
-
-impl Stale {
-    fn max_with_inputs(self) -> Stale {
-        if self == Stale::Everything {
-            Stale::Everything
-        } else {
-            Stale::Inputs
-        }
     }
 }
 

@@ -23,6 +23,7 @@ pub mod fmi2;
 pub mod fmi3;
 mod fmu_state;
 mod instance;
+mod instance_core;
 mod logger;
 mod model;
 mod probe;

@@ -25,6 +25,7 @@
 
 use super::flow::FlowFunction;
 use super::params::ActuatorParams;
+use super::smooth::smoothstep;
 use super::valve::{check_valve_area, port_flows};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -64,12 +65,6 @@ pub struct Geometry {
     stroke: f64,
     dead_length: f64,
     cushion_length: f64,
-}
-
-/// C1 smoothstep: 0 for `s <= 0`, 1 for `s >= 1`, `3 s^2 - 2 s^3` between.
-pub fn smoothstep(s: f64) -> f64 {
-    let s = s.clamp(0.0, 1.0);
-    s * s * (3.0 - 2.0 * s)
 }
 
 impl Geometry {
@@ -233,25 +228,6 @@ mod tests {
             );
             assert_relative_eq!(r[P1A] + r[P1C], a_p * 0.3, max_relative = 1e-14);
             assert_relative_eq!(r[P2A] + r[P2C], -(a_p - a_r) * 0.3, max_relative = 1e-14);
-        }
-    }
-
-    #[test]
-    fn smoothstep_is_c1() {
-        assert_eq!(
-            (
-                smoothstep(-1.0),
-                smoothstep(0.0),
-                smoothstep(1.0),
-                smoothstep(2.0)
-            ),
-            (0.0, 0.0, 1.0, 1.0)
-        );
-        let h = 1e-7;
-        for s in [0.0, 1.0] {
-            let left = (smoothstep(s) - smoothstep(s - h)) / h;
-            let right = (smoothstep(s + h) - smoothstep(s)) / h;
-            assert!(left.abs() < 1e-6 && right.abs() < 1e-6);
         }
     }
 

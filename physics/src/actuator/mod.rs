@@ -5,6 +5,7 @@
 //! - [`chambers`]: volumes (eqs. 33-34, split at the cushions) and the first law (eqs. 29-36).
 //! - [`friction`]: eq. 45 and its implicit solution against the load's admittance.
 //! - [`force`]: eq. 46 with the ambient term.
+//! - [`smooth`]: the C1 blend of the cushions' gaps and the check valves.
 //!
 //! State: the four pressures (port side and trapped cushion annulus at each end), the four
 //! gas masses, the supply and exhaust masses and the rod work. The pressures are integrated
@@ -18,6 +19,7 @@ pub mod friction;
 pub mod params;
 #[cfg(test)]
 mod robustness;
+pub mod smooth;
 #[cfg(test)]
 mod tests;
 pub mod valve;

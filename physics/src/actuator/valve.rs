@@ -1,9 +1,9 @@
 //! The 3-position closed-centre proportional valve and the two free-return meter-out needle
 //! valves between it and the ports (paper III-A).
 
-use super::chambers::smoothstep;
 use super::flow::FlowFunction;
 use super::params::ActuatorParams;
+use super::smooth::smoothstep;
 
 /// Pressure difference over which a check valve goes from closed to free, Pa. An ideal
 /// check valve switches the area at zero difference, which leaves a kink (slope jump by
