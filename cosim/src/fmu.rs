@@ -6,9 +6,11 @@ mod description;
 mod description3;
 mod instance;
 mod logger;
+mod variable;
 
-pub use description::{FmiVersion, ModelDescription, VarType, Variable};
+pub use description::{FmiVersion, ModelDescription};
 pub use instance::{Instance, State};
+pub use variable::{Element, VarType, Variable};
 
 use crate::error::{Error, Result};
 use fmi_sys::fmi2::Fmi2Binding;

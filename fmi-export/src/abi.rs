@@ -13,29 +13,12 @@ use crate::instance::Instance;
 use crate::logger::Logger;
 use crate::state::State;
 use crate::{Model, StepError};
-use std::ffi::{c_char, c_uint, c_void, CStr};
+use std::ffi::{c_char, c_void, CStr};
 use std::fmt::Debug;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
-/// A status code: `fmi2Status` and `fmi3Status` are the same C enum values.
-pub type Status = c_uint;
-/// `fmi2OK`, `fmi3OK`.
-pub const OK: Status = 0;
-/// `fmi2Warning`, `fmi3Warning`.
-pub const WARNING: Status = 1;
-/// `fmi2Discard`, `fmi3Discard`.
-pub const DISCARD: Status = 2;
-/// `fmi2Error`, `fmi3Error`.
-pub const ERROR: Status = 3;
-
-const _: () = {
-    use fmi_sys::{fmi2, fmi3};
-    assert!(fmi2::fmi2Status_fmi2OK == OK && fmi3::fmi3Status_fmi3OK == OK);
-    assert!(fmi2::fmi2Status_fmi2Warning == WARNING && fmi3::fmi3Status_fmi3Warning == WARNING);
-    assert!(fmi2::fmi2Status_fmi2Discard == DISCARD && fmi3::fmi3Status_fmi3Discard == DISCARD);
-    assert!(fmi2::fmi2Status_fmi2Error == ERROR && fmi3::fmi3Status_fmi3Error == ERROR);
-};
+pub use crate::status::{Status, DISCARD, ERROR, OK, WARNING};
 
 /// A function of one FMI version's API that takes an instance, with that version's table of
 /// the states that allow it.

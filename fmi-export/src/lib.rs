@@ -28,6 +28,7 @@ mod logger;
 mod model;
 mod probe;
 mod state;
+mod status;
 mod uri;
 mod values;
 mod variables;

@@ -1,7 +1,7 @@
 //! Messages to the importer's logger callback (FMI 2.0's or FMI 3.0's), with its environment.
 
-use crate::abi::{Status, DISCARD, ERROR, OK, WARNING};
 use crate::context::{Log, Severity};
+use crate::status::{Status, DISCARD, ERROR, OK, WARNING};
 use fmi_sys::{fmi2, fmi3};
 use std::ffi::CString;
 

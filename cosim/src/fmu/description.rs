@@ -2,62 +2,15 @@
 //! FMI 3.0 array is seen as its scalars `name[1]`, `name[2]`, … (the FMI 2.0 naming), each with
 //! a value reference of its own in the master (see [`Element`]).
 
+use super::variable::{child, required, VarType, Variable};
 use crate::error::{Error, Result};
 use std::collections::HashMap;
-
-/// Base type of a scalar variable; enumerations keep their items (name, value).
-#[derive(Debug, Clone, PartialEq)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-    Enumeration(Vec<(String, i32)>),
-}
-
-impl VarType {
-    /// The XML element name, for messages.
-    pub fn name(&self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-            VarType::Enumeration(_) => "Enumeration",
-        }
-    }
-}
 
 /// The FMI version of a description.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FmiVersion {
     V2,
     V3,
-}
-
-/// Where an FMI 3.0 scalar lives: element `index` (from 0) of the variable with value reference
-/// `vr`, which holds `len` values (1 for a scalar).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Element {
-    pub vr: u32,
-    pub index: usize,
-    pub len: usize,
-}
-
-/// One scalar variable.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Variable {
-    pub name: String,
-    /// The value reference the master uses: the FMU's in FMI 2.0; in FMI 3.0 the scalar's
-    /// position in [`ModelDescription::variables`], the FMU's being in `element`.
-    pub vr: u32,
-    /// FMI 3.0 only: the FMU's variable and element behind `vr`.
-    pub element: Option<Element>,
-    /// `input`, `output`, `parameter`, `calculatedParameter`, `local`, `independent`.
-    pub causality: String,
-    pub kind: VarType,
-    /// The declared unit, `None` when there is none.
-    pub unit: Option<String>,
 }
 
 /// What a master needs of modelDescription.xml.
@@ -126,22 +79,6 @@ impl ModelDescription {
     pub fn variable(&self, name: &str) -> Option<&Variable> {
         self.by_name.get(name).map(|&i| &self.variables[i])
     }
-}
-
-pub(super) fn child<'a>(
-    node: roxmltree::Node<'a, 'a>,
-    tag: &str,
-) -> Option<roxmltree::Node<'a, 'a>> {
-    node.children().find(|n| n.has_tag_name(tag))
-}
-
-pub(super) fn required(
-    node: roxmltree::Node,
-    attribute: &str,
-) -> std::result::Result<String, String> {
-    node.attribute(attribute)
-        .map(str::to_string)
-        .ok_or_else(|| format!("<{}> has no {attribute}", node.tag_name().name()))
 }
 
 /// Enumeration types by name: their items (FMI 2.0 `SimpleType`/`Enumeration`, FMI 3.0

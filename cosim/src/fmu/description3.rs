@@ -2,7 +2,7 @@
 //! arrays with `<Dimension start="n"/>` expanded into scalars named `name[1]` … `name[n]`; a
 //! unit given directly or through the variable's declared type (`Float64Type`).
 
-use super::description::{child, required, Element, VarType, Variable};
+use super::variable::{child, required, Element, VarType, Variable};
 use std::collections::HashMap;
 
 type Enums = HashMap<String, Vec<(String, i32)>>;
@@ -86,7 +86,8 @@ fn length(node: roxmltree::Node) -> Result<usize, String> {
 
 #[cfg(test)]
 mod tests {
-    use crate::fmu::description::{Element, FmiVersion, ModelDescription, VarType};
+    use crate::fmu::description::{FmiVersion, ModelDescription};
+    use crate::fmu::variable::{Element, VarType};
 
     const XML: &str = r#"<?xml version="1.0"?>
 <fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}">

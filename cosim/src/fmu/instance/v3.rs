@@ -2,8 +2,8 @@
 //! (`description::Element`): an array is read and written whole and the element picked out.
 
 use super::calls::{Call, Calls};
-use crate::fmu::description::Element;
 use crate::fmu::logger::{record3, Log};
+use crate::fmu::Element;
 use crate::fmu::Fmu;
 use fmi_sys::fmi3::{self as sys, Fmi3Binding};
 use std::cell::Cell;
