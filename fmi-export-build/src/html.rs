@@ -3,7 +3,6 @@
 use crate::declaration::CAUSALITIES;
 use crate::declaration::{Spec, Var};
 use crate::fmt_real;
-use crate::xml2::escape;
 use std::fmt::Write;
 
 pub(crate) fn html(spec: &Spec, vars: &[Var], guid: &str) -> String {
@@ -57,4 +56,12 @@ fn display_start(v: &Var, s: f64) -> String {
         "Integer" => format!("{}", s as i64),
         _ => fmt_real(s),
     }
+}
+
+/// `s` with the characters HTML gives a meaning escaped.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }

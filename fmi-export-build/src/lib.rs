@@ -20,6 +20,7 @@ mod rust;
 mod units;
 mod xml2;
 mod xml3;
+mod xmlw;
 
 use declaration::Var;
 pub use declaration::{Experiment, Spec, VarSpec};

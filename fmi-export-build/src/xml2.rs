@@ -1,58 +1,80 @@
-//! The FMI 2.0 `modelDescription.xml` of a declaration.
+//! The FMI 2.0 `modelDescription.xml` of a declaration, written with quick-xml (every attribute
+//! escaped).
 
 use crate::declaration::{Spec, Var};
 use crate::units::{base_units, display_units, BASE_UNITS};
+use crate::xmlw::{some, Xml};
 use crate::{fmt_real, LOG_CATEGORIES};
-use std::fmt::Write;
-
-pub(crate) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 pub(crate) fn xml(spec: &Spec, vars: &[Var], guid: &str) -> Result<String, String> {
-    let mut x = String::new();
-    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}" generationTool="{}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        spec.model_name,
-        escape(&spec.description),
-        escape(spec.generation_tool())
+    let mut x = Xml::document();
+    x.open(
+        "fmiModelDescription",
+        vec![
+            ("fmiVersion", some("2.0")),
+            ("modelName", some(&spec.model_name)),
+            ("guid", some(guid)),
+            ("description", some(&spec.description)),
+            ("generationTool", some(spec.generation_tool())),
+            ("variableNamingConvention", some("structured")),
+            ("numberOfEventIndicators", some(0)),
+        ],
     );
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="{}" maxOutputDerivativeOrder="{}" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="{}"/>"#,
-        spec.model_name,
-        spec.can_interpolate_inputs,
-        spec.max_output_derivative_order,
-        spec.provides_directional_derivative
-    );
+    co_simulation(&mut x, spec);
     unit_definitions(&mut x, vars)?;
     type_definitions(&mut x, vars);
-    x.push_str("  <LogCategories>\n");
+    x.open("LogCategories", vec![]);
     for (name, what) in LOG_CATEGORIES {
-        let _ = writeln!(x, r#"    <Category name="{name}" description="{what}"/>"#);
+        x.empty(
+            "Category",
+            vec![("name", some(name)), ("description", some(what))],
+        );
     }
-    x.push_str("  </LogCategories>\n");
+    x.close("LogCategories");
     let e = &spec.default_experiment;
-    let _ = writeln!(
-        x,
-        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
-        fmt_real(e.start_time),
-        fmt_real(e.stop_time),
-        fmt_real(e.step_size)
+    x.empty(
+        "DefaultExperiment",
+        vec![
+            ("startTime", some(fmt_real(e.start_time))),
+            ("stopTime", some(fmt_real(e.stop_time))),
+            ("stepSize", some(fmt_real(e.step_size))),
+        ],
     );
-    x.push_str("  <ModelVariables>\n");
+    x.open("ModelVariables", vec![]);
     for v in vars {
         scalar_variable(&mut x, v);
     }
-    x.push_str("  </ModelVariables>\n");
+    x.close("ModelVariables");
     model_structure(&mut x, vars, &spec.initial_inputs);
-    x.push_str("</fmiModelDescription>\n");
-    Ok(x)
+    x.close("fmiModelDescription");
+    x.finish()
+}
+
+/// The capabilities: what the FMI 2.0 layer of `fmi-export` offers for every model, and what the
+/// declaration says of this one.
+fn co_simulation(x: &mut Xml, spec: &Spec) {
+    x.empty(
+        "CoSimulation",
+        vec![
+            ("modelIdentifier", some(&spec.model_name)),
+            ("needsExecutionTool", some(false)),
+            ("canHandleVariableCommunicationStepSize", some(true)),
+            ("canInterpolateInputs", some(spec.can_interpolate_inputs)),
+            (
+                "maxOutputDerivativeOrder",
+                some(spec.max_output_derivative_order),
+            ),
+            ("canRunAsynchronuously", some(false)),
+            ("canBeInstantiatedOnlyOncePerProcess", some(false)),
+            ("canNotUseMemoryManagementFunctions", some(true)),
+            ("canGetAndSetFMUstate", some(true)),
+            ("canSerializeFMUstate", some(true)),
+            (
+                "providesDirectionalDerivative",
+                some(spec.provides_directional_derivative),
+            ),
+        ],
+    );
 }
 
 /// The distinct units of `vars`, sorted.
@@ -63,96 +85,90 @@ pub(crate) fn used_units(vars: &[Var]) -> Vec<&str> {
     units
 }
 
-fn unit_definitions(x: &mut String, vars: &[Var]) -> Result<(), String> {
-    x.push_str("  <UnitDefinitions>\n");
+fn unit_definitions(x: &mut Xml, vars: &[Var]) -> Result<(), String> {
+    x.open("UnitDefinitions", vec![]);
     for u in used_units(vars) {
-        let e = base_units(u)?;
-        let mut attrs = String::new();
-        for (name, exp) in BASE_UNITS.iter().zip(e) {
-            if exp != 0 {
-                let _ = write!(attrs, r#" {name}="{exp}""#);
-            }
-        }
-        let _ = writeln!(x, r#"    <Unit name="{}">"#, escape(u));
-        let _ = writeln!(x, "      <BaseUnit{attrs}/>");
+        let exponents = base_units(u)?;
+        x.open("Unit", vec![("name", some(u))]);
+        let base = BASE_UNITS
+            .iter()
+            .zip(exponents)
+            .map(|(name, exp)| (*name, (exp != 0).then(|| exp.to_string())))
+            .collect();
+        x.empty("BaseUnit", base);
         for (name, factor) in display_units(u) {
-            let _ = writeln!(
-                x,
-                r#"      <DisplayUnit name="{name}" factor="{}"/>"#,
-                fmt_real(*factor)
+            x.empty(
+                "DisplayUnit",
+                vec![("name", some(name)), ("factor", some(fmt_real(*factor)))],
             );
         }
-        x.push_str("    </Unit>\n");
+        x.close("Unit");
     }
-    x.push_str("  </UnitDefinitions>\n");
+    x.close("UnitDefinitions");
     Ok(())
 }
 
-fn type_definitions(x: &mut String, vars: &[Var]) {
-    let mut seen: Vec<&str> = Vec::new();
+fn type_definitions(x: &mut Xml, vars: &[Var]) {
     let enums: Vec<&Var> = vars.iter().filter(|v| v.ty == "Enumeration").collect();
     if enums.is_empty() {
         return;
     }
-    x.push_str("  <TypeDefinitions>\n");
+    let mut seen: Vec<&str> = Vec::new();
+    x.open("TypeDefinitions", vec![]);
     for v in enums {
         let name = v.declared_type.as_deref().unwrap_or_default();
         if seen.contains(&name) {
             continue;
         }
         seen.push(name);
-        let _ = writeln!(x, r#"    <SimpleType name="{name}">"#);
-        x.push_str("      <Enumeration>\n");
+        x.open("SimpleType", vec![("name", some(name))]);
+        x.open("Enumeration", vec![]);
         for (i, [item, what]) in v.items.iter().enumerate() {
-            let _ = writeln!(
-                x,
-                r#"        <Item name="{item}" value="{}" description="{}"/>"#,
-                i + 1,
-                escape(what)
+            x.empty(
+                "Item",
+                vec![
+                    ("name", some(item)),
+                    ("value", some(i + 1)),
+                    ("description", some(what)),
+                ],
             );
         }
-        x.push_str("      </Enumeration>\n    </SimpleType>\n");
+        x.close("Enumeration");
+        x.close("SimpleType");
     }
-    x.push_str("  </TypeDefinitions>\n");
+    x.close("TypeDefinitions");
 }
 
-fn scalar_variable(x: &mut String, v: &Var) {
-    let initial = if v.causality == "calculatedParameter" || v.causality == "output" {
-        r#" initial="calculated""#
-    } else {
-        ""
-    };
-    let _ = writeln!(
-        x,
-        r#"    <ScalarVariable name="{}" valueReference="{}" causality="{}" variability="{}"{initial} description="{}">"#,
-        escape(&v.name),
-        v.vr,
-        v.causality,
-        v.variability,
-        escape(&v.description)
+fn scalar_variable(x: &mut Xml, v: &Var) {
+    let calculated = v.causality == "calculatedParameter" || v.causality == "output";
+    x.open(
+        "ScalarVariable",
+        vec![
+            ("name", some(&v.name)),
+            ("valueReference", some(v.vr)),
+            ("causality", some(&v.causality)),
+            ("variability", some(&v.variability)),
+            ("initial", calculated.then(|| "calculated".to_string())),
+            ("description", some(&v.description)),
+        ],
     );
-    let mut attrs = String::new();
-    if let Some(t) = &v.declared_type {
-        let _ = write!(attrs, r#" declaredType="{t}""#);
-    }
-    if let Some(u) = &v.unit {
-        let _ = write!(attrs, r#" unit="{}""#, escape(u));
-    }
-    if let Some(d) = &v.display_unit {
-        let _ = write!(attrs, r#" displayUnit="{d}""#);
-    }
-    for (key, value) in [("min", v.min), ("max", v.max), ("start", v.start)] {
-        if let Some(value) = value {
-            let text = match v.ty.as_str() {
-                "Real" => fmt_real(value),
-                "Boolean" => (value != 0.0).to_string(),
-                _ => format!("{}", value as i64),
-            };
-            let _ = write!(attrs, r#" {key}="{text}""#);
-        }
-    }
-    let _ = writeln!(x, "      <{}{attrs}/>", v.ty);
-    x.push_str("    </ScalarVariable>\n");
+    let text = |value: f64| match v.ty.as_str() {
+        "Real" => fmt_real(value),
+        "Boolean" => (value != 0.0).to_string(),
+        _ => format!("{}", value as i64),
+    };
+    x.empty(
+        &v.ty,
+        vec![
+            ("declaredType", v.declared_type.clone()),
+            ("unit", v.unit.clone()),
+            ("displayUnit", v.display_unit.clone()),
+            ("min", v.min.map(text)),
+            ("max", v.max.map(text)),
+            ("start", v.start.map(text)),
+        ],
+    );
+    x.close("ScalarVariable");
 }
 
 /// Outputs with their direct dependencies on inputs; InitialUnknowns = outputs and calculated
@@ -160,35 +176,35 @@ fn scalar_variable(x: &mut String, v: &Var) {
 /// output, on its own direct dependencies. Written out, as a missing `dependencies` attribute
 /// means "depends on every input", which makes an importer that sorts the initialization by
 /// these graphs (OMSimulator) see an algebraic loop through every connection.
-fn model_structure(x: &mut String, vars: &[Var], initial_inputs: &[String]) {
+fn model_structure(x: &mut Xml, vars: &[Var], initial_inputs: &[String]) {
     let index = |name: &str| {
         vars.iter()
             .position(|v| v.name == name)
             .map(|i| i + 1)
             .unwrap_or(0)
     };
-    let list = |indices: &[usize]| {
-        indices
-            .iter()
-            .map(|i| i.to_string())
-            .collect::<Vec<_>>()
-            .join(" ")
+    let unknown = |x: &mut Xml, i: usize, deps: &[usize]| {
+        let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
+        x.empty(
+            "Unknown",
+            vec![
+                ("index", some(i + 1)),
+                ("dependencies", some(list.join(" "))),
+            ],
+        );
     };
-    let outputs = vars
+    x.open("ModelStructure", vec![]);
+    x.open("Outputs", vec![]);
+    for (i, v) in vars
         .iter()
         .enumerate()
-        .filter(|(_, v)| v.causality == "output");
-    x.push_str("  <ModelStructure>\n    <Outputs>\n");
-    for (i, v) in outputs {
+        .filter(|(_, v)| v.causality == "output")
+    {
         let deps: Vec<usize> = v.depends_on.iter().map(|d| index(d)).collect();
-        let _ = writeln!(
-            x,
-            r#"      <Unknown index="{}" dependencies="{}"/>"#,
-            i + 1,
-            list(&deps)
-        );
+        unknown(x, i, &deps);
     }
-    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
+    x.close("Outputs");
+    x.open("InitialUnknowns", vec![]);
     let initial = vars
         .iter()
         .enumerate()
@@ -203,12 +219,8 @@ fn model_structure(x: &mut String, vars: &[Var], initial_inputs: &[String]) {
             .collect();
         deps.sort_unstable();
         deps.dedup();
-        let _ = writeln!(
-            x,
-            r#"      <Unknown index="{}" dependencies="{}"/>"#,
-            i + 1,
-            list(&deps)
-        );
+        unknown(x, i, &deps);
     }
-    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n");
+    x.close("InitialUnknowns");
+    x.close("ModelStructure");
 }

@@ -8,50 +8,11 @@ use crate::declaration::{arrays, Array, Spec, Var};
 use crate::fmt_real;
 use crate::units::{base_units, display_units, BASE_UNITS};
 use crate::xml2::used_units;
+use crate::xmlw::{some, Xml};
 use crate::LOG_CATEGORIES;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
-use quick_xml::Writer;
-
-/// An element's attributes, in order; `None` values are left out.
-type Attrs<'a> = Vec<(&'a str, Option<String>)>;
-
-struct Xml(Writer<Vec<u8>>);
-
-impl Xml {
-    fn event(&mut self, e: Event) {
-        // Writing into memory cannot fail.
-        self.0.write_event(e).expect("a Vec takes any bytes");
-    }
-
-    fn element(tag: &str, attrs: Attrs) -> BytesStart<'static> {
-        let mut e = BytesStart::new(tag.to_string());
-        for (k, v) in attrs {
-            if let Some(v) = v {
-                e.push_attribute((k, v.as_str()));
-            }
-        }
-        e
-    }
-
-    fn open(&mut self, tag: &str, attrs: Attrs) {
-        self.event(Event::Start(Self::element(tag, attrs)));
-    }
-
-    fn empty(&mut self, tag: &str, attrs: Attrs) {
-        self.event(Event::Empty(Self::element(tag, attrs)));
-    }
-
-    fn close(&mut self, tag: &str) {
-        self.event(Event::End(BytesEnd::new(tag)));
-    }
-}
 
 /// The independent variable FMI 3.0 asks for; its value reference follows the last scalar's.
 const TIME: &str = "time";
-
-fn some(s: impl ToString) -> Option<String> {
-    Some(s.to_string())
-}
 
 pub(crate) fn xml(spec: &Spec, vars: &[Var], token: &str) -> Result<String, String> {
     if vars.iter().any(|v| v.name == TIME) {
@@ -59,8 +20,7 @@ pub(crate) fn xml(spec: &Spec, vars: &[Var], token: &str) -> Result<String, Stri
             "{TIME:?} is FMI 3.0's independent variable: rename it"
         ));
     }
-    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
-    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    let mut x = Xml::document();
     x.open(
         "fmiModelDescription",
         vec![
@@ -110,9 +70,7 @@ pub(crate) fn xml(spec: &Spec, vars: &[Var], token: &str) -> Result<String, Stri
     x.close("ModelVariables");
     model_structure(&mut x, &arrays, &spec.initial_inputs);
     x.close("fmiModelDescription");
-    let mut text = String::from_utf8(x.0.into_inner()).map_err(|e| e.to_string())?;
-    text.push('\n');
-    Ok(text)
+    x.finish()
 }
 
 /// The capabilities: what the FMI 3.0 layer of `fmi-export` offers for every model, and what the
