@@ -38,7 +38,7 @@ pub struct Element {
 pub struct Variable {
     pub name: String,
     /// The value reference the master uses: the FMU's in FMI 2.0; in FMI 3.0 the scalar's
-    /// position in [`ModelDescription::variables`], the FMU's being in `element`.
+    /// position in [`ModelDescription::variables`](super::ModelDescription::variables), the FMU's being in `element`.
     pub vr: u32,
     /// FMI 3.0 only: the FMU's variable and element behind `vr`.
     pub element: Option<Element>,
