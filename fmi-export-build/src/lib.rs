@@ -17,6 +17,7 @@
 mod declaration;
 mod html;
 mod rust;
+mod shared;
 mod units;
 mod xml2;
 mod xml3;

@@ -2,8 +2,8 @@
 
 use crate::declaration::{arrays, ident, Spec, Var};
 use crate::fmt_real;
+use crate::shared::used_units;
 use crate::units::base_units;
-use crate::xml2::used_units;
 use std::fmt::Write;
 
 pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {

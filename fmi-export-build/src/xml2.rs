@@ -2,9 +2,10 @@
 //! escaped).
 
 use crate::declaration::{Spec, Var};
-use crate::units::{base_units, display_units, BASE_UNITS};
+use crate::shared::{
+    default_experiment, enumeration_items, log_categories, unit_definitions, value_text,
+};
 use crate::xmlw::{some, Xml};
-use crate::{fmt_real, LOG_CATEGORIES};
 
 pub(crate) fn xml(spec: &Spec, vars: &[Var], guid: &str) -> Result<String, String> {
     let mut x = Xml::document();
@@ -23,23 +24,8 @@ pub(crate) fn xml(spec: &Spec, vars: &[Var], guid: &str) -> Result<String, Strin
     co_simulation(&mut x, spec);
     unit_definitions(&mut x, vars)?;
     type_definitions(&mut x, vars);
-    x.open("LogCategories", vec![]);
-    for (name, what) in LOG_CATEGORIES {
-        x.empty(
-            "Category",
-            vec![("name", some(name)), ("description", some(what))],
-        );
-    }
-    x.close("LogCategories");
-    let e = &spec.default_experiment;
-    x.empty(
-        "DefaultExperiment",
-        vec![
-            ("startTime", some(fmt_real(e.start_time))),
-            ("stopTime", some(fmt_real(e.stop_time))),
-            ("stepSize", some(fmt_real(e.step_size))),
-        ],
-    );
+    log_categories(&mut x);
+    default_experiment(&mut x, spec);
     x.open("ModelVariables", vec![]);
     for v in vars {
         scalar_variable(&mut x, v);
@@ -77,37 +63,6 @@ fn co_simulation(x: &mut Xml, spec: &Spec) {
     );
 }
 
-/// The distinct units of `vars`, sorted.
-pub(crate) fn used_units(vars: &[Var]) -> Vec<&str> {
-    let mut units: Vec<&str> = vars.iter().filter_map(|v| v.unit.as_deref()).collect();
-    units.sort_unstable();
-    units.dedup();
-    units
-}
-
-fn unit_definitions(x: &mut Xml, vars: &[Var]) -> Result<(), String> {
-    x.open("UnitDefinitions", vec![]);
-    for u in used_units(vars) {
-        let exponents = base_units(u)?;
-        x.open("Unit", vec![("name", some(u))]);
-        let base = BASE_UNITS
-            .iter()
-            .zip(exponents)
-            .map(|(name, exp)| (*name, (exp != 0).then(|| exp.to_string())))
-            .collect();
-        x.empty("BaseUnit", base);
-        for (name, factor) in display_units(u) {
-            x.empty(
-                "DisplayUnit",
-                vec![("name", some(name)), ("factor", some(fmt_real(*factor)))],
-            );
-        }
-        x.close("Unit");
-    }
-    x.close("UnitDefinitions");
-    Ok(())
-}
-
 fn type_definitions(x: &mut Xml, vars: &[Var]) {
     let enums: Vec<&Var> = vars.iter().filter(|v| v.ty == "Enumeration").collect();
     if enums.is_empty() {
@@ -123,16 +78,7 @@ fn type_definitions(x: &mut Xml, vars: &[Var]) {
         seen.push(name);
         x.open("SimpleType", vec![("name", some(name))]);
         x.open("Enumeration", vec![]);
-        for (i, [item, what]) in v.items.iter().enumerate() {
-            x.empty(
-                "Item",
-                vec![
-                    ("name", some(item)),
-                    ("value", some(i + 1)),
-                    ("description", some(what)),
-                ],
-            );
-        }
+        enumeration_items(x, v);
         x.close("Enumeration");
         x.close("SimpleType");
     }
@@ -152,11 +98,7 @@ fn scalar_variable(x: &mut Xml, v: &Var) {
             ("description", some(&v.description)),
         ],
     );
-    let text = |value: f64| match v.ty.as_str() {
-        "Real" => fmt_real(value),
-        "Boolean" => (value != 0.0).to_string(),
-        _ => format!("{}", value as i64),
-    };
+    let text = |value: f64| value_text(v, value);
     x.empty(
         &v.ty,
         vec![

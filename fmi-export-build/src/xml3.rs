@@ -5,11 +5,10 @@
 //! FMUs write them (importers such as `fmi-sim` read units only there).
 
 use crate::declaration::{arrays, Array, Spec, Var};
-use crate::fmt_real;
-use crate::units::{base_units, display_units, BASE_UNITS};
-use crate::xml2::used_units;
+use crate::shared::{
+    default_experiment, enumeration_items, log_categories, unit_definitions, value_text,
+};
 use crate::xmlw::{some, Xml};
-use crate::LOG_CATEGORIES;
 
 /// The independent variable FMI 3.0 asks for; its value reference follows the last scalar's.
 const TIME: &str = "time";
@@ -35,23 +34,8 @@ pub(crate) fn xml(spec: &Spec, vars: &[Var], token: &str) -> Result<String, Stri
     co_simulation(&mut x, spec);
     unit_definitions(&mut x, vars)?;
     type_definitions(&mut x, vars);
-    x.open("LogCategories", vec![]);
-    for (name, what) in LOG_CATEGORIES {
-        x.empty(
-            "Category",
-            vec![("name", some(name)), ("description", some(what))],
-        );
-    }
-    x.close("LogCategories");
-    let e = &spec.default_experiment;
-    x.empty(
-        "DefaultExperiment",
-        vec![
-            ("startTime", some(fmt_real(e.start_time))),
-            ("stopTime", some(fmt_real(e.stop_time))),
-            ("stepSize", some(fmt_real(e.step_size))),
-        ],
-    );
+    log_categories(&mut x);
+    default_experiment(&mut x, spec);
     let arrays = arrays(spec, vars);
     x.open("ModelVariables", vec![]);
     x.empty(
@@ -103,29 +87,6 @@ fn co_simulation(x: &mut Xml, spec: &Spec) {
     );
 }
 
-fn unit_definitions(x: &mut Xml, vars: &[Var]) -> Result<(), String> {
-    x.open("UnitDefinitions", vec![]);
-    for u in used_units(vars) {
-        let e = base_units(u)?;
-        x.open("Unit", vec![("name", some(u))]);
-        let attrs = BASE_UNITS
-            .iter()
-            .zip(e)
-            .map(|(name, exp)| (*name, (exp != 0).then(|| exp.to_string())))
-            .collect();
-        x.empty("BaseUnit", attrs);
-        for (name, factor) in display_units(u) {
-            x.empty(
-                "DisplayUnit",
-                vec![("name", some(name)), ("factor", some(fmt_real(*factor)))],
-            );
-        }
-        x.close("Unit");
-    }
-    x.close("UnitDefinitions");
-    Ok(())
-}
-
 /// The declared type of a Float64 with `unit` and `display_unit`: named by the unit, and the
 /// display unit in brackets.
 fn float_type(v: &Var) -> Option<String> {
@@ -159,16 +120,7 @@ fn type_definitions(x: &mut Xml, vars: &[Var]) {
     }
     for v in enums {
         x.open("EnumerationType", vec![("name", v.declared_type.clone())]);
-        for (i, [item, what]) in v.items.iter().enumerate() {
-            x.empty(
-                "Item",
-                vec![
-                    ("name", some(item)),
-                    ("value", some(i + 1)),
-                    ("description", some(what)),
-                ],
-            );
-        }
+        enumeration_items(x, v);
         x.close("EnumerationType");
     }
     x.close("TypeDefinitions");
@@ -181,15 +133,6 @@ fn tag(ty: &str) -> &'static str {
         "Boolean" => "Boolean",
         "Enumeration" => "Enumeration",
         _ => "Float64",
-    }
-}
-
-/// A value as FMI 3.0 writes it for the variable's type.
-fn value_text(v: &Var, value: f64) -> String {
-    match v.ty.as_str() {
-        "Real" => fmt_real(value),
-        "Boolean" => (value != 0.0).to_string(),
-        _ => format!("{}", value as i64),
     }
 }
 

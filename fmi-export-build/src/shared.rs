@@ -1,0 +1,86 @@
+//! The elements the FMI 2.0 and FMI 3.0 modelDescriptions write alike.
+
+use crate::declaration::{Spec, Var};
+use crate::units::{base_units, display_units, BASE_UNITS};
+use crate::xmlw::{some, Xml};
+use crate::{fmt_real, LOG_CATEGORIES};
+
+/// The distinct units of `vars`, sorted.
+pub(crate) fn used_units(vars: &[Var]) -> Vec<&str> {
+    let mut units: Vec<&str> = vars.iter().filter_map(|v| v.unit.as_deref()).collect();
+    units.sort_unstable();
+    units.dedup();
+    units
+}
+
+/// `<UnitDefinitions>`: every unit used, its SI base-unit exponents and display units.
+pub(crate) fn unit_definitions(x: &mut Xml, vars: &[Var]) -> Result<(), String> {
+    x.open("UnitDefinitions", vec![]);
+    for u in used_units(vars) {
+        let exponents = base_units(u)?;
+        x.open("Unit", vec![("name", some(u))]);
+        let base = BASE_UNITS
+            .iter()
+            .zip(exponents)
+            .map(|(name, exp)| (*name, (exp != 0).then(|| exp.to_string())))
+            .collect();
+        x.empty("BaseUnit", base);
+        for (name, factor) in display_units(u) {
+            x.empty(
+                "DisplayUnit",
+                vec![("name", some(name)), ("factor", some(fmt_real(*factor)))],
+            );
+        }
+        x.close("Unit");
+    }
+    x.close("UnitDefinitions");
+    Ok(())
+}
+
+/// `<LogCategories>`: [`LOG_CATEGORIES`].
+pub(crate) fn log_categories(x: &mut Xml) {
+    x.open("LogCategories", vec![]);
+    for (name, what) in LOG_CATEGORIES {
+        x.empty(
+            "Category",
+            vec![("name", some(name)), ("description", some(what))],
+        );
+    }
+    x.close("LogCategories");
+}
+
+/// `<DefaultExperiment>` of the declaration.
+pub(crate) fn default_experiment(x: &mut Xml, spec: &Spec) {
+    let e = &spec.default_experiment;
+    x.empty(
+        "DefaultExperiment",
+        vec![
+            ("startTime", some(fmt_real(e.start_time))),
+            ("stopTime", some(fmt_real(e.stop_time))),
+            ("stepSize", some(fmt_real(e.step_size))),
+        ],
+    );
+}
+
+/// The `<Item>`s of an enumeration variable's type, valued 1, 2, … in order.
+pub(crate) fn enumeration_items(x: &mut Xml, v: &Var) {
+    for (i, [item, what]) in v.items.iter().enumerate() {
+        x.empty(
+            "Item",
+            vec![
+                ("name", some(item)),
+                ("value", some(i + 1)),
+                ("description", some(what)),
+            ],
+        );
+    }
+}
+
+/// A start, min or max value as the modelDescription writes it for the variable's type.
+pub(crate) fn value_text(v: &Var, value: f64) -> String {
+    match v.ty.as_str() {
+        "Real" => fmt_real(value),
+        "Boolean" => (value != 0.0).to_string(),
+        _ => format!("{}", value as i64),
+    }
+}
