@@ -2,11 +2,11 @@
 
 use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
 use interface::vr;
-use physics::arm::initial::InitialState;
 use physics::arm::mechanism::MechanismParams;
 use physics::arm::model::{ArmConfig, FlexibleArm};
 use physics::arm::outputs::ArmOutputs;
-use physics::arm::params::{ArmParams, ModeFamily};
+use physics::arm::params::ArmParams;
+use physics::defaults::arm as d;
 use physics::step::StepFailure;
 use serde::{Deserialize, Serialize};
 
@@ -15,10 +15,6 @@ use serde::{Deserialize, Serialize};
 pub mod interface {
     include!(concat!(env!("OUT_DIR"), "/FlexibleArm.rs"));
 }
-
-/// The tightest relative tolerance the arm takes from a master: the declared minimum of
-/// `solver.relativeTolerance`.
-const MIN_TOLERANCE: f64 = 1e-12;
 
 pub fn info() -> &'static ModelInfo {
     &interface::INFO
@@ -35,10 +31,10 @@ fn arm_params(values: &Values) -> ArmParams {
         density: p(vr::ARM_DENSITY),
         damping_ratio: p(vr::ARM_DAMPING_RATIO),
         modes: values.get_int(vr::ARM_MODES).max(0) as usize,
-        mode_family: match interface::ModeFamily::from_value(values.get_int(vr::ARM_MODE_FAMILY)) {
-            Some(interface::ModeFamily::PinnedFree) => ModeFamily::PinnedFree,
-            _ => ModeFamily::Clamped,
-        },
+        // The declared ranges admit only items; the default stands for anything else.
+        mode_family: d::ModeFamily::from_value(values.get_int(vr::ARM_MODE_FAMILY))
+            .unwrap_or(d::ARM_MODE_FAMILY)
+            .into(),
         gravity: p(vr::GRAVITY),
         base_mass: p(vr::BASE_MASS),
         base_inertia: p(vr::BASE_INERTIA),
@@ -69,11 +65,9 @@ pub fn config(values: &Values) -> Result<ArmConfig, String> {
         end_stop_damping: values.get(vr::END_STOP_DAMPING),
         gauges: vr::GAUGE_POSITION.map(|r| values.get(r)),
         initial_piston_position: values.get(vr::INITIAL_PISTON_POSITION),
-        initial_state: match interface::InitialState::from_value(values.get_int(vr::INITIAL_STATE))
-        {
-            Some(interface::InitialState::Undeformed) => InitialState::Undeformed,
-            _ => InitialState::StaticEquilibrium,
-        },
+        initial_state: d::InitialState::from_value(values.get_int(vr::INITIAL_STATE))
+            .unwrap_or(d::INITIAL_STATE)
+            .into(),
         base_locked: values.get_bool(vr::BASE_LOCKED),
         tolerance: values.get(vr::SOLVER_RELATIVE_TOLERANCE),
     })
@@ -126,7 +120,11 @@ impl Model for FlexibleArmFmu {
     fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError> {
         let mut config = config(values)?;
         if let Some(tol) = ctx.experiment().tolerance {
-            config.tolerance = config.tolerance.min(tol.max(MIN_TOLERANCE));
+            // The tightest the arm takes is the declared minimum of solver.relativeTolerance.
+            let floor = info()
+                .variable(vr::SOLVER_RELATIVE_TOLERANCE)
+                .and_then(|v| v.min);
+            config.tolerance = config.tolerance.min(tol.max(floor.unwrap_or(0.0)));
         }
         let tolerance = config.tolerance;
         let arm = FlexibleArm::new(config)?;
