@@ -1,8 +1,9 @@
 //! The co-simulation's goal against the monolithic reference (an independent solution of the
 //! same equations, one solver, no splitting): at 1 ms, Gauss-Seidel with admittance, actuator or
 //! arm first, keeps base.angle within 1 % of its swing, and nothing chatters when the piston
-//! stops; the adaptive scheme at a 0.1 N force tolerance keeps it within 0.1 %. And the committed coupling-error page is what `flexarm-cosim coupling-error` writes
-//! today.
+//! stops; Gauss-Seidel with admittance runs up to 20 ms in either order; the adaptive scheme at
+//! a 0.1 N force tolerance keeps it within 0.1 %. And the committed coupling-error page is what
+//! `flexarm-cosim coupling-error` writes today.
 
 mod common;
 
@@ -62,6 +63,31 @@ fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing_in_either_or
         Scheme::GaussSeidel { admittance: true },
         Scheme::ArmFirst { admittance: true },
     ]);
+}
+
+/// Gauss-Seidel with admittance runs to the end at 5, 10 and 20 ms in either order, with no
+/// chatter at rest (the actuator's pressures follow the piston, and long steps follow the
+/// admittance's path); actuator first at 5 ms it keeps the goal.
+#[test]
+fn gauss_seidel_admittance_runs_at_every_step_up_to_20_ms_in_either_order() {
+    let reference = paper_reference();
+    let swing = range(reference, |s| s.base_angle);
+    for h in [5e-3, 1e-2, 2e-2] {
+        for scheme in [
+            Scheme::GaussSeidel { admittance: true },
+            Scheme::ArmFirst { admittance: true },
+        ] {
+            let row = compare(&Scenario::paper(), &fmus(), scheme, h, reference).expect("run");
+            let name = format!("{} at {h} s", scheme.name());
+            assert!(row.failure.is_none(), "{name}: {:?}", row.failure);
+            assert_eq!(row.deviation.chatter, 0, "{name}");
+            let share = row.deviation.base_angle / swing;
+            println!("{name}: base.angle {:.2} % of the swing", 100.0 * share);
+            if h == 5e-3 && matches!(scheme, Scheme::GaussSeidel { .. }) {
+                assert!(share < ANGLE_FRACTION, "{name}: {share}");
+            }
+        }
+    }
 }
 
 /// The schemes that extrapolate (rod.force with its output derivative) and interpolate (rod.force

@@ -87,10 +87,10 @@ fn write(values: &mut Values, o: &Outputs) {
     }
 }
 
-/// The actuator as an FMU model, with the piston's acceleration over the next step
-/// (`fmi2SetRealInputDerivatives`, 0 unless set for that step).
+/// The actuator as an FMU model, with the piston's acceleration over the next step when the
+/// master set it (`fmi2SetRealInputDerivatives`, for that step only).
 #[derive(Clone, Serialize, Deserialize)]
-pub struct PneumaticActuator(Actuator, f64);
+pub struct PneumaticActuator(Actuator, Option<f64>);
 
 impl Model for PneumaticActuator {
     fn info() -> &'static ModelInfo {
@@ -103,7 +103,7 @@ impl Model for PneumaticActuator {
         let actuator = Actuator::new(params(values), input.position)?;
         actuator.check_inputs(&input)?;
         write(values, &actuator.outputs(&input));
-        Ok(PneumaticActuator(actuator, 0.0))
+        Ok(PneumaticActuator(actuator, None))
     }
 
     fn validate(&self, fresh: &Self) -> Result<(), ModelError> {
@@ -132,11 +132,13 @@ impl Model for PneumaticActuator {
     ) -> Result<(), StepError> {
         let input = inputs(values);
         self.0.check_inputs(&input)?;
-        // Actuator::step leaves the state as it was when it fails.
-        let acceleration = std::mem::take(&mut self.1);
-        self.0
-            .step_accelerating(&input, acceleration, h)
-            .map_err(|reason| StepError::Discard { reached: t, reason })?;
+        // Actuator::step leaves the state as it was when it fails. Without a path from the
+        // master the piston follows the one its admittance predicts (or moves linearly).
+        match self.1.take() {
+            Some(acceleration) => self.0.step_accelerating(&input, acceleration, h),
+            None => self.0.step(&input, h),
+        }
+        .map_err(|reason| StepError::Discard { reached: t, reason })?;
         write(values, &self.0.outputs(&input));
         Ok(())
     }
@@ -151,7 +153,7 @@ impl Model for PneumaticActuator {
     ) -> Result<(), ModelError> {
         match (input, order) {
             (vr::PISTON_VELOCITY, 1) | (vr::PISTON_POSITION, 2) => {
-                self.1 = value;
+                self.1 = Some(value);
                 Ok(())
             }
             _ => Err("PneumaticActuator interpolates the piston's motion only: \

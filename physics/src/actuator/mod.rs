@@ -5,6 +5,7 @@
 //! - [`chambers`]: volumes (eqs. 33-34, split at the cushions) and the first law (eqs. 29-36).
 //! - [`friction`]: eq. 45 and its implicit solution against the load's admittance.
 //! - [`force`]: eq. 46 with the ambient term.
+//! - [`predicted`]: the piston's path over a step against the load's admittance.
 //! - [`smooth`]: the C1 blend of the cushions' gaps and the check valves.
 //!
 //! State: the four pressures (port side and trapped cushion annulus at each end), the four
@@ -17,6 +18,9 @@ pub mod flow;
 pub mod force;
 pub mod friction;
 pub mod params;
+#[cfg(test)]
+mod path_tests;
+pub mod predicted;
 #[cfg(test)]
 mod robustness;
 pub mod smooth;
@@ -107,6 +111,9 @@ pub struct Actuator {
     last_step: f64,
     /// Substep proposed by the integrator's step control for the next step, s.
     next_substep: f64,
+    /// Where the last step's path left the piston, m (`None` before the first step): the next
+    /// step starts by moving the volumes from there to the piston's given position.
+    path_end: Option<f64>,
     /// What the integrator did in the last step (diagnostics only, not part of the state).
     #[serde(skip)]
     last_report: StepReport,
@@ -153,6 +160,7 @@ impl Actuator {
             rod_work: 0.0,
             last_step: DEFAULT_FRICTION_STEP,
             next_substep: DEFAULT_FRICTION_STEP,
+            path_end: None,
             last_report: StepReport::default(),
         };
         actuator.check_inputs(&Inputs {
@@ -276,14 +284,25 @@ impl Actuator {
         }
     }
 
-    /// Advance the state from t to t+h with the inputs held (valve command constant, piston
-    /// moving linearly X(t+s) = position + velocity*s). On error the state is unchanged.
+    /// Advance the state from t to t+h with the valve command held. Unconnected (effective
+    /// mass 0), the piston moves linearly, X(t+s) = position + velocity*s; connected, along the
+    /// path its load's admittance predicts under the rod force reported at the step's end
+    /// ([`predicted`]). On error the state is unchanged.
     pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
-        self.step_accelerating(inputs, 0.0, h)
+        self.check_step(inputs, h)?;
+        let mut next = self.following(inputs.position);
+        if inputs.effective_mass > 0.0 {
+            next.step_predicted(inputs, h)?;
+        } else {
+            let force = next.outputs(inputs).rod_force;
+            next.advance(inputs, 0.0, force, h)?;
+        }
+        *self = next;
+        Ok(())
     }
 
-    /// [`Self::step`] with the piston at constant acceleration over the step,
-    /// X(t+s) = position + velocity*s + acceleration*s²/2.
+    /// [`Self::step`] along a path the master gives: the piston at constant acceleration over
+    /// the step, X(t+s) = position + velocity*s + acceleration*s²/2.
     pub fn step_accelerating(
         &mut self,
         inputs: &Inputs,
@@ -295,11 +314,48 @@ impl Actuator {
                 "the piston's acceleration {acceleration} is not finite"
             ));
         }
+        self.check_step(inputs, h)?;
+        let mut next = self.following(inputs.position);
+        let force = next.outputs(inputs).rod_force;
+        next.advance(inputs, acceleration, force, h)?;
+        *self = next;
+        Ok(())
+    }
+
+    /// This state with the volumes moved from where the last step's path ended to the piston
+    /// at `position`, each at its gas mass along the polytrope `p V^n = const`: where the
+    /// piston is, not where a step assumed it would be, decides the pressures (without this
+    /// the gap between the two accumulates as gas compressed or expanded that never was).
+    fn following(&self, position: f64) -> Self {
+        let mut next = self.clone();
+        if let Some(end) = self.path_end {
+            let (assumed, _) = self.geom.volumes(end, 0.0);
+            let (actual, _) = self.geom.volumes(position, 0.0);
+            let n = self.params.polytropic_exponent;
+            for (p, (va, v)) in next.pressures.iter_mut().zip(assumed.iter().zip(actual)) {
+                *p *= (va / v).powf(n);
+            }
+        }
+        next
+    }
+
+    fn check_step(&self, inputs: &Inputs, h: f64) -> Result<(), String> {
         self.check_inputs(inputs)?;
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("step size {h} s must be positive and finite"));
         }
-        let rod_force = self.outputs(inputs).rod_force;
+        Ok(())
+    }
+
+    /// Integrates the pressures over `h` along the path of `acceleration`, booking the work
+    /// of `rod_force` held over it. On error the state is unchanged.
+    fn advance(
+        &mut self,
+        inputs: &Inputs,
+        acceleration: f64,
+        rod_force: f64,
+        h: f64,
+    ) -> Result<(), String> {
         let mut y = SVector::from(self.pressures);
         let mut q = SVector::from(self.masses);
         let tol = Tolerances {
@@ -322,7 +378,9 @@ impl Actuator {
         )?;
         self.pressures = y.into();
         self.masses = q.into();
-        self.rod_work += rod_force * inputs.velocity * h;
+        let displacement = (inputs.velocity + 0.5 * acceleration * h) * h;
+        self.rod_work += rod_force * displacement;
+        self.path_end = Some(inputs.position + displacement);
         self.last_step = h;
         self.next_substep = report.next_step;
         self.last_report = report;

@@ -1,0 +1,97 @@
+//! The piston's path over a step: the pressures follow the piston where the master says it
+//! is (the polytrope, a closed form), and the admittance-predicted path keeps a point mass on
+//! the pneumatic spring stable at steps where the constant-velocity path diverges.
+
+use super::chambers::Geometry;
+use super::*;
+use approx::assert_relative_eq;
+
+/// A step's path ends 0.2 mm on, the next step starts 3 mm on: the chamber pressures are
+/// the polytrope's at the given position, `p0 (V0/V)^n`, as if the piston had gone there.
+#[test]
+fn the_pressures_follow_the_piston_where_the_master_says_it_is() {
+    let p = ActuatorParams::default();
+    let g = Geometry::new(&p);
+    let n = p.polytropic_exponent;
+    let x0 = 0.5 * p.stroke;
+    let mut act = Actuator::new(p, x0).unwrap();
+    let p0 = act.outputs(&Inputs::default());
+    let moving = Inputs {
+        position: x0,
+        velocity: 0.2,
+        ..Inputs::default()
+    };
+    act.step(&moving, 1e-3).unwrap();
+    let x1 = x0 + 3e-3;
+    let held = Inputs {
+        position: x1,
+        ..Inputs::default()
+    };
+    act.step(&held, 1e-3).unwrap();
+    let after = act.outputs(&held);
+    let chamber = |x: f64, k: usize| {
+        let (v, _) = g.volumes(x, 0.0);
+        v[2 * k] + v[2 * k + 1]
+    };
+    let polytrope = |p0: f64, k: usize| p0 * (chamber(x0, k) / chamber(x1, k)).powf(n);
+    assert_relative_eq!(
+        after.chamber1_pressure,
+        polytrope(p0.chamber1_pressure, 0),
+        max_relative = 1e-6
+    );
+    assert_relative_eq!(
+        after.chamber2_pressure,
+        polytrope(p0.chamber2_pressure, 1),
+        max_relative = 1e-6
+    );
+}
+
+/// Gauss-Seidel loop of a 1 kg point mass on the closed cylinder without friction (a
+/// conservative pneumatic spring) at step `h` for 1 s, released 50 N off equilibrium: the
+/// largest |rod.force| over the last half second, or `None` if the loop broke down.
+fn spring_loop(connected: bool, h: f64) -> Option<f64> {
+    let m = 1.0;
+    let p = ActuatorParams {
+        friction: FrictionParams {
+            kv: 0.0,
+            kc: 0.0,
+            ks: 0.0,
+            alpha: 0.0,
+            ..FrictionParams::default()
+        },
+        initial_force: 50.0,
+        ..ActuatorParams::default()
+    };
+    let (mut x, mut v) = (0.5 * p.stroke, 0.0);
+    let mut act = Actuator::new(p, x).unwrap();
+    let mut late: f64 = 0.0;
+    let steps = (1.0 / h).round() as usize;
+    for k in 0..steps {
+        let inputs = Inputs {
+            position: x,
+            velocity: v,
+            effective_mass: if connected { m } else { 0.0 },
+            ..Inputs::default()
+        };
+        act.step(&inputs, h).ok()?;
+        let f = act.outputs(&inputs).rod_force;
+        x += v * h + 0.5 * h * h * f / m;
+        v += h * f / m;
+        if 2 * k >= steps {
+            late = late.max(f.abs());
+        }
+    }
+    Some(late)
+}
+
+#[test]
+fn the_predicted_path_keeps_a_mass_on_the_pneumatic_spring_stable_at_any_step() {
+    for h in [1e-4, 5e-3, 2e-2, 1e-1] {
+        let late = spring_loop(true, h).expect("the connected loop completes");
+        println!("h = {h}: largest |rod.force| in the last 0.5 s {late:.2} N");
+        assert!(late <= 50.0 * 1.02, "h = {h}: {late} N");
+    }
+    let free = spring_loop(false, 2e-2);
+    println!("unconnected at 20 ms: {free:?}");
+    assert!(free.is_none_or(|f| f > 100.0), "{free:?}");
+}

@@ -1,0 +1,127 @@
+//! The piston's path over a step as the load's admittance predicts it.
+//!
+//! With `piston.effectiveMass` m and `piston.freeAcceleration` a connected, the load moves
+//! under a rod force F held over the step as `X(s) = X0 + V0 s + (a + F/m) s²/2`. The step
+//! integrates the pressures (eqs. 29-36) along that path and reports, at its end, the rod
+//! force of eq. 46 with the implicit friction. Choosing F so that the force reported equals
+//! the force that moved the piston makes the pneumatic spring (the `n p A²/V` of every
+//! volume against m) implicit in the coupling: held over the step by a Gauss-Seidel master,
+//! the force is the one at the step's end of the path it produces, which is stable at any
+//! step, where a path at constant velocity is stable only for steps below √2/ω of that spring.
+//!
+//! The implicit path costs accuracy where it is not needed: against an elastic load the
+//! instantaneous mass m is far lighter than the inertia the piston meets over a long step, and
+//! a wrong path's pressures persist. So the path's acceleration is weighted by
+//! `w = 1 - W/(ω h)²`, at least 0, with ω² = K/m and K the pneumatic stiffness `Σ n p A²/V`.
+//! For a spring K on a point mass m under a Gauss-Seidel master, holding the force reported
+//! at the step's end, the step's map has spectral radius at most 1 iff `w >= 1 - 2/(ω h)²`
+//! (at `ω h <= √2` the constant-velocity path, `w = 0`, is stable); [`PATH_WEIGHT`] below 2
+//! keeps a margin (radius 0.43 at `ω h = 1.5`, 0.33 at 2, 0.92 at 5, 0.98 at 10).
+//!
+//! The reported force falls as F grows (more push, more extension, less cap pressure), so
+//! the residual `G(F) - F` falls strictly and the fixed-point iterate `G(F0)` brackets the
+//! root with `F0`; regula falsi (Illinois) closes the bracket.
+
+use super::{Actuator, Inputs};
+
+/// Rod-force resolution of the path's fixed point, N (the pressure integration's own
+/// tolerance, 1e-6 of a few bar on a few cm², is about this).
+const FORCE_TOL: f64 = 1e-3;
+/// W of the path's weight `1 - W/(ω h)²` (stability needs W <= 2).
+pub const PATH_WEIGHT: f64 = 1.5;
+/// Evaluations of the path's fixed point at most (each integrates the step once).
+const MAX_EVALUATIONS: usize = 12;
+
+impl Actuator {
+    /// [`Actuator::step`] for a connected load: the piston follows the path that the rod force
+    /// reported at the step's end produces against `effective_mass` and `free_acceleration`,
+    /// its end kept within the stroke (where the load's end stops hold it).
+    pub(super) fn step_predicted(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
+        let weight = self.path_weight(inputs, h);
+        if weight == 0.0 {
+            let force = self.outputs(inputs).rod_force;
+            return self.advance(inputs, 0.0, force, h);
+        }
+        let trial = |force: f64| -> Result<(Actuator, f64), String> {
+            let mut next = self.clone();
+            let acceleration = self.path_acceleration(inputs, weight, force, h);
+            next.advance(inputs, acceleration, force, h)?;
+            let reported = next.outputs(inputs).rod_force;
+            Ok((next, reported))
+        };
+        let f0 = self.outputs(inputs).rod_force;
+        let (s0, g0) = trial(f0)?;
+        let mut best = (s0, g0 - f0);
+        if best.1.abs() <= FORCE_TOL {
+            *self = best.0;
+            return Ok(());
+        }
+        // [lo, hi] in force with the residual's signs (+ at lo, - at hi).
+        let (mut lo, mut hi) = if g0 > f0 {
+            ((f0, g0 - f0), (g0, f64::NAN))
+        } else {
+            ((g0, f64::NAN), (f0, g0 - f0))
+        };
+        let (s1, g1) = trial(g0)?;
+        let r1 = g1 - g0;
+        if lo.1.is_nan() {
+            lo.1 = r1;
+        } else {
+            hi.1 = r1;
+        }
+        if r1.abs() < best.1.abs() {
+            best = (s1, r1);
+        }
+        let mut side = 0i8;
+        for _ in 2..MAX_EVALUATIONS {
+            if best.1.abs() <= FORCE_TOL || !(lo.1 > 0.0 && hi.1 < 0.0) {
+                break;
+            }
+            let f = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+            let (s, g) = trial(f)?;
+            let r = g - f;
+            // Illinois: halve the residual of the end that stays twice in a row.
+            if r > 0.0 {
+                lo = (f, r);
+                hi.1 *= if side == 1 { 0.5 } else { 1.0 };
+                side = 1;
+            } else {
+                hi = (f, r);
+                lo.1 *= if side == -1 { 0.5 } else { 1.0 };
+                side = -1;
+            }
+            if r.abs() < best.1.abs() {
+                best = (s, r);
+            }
+        }
+        *self = best.0;
+        Ok(())
+    }
+
+    /// `w = 1 - W/(ω h)²`, at least 0, with ω² the pneumatic stiffness over the load's mass.
+    fn path_weight(&self, inputs: &Inputs, h: f64) -> f64 {
+        let (volumes, _) = self.geom.volumes(inputs.position, 0.0);
+        let n = self.params.polytropic_exponent;
+        let stiffness: f64 = (self.geom.face_areas().iter().zip(volumes))
+            .zip(self.pressures)
+            .map(|((a, v), p)| n * p * a * a / v)
+            .sum();
+        let wh2 = stiffness / inputs.effective_mass * h * h;
+        (1.0 - PATH_WEIGHT / wh2).max(0.0)
+    }
+
+    /// The path's constant acceleration under `force` with `weight`, limited so that the step
+    /// ends within the stroke (or no farther out than it starts).
+    fn path_acceleration(&self, inputs: &Inputs, weight: f64, force: f64, h: f64) -> f64 {
+        let a = weight * (inputs.free_acceleration + force / inputs.effective_mass);
+        let (x0, v0) = (inputs.position, inputs.velocity);
+        let end = x0 + v0 * h + 0.5 * a * h * h;
+        let (lo, hi) = (x0.min(0.0), x0.max(self.params.stroke));
+        let bounded = end.clamp(lo, hi);
+        if bounded == end {
+            a
+        } else {
+            2.0 * (bounded - x0 - v0 * h) / (h * h)
+        }
+    }
+}
