@@ -101,8 +101,9 @@ def test_one_sweep_sample_equals_the_cli_run(client, fmus, cli):
 
 
 def test_a_diverging_sample_is_a_row_with_its_error_and_the_others_run(client, fmus, tmp_path):
-    """At a supply of 100 bar, the top of its declared range, the rod drives the arm far beyond the
-    small deflections its model holds for: the arm discards a step within 0.2 s."""
+    """At a supply of 100 bar, the top of its declared range, the rod drives the piston through
+    the arm's end stop within 0.2 s, beyond the stroke by more than the dead length, which the
+    actuator refuses (fmi2Error naming the input and its range)."""
     grid = {"actuator.supply.pressure": [2.5e5, 1e7, 4.0e5]}
     parquet = tmp_path / "sweep.parquet"
     swept = flexarm.sweep(grid, ["stroke_time"], client=client, stop_time=STOP, fmus=fmus, parquet=parquet)
@@ -110,7 +111,8 @@ def test_a_diverging_sample_is_a_row_with_its_error_and_the_others_run(client, f
     assert list(swept["actuator.supply.pressure"]) == grid["actuator.supply.pressure"]
     failed = swept["error"].notna()
     assert list(failed) == [False, True, False]
-    assert "SimulationError: FMU `arm`: fmi2DoStep" in swept["error"][1], swept["error"][1]
+    assert "SimulationError: FMU `actuator`: fmi2SetReal(piston.position" in swept["error"][1], swept["error"][1]
+    assert "is outside" in swept["error"][1], swept["error"][1]
     assert swept["stroke_time"][[0, 2]].notna().all() and pd.isna(swept["stroke_time"][1])
 
 

@@ -67,13 +67,19 @@ def test_fmpy_simulate_ssp(rust):
     compare("FMPy simulate_ssp", rust, r["arm.base.angle"][:N])
 
 
-@pytest.mark.xfail(reason="FMPy's defaults are 1 s at 10 ms without the bindings; Jacobi at 10 ms "
-                          "is not stable for the pneumatic spring: the piston hits its end stop at "
-                          "0.21 s, chamber 2 reaches 13.7 bar and the arm fails at 0.25 s "
-                          "(fmi2Error, step size too small)", strict=False)
-def test_fmpy_simulate_ssp_at_its_defaults():
+def test_fmpy_simulate_ssp_at_its_defaults(rust):
+    """FMPy's runner at its own defaults: 1 s at 10 ms (Jacobi), without the .ssd's parameter
+    bindings (the FMUs' defaults hold the same values), every connection starting at 0. It runs
+    to its end, the pressures stay between the atmosphere and the supply (within 5 %), and the
+    arm comes to rest on the extended stop where the Rust master's does (at 1 ms, 10 s)."""
     r = simulate_ssp(dist_path(SSP))
-    assert np.all(np.isfinite(r["arm.base.angle"]))
+    assert r["time"][-1] > 0.98 and all(np.all(np.isfinite(r[c])) for c in r.dtype.names)
+    for port in ["chamber1", "chamber2"]:
+        p = r[f"actuator.{port}.pressure"]
+        assert p.min() > 0.95 * 101325 and p.max() < 1.05 * 310000, (port, p.min(), p.max())
+    at_rest = abs(r["arm.base.angle"][-1] - rust[int(round(1.0 / STEP))])
+    print(f"FMPy simulate_ssp at its defaults: |d base.angle| at 1 s {at_rest:.1e} rad")
+    assert at_rest < 0.01
 
 
 def test_libcosim_from_ssp_file(rust):

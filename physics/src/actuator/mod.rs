@@ -91,6 +91,10 @@ pub struct Outputs {
     pub rod_work: f64,
 }
 
+/// How many times its own length a step's path may miss the next given position and the
+/// pressures still follow the piston all the way ([`Actuator`]'s step).
+pub const PATH_GAP: f64 = 2.0;
+
 /// The smallest connected `piston.effectiveMass` (kg): the implicit friction divides by it, and
 /// a lighter load would make the rod force overflow.
 pub const MIN_EFFECTIVE_MASS: f64 = 1e-6;
@@ -111,9 +115,10 @@ pub struct Actuator {
     last_step: f64,
     /// Substep proposed by the integrator's step control for the next step, s.
     next_substep: f64,
-    /// Where the last step's path left the piston, m (`None` before the first step): the next
-    /// step starts by moving the volumes from there to the piston's given position.
-    path_end: Option<f64>,
+    /// Where the last step's path took the piston from and to (m) and its start velocity
+    /// (m/s); `None` before the first step. The next step starts by moving the volumes from
+    /// its end to the given position.
+    path: Option<[f64; 3]>,
     /// What the integrator did in the last step (diagnostics only, not part of the state).
     #[serde(skip)]
     last_report: StepReport,
@@ -160,7 +165,7 @@ impl Actuator {
             rod_work: 0.0,
             last_step: DEFAULT_FRICTION_STEP,
             next_substep: DEFAULT_FRICTION_STEP,
-            path_end: None,
+            path: None,
             last_report: StepReport::default(),
         };
         actuator.check_inputs(&Inputs {
@@ -290,7 +295,7 @@ impl Actuator {
     /// ([`predicted`]). On error the state is unchanged.
     pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
         self.check_step(inputs, h)?;
-        let mut next = self.following(inputs.position);
+        let mut next = self.following(inputs);
         if inputs.effective_mass > 0.0 {
             next.step_predicted(inputs, h)?;
         } else {
@@ -315,22 +320,29 @@ impl Actuator {
             ));
         }
         self.check_step(inputs, h)?;
-        let mut next = self.following(inputs.position);
+        let mut next = self.following(inputs);
         let force = next.outputs(inputs).rod_force;
         next.advance(inputs, acceleration, force, h)?;
         *self = next;
         Ok(())
     }
 
-    /// This state with the volumes moved from where the last step's path ended to the piston
-    /// at `position`, each at its gas mass along the polytrope `p V^n = const`: where the
-    /// piston is, not where a step assumed it would be, decides the pressures (without this
-    /// the gap between the two accumulates as gas compressed or expanded that never was).
-    fn following(&self, position: f64) -> Self {
+    /// This state with the volumes moved from where the last step's path ended towards the
+    /// piston at `position`, each at its gas mass along the polytrope `p V^n = const`: where
+    /// the piston is, not where a step assumed it would be, decides the pressures (without
+    /// this the gap between the two accumulates as gas compressed or expanded that never was).
+    /// A path errs by about the length the piston may have gone, its own or the mean of the
+    /// step's velocities times the step; a gap beyond [`PATH_GAP`] times that is a master
+    /// that moved the piston (FMPy's SSP runner starts every connection at 0, so its first
+    /// step puts the piston at X = 0), and only that much of it is followed.
+    fn following(&self, inputs: &Inputs) -> Self {
         let mut next = self.clone();
-        if let Some(end) = self.path_end {
+        if let Some([start, end, velocity]) = self.path {
+            let travel = 0.5 * (velocity.abs() + inputs.velocity.abs()) * self.last_step;
+            let bound = PATH_GAP * (end - start).abs().max(travel);
+            let to = end + (inputs.position - end).clamp(-bound, bound);
             let (assumed, _) = self.geom.volumes(end, 0.0);
-            let (actual, _) = self.geom.volumes(position, 0.0);
+            let (actual, _) = self.geom.volumes(to, 0.0);
             let n = self.params.polytropic_exponent;
             for (p, (va, v)) in next.pressures.iter_mut().zip(assumed.iter().zip(actual)) {
                 *p *= (va / v).powf(n);
@@ -380,7 +392,11 @@ impl Actuator {
         self.masses = q.into();
         let displacement = (inputs.velocity + 0.5 * acceleration * h) * h;
         self.rod_work += rod_force * displacement;
-        self.path_end = Some(inputs.position + displacement);
+        self.path = Some([
+            inputs.position,
+            inputs.position + displacement,
+            inputs.velocity,
+        ]);
         self.last_step = h;
         self.next_substep = report.next_step;
         self.last_report = report;

@@ -6,8 +6,9 @@ use super::chambers::Geometry;
 use super::*;
 use approx::assert_relative_eq;
 
-/// A step's path ends 0.2 mm on, the next step starts 3 mm on: the chamber pressures are
-/// the polytrope's at the given position, `p0 (V0/V)^n`, as if the piston had gone there.
+/// A step's path ends 2 mm on, the next step starts 3 mm on: the chamber pressures are
+/// the polytrope's at the given position, `p0 (V0/V)^n`, as if the piston had gone there (to
+/// the integration's tolerance; the 1 mm left out would be 2 %).
 #[test]
 fn the_pressures_follow_the_piston_where_the_master_says_it_is() {
     let p = ActuatorParams::default();
@@ -18,7 +19,7 @@ fn the_pressures_follow_the_piston_where_the_master_says_it_is() {
     let p0 = act.outputs(&Inputs::default());
     let moving = Inputs {
         position: x0,
-        velocity: 0.2,
+        velocity: 2.0,
         ..Inputs::default()
     };
     act.step(&moving, 1e-3).unwrap();
@@ -37,12 +38,40 @@ fn the_pressures_follow_the_piston_where_the_master_says_it_is() {
     assert_relative_eq!(
         after.chamber1_pressure,
         polytrope(p0.chamber1_pressure, 0),
-        max_relative = 1e-6
+        max_relative = 1e-5
     );
     assert_relative_eq!(
         after.chamber2_pressure,
         polytrope(p0.chamber2_pressure, 1),
-        max_relative = 1e-6
+        max_relative = 1e-5
+    );
+}
+
+/// A master that first gives X = 0 and then the piston's real place (FMPy's SSP runner
+/// starts every connection at 0) moved no gas: a step at rest leaves the pressures as
+/// they were.
+#[test]
+fn a_piston_put_elsewhere_by_the_master_moves_no_gas() {
+    let p = ActuatorParams::default();
+    let mut act = Actuator::new(p, 0.0).unwrap();
+    let at_zero = Inputs::default();
+    act.step(&at_zero, 1e-3).unwrap();
+    let before = act.outputs(&at_zero);
+    let placed = Inputs {
+        position: 0.5 * p.stroke,
+        ..Inputs::default()
+    };
+    act.step(&placed, 1e-3).unwrap();
+    let after = act.outputs(&placed);
+    assert_relative_eq!(
+        after.chamber1_pressure,
+        before.chamber1_pressure,
+        max_relative = 1e-9
+    );
+    assert_relative_eq!(
+        after.chamber2_pressure,
+        before.chamber2_pressure,
+        max_relative = 1e-9
     );
 }
 
