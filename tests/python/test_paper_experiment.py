@@ -8,7 +8,7 @@ Rust master gives it; the arm sees each rod.force one step later than under Gaus
 base.angle lags by about one step at the highest angular rate (~3 rad/s: ~3e-3 rad). FMPy's
 runner also starts every connection at 0 (the arm's first step sees no rod force, the actuator's
 a piston at 0 without admittance), which adds a transient over the first 0.05 s. Measured at
-1 ms: libcosim 2.3e-3 rad, FMPy 4.6e-3 rad at most (0.2 % and 0.4 % of the swing); bound 0.01 rad.
+1 ms: libcosim 2.3e-3 rad, FMPy 5.4e-3 rad at most (0.2 % and 0.5 % of the swing); bound 0.01 rad.
 At the ends of the rest phases (3, 6, 10 s) the arm is at rest and the lag gone: measured
 <= 4e-5 rad, bound 1e-3 rad.
 """

@@ -99,6 +99,18 @@ pub const PATH_GAP: f64 = 2.0;
 /// a lighter load would make the rod force overflow.
 pub const MIN_EFFECTIVE_MASS: f64 = 1e-6;
 
+/// Where a step took the piston, as the actuator assumed it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Path {
+    /// Position at the step's start and end, m.
+    start: f64,
+    end: f64,
+    /// Velocity at the step's start, m/s.
+    velocity: f64,
+    /// With a load connected, the load model's acceleration under the force taken, m/s².
+    model_acceleration: Option<f64>,
+}
+
 /// The actuator: parameters, derived constants and state. Plain data, serializable as a
 /// whole (FMU state snapshots); stepping allocates nothing.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -115,10 +127,9 @@ pub struct Actuator {
     last_step: f64,
     /// Substep proposed by the integrator's step control for the next step, s.
     next_substep: f64,
-    /// Where the last step's path took the piston from and to (m) and its start velocity
-    /// (m/s); `None` before the first step. The next step starts by moving the volumes from
-    /// its end to the given position.
-    path: Option<[f64; 3]>,
+    /// The last step's path (`None` before the first step): the next step starts by moving
+    /// the volumes from its end to the given position.
+    path: Option<Path>,
     /// What the integrator did in the last step (diagnostics only, not part of the state).
     #[serde(skip)]
     last_report: StepReport,
@@ -138,6 +149,17 @@ impl Actuator {
         }
         if !(self.last_step > 0.0 && self.next_substep > 0.0) {
             return Err("a step size is not positive".into());
+        }
+        if let Some(p) = self.path {
+            let values = [
+                p.start,
+                p.end,
+                p.velocity,
+                p.model_acceleration.unwrap_or(0.0),
+            ];
+            if !values.iter().all(|v| v.is_finite()) {
+                return Err("the last step's path is not finite".into());
+            }
         }
         Ok(())
     }
@@ -337,7 +359,13 @@ impl Actuator {
     /// step puts the piston at X = 0), and only that much of it is followed.
     fn following(&self, inputs: &Inputs) -> Self {
         let mut next = self.clone();
-        if let Some([start, end, velocity]) = self.path {
+        if let Some(Path {
+            start,
+            end,
+            velocity,
+            ..
+        }) = self.path
+        {
             let travel = 0.5 * (velocity.abs() + inputs.velocity.abs()) * self.last_step;
             let bound = PATH_GAP * (end - start).abs().max(travel);
             let to = end + (inputs.position - end).clamp(-bound, bound);
@@ -392,11 +420,12 @@ impl Actuator {
         self.masses = q.into();
         let displacement = (inputs.velocity + 0.5 * acceleration * h) * h;
         self.rod_work += rod_force * displacement;
-        self.path = Some([
-            inputs.position,
-            inputs.position + displacement,
-            inputs.velocity,
-        ]);
+        self.path = Some(Path {
+            start: inputs.position,
+            end: inputs.position + displacement,
+            velocity: inputs.velocity,
+            model_acceleration: None,
+        });
         self.last_step = h;
         self.next_substep = report.next_step;
         self.last_report = report;

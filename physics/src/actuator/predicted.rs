@@ -18,17 +18,25 @@
 //! (at `ω h <= √2` the constant-velocity path, `w = 0`, is stable); [`PATH_WEIGHT`] below 2
 //! keeps a margin (radius 0.43 at `ω h = 1.5`, 0.33 at 2, 0.92 at 5, 0.98 at 10).
 //!
+//! The point mass misses what the elastic load does over the step; the velocity the master
+//! gives at the next step shows by how much. Half of that miss, [`MODEL_CORRECTION`], is added
+//! to the next path's acceleration (all of it overshoots: measured, the higher-supply scenario
+//! then diverges at 20 ms; half keeps every Gauss-Seidel run of the three scenarios going and
+//! takes the paper's 10 ms from 1.77 % to 1.26 % of the swing).
+//!
 //! The reported force falls as F grows (more push, more extension, less cap pressure), so
 //! the residual `G(F) - F` falls strictly and the fixed-point iterate `G(F0)` brackets the
 //! root with `F0`; regula falsi (Illinois) closes the bracket.
 
-use super::{Actuator, Inputs};
+use super::{Actuator, Inputs, Path};
 
 /// Rod-force resolution of the path's fixed point, N (the pressure integration's own
 /// tolerance, 1e-6 of a few bar on a few cm², is about this).
 const FORCE_TOL: f64 = 1e-3;
 /// W of the path's weight `1 - W/(ω h)²` (stability needs W <= 2).
 pub const PATH_WEIGHT: f64 = 1.5;
+/// Share of the last step's model error added to the path's acceleration (see the module).
+pub const MODEL_CORRECTION: f64 = 0.5;
 /// Evaluations of the path's fixed point at most (each integrates the step once).
 const MAX_EVALUATIONS: usize = 12;
 
@@ -38,64 +46,45 @@ impl Actuator {
     /// its end kept within the stroke (where the load's end stops hold it).
     pub(super) fn step_predicted(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
         let weight = self.path_weight(inputs, h);
+        let correction = self.model_error(inputs);
+        // The point mass's acceleration under the force taken, for the next step's correction.
+        let model = |s: &mut Actuator, f: f64| {
+            if let Some(p) = &mut s.path {
+                p.model_acceleration = Some(inputs.free_acceleration + f / inputs.effective_mass);
+            }
+        };
         if weight == 0.0 {
             let force = self.outputs(inputs).rod_force;
-            return self.advance(inputs, 0.0, force, h);
+            self.advance(inputs, 0.0, force, h)?;
+            model(self, force);
+            return Ok(());
         }
         let trial = |force: f64| -> Result<(Actuator, f64), String> {
             let mut next = self.clone();
-            let acceleration = self.path_acceleration(inputs, weight, force, h);
+            let load = force + inputs.effective_mass * correction;
+            let acceleration = self.path_acceleration(inputs, weight, load, h);
             next.advance(inputs, acceleration, force, h)?;
             let reported = next.outputs(inputs).rod_force;
+            model(&mut next, force);
             Ok((next, reported))
         };
         let f0 = self.outputs(inputs).rod_force;
-        let (s0, g0) = trial(f0)?;
-        let mut best = (s0, g0 - f0);
-        if best.1.abs() <= FORCE_TOL {
-            *self = best.0;
-            return Ok(());
-        }
-        // [lo, hi] in force with the residual's signs (+ at lo, - at hi).
-        let (mut lo, mut hi) = if g0 > f0 {
-            ((f0, g0 - f0), (g0, f64::NAN))
-        } else {
-            ((g0, f64::NAN), (f0, g0 - f0))
-        };
-        let (s1, g1) = trial(g0)?;
-        let r1 = g1 - g0;
-        if lo.1.is_nan() {
-            lo.1 = r1;
-        } else {
-            hi.1 = r1;
-        }
-        if r1.abs() < best.1.abs() {
-            best = (s1, r1);
-        }
-        let mut side = 0i8;
-        for _ in 2..MAX_EVALUATIONS {
-            if best.1.abs() <= FORCE_TOL || !(lo.1 > 0.0 && hi.1 < 0.0) {
-                break;
-            }
-            let f = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
-            let (s, g) = trial(f)?;
-            let r = g - f;
-            // Illinois: halve the residual of the end that stays twice in a row.
-            if r > 0.0 {
-                lo = (f, r);
-                hi.1 *= if side == 1 { 0.5 } else { 1.0 };
-                side = 1;
-            } else {
-                hi = (f, r);
-                lo.1 *= if side == -1 { 0.5 } else { 1.0 };
-                side = -1;
-            }
-            if r.abs() < best.1.abs() {
-                best = (s, r);
-            }
-        }
-        *self = best.0;
+        *self = fixed_point(f0, trial)?;
         Ok(())
+    }
+
+    /// [`MODEL_CORRECTION`] times what the point mass missed over the last step: the piston's
+    /// mean acceleration then (its velocity change over the step) less the model's
+    /// `a_free + F/m` with the force taken; 0 after an unconnected step.
+    fn model_error(&self, inputs: &Inputs) -> f64 {
+        match self.path {
+            Some(Path {
+                velocity,
+                model_acceleration: Some(a),
+                ..
+            }) => MODEL_CORRECTION * ((inputs.velocity - velocity) / self.last_step - a),
+            _ => 0.0,
+        }
     }
 
     /// `w = 1 - W/(ω h)²`, at least 0, with ω² the pneumatic stiffness over the load's mass.
@@ -124,4 +113,50 @@ impl Actuator {
             2.0 * (bounded - x0 - v0 * h) / (h * h)
         }
     }
+}
+
+/// The state of the trial force F that reproduces itself (`G(F) = F` to [`FORCE_TOL`]), or the
+/// best of [`MAX_EVALUATIONS`] trials: `F0`, then `G(F0)` (which brackets the root with `F0`,
+/// as `G` falls), then regula falsi (Illinois) inside the bracket.
+fn fixed_point<S>(f0: f64, trial: impl Fn(f64) -> Result<(S, f64), String>) -> Result<S, String> {
+    let residual = |f: f64| trial(f).map(|(s, g)| (s, g - f));
+    let (s0, r0) = residual(f0)?;
+    if r0.abs() <= FORCE_TOL {
+        return Ok(s0);
+    }
+    let g0 = f0 + r0;
+    let (s1, r1) = residual(g0)?;
+    // Forces with a positive (lo) and a negative (hi) residual.
+    let (mut lo, mut hi) = if r0 > 0.0 {
+        ((f0, r0), (g0, r1))
+    } else {
+        ((g0, r1), (f0, r0))
+    };
+    let mut best = if r1.abs() < r0.abs() {
+        (s1, r1)
+    } else {
+        (s0, r0)
+    };
+    let mut side = 0i8;
+    for _ in 2..MAX_EVALUATIONS {
+        if best.1.abs() <= FORCE_TOL || !(lo.1 > 0.0 && hi.1 < 0.0) {
+            break;
+        }
+        let f = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+        let (s, r) = residual(f)?;
+        // Illinois: halve the residual of the end that stays twice in a row.
+        if r > 0.0 {
+            lo = (f, r);
+            hi.1 *= if side == 1 { 0.5 } else { 1.0 };
+            side = 1;
+        } else {
+            hi = (f, r);
+            lo.1 *= if side == -1 { 0.5 } else { 1.0 };
+            side = -1;
+        }
+        if r.abs() < best.1.abs() {
+            best = (s, r);
+        }
+    }
+    Ok(best.0)
 }
