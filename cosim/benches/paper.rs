@@ -1,5 +1,5 @@
 //! The paper's experiment through the master and the packaged FMUs' C API: Gauss-Seidel with
-//! admittance at 1 ms, the iterative scheme at 1 ms, and the adaptive scheme with the
+//! admittance at 1 ms and the adaptive scheme with the
 //! scenario's `[adaptive]` bounds, side by side; wall time per run (the real-time factor is
 //! 10 s / that). Beside them,
 //! the monolithic reference on the same 10 s (tolerance 1e-6, sampled every 0.1 ms), which the
@@ -20,7 +20,6 @@ fn paper(c: &mut Criterion) {
     group.sample_size(10);
     let schemes = [
         cosim::Scheme::GaussSeidel { admittance: true },
-        cosim::Scheme::Iterative,
         cosim::Scheme::Adaptive,
     ];
     for scheme in schemes {

@@ -265,9 +265,6 @@ fn chatter(r: &Row) -> String {
 fn outcome(r: &Row) -> String {
     let text = match &r.failure {
         Some((message, t)) => format!("failed at t = {t:.3} s: {message}"),
-        None if r.stats.unconverged > 0 => {
-            format!("ok, {} steps not converged", r.stats.unconverged)
-        }
         None if r.stats.forced > 0 => {
             format!("ok, {} steps accepted above tolerance", r.stats.forced)
         }

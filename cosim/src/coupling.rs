@@ -9,7 +9,7 @@ use crate::contract;
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, Instance, State};
 use crate::results::{ErrorEstimate, Results, Stats};
-use crate::scenario::{Iteration, Scenario, Scheme};
+use crate::scenario::{Scenario, Scheme};
 use setup::{initialize, Ports};
 use std::path::Path;
 
@@ -74,14 +74,14 @@ fn simulate(
     results: &mut Results,
     progress: Progress,
 ) -> Result<()> {
-    if matches!(scheme, Scheme::Iterative | Scheme::Adaptive) {
+    if scheme == Scheme::Adaptive {
         require_rollback(fmus, scheme)?;
     }
     let (act, arm) = (
         fmus.actuator.instantiate("actuator")?,
         fmus.arm.instantiate("arm")?,
     );
-    let mut master = Master::new(act, arm, scheme, scenario)?;
+    let mut master = Master::new(act, arm, scheme)?;
     *results = Results::new(master.columns());
     // After the columns, so that a refused parameter still leaves named (empty) results.
     setup::apply_parameters(&master.act, &scenario.actuator.parameters)?;
@@ -121,7 +121,6 @@ struct Master {
     arm: Instance,
     ports: Ports,
     scheme: Scheme,
-    iteration: Iteration,
     /// The arm's piston outputs at the start of the current step (position, velocity,
     /// effective mass, free acceleration), as given to the actuator.
     piston: [f64; 4],
@@ -142,7 +141,7 @@ struct Master {
 }
 
 impl Master {
-    fn new(act: Instance, arm: Instance, scheme: Scheme, scenario: &Scenario) -> Result<Self> {
+    fn new(act: Instance, arm: Instance, scheme: Scheme) -> Result<Self> {
         let ports = Ports::new(&act, &arm, scheme.admittance())?;
         let outputs = |i: &Instance| -> (Vec<u32>, Vec<f64>) {
             let vrs: Vec<u32> = setup::real_outputs(i.fmu()).iter().map(|v| v.vr).collect();
@@ -154,7 +153,6 @@ impl Master {
         Ok(Master {
             ports,
             scheme,
-            iteration: scenario.iteration,
             piston: [0.0; 4],
             saved: None,
             arm_force: 0.0,
@@ -238,7 +236,6 @@ impl Master {
                 self.arm.do_step(t, h)?;
                 self.interpolate()
             }
-            Scheme::Iterative => self.iterate(t, h),
             Scheme::Adaptive => unreachable!("the adaptive scheme has its own time loop"),
         }
     }
@@ -338,42 +335,6 @@ impl Master {
         self.act.set_reals(&self.ports.act_piston, &self.piston)
     }
 
-    /// Gauss-Seidel with admittance, repeated from the saved states at `t`. After each pass the
-    /// actuator is told the chord velocity (x(t+h) - x(t)) / h, so its volumes move as the arm's
-    /// piston did, and the free acceleration that makes its implicit friction predict the
-    /// velocity the arm reached with that force: a(t) + F / m then reproduces the arm's
-    /// response, elastic modes and all, to first order in the force change.
-    fn iterate(&mut self, t: f64, h: f64) -> Result<()> {
-        self.save()?;
-        let start = self.piston;
-        let mut inputs = start;
-        let mut last: Option<(f64, f64)> = None;
-        for k in 0..self.iteration.max_iterations {
-            if k > 0 {
-                self.restore()?;
-                self.act.set_reals(&self.ports.act_piston, &inputs)?;
-                self.stats.fmu_steps += 1;
-            }
-            self.act_step(t, h)?;
-            let force = self.force_to_arm()?;
-            self.arm.do_step(t, h)?;
-            let mut end = [0.0; 2];
-            self.arm.get_reals(&self.ports.arm_piston[..2], &mut end)?;
-            if let Some((f0, v0)) = last {
-                let tol = &self.iteration;
-                if (force - f0).abs() <= tol.force_tolerance
-                    && (end[1] - v0).abs() <= tol.velocity_tolerance
-                {
-                    return Ok(());
-                }
-            }
-            last = Some((force, end[1]));
-            inputs = corrected(start, end, force, h);
-        }
-        self.stats.unconverged += 1;
-        Ok(())
-    }
-
     fn save(&mut self) -> Result<()> {
         let (a, b) = match self.saved.take() {
             Some((a, b)) => (Some(a), Some(b)),
@@ -419,8 +380,9 @@ impl Master {
     }
 }
 
-/// Actuator inputs for the next pass (see `Master::iterate`): position at t, chord velocity,
-/// the mass at t, and the free acceleration that reconciles the prediction with the arm.
+/// Actuator inputs for a step taken again along the arm's path (the adaptive scheme's
+/// correction): position at t, chord velocity, the mass at t, and the free acceleration that
+/// reconciles the actuator's implicit friction with the velocity the arm reached.
 fn corrected(start: [f64; 4], end: [f64; 2], force: f64, h: f64) -> [f64; 4] {
     let [x0, _, mass, _] = start;
     let chord = (end[0] - x0) / h;

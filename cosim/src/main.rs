@@ -43,7 +43,7 @@ enum Command {
         /// Coupling scheme, overriding the scenario's: gauss-seidel, gauss-seidel-admittance,
         /// gauss-seidel-arm-first, gauss-seidel-arm-first-admittance, jacobi,
         /// jacobi-admittance, jacobi-extrapolated-admittance, jacobi-interpolated-admittance,
-        /// iterative, adaptive (variable steps, bounds and tolerances in the scenario's
+        /// adaptive (variable steps, bounds and tolerances in the scenario's
         /// `[adaptive]`; `--step` is then its first step).
         #[arg(long)]
         scheme: Option<Scheme>,
@@ -247,9 +247,6 @@ fn summary(scenario: &Scenario, scheme: Scheme, results: &Results) -> String {
         if s.forced > 0 {
             line += &format!(", {} steps accepted above tolerance", s.forced);
         }
-    }
-    if s.unconverged > 0 {
-        line += &format!(", {} steps not converged", s.unconverged);
     }
     line += &format!(
         "; error estimate: bond energy residual {:.3e} J in all ({:.3e} J at most per step)",

@@ -10,10 +10,8 @@ use std::path::Path;
 pub struct Stats {
     /// Macro steps completed.
     pub steps: usize,
-    /// `fmi2DoStep` calls of each FMU (more than `steps` when the scheme iterates).
+    /// `fmi2DoStep` calls of each FMU (more than `steps` when the scheme retries steps).
     pub fmu_steps: usize,
-    /// Macro steps whose iteration did not converge within `max_iterations`.
-    pub unconverged: usize,
     /// Steps of the adaptive scheme rolled back and retried (tolerance, discard, contact).
     pub rollbacks: usize,
     /// Steps of the adaptive scheme accepted above the tolerance: at `min_step`, or where a

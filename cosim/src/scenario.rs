@@ -26,9 +26,6 @@ pub enum Scheme {
     /// derivatives (`fmi2SetRealInputDerivatives`): rod.force linear from F with dF/dt, the
     /// piston at constant acceleration dv/dt from piston.position and piston.velocity.
     JacobiInterpolated,
-    /// Gauss-Seidel with admittance, repeated with state rollback until rod.force and
-    /// piston.velocity converge (tolerances in `Scenario::iteration`).
-    Iterative,
     /// Gauss-Seidel with admittance at variable macro steps (bounds and tolerance in
     /// `Scenario::adaptive`): rod.force linear over each step, the piston's path from its
     /// acceleration, the step chosen from the power bond's energy residual, rolled back when it
@@ -38,7 +35,7 @@ pub enum Scheme {
 
 impl Scheme {
     /// Every scheme, in the order of the coupling-error table (docs/results/coupling-error.md).
-    pub const ALL: [Scheme; 10] = [
+    pub const ALL: [Scheme; 9] = [
         Scheme::GaussSeidel { admittance: false },
         Scheme::GaussSeidel { admittance: true },
         Scheme::ArmFirst { admittance: false },
@@ -47,7 +44,6 @@ impl Scheme {
         Scheme::Jacobi { admittance: true },
         Scheme::JacobiExtrapolated,
         Scheme::JacobiInterpolated,
-        Scheme::Iterative,
         Scheme::Adaptive,
     ];
 
@@ -57,10 +53,7 @@ impl Scheme {
             Scheme::GaussSeidel { admittance }
             | Scheme::ArmFirst { admittance }
             | Scheme::Jacobi { admittance } => admittance,
-            Scheme::JacobiExtrapolated
-            | Scheme::JacobiInterpolated
-            | Scheme::Iterative
-            | Scheme::Adaptive => true,
+            Scheme::JacobiExtrapolated | Scheme::JacobiInterpolated | Scheme::Adaptive => true,
         }
     }
 
@@ -75,7 +68,6 @@ impl Scheme {
             Scheme::Jacobi { admittance: true } => "jacobi-admittance",
             Scheme::JacobiExtrapolated => "jacobi-extrapolated-admittance",
             Scheme::JacobiInterpolated => "jacobi-interpolated-admittance",
-            Scheme::Iterative => "iterative",
             Scheme::Adaptive => "adaptive",
         }
     }
@@ -99,28 +91,6 @@ impl<'de> Deserialize<'de> for Scheme {
         String::deserialize(d)?
             .parse()
             .map_err(serde::de::Error::custom)
-    }
-}
-
-/// Convergence of the iterative scheme.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "snake_case")]
-pub struct Iteration {
-    /// Change of rod.force between two iterations that counts as converged, N.
-    pub force_tolerance: f64,
-    /// Change of the piston velocity at the step's end that counts as converged, m/s.
-    pub velocity_tolerance: f64,
-    /// Iterations per macro step at most (the step is accepted and counted when they run out).
-    pub max_iterations: u32,
-}
-
-impl Default for Iteration {
-    fn default() -> Self {
-        Iteration {
-            force_tolerance: 1e-3,
-            velocity_tolerance: 1e-6,
-            max_iterations: 8,
-        }
     }
 }
 
@@ -214,8 +184,6 @@ pub struct Scenario {
     pub macro_step: f64,
     pub scheme: Scheme,
     #[serde(default)]
-    pub iteration: Iteration,
-    #[serde(default)]
     pub adaptive: Adaptive,
     pub valve: Valve,
     #[serde(default)]
@@ -283,11 +251,6 @@ impl Scenario {
                 self.macro_step, self.stop_time
             ));
         }
-        positive(self.iteration.force_tolerance, "iteration.force_tolerance")?;
-        positive(
-            self.iteration.velocity_tolerance,
-            "iteration.velocity_tolerance",
-        )?;
         positive(self.adaptive.min_step, "adaptive.min_step")?;
         positive(self.adaptive.tolerance, "adaptive.tolerance")?;
         positive(self.adaptive.force_tolerance, "adaptive.force_tolerance")?;
@@ -302,9 +265,6 @@ impl Scenario {
                 "adaptive.max_step = {} must be finite and >= adaptive.min_step = {}",
                 self.adaptive.max_step, self.adaptive.min_step
             ));
-        }
-        if self.iteration.max_iterations == 0 {
-            return Err("iteration.max_iterations must be at least 1".into());
         }
         let mut last = f64::NEG_INFINITY;
         for (i, &[t, c]) in self.valve.schedule.iter().enumerate() {

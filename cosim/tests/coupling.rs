@@ -46,11 +46,7 @@ fn chatter(r: &Results, name: &str, from: f64) -> usize {
 
 #[test]
 fn the_system_starts_and_stays_at_rest_with_the_valve_closed() {
-    for scheme in [
-        GS_ADMITTANCE,
-        Scheme::Jacobi { admittance: true },
-        Scheme::Iterative,
-    ] {
+    for scheme in [GS_ADMITTANCE, Scheme::Jacobi { admittance: true }] {
         let r = simulate("[[0.0, 0.0]]", 2.0, scheme);
         let angle = col(&r, "arm.base.angle");
         let drift = angle

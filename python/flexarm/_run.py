@@ -61,7 +61,7 @@ def simulate(
 
     Raises `SimulationError` (its `fmu`, `call`, `status` and `log` set for a failed FMU call).
     """
-    columns, data, (steps, fmu_steps, unconverged, wall) = _core.run(
+    columns, data, (steps, fmu_steps, forced, wall) = _core.run(
         open_fmus(fmus),
         _scenario(scenario),
         actuator or {},
@@ -72,5 +72,5 @@ def simulate(
     )
     values = np.frombuffer(data, dtype=np.float64).reshape(len(columns), -1)
     frame = pd.DataFrame(dict(zip(columns[1:], values[1:])), index=pd.Index(values[0], name="time"))
-    frame.attrs.update(steps=steps, fmu_steps=fmu_steps, unconverged=unconverged, wall_time=wall)
+    frame.attrs.update(steps=steps, fmu_steps=fmu_steps, forced=forced, wall_time=wall)
     return frame

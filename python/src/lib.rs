@@ -33,7 +33,8 @@ impl PyFmus {
 }
 
 /// What a run returns to Python: column names, the samples column after column as native
-/// f64 bytes, and the run's cost (steps, FMU steps, unconverged steps, wall time s).
+/// f64 bytes, and the run's cost (steps, FMU steps, steps accepted above the adaptive scheme's
+/// tolerance, wall time s).
 type Run = (Vec<String>, Py<PyBytes>, (usize, usize, usize, f64));
 
 /// Runs a scenario (TOML text; the paper's when absent) with parameter overrides per FMU and
@@ -82,7 +83,7 @@ fn run(
     Ok((
         results.columns,
         PyBytes::new(py, &bytes).unbind(),
-        (st.steps, st.fmu_steps, st.unconverged, st.wall_time),
+        (st.steps, st.fmu_steps, st.forced, st.wall_time),
     ))
 }
 

@@ -205,7 +205,7 @@ impl Master {
     }
 
     /// The actuator's step again from t, along the path the arm's piston took (`end`: its
-    /// position and velocity at t + h) as the iterative scheme corrects it: its rod.force at
+    /// position and velocity at t + h), with the inputs of `corrected`: its rod.force at
     /// t + h is then the one consistent with the arm's motion, and its difference from
     /// `force`, which the arm was given, is the step's force residual.
     fn correct_actuator(&mut self, t: f64, h: f64, end: [f64; 2], force: f64) -> Result<()> {
