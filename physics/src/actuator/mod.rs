@@ -317,15 +317,18 @@ impl Actuator {
     /// ([`predicted`]). On error the state is unchanged.
     pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
         self.check_step(inputs, h)?;
-        let mut next = self.following(inputs);
-        if inputs.effective_mass > 0.0 {
-            next.step_predicted(inputs, h)?;
+        let before = self.pressures;
+        self.follow(inputs);
+        let stepped = if inputs.effective_mass > 0.0 {
+            self.step_predicted(inputs, h)
         } else {
-            let force = next.outputs(inputs).rod_force;
-            next.advance(inputs, 0.0, force, h)?;
+            let force = self.outputs(inputs).rod_force;
+            self.advance(inputs, 0.0, force, h)
+        };
+        if stepped.is_err() {
+            self.pressures = before;
         }
-        *self = next;
-        Ok(())
+        stepped
     }
 
     /// [`Self::step`] along a path the master gives: the piston at constant acceleration over
@@ -342,23 +345,25 @@ impl Actuator {
             ));
         }
         self.check_step(inputs, h)?;
-        let mut next = self.following(inputs);
-        let force = next.outputs(inputs).rod_force;
-        next.advance(inputs, acceleration, force, h)?;
-        *self = next;
-        Ok(())
+        let before = self.pressures;
+        self.follow(inputs);
+        let force = self.outputs(inputs).rod_force;
+        let stepped = self.advance(inputs, acceleration, force, h);
+        if stepped.is_err() {
+            self.pressures = before;
+        }
+        stepped
     }
 
-    /// This state with the volumes moved from where the last step's path ended towards the
-    /// piston at `position`, each at its gas mass along the polytrope `p V^n = const`: where
+    /// Moves the volumes from where the last step's path ended towards the piston at
+    /// `inputs.position`, each at its gas mass along the polytrope `p V^n = const`: where
     /// the piston is, not where a step assumed it would be, decides the pressures (without
     /// this the gap between the two accumulates as gas compressed or expanded that never was).
     /// A path errs by about the length the piston may have gone, its own or the mean of the
     /// step's velocities times the step; a gap beyond [`PATH_GAP`] times that is a master
     /// that moved the piston (FMPy's SSP runner starts every connection at 0, so its first
     /// step puts the piston at X = 0), and only that much of it is followed.
-    fn following(&self, inputs: &Inputs) -> Self {
-        let mut next = self.clone();
+    fn follow(&mut self, inputs: &Inputs) {
         if let Some(Path {
             start,
             end,
@@ -369,14 +374,16 @@ impl Actuator {
             let travel = 0.5 * (velocity.abs() + inputs.velocity.abs()) * self.last_step;
             let bound = PATH_GAP * (end - start).abs().max(travel);
             let to = end + (inputs.position - end).clamp(-bound, bound);
+            if to == end {
+                return;
+            }
             let (assumed, _) = self.geom.volumes(end, 0.0);
             let (actual, _) = self.geom.volumes(to, 0.0);
             let n = self.params.polytropic_exponent;
-            for (p, (va, v)) in next.pressures.iter_mut().zip(assumed.iter().zip(actual)) {
+            for (p, (va, v)) in self.pressures.iter_mut().zip(assumed.iter().zip(actual)) {
                 *p *= (va / v).powf(n);
             }
         }
-        next
     }
 
     fn check_step(&self, inputs: &Inputs, h: f64) -> Result<(), String> {
