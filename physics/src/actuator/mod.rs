@@ -316,19 +316,14 @@ impl Actuator {
     /// path its load's admittance predicts under the rod force reported at the step's end
     /// ([`predicted`]). On error the state is unchanged.
     pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
-        self.check_step(inputs, h)?;
-        let before = self.pressures;
-        self.follow(inputs);
-        let stepped = if inputs.effective_mass > 0.0 {
-            self.step_predicted(inputs, h)
-        } else {
-            let force = self.outputs(inputs).rod_force;
-            self.advance(inputs, 0.0, force, h)
-        };
-        if stepped.is_err() {
-            self.pressures = before;
-        }
-        stepped
+        self.checked_step(inputs, h, |a| {
+            if inputs.effective_mass > 0.0 {
+                a.step_predicted(inputs, h)
+            } else {
+                let force = a.outputs(inputs).rod_force;
+                a.advance(inputs, 0.0, force, h)
+            }
+        })
     }
 
     /// [`Self::step`] along a path the master gives: the piston at constant acceleration over
@@ -344,11 +339,28 @@ impl Actuator {
                 "the piston's acceleration {acceleration} is not finite"
             ));
         }
-        self.check_step(inputs, h)?;
+        self.checked_step(inputs, h, |a| {
+            let force = a.outputs(inputs).rod_force;
+            a.advance(inputs, acceleration, force, h)
+        })
+    }
+
+    /// Checks the inputs and the step, moves the volumes to the given piston position
+    /// ([`Self::follow`]) and runs `step`; when it fails, the pressures are put back, so the
+    /// state is as it was.
+    fn checked_step(
+        &mut self,
+        inputs: &Inputs,
+        h: f64,
+        step: impl FnOnce(&mut Self) -> Result<(), String>,
+    ) -> Result<(), String> {
+        self.check_inputs(inputs)?;
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!("step size {h} s must be positive and finite"));
+        }
         let before = self.pressures;
         self.follow(inputs);
-        let force = self.outputs(inputs).rod_force;
-        let stepped = self.advance(inputs, acceleration, force, h);
+        let stepped = step(self);
         if stepped.is_err() {
             self.pressures = before;
         }
@@ -384,14 +396,6 @@ impl Actuator {
                 *p *= (va / v).powf(n);
             }
         }
-    }
-
-    fn check_step(&self, inputs: &Inputs, h: f64) -> Result<(), String> {
-        self.check_inputs(inputs)?;
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(format!("step size {h} s must be positive and finite"));
-        }
-        Ok(())
     }
 
     /// Integrates the pressures over `h` along the path of `acceleration`, booking the work
