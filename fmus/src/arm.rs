@@ -106,9 +106,61 @@ fn write(values: &mut Values, o: &ArmOutputs) {
 }
 
 /// The arm as an FMU model, with the rod force's rate over the next step
-/// (`fmi2SetRealInputDerivatives`, 0 unless set for that step).
+/// (`fmi2SetRealInputDerivatives`, 0 unless set for that step) and the rod forces of the last
+/// steps (diagnostics only: not in the FMU state).
 #[derive(Clone, Serialize, Deserialize)]
-pub struct FlexibleArmFmu(FlexibleArm, f64);
+pub struct FlexibleArmFmu(FlexibleArm, f64, #[serde(skip)] ForceWatch);
+
+/// Steps of rod force that [`ForceWatch`] looks back over.
+const WATCHED: usize = 8;
+
+/// The rod forces given at the last [`WATCHED`] steps, to tell a master's exchange that
+/// diverged from a force the arm cannot follow when a step must be discarded. An explicit
+/// exchange with a spring too stiff for its macro step makes the force swing back and forth
+/// from step to step, ever wider, until it drives the arm out of its model's range (measured
+/// on the paper's experiment without the admittance ports: Gauss-Seidel from 4 ms, Jacobi
+/// from 2 ms, within 2 to 140 steps).
+#[derive(Clone, Debug, Default)]
+struct ForceWatch {
+    forces: [f64; WATCHED],
+    seen: usize,
+}
+
+impl ForceWatch {
+    fn push(&mut self, force: f64) {
+        self.forces.rotate_left(1);
+        self.forces[WATCHED - 1] = force;
+        self.seen += 1;
+    }
+
+    /// The diagnosis when at least three forces were given and their step-to-step change
+    /// reversed at a third or more of the watched steps.
+    fn divergence(&self, h: f64) -> Option<String> {
+        let n = self.seen.min(WATCHED);
+        let forces = &self.forces[WATCHED - n..];
+        let reversals = forces
+            .windows(3)
+            .filter(|f| (f[1] - f[0]) * (f[2] - f[1]) < 0.0)
+            .count();
+        if n < 3 || 3 * reversals < n - 2 {
+            return None;
+        }
+        let (lo, hi) = forces
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &f| {
+                (lo.min(f), hi.max(f))
+            });
+        Some(format!(
+            "; the rod force given reversed its change at {reversals} of its last {} steps \
+             (between {lo:.0} and {hi:.0} N): a force that swings so from step to step is \
+             a master's exchange with the actuator that diverged at this macro step ({h} s) and \
+             drove the arm there. Take shorter macro steps, or, where the actuator is not given \
+             them, connect the arm's piston.effectiveMass and piston.freeAcceleration to it \
+             (the contract's admittance ports)",
+            n - 2
+        ))
+    }
+}
 
 impl Model for FlexibleArmFmu {
     fn info() -> &'static ModelInfo {
@@ -142,7 +194,7 @@ impl Model for FlexibleArmFmu {
             values.set(*r, f);
         }
         write(values, &arm.outputs(values.get(vr::ROD_FORCE)));
-        Ok(FlexibleArmFmu(arm, 0.0))
+        Ok(FlexibleArmFmu(arm, 0.0, ForceWatch::default()))
     }
 
     fn validate(&self, fresh: &Self) -> Result<(), ModelError> {
@@ -190,6 +242,7 @@ impl Model for FlexibleArmFmu {
         _ctx: &Context,
     ) -> Result<(), StepError> {
         let force = values.get(vr::ROD_FORCE);
+        self.2.push(force);
         let rate = std::mem::take(&mut self.1);
         let start = self.0.time();
         let result = self.0.step_linear(force, rate, h);
@@ -201,7 +254,7 @@ impl Model for FlexibleArmFmu {
         result.map_err(|e| match e {
             StepFailure::Stopped { reached, reason } => StepError::Discard {
                 reached: t + (reached - start),
-                reason,
+                reason: reason + &self.2.divergence(h).unwrap_or_default(),
             },
             StepFailure::Invalid(e) => StepError::Error(e),
         })

@@ -113,7 +113,7 @@ fn a_step_the_model_cannot_finish_is_discarded() {
     assert_eq!(i.set_real(force, -5e3), OK);
     assert_eq!(i.do_step(0.05, h), DISCARD, "{}", i.log.last());
     assert!(
-        i.log.last().contains("positive definite"),
+        i.log.last().contains("positive definite") && !i.log.last().contains("diverged"),
         "{}",
         i.log.last()
     );
@@ -134,6 +134,40 @@ fn a_step_the_model_cannot_finish_is_discarded() {
     assert_eq!(i.set_real(force, 500.0), OK);
     assert_eq!(i.do_step(0.05, h), OK, "{}", i.log.last());
     assert_eq!(i.free_state(before), OK);
+}
+
+/// A master's exchange that diverges is named as the cause when it drives the arm out of its
+/// model: a spring of 400 kN/m on the piston (ω h about 3 against the arm's effective mass at
+/// 5 ms steps) exchanged explicitly, its force from the piston at the step's start.
+#[test]
+fn a_discard_after_a_diverging_exchange_names_the_exchange() {
+    let info = fmus::arm::info();
+    let fmu = fmu();
+    let i = fmu.instantiate("diverging");
+    i.initialize();
+    let (force, piston) = (vr(info, "rod.force"), vr(info, "piston.position"));
+    let (x0, f0) = (i.get_real(piston), i.get_real(vr(info, "rod.staticForce")));
+    let h = 5e-3;
+    let status = (0..400)
+        .map(|k| {
+            let spring = f0 - 4e5 * (i.get_real(piston) - x0);
+            assert_eq!(
+                i.set_real(force, spring.clamp(-5e4, 5e4)),
+                OK,
+                "{}",
+                i.log.last()
+            );
+            i.do_step(k as f64 * h, h)
+        })
+        .find(|&s| s != OK);
+    assert_eq!(status, Some(DISCARD), "{}", i.log.last());
+    let said = i.log.last();
+    assert!(said.contains("positive definite"), "{said}");
+    assert!(
+        said.contains("diverged at this macro step (0.005 s)"),
+        "{said}"
+    );
+    assert!(said.contains("piston.effectiveMass"), "{said}");
 }
 
 /// First-order output derivatives are the rates among the outputs; other orders and
