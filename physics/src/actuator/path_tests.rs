@@ -75,11 +75,9 @@ fn a_piston_put_elsewhere_by_the_master_moves_no_gas() {
     );
 }
 
-/// Gauss-Seidel loop of a 1 kg point mass on the closed cylinder without friction (a
-/// conservative pneumatic spring) at step `h` for 1 s, released 50 N off equilibrium: the
-/// largest |rod.force| over the last half second, or `None` if the loop broke down.
-fn spring_loop(connected: bool, h: f64) -> Option<f64> {
-    let m = 1.0;
+/// The closed cylinder without friction (a conservative pneumatic spring), 50 N off
+/// equilibrium, and the 1 kg point mass it drives.
+fn spring_on_mass() -> (ActuatorParams, f64) {
     let p = ActuatorParams {
         friction: FrictionParams {
             kv: 0.0,
@@ -91,8 +89,17 @@ fn spring_loop(connected: bool, h: f64) -> Option<f64> {
         initial_force: 50.0,
         ..ActuatorParams::default()
     };
+    (p, 1.0)
+}
+
+/// A loop of [`spring_on_mass`] at step `h` for 1 s, Gauss-Seidel (the mass held at the force
+/// the step reports) or Jacobi (at the one the step before reported): the largest |rod.force|
+/// over the last half second, or `None` if the loop broke down.
+fn spring_loop(connected: bool, jacobi: bool, h: f64) -> Option<f64> {
+    let (p, m) = spring_on_mass();
     let (mut x, mut v) = (0.5 * p.stroke, 0.0);
     let mut act = Actuator::new(p, x).unwrap();
+    let mut reported = act.outputs(&Inputs::default()).rod_force;
     let mut late: f64 = 0.0;
     let steps = (1.0 / h).round() as usize;
     for k in 0..steps {
@@ -103,11 +110,12 @@ fn spring_loop(connected: bool, h: f64) -> Option<f64> {
             ..Inputs::default()
         };
         act.step(&inputs, h).ok()?;
-        let f = act.outputs(&inputs).rod_force;
+        let before = std::mem::replace(&mut reported, act.outputs(&inputs).rod_force);
+        let f = if jacobi { before } else { reported };
         x += v * h + 0.5 * h * h * f / m;
         v += h * f / m;
         if 2 * k >= steps {
-            late = late.max(f.abs());
+            late = late.max(reported.abs());
         }
     }
     Some(late)
@@ -116,11 +124,37 @@ fn spring_loop(connected: bool, h: f64) -> Option<f64> {
 #[test]
 fn the_predicted_path_keeps_a_mass_on_the_pneumatic_spring_stable_at_any_step() {
     for h in [1e-4, 5e-3, 2e-2, 1e-1] {
-        let late = spring_loop(true, h).expect("the connected loop completes");
+        let late = spring_loop(true, false, h).expect("the connected loop completes");
         println!("h = {h}: largest |rod.force| in the last 0.5 s {late:.2} N");
         assert!(late <= 50.0 * 1.02, "h = {h}: {late} N");
     }
-    let free = spring_loop(false, 2e-2);
+    let free = spring_loop(false, false, 2e-2);
     println!("unconnected at 20 ms: {free:?}");
     assert!(free.is_none_or(|f| f > 100.0), "{free:?}");
+}
+
+/// Unconnected, the piston moves at the given velocity over the step (the contract's
+/// semantics), and a Gauss-Seidel loop of spring K and mass m is the map
+/// `[[1 - θ²/2, 1 - θ²/2], [-θ², 1 - θ²]]` on (x, h v) with θ = h √(K/m): stable iff
+/// θ <= √2 (its trace must stay within ±(1 + det)). The actuator's loop keeps to that bound.
+/// Under Jacobi, which holds the force reported a step earlier, the map on (x, h v, h² F/m)
+/// has a spectral radius above 1 at every θ > 0 (1.0006 at θ = 0.05, 1.08 at 0.5): without
+/// friction the loop grows at any step.
+#[test]
+fn unconnected_the_loop_is_stable_up_to_the_explicit_bound_and_not_beyond() {
+    let (p, m) = spring_on_mass();
+    let omega = (Actuator::new(p, 0.5 * p.stroke)
+        .unwrap()
+        .pneumatic_stiffness(0.5 * p.stroke)
+        / m)
+        .sqrt();
+    let bound = 2f64.sqrt() / omega;
+    let below = spring_loop(false, false, 0.9 * bound);
+    let beyond = spring_loop(false, false, 1.1 * bound);
+    println!("ω = {omega:.0} rad/s, √2/ω = {bound:.2e} s: {below:?} below, {beyond:?} beyond");
+    assert!(below.is_some_and(|f| f <= 50.0), "{below:?}");
+    assert!(beyond.is_none_or(|f| f > 100.0), "{beyond:?}");
+    let jacobi = spring_loop(false, true, 0.1 * bound);
+    println!("Jacobi at a tenth of it: {jacobi:?}");
+    assert!(jacobi.is_none_or(|f| f > 100.0), "{jacobi:?}");
 }

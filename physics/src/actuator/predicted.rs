@@ -89,14 +89,19 @@ impl Actuator {
 
     /// `w = 1 - W/(ω h)²`, at least 0, with ω² the pneumatic stiffness over the load's mass.
     fn path_weight(&self, inputs: &Inputs, h: f64) -> f64 {
-        let (volumes, _) = self.geom.volumes(inputs.position, 0.0);
+        let wh2 = self.pneumatic_stiffness(inputs.position) / inputs.effective_mass * h * h;
+        (1.0 - PATH_WEIGHT / wh2).max(0.0)
+    }
+
+    /// The pneumatic spring at the piston at `position`, `Σ n p A²/V` over the four volumes
+    /// (N/m): the rod force's fall per metre of extension at the gas masses held.
+    pub(super) fn pneumatic_stiffness(&self, position: f64) -> f64 {
+        let (volumes, _) = self.geom.volumes(position, 0.0);
         let n = self.params.polytropic_exponent;
-        let stiffness: f64 = (self.geom.face_areas().iter().zip(volumes))
+        (self.geom.face_areas().iter().zip(volumes))
             .zip(self.pressures)
             .map(|((a, v), p)| n * p * a * a / v)
-            .sum();
-        let wh2 = stiffness / inputs.effective_mass * h * h;
-        (1.0 - PATH_WEIGHT / wh2).max(0.0)
+            .sum()
     }
 
     /// The path's constant acceleration under `force` with `weight`, limited so that the step
