@@ -103,6 +103,25 @@ def test_libcosim_from_ssp_file(rust):
     compare("libcosim from_ssp_file", rust, angle)
 
 
+def test_the_importers_page_is_current(rust, tmp_path):
+    """docs/results/importers.md, written by importers_table.py: every tool has its row, and two
+    of its cells are what a fresh run gives (libcosim at 1 ms, FMPy's runner at 10 ms)."""
+    import importers_table as table
+
+    rows = {}
+    for line in table.PAGE.read_text().splitlines():
+        if line.startswith("| ") and not line.startswith("| tool"):
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            rows[cells[0]] = cells[1:]
+    assert list(rows) == [name for name, _ in table.TOOLS]
+    assert all(len(cells) == len(table.STEPS_MS) for cells in rows.values())
+    for name, tool in [table.TOOLS[1], table.TOOLS[0]]:
+        ms = 1 if tool is table.libcosim else 10
+        fresh = table.cell(tool, ms * 1e-3, rust, tmp_path)
+        print(f"{name} at {ms} ms: {fresh}")
+        assert rows[name][table.STEPS_MS.index(ms)] == fresh, name
+
+
 @pytest.fixture
 def omsimulator():
     tool = os.environ.get("OMSIMULATOR") or shutil.which("OMSimulator")
