@@ -96,29 +96,42 @@ def libcosim(h, _work):
     return np.array(times), np.array(angle)
 
 
+def container_description(ssp, name, step, sequential):
+    """fmucontainer's JSON description of the .ssp's FMUs: the .ssd's connections (a system
+    connector as the container's input), its bindings as start values (fmucontainer's own .ssp
+    import takes the connections but not the bindings, and exposes no unconnected outputs),
+    base.angle and rod.force exposed; the FMUs in the .ssd's order, which `sequential` steps."""
+    from fmpy.ssp.ssd import read_ssd
+
+    ssd = read_ssd(ssp)
+    files = {c.name: c.source.split("/")[-1] for c in ssd.system.elements}
+    desc = {"name": f"{name}.fmu", "step_size": step, "sequential": sequential,
+            "auto_link": False, "auto_input": False, "auto_output": False,
+            "fmu": list(files.values()), "input": [], "link": [], "start": [],
+            "output": [[files["arm"], "base.angle", "baseAngle"], [files["actuator"], "rod.force", "rodForce"]]}
+    for c in ssd.system.connections:
+        if c.startElement is None:
+            desc["input"].append([c.startConnector, files[c.endElement], c.endConnector])
+        else:
+            desc["link"].append([files[c.startElement], c.startConnector, files[c.endElement], c.endConnector])
+    for p in ssp_parameter_set(ssp).parameters:
+        element, var = p.name.split(".", 1)
+        desc["start"].append([files[element], var, float(p.value)])
+    return desc
+
+
 def container(sequential):
     def run(h, work):
         """(times, base.angle) of the three FMUs in one fmucontainer, run in FMPy."""
         from fmpy import simulate_fmu
-        from fmpy.ssp.ssd import read_ssd
 
         path = dist_path(SSP)
         with zipfile.ZipFile(path) as z:
             for member in z.namelist():
                 if member.endswith(".fmu"):
                     (work / member.split("/")[-1]).write_bytes(z.read(member))
-        ssd = read_ssd(path)
-        files = {c.name: c.source.split("/")[-1] for c in ssd.system.elements}
         name = f"Paper{'Sequential' if sequential else 'Parallel'}{int(round(h * 1e3))}"
-        desc = {"name": f"{name}.fmu", "step_size": h, "sequential": sequential,
-                "auto_link": False, "auto_input": False, "auto_output": False,
-                "fmu": list(files.values()), "input": [], "start": [],
-                "link": [[files[c.startElement], c.startConnector, files[c.endElement], c.endConnector]
-                         for c in ssd.system.connections],
-                "output": [[files["arm"], "base.angle", "baseAngle"]]}
-        for p in ssp_parameter_set(path).parameters:
-            element, var = p.name.split(".", 1)
-            desc["start"].append([files[element], var, float(p.value)])
+        desc = container_description(path, name, h, sequential)
         (work / f"{name}.json").write_text(json.dumps(desc))
         tool = shutil.which("fmucontainer") or str(ROOT / ".venv" / "bin" / "fmucontainer")
         out = subprocess.run([tool, "-container", f"{name}.json"], cwd=work, capture_output=True, text=True,

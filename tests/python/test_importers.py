@@ -32,6 +32,7 @@ from fmpy.validation import validate_fmu
 
 import master
 from conftest import ROOT, dist_path, fmu_path, ssp_parameter_set, starts
+from importers_table import container_description
 
 PHASE_ENDS = [int(round(master.PHASE * (i + 1) / master.STEP)) for i in range(4)]
 WINDOW = int(round(0.5 / master.STEP))
@@ -185,35 +186,15 @@ def test_fmutool_check(name):
     assert "compliant with FMI-2.0" in log and "No semantic error" in log, log
 
 
-def container_description(ssp, name):
-    """fmucontainer's JSON description of the .ssp's pair: the .ssd's connections, its bindings as
-    start values (fmucontainer's own .ssp import takes the connections but not the bindings, and
-    exposes no unconnected outputs), base.angle and rod.force exposed; embedded FMUs in the
-    .ssd's order (actuator, arm) and run sequentially: the same Gauss-Seidel as our master."""
-    ssd = read_ssd(ssp)
-    files = {c.name: c.source.split("/")[-1] for c in ssd.system.elements}
-    desc = {"name": f"{name}.fmu", "step_size": master.STEP, "sequential": True,
-            "auto_link": False, "auto_input": False, "auto_output": False,
-            "fmu": list(files.values()), "input": [], "link": [], "start": [],
-            "output": [[files["arm"], "base.angle", "baseAngle"], [files["actuator"], "rod.force", "rodForce"]]}
-    for c in ssd.system.connections:
-        if c.startElement is None:
-            desc["input"].append([c.startConnector, files[c.endElement], c.endConnector])
-        else:
-            desc["link"].append([files[c.startElement], c.startConnector, files[c.endElement], c.endConnector])
-    for p in ssp_parameter_set(ssp).parameters:
-        element, var = p.name.split(".", 1)
-        desc["start"].append([files[element], var, float(p.value)])
-    return desc
-
-
 def test_fmucontainer_of_the_pair_in_fmpy(reference, tmp_path):
     ssp = dist_path("FlexibleArmSystem.ssp")
     with zipfile.ZipFile(ssp) as z:
         for member in z.namelist():
             if member.endswith(".fmu"):
                 (tmp_path / member.split("/")[-1]).write_bytes(z.read(member))
-    (tmp_path / "pair.json").write_text(json.dumps(container_description(ssp, "Pair")))
+    # The .ssd's order (actuator, arm), sequential: the same Gauss-Seidel as our master.
+    desc = container_description(ssp, "Pair", master.STEP, sequential=True)
+    (tmp_path / "pair.json").write_text(json.dumps(desc))
     out = subprocess.run([venv_tool("fmucontainer"), "-container", "pair.json"], cwd=tmp_path,
                          capture_output=True, text=True, timeout=600)
     assert out.returncode == 0 and (tmp_path / "Pair.fmu").exists(), out.stdout + out.stderr
