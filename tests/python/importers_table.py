@@ -120,16 +120,22 @@ def container_description(ssp, name, step, sequential):
     return desc
 
 
+def extract_fmus(ssp, folder):
+    """The .ssp's FMUs into `folder`, by their file names (where a container description finds
+    them)."""
+    with zipfile.ZipFile(ssp) as z:
+        for member in z.namelist():
+            if member.endswith(".fmu"):
+                (folder / member.split("/")[-1]).write_bytes(z.read(member))
+
+
 def container(sequential):
     def run(h, work):
         """(times, base.angle) of the three FMUs in one fmucontainer, run in FMPy."""
         from fmpy import simulate_fmu
 
         path = dist_path(SSP)
-        with zipfile.ZipFile(path) as z:
-            for member in z.namelist():
-                if member.endswith(".fmu"):
-                    (work / member.split("/")[-1]).write_bytes(z.read(member))
+        extract_fmus(path, work)
         name = f"Paper{'Sequential' if sequential else 'Parallel'}{int(round(h * 1e3))}"
         desc = container_description(path, name, h, sequential)
         (work / f"{name}.json").write_text(json.dumps(desc))

@@ -21,7 +21,6 @@ import json
 import math
 import shutil
 import subprocess
-import zipfile
 
 import numpy as np
 import pytest
@@ -32,7 +31,7 @@ from fmpy.validation import validate_fmu
 
 import master
 from conftest import ROOT, dist_path, fmu_path, ssp_parameter_set, starts
-from importers_table import container_description
+from importers_table import container_description, extract_fmus
 
 PHASE_ENDS = [int(round(master.PHASE * (i + 1) / master.STEP)) for i in range(4)]
 WINDOW = int(round(0.5 / master.STEP))
@@ -188,10 +187,7 @@ def test_fmutool_check(name):
 
 def test_fmucontainer_of_the_pair_in_fmpy(reference, tmp_path):
     ssp = dist_path("FlexibleArmSystem.ssp")
-    with zipfile.ZipFile(ssp) as z:
-        for member in z.namelist():
-            if member.endswith(".fmu"):
-                (tmp_path / member.split("/")[-1]).write_bytes(z.read(member))
+    extract_fmus(ssp, tmp_path)
     # The .ssd's order (actuator, arm), sequential: the same Gauss-Seidel as our master.
     desc = container_description(ssp, "Pair", master.STEP, sequential=True)
     (tmp_path / "pair.json").write_text(json.dumps(desc))

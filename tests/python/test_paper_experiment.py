@@ -21,7 +21,8 @@ import numpy as np
 import pytest
 from fmpy.ssp.simulation import simulate_ssp
 
-from conftest import ROOT, dist_path, fmu_path, ssp_parameter_set
+import importers_table
+from conftest import ROOT, dist_path, ssp_parameter_set
 
 SSP = "PaperExperiment.ssp"
 STEP = 1e-3
@@ -32,13 +33,7 @@ REST_ENDS = [3000, 6000, 10_000]
 @pytest.fixture(scope="module")
 def rust(tmp_path_factory):
     """base.angle of the Rust master at 0, h, ..., 10 s."""
-    out = tmp_path_factory.mktemp("rust")
-    subprocess.run(["cargo", "run", "--release", "--locked", "-q", "-p", "cosim", "--bin", "flexarm-cosim", "--",
-                    "run", str(ROOT / "scenarios" / "paper.toml"), "--actuator", fmu_path("PneumaticActuator"),
-                    "--arm", fmu_path("FlexibleArm"), "--out", str(out), "--no-plots"],
-                   check=True, cwd=ROOT, capture_output=True)
-    with open(out / "flexarm.csv", newline="") as f:
-        angle = np.array([float(r["arm.base.angle"]) for r in csv.DictReader(f)])
+    angle = importers_table.rust_angle(tmp_path_factory.mktemp("rust"))
     assert len(angle) == N + 1
     return angle
 
@@ -106,8 +101,7 @@ def test_libcosim_from_ssp_file(rust):
 def test_the_importers_page_is_current(rust, tmp_path):
     """docs/results/importers.md, written by importers_table.py: every tool has its row, and two
     of its cells are what a fresh run gives (libcosim at 1 ms, FMPy's runner at 10 ms)."""
-    import importers_table as table
-
+    table = importers_table
     rows = {}
     for line in table.PAGE.read_text().splitlines():
         if line.startswith("| ") and not line.startswith("| tool"):
@@ -115,8 +109,7 @@ def test_the_importers_page_is_current(rust, tmp_path):
             rows[cells[0]] = cells[1:]
     assert list(rows) == [name for name, _ in table.TOOLS]
     assert all(len(cells) == len(table.STEPS_MS) for cells in rows.values())
-    for name, tool in [table.TOOLS[1], table.TOOLS[0]]:
-        ms = 1 if tool is table.libcosim else 10
+    for (name, tool), ms in [(table.TOOLS[1], 1), (table.TOOLS[0], 10)]:
         fresh = table.cell(tool, ms * 1e-3, rust, tmp_path)
         print(f"{name} at {ms} ms: {fresh}")
         assert rows[name][table.STEPS_MS.index(ms)] == fresh, name
