@@ -1,6 +1,7 @@
 //! Property tests: any rod force within ±5 kN at any step from 1 µs to 100 ms either completes
 //! or stops early at a consistent state (never an error), and the only early stop is the
-//! model's own limit, the inertia matrix losing positive definiteness at large deflections.
+//! model's own limit, the inertia matrix losing positive definiteness at large deflections; the
+//! state it stops at takes further calls.
 
 use super::*;
 use proptest::prelude::*;
@@ -38,8 +39,19 @@ proptest! {
                     prop_assert!(t <= reached && reached <= t + h);
                     prop_assert_eq!(arm.time(), reached);
                     prop_assert!(finite(&arm.outputs(force)));
-                    // The state it stopped at is one to go on from.
-                    prop_assert!(arm.step(0.0, 1e-5).is_ok());
+                    // The state it stopped at is one to call again from: the next step
+                    // completes or, where the motion carries the arm on into the deflection
+                    // the model cannot hold, stops again consistently.
+                    let t = arm.time();
+                    match arm.step(0.0, 1e-5) {
+                        Ok(()) => prop_assert!((arm.time() - (t + 1e-5)).abs() <= 1e-12),
+                        Err(StepFailure::Stopped { reached, reason }) => {
+                            prop_assert!(reason.contains("no longer positive definite"), "{reason}");
+                            prop_assert!(t <= reached && reached <= t + 1e-5);
+                        }
+                        Err(StepFailure::Invalid(e)) => prop_assert!(false, "error: {e}"),
+                    }
+                    prop_assert!(finite(&arm.outputs(0.0)));
                     break;
                 }
                 Err(StepFailure::Invalid(e)) => prop_assert!(false, "error for a valid input: {e}"),
