@@ -4,9 +4,42 @@
 //! 10 s / that). Beside them,
 //! the monolithic reference on the same 10 s (tolerance 1e-6, sampled every 0.1 ms), which the
 //! coupling-error table is measured against. Needs dist/*.fmu (`bash scripts/build.sh`).
+//!
+//! Printed once before the measurements: where each scheme spends its time, as wall time per
+//! simulated second in each phase of the experiment (docs/adaptive.md, *Cost*).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
+use std::time::Instant;
+
+/// The experiment's phases (s): extend and impact, on the stop with the valve open, closed;
+/// breakaway, retract and impact; on the stop open, closed; the ring-down over.
+const PHASES: [f64; 9] = [0.0, 0.3, 1.5, 3.0, 3.75, 4.5, 6.0, 8.0, 10.0];
+
+/// Wall time (ms) per simulated second in each phase, from one run.
+fn phase_costs(s: &cosim::Scenario, fmus: &cosim::Fmus, scheme: cosim::Scheme) -> Vec<f64> {
+    let mut wall = [0.0; PHASES.len() - 1];
+    let mut last = Instant::now();
+    let mut progress = |t: f64| {
+        let now = Instant::now();
+        let phase = PHASES.iter().rposition(|&p| p < t).unwrap_or(0);
+        wall[phase.min(wall.len() - 1)] += (now - last).as_secs_f64();
+        last = now;
+    };
+    let r = cosim::run_with_progress(s, fmus, scheme, &mut progress);
+    assert!(r.error.is_none(), "{:?}", r.error);
+    let span = |i: usize| PHASES[i + 1] - PHASES[i];
+    (0..wall.len()).map(|i| 1e3 * wall[i] / span(i)).collect()
+}
+
+fn print_phase_costs(s: &cosim::Scenario, fmus: &cosim::Fmus, schemes: &[cosim::Scheme]) {
+    let costs: Vec<_> = schemes.iter().map(|&k| phase_costs(s, fmus, k)).collect();
+    println!("wall ms per simulated second, by phase: {schemes:?}");
+    for (i, w) in PHASES.windows(2).enumerate() {
+        let row: Vec<_> = costs.iter().map(|c| format!("{:.1}", c[i])).collect();
+        println!("  {}-{} s: {}", w[0], w[1], row.join(", "));
+    }
+}
 
 fn paper(c: &mut Criterion) {
     let dist = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist");
@@ -22,6 +55,7 @@ fn paper(c: &mut Criterion) {
         cosim::Scheme::GaussSeidel { admittance: true },
         cosim::Scheme::Adaptive,
     ];
+    print_phase_costs(&s, &fmus, &schemes);
     for scheme in schemes {
         let name = match scheme {
             cosim::Scheme::Adaptive => "paper_10s_adaptive".to_string(),

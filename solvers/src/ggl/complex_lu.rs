@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 /// A square complex matrix re + i im and, after [`ComplexLu::factor`], its LU factors (unit L
 /// below the diagonal), column-major like [`super::lu::DenseLu`].
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct ComplexLu {
     /// Fill these with the matrix, then call `factor`.
     pub re: DMatrix<f64>,

@@ -6,7 +6,7 @@ use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 /// A square matrix and, after [`DenseLu::factor`], its LU factors (unit L below the diagonal).
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct DenseLu {
     /// Fill this with the matrix, then call `factor`.
     pub a: DMatrix<f64>,

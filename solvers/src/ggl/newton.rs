@@ -33,22 +33,26 @@ pub(super) const THETA_REUSE: f64 = 0.1;
 const LU_REUSE_TOLERANCE: f64 = 1e-9;
 
 /// E1 = γ/h B - J and E2 = (α + iβ)/h B - J (the complex pair; its real 2N form
-/// [[α/h B - J, -β/h B], [β/h B, α/h B - J]] would cost twice as much to factor), factored and
-/// then inverted explicitly. Why the inverses: a factorization serves some hundred Newton
-/// iterations (the matrices are refactored about once per hundred steps), and a solve by
-/// matrix-vector products runs several times faster than the triangular solves, whose short
-/// dependent loops dominate at this size. Newton only needs the matrices approximately, so
-/// the inverse's error (about cond · ε) changes its contraction, not its solution.
+/// [[α/h B - J, -β/h B], [β/h B, α/h B - J]] would cost twice as much to factor), factored and,
+/// once they have served as many solves as they have rows, inverted explicitly. Why the
+/// inverses: on a steady step size a factorization serves some hundred Newton iterations, and
+/// a solve by matrix-vector products runs several times faster than the triangular solves,
+/// whose short dependent loops dominate at this size; Newton only needs the matrices
+/// approximately, so the inverse's error (about cond · ε) changes its contraction, not its
+/// solution. Why not at once: where the step changes at nearly every step (variable macro
+/// steps, impacts) a factorization serves a few iterations only, and the inversion, three times
+/// the factorization's work, would be wasted.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct IterationMatrices {
-    /// Work space of `factor` (the inverses carry what a snapshot needs: not serialized).
-    #[serde(skip)]
     e1: DenseLu,
-    #[serde(skip)]
     e2: ComplexLu,
     inv1: DMatrix<f64>,
     inv2_re: DMatrix<f64>,
     inv2_im: DMatrix<f64>,
+    /// Solves served by the factors since they were made; at the matrices' size they are
+    /// inverted and `inverted` is set.
+    solves: usize,
+    inverted: bool,
     /// Two work vectors of the matrices' size (not serialized: sized on use).
     #[serde(skip)]
     scratch: [DVector<f64>; 2],
@@ -76,6 +80,8 @@ impl IterationMatrices {
             inv1: DMatrix::zeros(size, size),
             inv2_re: DMatrix::zeros(size, size),
             inv2_im: DMatrix::zeros(size, size),
+            solves: 0,
+            inverted: false,
             scratch: [DVector::zeros(size), DVector::zeros(size)],
             h: 0.0,
             valid: false,
@@ -108,8 +114,21 @@ impl IterationMatrices {
         }
     }
 
+    /// Counts a solve; inverts the factors when they have served as many as they have rows.
+    fn count_solve(&mut self) {
+        self.solves += 1;
+        if !self.inverted && self.solves >= self.inv1.nrows() {
+            self.invert();
+            self.inverted = true;
+        }
+    }
+
     /// b ← E1⁻¹ b.
     pub fn solve_real(&mut self, b: &mut DVector<f64>) {
+        self.count_solve();
+        if !self.inverted {
+            return self.e1.solve(b);
+        }
         self.size_scratch();
         let t = &mut self.scratch[0];
         t.gemv(1.0, &self.inv1, b, 0.0);
@@ -118,6 +137,10 @@ impl IterationMatrices {
 
     /// (br + i bi) ← E2⁻¹ (br + i bi).
     pub fn solve_pair(&mut self, br: &mut DVector<f64>, bi: &mut DVector<f64>) {
+        self.count_solve();
+        if !self.inverted {
+            return self.e2.solve(br, bi);
+        }
         self.size_scratch();
         let (re, im) = (&self.inv2_re, &self.inv2_im);
         let [tr, ti] = &mut self.scratch;
@@ -137,10 +160,6 @@ impl IterationMatrices {
     pub fn factor(&mut self, jac: &Jacobian, r: &Radau5, h: f64) -> Result<(), String> {
         self.valid = false;
         let n = jac.mass.nrows();
-        let size = self.inv1.nrows();
-        if self.e1.a.nrows() != size {
-            (self.e1, self.e2) = (DenseLu::new(size), ComplexLu::new(size));
-        }
         let (alpha, beta) = (r.block[(0, 0)], r.block[(1, 0)]);
         self.e1.a.copy_from(&jac.jac);
         self.e1.a.neg_mut();
@@ -158,7 +177,7 @@ impl IterationMatrices {
         }
         self.e1.factor("real iteration matrix")?;
         self.e2.factor("complex iteration matrix")?;
-        self.invert();
+        (self.solves, self.inverted) = (0, false);
         self.h = h;
         self.valid = true;
         Ok(())
@@ -303,6 +322,62 @@ impl GglSolver {
             err.max(MIN_ERROR)
         } else {
             f64::INFINITY
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Complex;
+
+    /// A regular 6×6 pair of J and B = diag(M, M) for n = 3, m = 0 (no multipliers).
+    fn matrices() -> (Jacobian, Radau5, f64) {
+        let j = DMatrix::from_fn(6, 6, |i, k| {
+            ((i * 7 + k * 3) % 5) as f64 - 2.0 + if i == k { 3.0 } else { 0.0 }
+        });
+        let mass = DMatrix::from_fn(3, 3, |i, k| if i == k { 2.0 } else { 0.3 });
+        (Jacobian { jac: j, mass }, Radau5::new(), 1e-3)
+    }
+
+    /// E1 and E2 formed independently, in complex arithmetic for E2.
+    fn dense(jac: &Jacobian, r: &Radau5, h: f64) -> (DMatrix<f64>, DMatrix<Complex<f64>>) {
+        let mut b = DMatrix::zeros(6, 6);
+        b.view_mut((0, 0), (3, 3)).copy_from(&jac.mass);
+        b.view_mut((3, 3), (3, 3)).copy_from(&jac.mass);
+        let e1 = &b * (r.gamma / h) - &jac.jac;
+        let s = Complex::new(r.block[(0, 0)], r.block[(1, 0)]) / h;
+        let e2 = b.map(|v| s * v) - jac.jac.map(|v| Complex::new(v, 0.0));
+        (e1, e2)
+    }
+
+    #[test]
+    fn solves_are_the_same_before_and_after_the_lazy_inversion() {
+        let (jac, r, h) = matrices();
+        let (e1, e2) = dense(&jac, &r, h);
+        let mut m = IterationMatrices::new(Layout { n: 3, m: 0 });
+        m.factor(&jac, &r, h).expect("regular");
+        let rhs = DVector::from_fn(6, |i, _| 1.0 + i as f64);
+        for k in 0..8 {
+            // Solves 2k + 1 and 2k + 2: triangular first, by the inverses from the sixth on.
+            let mut x = rhs.clone();
+            m.solve_real(&mut x);
+            assert!(
+                (&e1 * &x - &rhs).amax() < 1e-9 * rhs.amax(),
+                "real solve {k}"
+            );
+            let (mut xr, mut xi) = (rhs.clone(), rhs.map(|v| -v));
+            m.solve_pair(&mut xr, &mut xi);
+            let x = xr.zip_map(&xi, Complex::new);
+            let b = rhs.map(|v| Complex::new(v, -v));
+            let residual = (&e2 * x - b).iter().map(|c| c.norm()).fold(0.0, f64::max);
+            assert!(residual < 1e-9 * rhs.amax(), "pair solve {k}");
+            assert_eq!(
+                m.inverted,
+                2 * k + 2 >= 6,
+                "inverted after solve {}",
+                2 * k + 2
+            );
         }
     }
 }
