@@ -2,7 +2,7 @@
 //! admittance at 1 ms and the adaptive scheme with the
 //! scenario's `[adaptive]` bounds, side by side; wall time per run (the real-time factor is
 //! 10 s / that). Beside them,
-//! the monolithic reference on the same 10 s (tolerance 1e-6, sampled every 0.1 ms), which the
+//! the monolithic reference on the same 10 s (tolerance 1e-8, sampled every 0.1 ms), which the
 //! coupling-error table is measured against. Needs dist/*.fmu (`bash scripts/build.sh`).
 //!
 //! Printed once before the measurements: where each scheme spends its time, as wall time per

@@ -14,8 +14,14 @@ use physics::arm::model::ArmConfig;
 pub const RESULTS_PAGE: &str = "docs/results/coupling-error.md";
 /// Macro steps tabulated (s): 0.1 ms to 20 ms.
 pub const MACRO_STEPS: [f64; 8] = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2];
-/// Relative tolerance of the reference (looser ones stall the Radau solver on the gas side).
-pub const REFERENCE_TOLERANCE: f64 = 1e-6;
+/// Relative tolerance of the reference. Tight enough that its samples do not depend on where
+/// it is sampled: at 1e-6, sampled every 1 ms or at a variable step's communication points
+/// instead of every 0.1 ms, it was 0.27-0.33° and 69 N off at the end-stop impacts (the
+/// forced stops of the fine grid had hidden that its error control let the impacts through);
+/// at 1e-8 every sampling agrees to 1e-5°, for 20 % more time on the fine grid (test
+/// `the_reference_does_not_depend_on_where_it_is_sampled`). Looser than 1e-5 stalls the
+/// Radau solver on the gas side.
+pub const REFERENCE_TOLERANCE: f64 = 1e-8;
 /// Output interval of the reference (s): divides every macro step, so every communication
 /// point has a reference sample at the same time.
 pub const REFERENCE_INTERVAL: f64 = 1e-4;

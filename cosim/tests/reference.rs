@@ -1,7 +1,8 @@
 //! The monolithic reference against independent truths: rest, mass and energy balances,
-//! tolerance convergence, the direction of motion.
+//! tolerance convergence, the direction of motion, independence of the sampling.
 
-use cosim::reference::{run_reference, ReferenceResults, ReferenceSample};
+use cosim::accuracy::REFERENCE_TOLERANCE;
+use cosim::reference::{run_reference, run_reference_at, ReferenceResults, ReferenceSample};
 use physics::actuator::chambers::{Geometry, STATES};
 use physics::actuator::ActuatorParams;
 use physics::arm::model::{ArmConfig, FlexibleArm};
@@ -186,4 +187,41 @@ fn bad_input_is_named() {
     assert!(err(run_reference(&[], 1.0, 0.1, a, c.clone(), 0.0)).contains("tolerance"));
     let bad_bore = ActuatorParams { bore: -1.0, ..a };
     assert!(err(run_reference(&[], 1.0, 0.1, bad_bore, c, 1e-6)).contains("cylinder.bore"));
+}
+
+/// The reference is a truth only if its samples do not depend on the times it is asked for
+/// (the coupling-error page samples it on its 0.1 ms grid for the fixed steps and at the
+/// adaptive scheme's own communication points): on a short extend-hold-retract-hold cycle with
+/// both end-stop impacts, sampled every 1 ms and every 7.3 ms, it agrees with its 0.1 ms grid.
+/// (At the former tolerance 1e-6 it did not: 0.088° and 64 N off at the extended impact.)
+#[test]
+fn the_reference_does_not_depend_on_where_it_is_sampled() {
+    let schedule = [(0.0, 1.0), (0.5, 0.0), (0.6, -1.0), (1.6, 0.0)];
+    let stop = 1.6;
+    let sampled = |dt: f64| {
+        let times: Vec<f64> = (1..=(stop / dt).floor() as usize)
+            .map(|k| k as f64 * dt)
+            .collect();
+        let (a, c) = (ActuatorParams::default(), ArmConfig::default());
+        run_reference_at(&schedule, &times, a, c, REFERENCE_TOLERANCE).expect("reference run")
+    };
+    let fine = sampled(1e-4);
+    let stroke = fine.samples.iter().map(|s| s.piston_position);
+    let (lo, hi) = stroke.fold((f64::MAX, f64::MIN), |(l, h), x| (l.min(x), h.max(x)));
+    assert!(
+        lo < 1e-4 && hi > ArmConfig::default().stroke - 1e-4,
+        "both stops: {lo} {hi}"
+    );
+    for dt in [1e-3, 7.3e-3] {
+        let coarse = sampled(dt);
+        let (mut angle, mut force) = (0.0f64, 0.0f64);
+        for s in &coarse.samples[1..] {
+            let f = &fine.samples[(s.time / 1e-4).round() as usize];
+            assert!((f.time - s.time).abs() < 1e-9, "{} {}", f.time, s.time);
+            angle = angle.max((s.base_angle - f.base_angle).abs());
+            force = force.max((s.rod_force - f.rod_force).abs());
+        }
+        println!("sampled every {dt} s: {angle:.2e} rad, {force:.3} N from the 0.1 ms grid");
+        assert!(angle < 1e-6 && force < 0.1, "{dt}: {angle} rad, {force} N");
+    }
 }
