@@ -114,9 +114,10 @@ impl IterationMatrices {
         }
     }
 
-    /// Counts a solve; inverts the factors when they have served as many as they have rows.
+    /// Counts a solve (saturating: a deserialized state may hold any count); inverts the
+    /// factors when they have served as many as they have rows.
     fn count_solve(&mut self) {
-        self.solves += 1;
+        self.solves = self.solves.saturating_add(1);
         if !self.inverted && self.solves >= self.inv1.nrows() {
             self.invert();
             self.inverted = true;
