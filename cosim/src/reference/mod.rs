@@ -46,7 +46,10 @@ const TIME_SLACK: f64 = 1e-9;
 /// tighter: at 1e-4 the solver stalls at microsecond steps with a Newton failure per step
 /// (measured with the base locked too, so it is the gas side: the port and cushion volumes
 /// joined by the open cushion gap form a microsecond-stiff pair whose orifice law is strongly
-/// nonlinear, and the loose Newton tolerance does not converge on it).
+/// nonlinear, and the loose Newton tolerance does not converge on it). At 1e-6 the trajectory
+/// still depends on the sampling at the end-stop impacts (0.27° and 69 N between sampling every
+/// 1 ms and every 0.1 ms on the paper's cycle); as a truth to compare against, run it at
+/// [`crate::accuracy::REFERENCE_TOLERANCE`].
 pub fn run_reference(
     schedule: &[(f64, f64)],
     stop: f64,
