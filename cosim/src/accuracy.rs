@@ -3,6 +3,7 @@
 //! differs from a co-simulation only by the coupling, so this is the error the splitting costs.
 
 pub mod adaptive;
+pub mod timing;
 
 use crate::reference::{run_reference, run_reference_at, ReferenceResults, ReferenceSample};
 use crate::{run, Error, ErrorEstimate, Fmus, Results, Scenario, Scheme, Stats};
@@ -306,12 +307,13 @@ pub fn all_rows(
     Ok((rows, adaptive_rows))
 }
 
-/// The page of [`RESULTS_PAGE`]: what was run, what the columns mean, the [`table`] and the
-/// adaptive scheme's [`adaptive::table`].
+/// The page of [`RESULTS_PAGE`]: what was run, what the columns mean, the [`table`], the
+/// adaptive scheme's [`adaptive::table`] and the [`timing::table`] of `floor`.
 pub fn page(
     scenario: &Scenario,
     rows: &[Row],
     adaptive_rows: &[adaptive::AdaptiveRow],
+    floor: &[timing::Shift],
     reference: &ReferenceResults,
 ) -> String {
     format!(
@@ -333,11 +335,13 @@ changes back at the next step; the wall time of the co-simulation's time loop on
 that wrote this page; the outcome. A failed run shows no errors (it diverged before failing).
 
 {}
+{}
 {}",
         scenario.description,
         scenario.stop_time,
         REFERENCE_INTERVAL * 1e3,
         table(rows, reference),
-        adaptive::table(scenario, adaptive_rows, reference)
+        adaptive::table(scenario, adaptive_rows, reference),
+        timing::table(floor, reference)
     )
 }

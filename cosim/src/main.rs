@@ -190,7 +190,8 @@ fn coupling_error(
                 row.stats.wall_time
             )
         })?;
-    let page = accuracy::page(&scenario, &rows, &adaptive_rows, &reference);
+    let floor = accuracy::timing::floor(&scenario, &reference)?;
+    let page = accuracy::page(&scenario, &rows, &adaptive_rows, &floor, &reference);
     if out == Path::new("-") {
         print!("{page}");
         return Ok(());

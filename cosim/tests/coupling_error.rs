@@ -151,7 +151,8 @@ fn the_committed_coupling_error_page_is_current() {
     )
     .expect("comparison");
     let want = without_wall_time(&committed);
-    let got = without_wall_time(&page(&scenario, &rows, &adaptive_rows, reference));
+    let floor = cosim::accuracy::timing::floor(&scenario, reference).expect("timing floor");
+    let got = without_wall_time(&page(&scenario, &rows, &adaptive_rows, &floor, reference));
     for (k, (w, g)) in want.iter().zip(&got).enumerate() {
         assert_eq!(
             w,
