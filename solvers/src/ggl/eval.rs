@@ -2,7 +2,7 @@
 //! iteration uses: with y = (q, z, λ1, λ2) and B(q) = diag(M, M, 0, 0) the system reads
 //! B(q) y' = φ(t, y), φ = (M z - Fᵀλ2, h - Fᵀλ1, f, F z).
 
-use super::GglSystem;
+use super::system::GglSystem;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 

@@ -3,7 +3,7 @@
 //! the system provides `forces_jacobian` and in the multiplier columns, which are exact (-Fᵀ).
 
 use super::eval::{Layout, Point, State};
-use super::GglSystem;
+use super::system::GglSystem;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 

@@ -14,8 +14,8 @@
 //! q and z, while the Radau stage value of a multiplier is only of order 3 for index 2.
 
 use super::solver::GglSolver;
+use super::system::GglSystem;
 use super::work::ManifoldWork;
-use super::GglSystem;
 use nalgebra::{DMatrix, DVector};
 
 /// Gauss-Newton corrections of the position: the first takes the Newton residual of ~1e-9

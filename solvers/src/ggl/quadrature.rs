@@ -4,7 +4,7 @@
 //! method's order without entering the Newton iteration or the error test.
 
 use super::solver::GglSolver;
-use super::GglSystem;
+use super::system::GglSystem;
 use nalgebra::DVector;
 
 impl GglSolver {

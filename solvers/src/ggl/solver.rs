@@ -2,12 +2,12 @@
 
 use super::dense::Dense;
 use super::eval::{Layout, State};
+use super::iteration::{IterationMatrices, Newton, NEWTON_MAX_ITER, THETA_REUSE};
 use super::jacobian::Jacobian;
-use super::newton::{IterationMatrices, Newton, NEWTON_MAX_ITER, THETA_REUSE};
 use super::radau::Radau5;
 use super::step_control::{History, Internal};
+use super::system::{GglSystem, Tolerances};
 use super::work::Work;
-use super::{GglSystem, Tolerances};
 use crate::{SolverError, Stats};
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};

@@ -10,37 +10,9 @@
 //! prediction as Δq = τ²/2 Δż, Δz = τ Δż, Δλ1 (τ = c_i h), it costs two triangular solves
 //! with the factors `settle` left behind.
 
-use super::eval::Layout;
 use super::manifold::respond;
 use super::solver::GglSolver;
-use super::GglSystem;
-use nalgebra::{DMatrix, DVector};
-
-/// Scratch for the step's start point.
-#[derive(Clone, Debug)]
-pub(super) struct StepStart {
-    /// φ(t, y0).
-    pub phi: DVector<f64>,
-    /// M(q0).
-    pub mass: DMatrix<f64>,
-    /// Δh, then the response Δż to it, and Δλ1.
-    pub dzdot: DVector<f64>,
-    pub dlambda1: DVector<f64>,
-    /// The inputs' jump was measured for the present step: `dzdot`, `dlambda1` hold.
-    pub jump: bool,
-}
-
-impl StepStart {
-    pub fn new(lay: Layout) -> Self {
-        Self {
-            phi: DVector::zeros(lay.size()),
-            mass: DMatrix::zeros(lay.n, lay.n),
-            dzdot: DVector::zeros(lay.n),
-            dlambda1: DVector::zeros(lay.m),
-            jump: false,
-        }
-    }
-}
+use super::system::GglSystem;
 
 impl GglSolver {
     /// φ(t, y0), M(q0), and the response to changed inputs while the state is the settled one.

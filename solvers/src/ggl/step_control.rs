@@ -2,7 +2,7 @@
 //! *Solving ODEs II*, sect. IV.8: eq. 8.21 for the step-size rule, the predictive controller of
 //! Gustafsson (1994) for accepted steps).
 
-use super::Tolerances;
+use super::system::Tolerances;
 use serde::{Deserialize, Serialize};
 
 /// Safety factor on the optimal step.

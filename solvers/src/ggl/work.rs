@@ -4,7 +4,6 @@
 use super::eval::{Layout, Point};
 use super::jacobian::FdWork;
 use super::lu::DenseLu;
-use super::start::StepStart;
 use nalgebra::{DMatrix, DVector};
 
 #[derive(Clone, Debug)]
@@ -88,5 +87,31 @@ impl Default for Work {
     /// Empty: sized on first use (see `GglSolver::ensure_work`).
     fn default() -> Self {
         Self::new(Layout { n: 0, m: 0 })
+    }
+}
+
+/// Scratch for the step's start point.
+#[derive(Clone, Debug)]
+pub(super) struct StepStart {
+    /// φ(t, y0).
+    pub phi: DVector<f64>,
+    /// M(q0).
+    pub mass: DMatrix<f64>,
+    /// Δh, then the response Δż to it, and Δλ1.
+    pub dzdot: DVector<f64>,
+    pub dlambda1: DVector<f64>,
+    /// The inputs' jump was measured for the present step: `dzdot`, `dlambda1` hold.
+    pub jump: bool,
+}
+
+impl StepStart {
+    pub fn new(lay: Layout) -> Self {
+        Self {
+            phi: DVector::zeros(lay.size()),
+            mass: DMatrix::zeros(lay.n, lay.n),
+            dzdot: DVector::zeros(lay.n),
+            dlambda1: DVector::zeros(lay.m),
+            jump: false,
+        }
     }
 }
