@@ -2,7 +2,6 @@
 (`super::…`, `crate::…`, outside test modules) form no cycle. Edges to a module's own ancestors
 are left out (a parent declares and re-exports its children)."""
 import re
-import tomllib
 
 import pytest
 
@@ -65,7 +64,9 @@ def cycle(src):
 
 
 def crates():
-    members = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["members"]
+    """The workspace's members (Cargo.toml's `members = [...]`) that have a source tree."""
+    block = re.search(r"members\s*=\s*\[(.*?)\]", (ROOT / "Cargo.toml").read_text(), re.S)
+    members = re.findall(r'"([^"]+)"', block.group(1))
     return [m for m in members if (ROOT / m / "src").is_dir()]
 
 
