@@ -327,9 +327,7 @@ pub unsafe fn set_fmu_state<M: Model, C: ApiCall>(
     state: *mut c_void,
 ) -> Status {
     guarded::<M, C>(c, call, |instance| {
-        let snapshot = instance.snapshots.get(state.cast())?.clone();
-        instance.restore(&snapshot);
-        Ok(())
+        Ok(instance.restore(state.cast())?)
     })
 }
 

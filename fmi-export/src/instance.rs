@@ -452,10 +452,13 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Goes back to `snapshot` (`fmi2SetFMUstate`).
-    pub fn restore(&mut self, snapshot: &Snapshot<M>) {
+    /// Goes back to the snapshot behind `state`, one this instance handed out
+    /// (`fmi2SetFMUstate`); the snapshot stays as it is, for the next rollback.
+    pub fn restore(&mut self, state: *mut Snapshot<M>) -> Result<(), String> {
+        let snapshot = self.snapshots.get(state)?;
         self.core = snapshot.core.clone();
         self.model = snapshot.model.clone();
+        Ok(())
     }
 }
 
