@@ -326,9 +326,7 @@ pub unsafe fn set_fmu_state<M: Model, C: ApiCall>(
     c: *mut c_void,
     state: *mut c_void,
 ) -> Status {
-    guarded::<M, C>(c, call, |instance| {
-        Ok(instance.restore(state.cast())?)
-    })
+    guarded::<M, C>(c, call, |instance| Ok(instance.restore(state.cast())?))
 }
 
 /// `fmi2FreeFMUstate`, `fmi3FreeFMUState`: frees a state this instance handed out and sets `*state` to NULL.

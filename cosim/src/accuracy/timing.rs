@@ -44,13 +44,14 @@ fn contacts(reference: &ReferenceResults, stroke: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Disjoint windows, increasing, around each contact, within (0, `stop`].
+/// Windows around each contact, within (0, `stop`], increasing and more than one sample
+/// apart (so that their sample times increase).
 fn windows(contacts: &[f64], stop: f64) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = Vec::new();
     for &t in contacts {
         let (a, b) = ((t - BEFORE).max(FINE), (t + AFTER).min(stop));
         match out.last_mut() {
-            Some(last) if a <= last.1 => last.1 = last.1.max(b),
+            Some(last) if a <= last.1 + FINE => last.1 = last.1.max(b),
             _ => out.push((a, b)),
         }
     }
@@ -149,6 +150,12 @@ mod tests {
     fn windows_around_contacts_merge_when_they_overlap_and_stay_in_the_run() {
         let w = windows(&[0.001, 0.005, 0.5], 0.505);
         assert_eq!(w, vec![(FINE, 0.005 + AFTER), (0.5 - BEFORE, 0.505)]);
+        // Windows less than a sample apart are one (their grids would share a time).
+        let end = 0.1 + AFTER;
+        let w = windows(&[0.1, end + BEFORE + 0.5 * FINE], 1.0);
+        assert_eq!(w.len(), 1);
+        let g = grid(w[0]);
+        assert!(g.windows(2).all(|p| p[1] > p[0]));
         let g = grid((0.5 - BEFORE, 0.5 - BEFORE + 3.5 * FINE));
         assert_eq!(g.len(), 4);
         assert!((g[0] - (0.5 - BEFORE)).abs() < 1e-12);
