@@ -6,14 +6,59 @@ use crate::fmu::logger::{record3, Log};
 use crate::fmu::Element;
 use crate::fmu::Fmu;
 use fmi_sys::fmi3::{self as sys, Fmi3Binding};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::ffi::{c_void, CString};
 
-/// A live `fmi3Instance`, and the start time that `fmi3EnterInitializationMode` takes.
+/// Distinct lists of value references whose [`Layout`] is kept: the master reads and writes
+/// the same few lists every step; a caller with more gets the rest computed per call.
+const LAYOUTS_KEPT: usize = 32;
+
+/// A live `fmi3Instance`, the start time that `fmi3EnterInitializationMode` takes, and what
+/// makes the calls with the master's scalar references allocation-free once warm.
 pub struct V3 {
     fmu: Fmu,
     c: sys::fmi3Instance,
     start: Cell<f64>,
+    layouts: RefCell<Vec<(Vec<u32>, Layout)>>,
+    /// The values of a layout's variables, read or written in one call.
+    values: RefCell<Vec<f64>>,
+}
+
+/// The FMU's distinct variables behind a list of the master's scalar references, the number of
+/// their values, the offset of each scalar in them, and whether any is an array.
+#[derive(Debug)]
+struct Layout {
+    refs: Vec<u32>,
+    total: usize,
+    offsets: Vec<usize>,
+    arrays: bool,
+}
+
+impl Layout {
+    fn new(elements: &[Element]) -> Self {
+        let mut refs: Vec<(u32, usize)> = Vec::new();
+        let mut total = 0;
+        let offsets = elements
+            .iter()
+            .map(|e| {
+                let start = match refs.iter().position(|(vr, _)| *vr == e.vr) {
+                    Some(i) => refs[..i].iter().map(|(_, n)| n).sum(),
+                    None => {
+                        refs.push((e.vr, e.len));
+                        total += e.len;
+                        total - e.len
+                    }
+                };
+                start + e.index
+            })
+            .collect();
+        Layout {
+            refs: refs.into_iter().map(|(vr, _)| vr).collect(),
+            total,
+            offsets,
+            arrays: elements.iter().any(|e| e.len > 1),
+        }
+    }
 }
 
 const ERROR: u32 = sys::fmi3Status_fmi3Error;
@@ -50,6 +95,8 @@ impl V3 {
             fmu: fmu.clone(),
             c,
             start: Cell::new(0.0),
+            layouts: RefCell::default(),
+            values: RefCell::default(),
         })
     }
 
@@ -67,26 +114,29 @@ impl V3 {
             .collect()
     }
 
-    /// The FMU's distinct variables of `elements` and the offset of each element in the values
-    /// of those variables, read in one call.
-    fn layout(elements: &[Element]) -> (Vec<u32>, usize, Vec<usize>) {
-        let mut refs: Vec<(u32, usize)> = Vec::new();
-        let mut total = 0;
-        let offsets = elements
-            .iter()
-            .map(|e| {
-                let start = match refs.iter().position(|(vr, _)| *vr == e.vr) {
-                    Some(i) => refs[..i].iter().map(|(_, n)| n).sum(),
-                    None => {
-                        refs.push((e.vr, e.len));
-                        total += e.len;
-                        total - e.len
-                    }
-                };
-                start + e.index
-            })
-            .collect();
-        (refs.into_iter().map(|(vr, _)| vr).collect(), total, offsets)
+    /// `f` with the layout of `vrs` (kept for the next call with the same list) and the values
+    /// buffer sized to it; `None` for a reference the FMU does not have.
+    fn with_layout<R>(&self, vrs: &[u32], f: impl FnOnce(&Layout, &mut [f64]) -> R) -> Option<R> {
+        let mut layouts = self.layouts.borrow_mut();
+        let kept = layouts.iter().position(|(k, _)| k == vrs);
+        let fresh;
+        let layout = match kept {
+            Some(i) => &layouts[i].1,
+            None => {
+                let l = Layout::new(&self.elements(vrs)?);
+                if layouts.len() < LAYOUTS_KEPT {
+                    layouts.push((vrs.to_vec(), l));
+                    &layouts.last().expect("pushed").1
+                } else {
+                    fresh = l;
+                    &fresh
+                }
+            }
+        };
+        let mut values = self.values.borrow_mut();
+        values.clear();
+        values.resize(layout.total, f64::NAN);
+        Some(f(layout, &mut values))
     }
 
     fn get_float64(&self, vrs: &[u32], out: &mut [f64]) -> u32 {
@@ -120,38 +170,39 @@ impl Calls for V3 {
         call(s, "fmi3ExitInitializationMode")
     }
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Call {
-        let Some(elements) = self.elements(vrs) else {
-            return call(ERROR, "fmi3GetFloat64");
-        };
-        let (refs, total, offsets) = Self::layout(&elements);
-        let mut all = vec![f64::NAN; total];
-        let s = self.get_float64(&refs, &mut all);
-        for (o, &at) in out.iter_mut().zip(&offsets) {
-            *o = all[at];
-        }
-        call(s, "fmi3GetFloat64")
+        self.with_layout(vrs, |l, all| {
+            let s = self.get_float64(&l.refs, all);
+            for (o, &at) in out.iter_mut().zip(&l.offsets) {
+                *o = all[at];
+            }
+            call(s, "fmi3GetFloat64")
+        })
+        .unwrap_or(call(ERROR, "fmi3GetFloat64"))
     }
     /// An element of an array is set by writing the whole array, the other elements as read.
     fn set_reals(&self, vrs: &[u32], values: &[f64]) -> Call {
-        let Some(elements) = self.elements(vrs) else {
-            return call(ERROR, "fmi3SetFloat64");
-        };
-        let (refs, total, offsets) = Self::layout(&elements);
-        let mut all = vec![f64::NAN; total];
-        if elements.iter().any(|e| e.len > 1) {
-            let s = self.get_float64(&refs, &mut all);
-            if s != sys::fmi3Status_fmi3OK {
-                return call(s, "fmi3GetFloat64");
+        self.with_layout(vrs, |l, all| {
+            if l.arrays {
+                let s = self.get_float64(&l.refs, all);
+                if s != sys::fmi3Status_fmi3OK {
+                    return call(s, "fmi3GetFloat64");
+                }
             }
-        }
-        for (&v, &at) in values.iter().zip(&offsets) {
-            all[at] = v;
-        }
-        let s = unsafe {
-            self.b()
-                .fmi3SetFloat64(self.c, refs.as_ptr(), refs.len(), all.as_ptr(), total)
-        };
-        call(s, "fmi3SetFloat64")
+            for (&v, &at) in values.iter().zip(&l.offsets) {
+                all[at] = v;
+            }
+            let s = unsafe {
+                self.b().fmi3SetFloat64(
+                    self.c,
+                    l.refs.as_ptr(),
+                    l.refs.len(),
+                    all.as_ptr(),
+                    l.total,
+                )
+            };
+            call(s, "fmi3SetFloat64")
+        })
+        .unwrap_or(call(ERROR, "fmi3SetFloat64"))
     }
     fn output_rates(&self, vrs: &[u32], out: &mut [f64]) -> Call {
         let Some(elements) = self.elements(vrs).filter(|e| e.iter().all(|e| e.len == 1)) else {
@@ -229,5 +280,22 @@ impl Drop for V3 {
     fn drop(&mut self) {
         // SAFETY: `c` is live and freed once; the binding outlives it (the `Fmu` is held).
         unsafe { self.b().fmi3FreeInstance(self.c) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_layout_reads_each_variable_once_and_finds_every_scalar_in_it() {
+        let e = |vr, index, len| Element { vr, index, len };
+        // A scalar, two elements of one 3-array, the scalar again.
+        let l = Layout::new(&[e(7, 0, 1), e(9, 2, 3), e(9, 0, 3), e(7, 0, 1)]);
+        assert_eq!(l.refs, vec![7, 9]);
+        assert_eq!(l.total, 4);
+        assert_eq!(l.offsets, vec![0, 3, 1, 0]);
+        assert!(l.arrays);
+        assert!(!Layout::new(&[e(1, 0, 1), e(2, 0, 1)]).arrays);
     }
 }
