@@ -110,8 +110,11 @@ impl Results {
         let mut w = std::io::BufWriter::new(file);
         writeln!(w, "{}", self.columns.join(",")).map_err(io)?;
         for i in 0..self.len() {
-            let row: Vec<String> = self.data.iter().map(|c| c[i].to_string()).collect();
-            writeln!(w, "{}", row.join(",")).map_err(io)?;
+            for (k, c) in self.data.iter().enumerate() {
+                let sep = if k == 0 { "" } else { "," };
+                write!(w, "{sep}{}", c[i]).map_err(io)?;
+            }
+            writeln!(w).map_err(io)?;
         }
         w.flush().map_err(io)
     }
