@@ -24,6 +24,34 @@ fn finite(o: &ArmOutputs) -> bool {
     .all(|v| v.is_finite())
 }
 
+/// One step of `force` over `h`: it completes (to within `slack` of t + h) or stops early at a
+/// consistent state, the model's own limit; outputs finite either way. Whether it stopped.
+fn checked_step(
+    arm: &mut FlexibleArm,
+    force: f64,
+    h: f64,
+    slack: f64,
+) -> Result<bool, TestCaseError> {
+    let t = arm.time();
+    let stopped = match arm.step(force, h) {
+        Ok(()) => {
+            prop_assert!((arm.time() - (t + h)).abs() <= slack);
+            false
+        }
+        Err(StepFailure::Stopped { reached, reason }) => {
+            prop_assert!(reason.contains("no longer positive definite"), "{reason}");
+            prop_assert!(t <= reached && reached <= t + h);
+            prop_assert_eq!(arm.time(), reached);
+            true
+        }
+        Err(StepFailure::Invalid(e)) => {
+            return Err(TestCaseError::fail(format!("error for a valid input: {e}")))
+        }
+    };
+    prop_assert!(finite(&arm.outputs(force)));
+    Ok(stopped)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
 
@@ -31,32 +59,14 @@ proptest! {
     fn any_force_and_step_completes_or_stops_consistently(drive in drive()) {
         let mut arm = FlexibleArm::new(ArmConfig::default()).expect("default arm");
         for (force, h) in drive {
-            let t = arm.time();
-            match arm.step(force, h) {
-                Ok(()) => prop_assert!((arm.time() - (t + h)).abs() <= 1e-12 * (1.0 + t)),
-                Err(StepFailure::Stopped { reached, reason }) => {
-                    prop_assert!(reason.contains("no longer positive definite"), "{reason}");
-                    prop_assert!(t <= reached && reached <= t + h);
-                    prop_assert_eq!(arm.time(), reached);
-                    prop_assert!(finite(&arm.outputs(force)));
-                    // The state it stopped at is one to call again from: the next step
-                    // completes or, where the motion carries the arm on into the deflection
-                    // the model cannot hold, stops again consistently.
-                    let t = arm.time();
-                    match arm.step(0.0, 1e-5) {
-                        Ok(()) => prop_assert!((arm.time() - (t + 1e-5)).abs() <= 1e-12),
-                        Err(StepFailure::Stopped { reached, reason }) => {
-                            prop_assert!(reason.contains("no longer positive definite"), "{reason}");
-                            prop_assert!(t <= reached && reached <= t + 1e-5);
-                        }
-                        Err(StepFailure::Invalid(e)) => prop_assert!(false, "error: {e}"),
-                    }
-                    prop_assert!(finite(&arm.outputs(0.0)));
-                    break;
-                }
-                Err(StepFailure::Invalid(e)) => prop_assert!(false, "error for a valid input: {e}"),
+            let slack = 1e-12 * (1.0 + arm.time());
+            if checked_step(&mut arm, force, h, slack)? {
+                // The state it stopped at is one to call again from: the next step
+                // completes or, where the motion carries the arm on into the deflection
+                // the model cannot hold, stops again consistently.
+                checked_step(&mut arm, 0.0, 1e-5, 1e-12)?;
+                break;
             }
-            prop_assert!(finite(&arm.outputs(force)));
         }
     }
 }
