@@ -22,7 +22,7 @@ import pytest
 from fmpy.ssp.simulation import simulate_ssp
 
 import importers_table
-from conftest import ROOT, dist_path, ssp_parameter_set
+from conftest import dist_path, ssp_parameter_set
 
 SSP = "PaperExperiment.ssp"
 STEP = 1e-3
