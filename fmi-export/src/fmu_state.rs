@@ -76,7 +76,7 @@ fn unknown() -> String {
 /// (bytes of another model or another version are refused), the SHA-256 digest of the payload
 /// (any change to it is refused), the payload (postcard).
 fn header<M: Model>() -> Vec<u8> {
-    format!("{} FMU state v2\n", M::info().name).into_bytes()
+    format!("{} FMU state v3\n", M::info().name).into_bytes()
 }
 
 fn digest(payload: &[u8]) -> [u8; 32] {
@@ -133,6 +133,12 @@ fn validate<M: Model>(snapshot: &Snapshot<M>) -> Result<(), String> {
         ));
     }
     probe::check(&snapshot.core, "instance")?;
+    if !snapshot.core.held_is_valid() {
+        return Err(format!(
+            "the time held, {} s, is not one a step too short to integrate leaves",
+            snapshot.core.held
+        ));
+    }
     for v in info.variables {
         if v.settable(SetPhase::BeforeStart) {
             v.check(values.get(v.vr))?;

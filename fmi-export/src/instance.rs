@@ -3,21 +3,13 @@
 //! then call these methods.
 
 use crate::fmu_state::{Snapshot, SnapshotRegistry};
-use crate::instance_core::{Core, Stale};
+use crate::instance_core::{resolution, Core, Stale};
 use crate::logger::Logger;
 use crate::state::State;
 use crate::values::Values;
 use crate::variables::{Causality, SetPhase, VarType, Variable};
 use crate::{Context, Experiment, Model, StepError};
 use std::path::PathBuf;
-
-/// The shortest communication step (s): below it, the solvers' internal steps are lost in the
-/// rounding of t.
-const MIN_STEP: f64 = 1e-12;
-/// ... and at late times, the shortest in units of t's relative precision (ε·|t|).
-const MIN_STEP_ULPS: f64 = 1e3;
-/// The longest communication step (s): with the solvers' step limits, a bound on one call's work.
-const MAX_STEP: f64 = 1e3;
 
 /// One FMU instance: the values, the model built from them, the call-sequence state, the
 /// time, the logger and the FMU states it handed out.
@@ -51,13 +43,7 @@ impl<M: Model> Instance<M> {
         Instance {
             magic: info.marker,
             logger,
-            core: Core {
-                state: State::Instantiated,
-                time: 0.0,
-                values: values.clone(),
-                stale: Stale::Everything,
-                experiment: Experiment::default(),
-            },
+            core: Core::instantiated(values.clone()),
             model: None,
             saved: values,
             outputs,
@@ -137,13 +123,7 @@ impl<M: Model> Instance<M> {
 
     /// Back to the state after `fmi2Instantiate`, start values restored; FMU states stay valid.
     pub fn reset(&mut self) {
-        self.core = Core {
-            state: State::Instantiated,
-            time: 0.0,
-            values: Values::from_starts(M::info()),
-            stale: Stale::Everything,
-            experiment: Experiment::default(),
-        };
+        self.core = Core::instantiated(Values::from_starts(M::info()));
         self.model = None;
     }
 
@@ -265,15 +245,15 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2DoStep`. A failed step leaves the outputs as they were and the instance in `Error`;
-    /// a discarded one leaves it in `StepFailed` at the time the model reached, its outputs there.
+    /// `fmi2DoStep`: any finite h > 0. A failed step leaves the outputs as they were and the
+    /// instance in `Error`; a discarded one leaves it in `StepFailed` at the time the model
+    /// reached, its outputs there. A step too short to integrate ([`resolution`]) advances the
+    /// time and holds the model, which integrates the time held with the next longer step.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
         let now = self.core.time;
-        let min = MIN_STEP.max(MIN_STEP_ULPS * f64::EPSILON * now.abs());
-        if !(min..=MAX_STEP).contains(&h) {
+        if !(h.is_finite() && h > 0.0) {
             return Err(format!(
-                "communicationStepSize = {h:e} s is outside [{min:e}, {MAX_STEP:e}] s: \
-                 the smallest step the solvers resolve at t = {now} and the longest one call takes"
+                "communicationStepSize = {h:e} s: a step must be finite and positive"
             )
             .into());
         }
@@ -283,42 +263,59 @@ impl<M: Model> Instance<M> {
             )
             .into());
         }
+        let held = self.core.held;
+        if held + h < resolution(t - held) {
+            self.core.held = held + h;
+            self.core.time = t + h;
+            self.core.state = State::StepComplete;
+            return Ok(());
+        }
+        self.integrate(t, h)
+    }
+
+    /// The model's step from the time it is at, `t` less the time held, to `t + h`.
+    fn integrate(&mut self, t: f64, h: f64) -> Result<(), StepError> {
+        let (start, span, end) = (t - self.core.held, self.core.held + h, t + h);
         let ctx = Context::new(
             &self.logger,
             self.resources.as_deref(),
             self.core.experiment,
-            now,
+            start,
         );
         let model = self
             .model
             .as_mut()
             .ok_or("the model was never initialized")?;
         self.saved.copy_from(&self.core.values, &self.outputs);
-        let result = model.do_step(&mut self.core.values, t, h, &ctx);
+        let result = model.do_step(&mut self.core.values, start, span, &ctx);
         let result = result.and_then(|()| self.check_outputs().map_err(StepError::Error));
         match result {
             Ok(()) => {
-                self.finish_step(t + h, State::StepComplete);
+                self.finish_step(end, 0.0, State::StepComplete);
                 Ok(())
             }
             Err(StepError::Discard { reached, reason }) => {
-                self.finish_step(reached, State::StepFailed);
+                // The communication point does not go back behind the one the step began at;
+                // what the model did not integrate of the time held stays held.
+                let time = reached.max(t);
+                self.finish_step(time, time - reached, State::StepFailed);
                 Err(StepError::Discard {
-                    reached,
-                    reason: format!("step from t = {t} to {} discarded: {reason}", t + h),
+                    reached: time,
+                    reason: format!("step from t = {t:?} to {end:?} discarded: {reason}"),
                 })
             }
             Err(StepError::Error(e)) => {
                 self.core.values.copy_from(&self.saved, &self.outputs);
                 self.core.state = State::Error;
-                Err(format!("step from t = {t} failed: {e}").into())
+                Err(format!("step from t = {t:?} failed: {e}").into())
             }
         }
     }
 
-    fn finish_step(&mut self, reached: f64, state: State) {
+    fn finish_step(&mut self, time: f64, held: f64, state: State) {
         self.core.stale = Stale::Nothing;
-        self.core.time = reached;
+        self.core.time = time;
+        self.core.held = held;
         self.core.state = state;
     }
 

@@ -63,9 +63,11 @@ impl SpringDamper {
             - self.stiffness * (x - self.rest_position);
         let mass = values.get(vr::PISTON_EFFECTIVE_MASS);
         if mass > 0.0 {
-            let h = self.last_step;
+            // (spring - d (v + h a0)) / (1 + k), k = d h / m, written with w = k / (1 + k) so
+            // that it stays finite for any step (w = 1 at k = inf, 0 at k = 0).
             let a0 = values.get(vr::PISTON_FREE_ACCELERATION);
-            (spring - self.damping * (v + h * a0)) / (1.0 + self.damping * h / mass)
+            let w = 1.0 / (1.0 + mass / (self.damping * self.last_step));
+            (spring - self.damping * v) * (1.0 - w) - mass * a0 * w
         } else {
             spring - self.damping * v
         }
@@ -97,13 +99,21 @@ impl Model for SpringDamper {
     fn do_step(
         &mut self,
         values: &mut Values,
-        _t: f64,
+        t: f64,
         h: f64,
         _ctx: &Context,
     ) -> Result<(), StepError> {
-        self.last_step = h;
-        let force = self.rod_force(values);
-        self.rod_work += force * values.get(vr::PISTON_VELOCITY) * h;
+        let mut next = self.clone();
+        next.last_step = h;
+        let force = next.rod_force(values);
+        next.rod_work += force * values.get(vr::PISTON_VELOCITY) * h;
+        if !next.rod_work.is_finite() {
+            return Err(StepError::Discard {
+                reached: t,
+                reason: format!("rod.work would overflow over a step of {h:?} s"),
+            });
+        }
+        *self = next;
         self.write(values);
         Ok(())
     }

@@ -95,7 +95,7 @@ fn step_size() -> impl Strategy<Value = f64> {
         4 => Just(1e-3),
         2 => 1e-6..0.05f64,
         2 => log_uniform(-300.0, 20.0).prop_map(f64::abs),
-        1 => prop::sample::select(vec![5e-324, 0.0, -1.0, f64::NAN, 1e-12, 1e3, 1e20]),
+        1 => prop::sample::select(vec![5e-324, 0.0, -1.0, f64::NAN, 1e-13, 1e-12, 1e3, 1e20, f64::MAX]),
     ]
 }
 

@@ -3,26 +3,8 @@
 
 mod common;
 
-use common::{outputs, vr, Fmu, Instance, DISCARD, ERROR, OK};
+use common::{outputs, vr, within, Fmu, Instance, ERROR, OK};
 use fmi_export::{Causality, ModelInfo, VarType, Variable};
-use std::sync::mpsc;
-use std::time::Duration;
-
-/// Runs `f` on its own thread and fails the test if it does not return within `seconds`
-/// (a hang then fails instead of blocking the test run); a panic of `f` is the test's.
-fn within<T: Send + 'static>(seconds: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
-    let (tx, rx) = mpsc::channel();
-    let worker = std::thread::spawn(move || {
-        let _ = tx.send(f());
-    });
-    match rx.recv_timeout(Duration::from_secs(seconds)) {
-        Ok(v) => v,
-        Err(mpsc::RecvTimeoutError::Disconnected) => {
-            std::panic::resume_unwind(worker.join().expect_err("f panicked"))
-        }
-        Err(mpsc::RecvTimeoutError::Timeout) => panic!("no answer within {seconds} s"),
-    }
-}
 
 fn load(package: &'static str) -> (Fmu, &'static ModelInfo) {
     let f = fmus::all()
@@ -36,73 +18,6 @@ fn initialized(fmu: &Fmu) -> Instance<'_> {
     let i = fmu.instantiate("hardening");
     i.initialize();
     i
-}
-
-/// A refused step says which bounds it broke, and the instance is left at its last good time.
-fn refused_step(package: &'static str, t: f64, h: f64) {
-    within(30, move || {
-        let (fmu, _) = load(package);
-        let i = fmu.instantiate("hardening");
-        assert_eq!(i.setup(t), OK);
-        assert_eq!(i.enter_init(), OK, "{}", i.log.last());
-        assert_eq!(i.exit_init(), OK, "{}", i.log.last());
-        assert_eq!(i.do_step(t, h), ERROR, "h = {h:e} at t = {t}");
-        assert!(
-            i.log.last().contains("communicationStepSize"),
-            "{}",
-            i.log.last()
-        );
-        assert_eq!(i.do_step(t, 1e-3), OK, "still usable: {}", i.log.last());
-    })
-}
-
-#[test]
-fn pneumatic_actuator_step_of_5e_324_is_refused() {
-    refused_step("PneumaticActuator", 0.0, 5e-324);
-}
-
-#[test]
-fn flexible_arm_step_of_1e20_is_refused() {
-    refused_step("FlexibleArm", 0.0, 1e20);
-}
-
-#[test]
-fn steps_below_the_time_resolution_or_beyond_the_bound_are_refused() {
-    for package in ["PneumaticActuator", "FlexibleArm", "SpringDamperActuator"] {
-        for h in [
-            5e-324,
-            2.2e-308,
-            1e-300,
-            1e-13,
-            -1e-3,
-            0.0,
-            1e3 * 1.0001,
-            1e20,
-        ] {
-            refused_step(package, 0.0, h);
-        }
-        // At t = 10 s the shortest step is 1e3 ε t = 2.2e-12 s.
-        refused_step(package, 10.0, 1e-12);
-    }
-}
-
-/// The shortest and the longest steps accepted both come back within 60 s, done, discarded or
-/// cleanly refused by the solver (release builds: a 1000 s step of the arm takes 80 s unoptimized).
-#[test]
-fn the_extreme_accepted_steps_return() {
-    for f in fmus::all() {
-        let (fmu, info) = (Fmu::load_release(f.package, f.info.guid), f.info);
-        within(60, move || {
-            let i = initialized(&fmu);
-            assert_eq!(i.do_step(0.0, 1e-12), OK, "{}", i.log.last());
-            let status = i.do_step(1e-12, 1e3);
-            assert!(
-                status == OK || status == DISCARD || status == ERROR,
-                "{status}"
-            );
-            assert_finite_outputs(&i, info, "after the longest step");
-        });
-    }
 }
 
 #[test]

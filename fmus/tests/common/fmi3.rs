@@ -296,6 +296,9 @@ impl Driver for Instance3<'_> {
     fn reset(&self) -> u32 {
         unsafe { self.lib().fmi3Reset(self.c) }
     }
+    fn last_log(&self) -> String {
+        self.log.last()
+    }
 }
 
 impl Drop for Instance3<'_> {

@@ -7,7 +7,8 @@ pub mod fmi3;
 use fmi_sys::fmi2::{self as sys, Fmi2Binding};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::PathBuf;
-use std::sync::{Mutex, OnceLock};
+use std::sync::{mpsc, Mutex, OnceLock};
+use std::time::Duration;
 
 pub const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
 pub const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
@@ -315,6 +316,8 @@ pub trait Driver {
     fn derivative(&self, unknown: u32, known: u32) -> (u32, f64);
     fn terminate(&self) -> u32;
     fn reset(&self) -> u32;
+    /// The last message the FMU logged.
+    fn last_log(&self) -> String;
 }
 
 impl Driver for Instance<'_> {
@@ -387,6 +390,9 @@ impl Driver for Instance<'_> {
     fn reset(&self) -> u32 {
         unsafe { self.lib().fmi2Reset(self.c) }
     }
+    fn last_log(&self) -> String {
+        self.log.last()
+    }
 }
 
 /// Value reference of `name` in the generated table of the model.
@@ -403,4 +409,20 @@ pub fn outputs(info: &fmi_export::ModelInfo) -> Vec<u32> {
         .filter(|v| v.causality == fmi_export::Causality::Output)
         .map(|v| v.vr)
         .collect()
+}
+
+/// Runs `f` on its own thread and fails the test if it does not return within `seconds`
+/// (a hang then fails instead of blocking the test run); a panic of `f` is the test's.
+pub fn within<T: Send + 'static>(seconds: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (tx, rx) = mpsc::channel();
+    let worker = std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    match rx.recv_timeout(Duration::from_secs(seconds)) {
+        Ok(v) => v,
+        Err(mpsc::RecvTimeoutError::Disconnected) => {
+            std::panic::resume_unwind(worker.join().expect_err("f panicked"))
+        }
+        Err(mpsc::RecvTimeoutError::Timeout) => panic!("no answer within {seconds} s"),
+    }
 }
