@@ -20,15 +20,29 @@ create_exception!(
 /// The two FMUs, unpacked, loaded and checked against the contract once; each run instantiates
 /// them afresh, so one pair serves any number of runs.
 #[pyclass(frozen, name = "Fmus")]
-struct PyFmus(cosim::Fmus);
+struct PyFmus {
+    fmus: cosim::Fmus,
+    /// The files, whose modelDescription.xml the Python side reads for declared ranges.
+    paths: (PathBuf, PathBuf),
+}
 
 #[pymethods]
 impl PyFmus {
     #[new]
     fn new(py: Python<'_>, actuator: PathBuf, arm: PathBuf) -> PyResult<Self> {
-        py.detach(|| cosim::Fmus::open(&actuator, &arm))
-            .map(PyFmus)
-            .map_err(|e| simulation_error(py, e))
+        let fmus = py
+            .detach(|| cosim::Fmus::open(&actuator, &arm))
+            .map_err(|e| simulation_error(py, e))?;
+        Ok(PyFmus {
+            fmus,
+            paths: (actuator, arm),
+        })
+    }
+
+    /// (actuator, arm): the files the pair was opened from.
+    #[getter]
+    fn paths(&self) -> (PathBuf, PathBuf) {
+        self.paths.clone()
     }
 }
 
@@ -71,7 +85,7 @@ fn run(
             .map_err(|m| fail(Error::Scenario(m)))?,
         None => s.scheme,
     };
-    let results = py.detach(|| cosim::run(&s, &fmus.0, scheme));
+    let results = py.detach(|| cosim::run(&s, &fmus.fmus, scheme));
     if let Some(e) = results.error {
         return Err(fail(e));
     }
