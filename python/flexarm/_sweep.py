@@ -8,11 +8,11 @@ from __future__ import annotations
 import itertools
 import math
 import os
-import sys
 import uuid
 
 import pandas as pd
 
+from ._progress import progress_bar
 from ._run import simulate
 from .metrics import METRICS
 
@@ -94,17 +94,18 @@ def local_client():
     return Client(cluster)
 
 
-def sweep(grid, metrics, client=None, parquet=None, **options) -> pd.DataFrame:
+def sweep(grid, metrics, client=None, parquet=None, progress=None, **options) -> pd.DataFrame:
     """Runs every sample of `grid` (see `samples`) on `client` (default: a LocalCluster sized to
     the cores, closed afterwards) and returns one row per sample: its parameters, the metrics
     and `error` (None, or why the sample failed). `options` go to `simulate` for every sample
-    (scenario, scheme, macro_step, stop_time, fmus). Written to `parquet` when given."""
+    (scenario, scheme, macro_step, stop_time, fmus). Written to `parquet` when given. A progress
+    bar of the runs shows on a terminal (`progress` None), always (True) or never (False)."""
     frame = samples(grid)
     metrics = resolve_metrics(metrics)
     own = client is None
     client = local_client() if own else client
     try:
-        rows = _run_all(client, frame, metrics, options)
+        rows = _run_all(client, frame, metrics, options, progress)
     finally:
         if own:
             cluster = client.cluster
@@ -116,7 +117,9 @@ def sweep(grid, metrics, client=None, parquet=None, **options) -> pd.DataFrame:
     return result
 
 
-def _run_all(client, frame: pd.DataFrame, metrics: dict, options: dict) -> list[dict]:
+def _run_all(client, frame: pd.DataFrame, metrics: dict, options: dict, progress) -> list[dict]:
+    from distributed import as_completed
+
     tag = uuid.uuid4().hex
     workers = len(client.scheduler_info().get("workers", {}))
     parts = chunks(frame.to_dict("records"), workers)
@@ -124,10 +127,10 @@ def _run_all(client, frame: pd.DataFrame, metrics: dict, options: dict) -> list[
         client.submit(run_samples, c, metrics, options, key=f"flexarm-samples-{i}-{tag}")
         for i, c in enumerate(parts)
     ]
-    if sys.stderr.isatty():
-        from distributed import progress
-
-        progress(futures)
+    sizes = {f.key: len(c) for f, c in zip(futures, parts)}
+    with progress_bar(progress, "sweep", len(frame)) as bar:
+        for done in as_completed(futures):
+            bar.update(sizes[done.key])
     return [row for f, c in zip(futures, parts) for row in _result(f, c, metrics)]
 
 
