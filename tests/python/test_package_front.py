@@ -15,7 +15,7 @@ from fmpy import read_model_description
 flexarm = pytest.importorskip("flexarm")
 distributed = pytest.importorskip("distributed")
 
-from conftest import DIST, fmu_path  # noqa: E402
+from conftest import DIST, ROOT, fmu_path  # noqa: E402
 
 NEEDLE = "actuator.needle1.effectiveArea"
 SIGNALS = ["arm.base.angle", "actuator.chamber1.pressure"]
@@ -130,6 +130,12 @@ def test_the_whole_message_of_a_bare_number():
         "(start, lower, upper); accepted forms: (lower, upper), starting at the declared default "
         "(at the middle where that lies outside them), or (start, lower, upper); numbers with "
         "lower < upper inside the declared [min, max]")
+
+
+def test_the_handbook_shows_the_message_fit_gives():
+    page = (ROOT / "docs" / "python.md").read_text()
+    shown = page.split("```text\n  ValueError: ")[1].split("\n  ```")[0]
+    assert " ".join(shown.split()) == refusal({NEEDLE: (-1e-6, 6e-6)})
 
 
 def test_lower_upper_starts_at_the_declared_default_or_the_middle(client, pair, capsys):
