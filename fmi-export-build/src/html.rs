@@ -1,17 +1,26 @@
-//! `documentation/index.html`: every variable with its unit, default, range and meaning.
+//! `documentation/index.html`: the model's version, authors and licence, and every variable with
+//! its unit, default, range and meaning.
 
 use crate::declaration::CAUSALITIES;
 use crate::declaration::{Spec, Var};
-use crate::fmt_real;
+use crate::{fmt_real, Package};
 use std::fmt::Write;
 
-pub(crate) fn html(spec: &Spec, vars: &[Var], guid: &str) -> String {
+pub(crate) fn html(spec: &Spec, package: &Package, vars: &[Var], guid: &str) -> String {
     let mut h = String::new();
     let _ = writeln!(
         h,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}</style></head><body>\n<h1>{0}</h1>\n<p>{1}</p>\n<p>FMI 2.0 co-simulation, GUID <code>{guid}</code>; as FMI 3.0 co-simulation (where packaged so) the same variables, this GUID the instantiationToken, each <code>name[i]</code> below an element of the array <code>name</code>. All quantities SI; pressures absolute.</p>",
         spec.model_name,
         escape(&spec.description)
+    );
+    let _ = writeln!(
+        h,
+        "<p>Version {}, by {}. {}. Licence: {}.</p>",
+        escape(&package.version),
+        escape(&package.author()),
+        escape(&package.copyright()),
+        escape(&package.license)
     );
     for causality in CAUSALITIES {
         let group: Vec<&Var> = vars.iter().filter(|v| v.causality == causality).collect();
@@ -58,8 +67,8 @@ fn display_start(v: &Var, s: f64) -> String {
     }
 }
 
-/// `s` with the characters HTML gives a meaning escaped.
-fn escape(s: &str) -> String {
+/// `s` with the characters HTML and XML give a meaning escaped, for text and attribute values.
+pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -2,13 +2,17 @@
 //! - `<Model>.xml`: the FMI 2.0 modelDescription.xml (ModelStructure derived, GUID inserted),
 //! - `<Model>.fmi3.xml`: the FMI 3.0 one (arrays with `<Dimension>`, the GUID as
 //!   `instantiationToken`),
-//! - `<Model>.html`: documentation/index.html (every variable with unit, default and meaning),
+//! - `<Model>.html`: documentation/index.html (every variable with unit, default and meaning, and
+//!   the model's version, authors and licence),
 //! - `<Model>.rs`: the Rust side (variable table, value-reference constants, GUID, both texts),
 //!
 //! so the XML, the value references and the GUID cannot drift apart. The GUID is a hash of
 //! everything a master relies on (names, value references, types, causality, variability, units,
 //! start values, bounds, dependencies, capabilities) and of nothing else, so it changes when the
-//! interface changes and only then (descriptions may change freely).
+//! interface changes and only then (descriptions, version and authors may change freely).
+//!
+//! The `author`, `version`, `copyright` and `license` of both descriptions come from the Cargo
+//! package whose build script calls [`generate_dir`] ([`Package`]): one place for each.
 //!
 //! Call [`generate_dir`] from a model crate's `build.rs`.
 
@@ -16,6 +20,7 @@
 
 mod declaration;
 mod html;
+mod package;
 mod rust;
 mod shared;
 mod units;
@@ -25,6 +30,8 @@ mod xmlw;
 
 use declaration::Var;
 pub use declaration::{Experiment, Spec, VarSpec};
+pub use html::escape;
+pub use package::Package;
 
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
@@ -59,14 +66,14 @@ pub const LOG_CATEGORIES: [(&str, &str); 4] = [
     ),
 ];
 
-/// Generates everything for one declaration.
-pub fn generate(spec: &Spec) -> Result<Generated, String> {
+/// Generates everything for one declaration of a model that `package` builds.
+pub fn generate(spec: &Spec, package: &Package) -> Result<Generated, String> {
     let vars = declaration::expand(spec)?;
     let guid = guid(spec, &vars);
     Ok(Generated {
-        xml: xml2::xml(spec, &vars, &guid)?,
-        xml3: xml3::xml(spec, &vars, &guid)?,
-        html: html::html(spec, &vars, &guid),
+        xml: xml2::xml(spec, package, &vars, &guid)?,
+        xml3: xml3::xml(spec, package, &vars, &guid)?,
+        html: html::html(spec, package, &vars, &guid),
         rust: rust::rust(spec, &vars, &guid),
     })
 }
@@ -89,14 +96,16 @@ pub fn declarations(dir: &Path) -> Result<Vec<PathBuf>, String> {
 }
 
 /// For `build.rs`: every declaration in `dir` to `<Model>.xml`, `<Model>.html` and `<Model>.rs`
-/// in cargo's `OUT_DIR`; tells cargo to rerun when `dir` changes. A declaration that does not
-/// check fails the build with its message.
+/// in cargo's `OUT_DIR`, with the version, authors and licence of the build script's package;
+/// tells cargo to rerun when `dir` changes. A declaration that does not check, or a package
+/// without authors or licence, fails the build with its message.
 pub fn generate_dir(dir: &Path) {
     let out = out_dir();
     println!("cargo:rerun-if-changed={}", dir.display());
+    let package = Package::from_cargo_env().unwrap_or_else(|e| panic!("{e}"));
     for path in declarations(dir).unwrap_or_else(|e| panic!("{e}")) {
         let spec = read(&path).unwrap_or_else(|e| panic!("{e}"));
-        let g = generate(&spec).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let g = generate(&spec, &package).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let name = &spec.model_name;
         let files = [
             ("xml", &g.xml),

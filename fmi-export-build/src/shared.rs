@@ -2,8 +2,34 @@
 
 use crate::declaration::{Spec, Var};
 use crate::units::{base_units, display_units, BASE_UNITS};
-use crate::xmlw::{some, Xml};
-use crate::{fmt_real, LOG_CATEGORIES};
+use crate::xmlw::{some, Attrs, Xml};
+use crate::{fmt_real, Package, LOG_CATEGORIES};
+
+/// `fmiModelDescription`'s attributes: `fmiVersion`, `modelName`, the model's identity (`guid`
+/// or `instantiationToken`), what both versions write alike (the description, the package's
+/// `author`, `version`, `copyright` and `license`, the tool, the naming convention), then `tail`.
+pub(crate) fn root_attributes<'a>(
+    spec: &Spec,
+    package: &Package,
+    fmi_version: &str,
+    (id, value): (&'a str, &str),
+    tail: Attrs<'a>,
+) -> Attrs<'a> {
+    let mut attrs = vec![
+        ("fmiVersion", some(fmi_version)),
+        ("modelName", some(&spec.model_name)),
+        (id, some(value)),
+        ("description", some(&spec.description)),
+        ("author", some(package.author())),
+        ("version", some(&package.version)),
+        ("copyright", some(package.copyright())),
+        ("license", some(&package.license)),
+        ("generationTool", some(spec.generation_tool())),
+        ("variableNamingConvention", some("structured")),
+    ];
+    attrs.extend(tail);
+    attrs
+}
 
 /// The distinct units of `vars`, sorted.
 pub(crate) fn used_units(vars: &[Var]) -> Vec<&str> {

@@ -3,24 +3,28 @@
 
 use crate::declaration::{Spec, Var};
 use crate::shared::{
-    default_experiment, enumeration_items, log_categories, unit_definitions, value_text,
+    default_experiment, enumeration_items, log_categories, root_attributes, unit_definitions,
+    value_text,
 };
 use crate::xmlw::{some, Xml};
+use crate::Package;
 
-pub(crate) fn xml(spec: &Spec, vars: &[Var], guid: &str) -> Result<String, String> {
+pub(crate) fn xml(
+    spec: &Spec,
+    package: &Package,
+    vars: &[Var],
+    guid: &str,
+) -> Result<String, String> {
     let mut x = Xml::document();
-    x.open(
-        "fmiModelDescription",
-        vec![
-            ("fmiVersion", some("2.0")),
-            ("modelName", some(&spec.model_name)),
-            ("guid", some(guid)),
-            ("description", some(&spec.description)),
-            ("generationTool", some(spec.generation_tool())),
-            ("variableNamingConvention", some("structured")),
-            ("numberOfEventIndicators", some(0)),
-        ],
+    let id = ("guid", guid);
+    let attrs = root_attributes(
+        spec,
+        package,
+        "2.0",
+        id,
+        vec![("numberOfEventIndicators", some(0))],
     );
+    x.open("fmiModelDescription", attrs);
     co_simulation(&mut x, spec);
     unit_definitions(&mut x, vars)?;
     type_definitions(&mut x, vars);

@@ -6,31 +6,30 @@
 
 use crate::declaration::{arrays, Array, Spec, Var};
 use crate::shared::{
-    default_experiment, enumeration_items, log_categories, unit_definitions, value_text,
+    default_experiment, enumeration_items, log_categories, root_attributes, unit_definitions,
+    value_text,
 };
 use crate::xmlw::{some, Xml};
+use crate::Package;
 
 /// The independent variable FMI 3.0 asks for; its value reference follows the last scalar's.
 const TIME: &str = "time";
 
-pub(crate) fn xml(spec: &Spec, vars: &[Var], token: &str) -> Result<String, String> {
+pub(crate) fn xml(
+    spec: &Spec,
+    package: &Package,
+    vars: &[Var],
+    token: &str,
+) -> Result<String, String> {
     if vars.iter().any(|v| v.name == TIME) {
         return Err(format!(
             "{TIME:?} is FMI 3.0's independent variable: rename it"
         ));
     }
     let mut x = Xml::document();
-    x.open(
-        "fmiModelDescription",
-        vec![
-            ("fmiVersion", some("3.0")),
-            ("modelName", some(&spec.model_name)),
-            ("instantiationToken", some(token)),
-            ("description", some(&spec.description)),
-            ("generationTool", some(spec.generation_tool())),
-            ("variableNamingConvention", some("structured")),
-        ],
-    );
+    let id = ("instantiationToken", token);
+    let attrs = root_attributes(spec, package, "3.0", id, vec![]);
+    x.open("fmiModelDescription", attrs);
     co_simulation(&mut x, spec);
     unit_definitions(&mut x, vars)?;
     type_definitions(&mut x, vars);

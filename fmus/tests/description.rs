@@ -1,7 +1,7 @@
 //! One source of truth: each packaged modelDescription.xml agrees with the variable table the
 //! FMI layer uses (names, value references, types, causality, start values), its GUID is the
 //! library's, ModelStructure lists exactly what the standard wants, and the GUID changes with the
-//! interface and only with it.
+//! interface and only with it. Both descriptions state the package's version, authors and licence.
 
 use fmi_export::{Causality, VarType};
 use fmi_export_build as generator;
@@ -126,8 +126,19 @@ fn spec(name: &str) -> generator::Spec {
     toml::from_str(&text).unwrap()
 }
 
+/// The package as this crate's Cargo.toml states it (the workspace's, as for the build script).
+fn package() -> generator::Package {
+    let (name, version) = (env!("CARGO_PKG_NAME"), env!("CARGO_PKG_VERSION"));
+    let (authors, license) = (env!("CARGO_PKG_AUTHORS"), env!("CARGO_PKG_LICENSE"));
+    generator::Package::from_cargo(name, version, authors, license).unwrap()
+}
+
 fn guid(s: &generator::Spec) -> String {
-    let xml = generator::generate(s).unwrap().xml;
+    guid_of(s, &package())
+}
+
+fn guid_of(s: &generator::Spec, package: &generator::Package) -> String {
+    let xml = generator::generate(s, package).unwrap().xml;
     let start = xml.find("guid=\"").unwrap() + 6;
     xml[start..start + 38].to_string()
 }
@@ -148,6 +159,14 @@ fn the_guid_follows_the_interface_and_nothing_else() {
             guid(&words),
             fmu.info.guid,
             "descriptions are not the interface"
+        );
+        let mut next = package();
+        next.version.push_str("-next");
+        next.authors.push("Someone Else".into());
+        assert_eq!(
+            guid_of(&original, &next),
+            fmu.info.guid,
+            "the version and the authors are not the interface"
         );
         let mut unit = spec(fmu.info.name);
         let real = unit
@@ -197,12 +216,12 @@ fn the_guid_follows_the_interface_and_nothing_else() {
 fn a_bad_declaration_is_refused() {
     let mut s = spec("PneumaticActuator");
     s.variables[0].start = None;
-    assert!(generator::generate(&s)
+    assert!(generator::generate(&s, &package())
         .unwrap_err()
         .contains("needs a start"));
     let mut s = spec("PneumaticActuator");
     s.variables[0].unit = Some("furlong".into());
-    assert!(generator::generate(&s).is_err());
+    assert!(generator::generate(&s, &package()).is_err());
     let mut s = spec("PneumaticActuator");
     let out = s
         .variables
@@ -210,12 +229,40 @@ fn a_bad_declaration_is_refused() {
         .find(|v| v.causality == "output")
         .unwrap();
     out.depends_on = vec!["rod.force".into()];
-    assert!(generator::generate(&s)
+    assert!(generator::generate(&s, &package())
         .unwrap_err()
         .contains("not an input"));
     let mut s = spec("PneumaticActuator");
     s.initial_inputs = vec!["rod.force".into()];
-    assert!(generator::generate(&s)
+    assert!(generator::generate(&s, &package())
         .unwrap_err()
         .contains("initialInputs"));
+}
+
+/// Both descriptions and the documentation state the version, authors and licence of the
+/// workspace's Cargo.toml, the copyright holders as LICENSE names them; no build time.
+#[test]
+fn each_fmu_states_its_version_authors_and_licence() {
+    let license = include_str!("../../LICENSE");
+    let holders = license
+        .lines()
+        .find(|l| l.starts_with("Copyright"))
+        .unwrap();
+    assert!(license.starts_with(&format!("{} License", env!("CARGO_PKG_LICENSE"))));
+    for fmu in fmus::all() {
+        let info = fmu.info;
+        for xml in [info.model_description, info.model_description_fmi3] {
+            let doc = roxmltree::Document::parse(xml).unwrap();
+            let root = doc.root_element();
+            let attr = |name| root.attribute(name).unwrap_or_default();
+            assert_eq!(attr("version"), env!("CARGO_PKG_VERSION"), "{}", info.name);
+            assert_eq!(attr("author"), env!("CARGO_PKG_AUTHORS"), "{}", info.name);
+            assert_eq!(attr("copyright"), holders, "{}", info.name);
+            assert_eq!(attr("license"), env!("CARGO_PKG_LICENSE"), "{}", info.name);
+            assert_eq!(root.attribute("generationDateAndTime"), None);
+        }
+        let stated = format!("Version {}, by ", env!("CARGO_PKG_VERSION"));
+        assert!(info.documentation.contains(&stated), "{}", info.name);
+        assert!(info.documentation.contains(holders), "{}", info.name);
+    }
 }
