@@ -8,6 +8,7 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
 /// One archive member: its path inside the zip, its bytes, whether it is executable.
+#[derive(Clone)]
 pub struct Entry {
     pub name: String,
     pub bytes: Vec<u8>,
@@ -43,32 +44,76 @@ impl Version {
     /// The platform folder for an FMI 2.0 platform name (`linux64`, `win64`, …): FMI 3.0 names
     /// it by architecture and system (`x86_64-linux`, `x86_64-windows`, …).
     fn platform(self, fmi2: &str) -> Result<&str, String> {
-        if self == Version::Fmi2 {
-            return Ok(fmi2);
+        match self {
+            Version::Fmi2 => Ok(fmi2),
+            Version::Fmi3 => Ok(platform(fmi2)?.1),
         }
-        Ok(match fmi2 {
-            "linux64" => "x86_64-linux",
-            "linux32" => "x86-linux",
-            "win64" => "x86_64-windows",
-            "win32" => "x86-windows",
-            "darwin64" => "x86_64-darwin",
-            _ => return Err(format!("platform {fmi2:?} has no FMI 3.0 name here")),
-        })
     }
 }
 
-/// Writes `path` with the model's description (of `version`), documentation and `binaries`
-/// (FMI 2.0 platform name, file).
+/// The platforms a binary may be packaged for: the FMI 2.0 name, the FMI 3.0 one, and the Rust
+/// target it is built for (whose dependencies its licences list).
+const PLATFORMS: [(&str, &str, &str); 5] = [
+    ("linux64", "x86_64-linux", "x86_64-unknown-linux-gnu"),
+    ("linux32", "x86-linux", "i686-unknown-linux-gnu"),
+    ("win64", "x86_64-windows", "x86_64-pc-windows-msvc"),
+    ("win32", "x86-windows", "i686-pc-windows-msvc"),
+    ("darwin64", "x86_64-darwin", "x86_64-apple-darwin"),
+];
+
+fn platform(fmi2: &str) -> Result<(&'static str, &'static str, &'static str), String> {
+    PLATFORMS
+        .into_iter()
+        .find(|p| p.0 == fmi2)
+        .ok_or_else(|| format!("platform {fmi2:?} is none of {:?}", PLATFORMS.map(|p| p.0)))
+}
+
+/// The Rust target of a binary for the FMI 2.0 platform `fmi2` (`linux64`: x86_64-unknown-linux-gnu).
+pub fn rust_target(fmi2: &str) -> Result<&'static str, String> {
+    Ok(platform(fmi2)?.2)
+}
+
+/// What the packaging adds to a model's generated documentation: a section of `index.html`
+/// (put before its `</body>`) and more files, named relative to `documentation/`.
+#[derive(Default)]
+pub struct Documentation {
+    pub section: String,
+    pub files: Vec<Entry>,
+}
+
+impl Documentation {
+    /// `documentation/…`: `index.html` (`page` with the section) and the files.
+    pub fn entries(&self, page: &str) -> Result<Vec<Entry>, String> {
+        let (head, tail) = page
+            .rsplit_once("</body>")
+            .ok_or("documentation/index.html has no </body>")?;
+        let html = format!("{head}{}</body>{tail}", self.section);
+        let files = self.files.iter().map(|f| Entry {
+            name: format!("documentation/{}", f.name),
+            ..f.clone()
+        });
+        Ok(
+            std::iter::once(Entry::file("documentation/index.html", html))
+                .chain(files)
+                .collect(),
+        )
+    }
+}
+
+/// Writes `path` with the model's description (of `version`), its documentation with `docs`
+/// added, and `binaries` (FMI 2.0 platform name, file).
 pub fn write_fmu(
     path: &Path,
     info: &ModelInfo,
     version: Version,
     binaries: &[(String, PathBuf)],
+    docs: &Documentation,
 ) -> Result<(), String> {
-    let mut entries = vec![
-        Entry::file("modelDescription.xml", version.model_description(info)),
-        Entry::file("documentation/index.html", info.documentation),
-    ];
+    let mut entries = vec![Entry::file(
+        "modelDescription.xml",
+        version.model_description(info),
+    )];
+    entries.extend(docs.entries(info.documentation)?);
     for (platform, file) in binaries {
         let bytes = read_binary(file, info)?;
         let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("so");

@@ -1,10 +1,15 @@
 //! The packaging tool's library side: [`archive`], which zips a model's generated interface and
 //! its binaries into a `.fmu` (for the FMUs of this project and for anyone's exported with
-//! `fmi-export`), and [`contract`], the interface contract check of packaged FMUs, shared by
-//! the packaging run (which checks what it wrote) and the `check-contract` command.
+//! `fmi-export`); [`licenses`], [`provenance`] and [`release`], what each shipped file says of
+//! itself (the licences of every crate in its binaries, the commit it was built from, its
+//! version); and [`contract`], the interface contract check of packaged FMUs, shared by the
+//! packaging run (which checks what it wrote) and the `check-contract` command.
 
 pub mod archive;
 pub mod contract;
+pub mod licenses;
+pub mod provenance;
+pub mod release;
 
 use fmus::{Fmu, Role};
 

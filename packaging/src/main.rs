@@ -13,7 +13,10 @@
 //! Each `.fmu` holds `modelDescription.xml` and `documentation/index.html` as generated from the
 //! model's declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, plus any
 //! built elsewhere and given with `--binary`. A binary that does not carry the model's GUID is stale
-//! (built from another interface) and refused. The same sources give a byte-identical `.fmu`.
+//! (built from another interface) and refused. Each `.fmu` and `.ssp` also says which commit it
+//! was built from (`documentation/version.txt`, and a section of `index.html`) and carries the
+//! licences of every crate in its binaries (`documentation/licenses/`, see
+//! [`packaging::licenses`]). The same sources give a byte-identical `.fmu`.
 
 mod ssp;
 
@@ -21,6 +24,8 @@ use archive::Version;
 use clap::Parser;
 use fmus::{Fmu, Role};
 use packaging::archive;
+use packaging::licenses::{Crate, Inventory};
+use packaging::release::Release;
 use physics::arm::model::{ArmConfig, FlexibleArm};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -53,40 +58,72 @@ fn main() -> ExitCode {
 fn run(args: Args) -> Result<(), String> {
     let root = workspace_root();
     let fmus = packaging::fmus();
+    let packages: Vec<&str> = fmus.iter().map(|f| f.package).collect();
     if !args.no_build {
-        build(&root, fmus.iter().map(|f| f.package))?;
+        build(&root, &packages)?;
     }
     let extra = args
         .extra
         .iter()
         .map(|e| parse_extra(e))
         .collect::<Result<Vec<_>, _>>()?;
+    let binaries: Vec<Vec<(String, PathBuf)>> = fmus
+        .iter()
+        .map(|fmu| binaries_of(&root, fmu, &extra))
+        .collect();
+    let all_targets = targets(binaries.iter().flatten())?;
+    let supplements = root.join("packaging").join("licenses");
+    let inventory = Inventory::new(&root, &packages, &all_targets, &supplements)?;
+    let release = Release::of(&root)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    for fmu in &fmus {
-        let name = fmu.info.name;
-        let mut binaries = vec![(
-            "linux64".to_string(),
-            target_dir(&root)
-                .join("release")
-                .join(format!("lib{}.so", fmu.package)),
-        )];
-        binaries.extend(
-            extra
-                .iter()
-                .filter(|(m, _, _)| m == name)
-                .map(|(_, p, path)| (p.clone(), path.clone())),
-        );
+    let mut shipped = Vec::new();
+    for (fmu, binaries) in fmus.iter().zip(&binaries) {
+        let crates = inventory.crates(fmu.package, &targets(binaries)?)?;
+        let docs = release.fmu(fmu.info, &crates)?;
         for version in versions(fmu) {
             let dir = folder(&args.out, fmu.role, version)?;
-            let path = dir.join(format!("{name}.fmu"));
-            archive::write_fmu(&path, fmu.info, version, &binaries)?;
+            let path = dir.join(format!("{}.fmu", fmu.info.name));
+            archive::write_fmu(&path, fmu.info, version, binaries, &docs)?;
             println!("packaging: wrote {}", path.display());
             if fmu.role == Role::Contract {
                 check_contract(&path)?;
             }
         }
+        shipped.push(crates);
     }
-    write_systems(&args.out, &fmus)
+    write_systems(&args.out, &fmus, &shipped, &release)
+}
+
+/// An FMU's binaries (FMI 2.0 platform, file): the library built here and those given for it.
+fn binaries_of(
+    root: &Path,
+    fmu: &Fmu,
+    extra: &[(String, String, PathBuf)],
+) -> Vec<(String, PathBuf)> {
+    let built = target_dir(root)
+        .join("release")
+        .join(format!("lib{}.so", fmu.package));
+    let given = extra
+        .iter()
+        .filter(|(m, _, _)| m == fmu.info.name)
+        .map(|(_, p, path)| (p.clone(), path.clone()));
+    std::iter::once(("linux64".to_string(), built))
+        .chain(given)
+        .collect()
+}
+
+/// The Rust targets of binaries, each once.
+fn targets<'a>(
+    binaries: impl IntoIterator<Item = &'a (String, PathBuf)>,
+) -> Result<Vec<&'static str>, String> {
+    let mut targets = Vec::new();
+    for (platform, _) in binaries {
+        let target = archive::rust_target(platform)?;
+        if !targets.contains(&target) {
+            targets.push(target);
+        }
+    }
+    Ok(targets)
 }
 
 /// A contract FMU that breaches the contract (`docs/contract.json`) is not shipped.
@@ -139,12 +176,30 @@ const SYSTEMS: [(&str, Option<&str>, &str, f64); 3] = [
     ("SpringDamperSystem", None, "SpringDamperActuator", 6.0),
 ];
 
-/// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU. The actuator's `initial.force` is the arm's `rod.staticForce` at its defaults.
-fn write_systems(out: &Path, fmus: &[Fmu]) -> Result<(), String> {
+/// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU, with the licences of every crate
+/// of its FMUs (`crates[i]`: those of `fmus[i]`). The actuator's `initial.force` is the arm's
+/// `rod.staticForce` at its defaults.
+fn write_systems(
+    out: &Path,
+    fmus: &[Fmu],
+    crates: &[Vec<&Crate>],
+    release: &Release,
+) -> Result<(), String> {
     let find = |name: &str| {
         fmus.iter()
             .find(|f| f.info.name == name)
             .ok_or_else(|| format!("no FMU {name}"))
+    };
+    let crates_of = |members: &[&Fmu]| {
+        let mut all: Vec<&Crate> = fmus
+            .iter()
+            .zip(crates)
+            .filter(|(f, _)| members.iter().any(|m| m.info.name == f.info.name))
+            .flat_map(|(_, c)| c.iter().copied())
+            .collect();
+        all.sort_by(|a, b| a.id.cmp(&b.id));
+        all.dedup_by(|a, b| a.id == b.id);
+        all
     };
     let arm = find("FlexibleArm")?;
     let static_force = FlexibleArm::new(ArmConfig::default())?.static_force();
@@ -152,6 +207,8 @@ fn write_systems(out: &Path, fmus: &[Fmu]) -> Result<(), String> {
         let actuator = find(actuator)?;
         let source = source.map(find).transpose()?;
         let members: Vec<&Fmu> = source.into_iter().chain([actuator, arm]).collect();
+        let infos: Vec<_> = members.iter().map(|f| f.info).collect();
+        let docs = release.system(name, &infos, &crates_of(&members))?;
         for version in versions(actuator) {
             if version == Version::Fmi3 && !members.iter().all(|f| f.fmi3) {
                 continue;
@@ -171,10 +228,11 @@ fn write_systems(out: &Path, fmus: &[Fmu]) -> Result<(), String> {
                 let file = folder(out, f.role, version)?.join(format!("{}.fmu", f.info.name));
                 files.push((f.info.name, file));
             }
-            system.write(&path, |info| {
+            let fmu_file = |info: &fmi_export::ModelInfo| {
                 let file = files.iter().find(|(n, _)| *n == info.name);
                 file.map(|(_, p)| p.clone()).unwrap_or_default()
-            })?;
+            };
+            system.write(&path, fmu_file, &docs)?;
             println!("packaging: wrote {}", path.display());
         }
     }
@@ -194,7 +252,7 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
-fn build<'a>(root: &Path, packages: impl Iterator<Item = &'a str>) -> Result<(), String> {
+fn build(root: &Path, packages: &[&str]) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root)

@@ -23,6 +23,7 @@
 //!   gets the arm's `rod.staticForce` at the default parameters, so the pair starts at rest.
 
 use fmi_export::{Causality, ModelInfo, VarType, Variable};
+use fmi_export_build::escape;
 use packaging::archive::{self, Entry, Version};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -153,10 +154,15 @@ impl System {
     pub fn ssd(&self) -> Result<String, String> {
         let mut x = String::new();
         x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        let p = packaging::release::workspace_package();
         let _ = writeln!(
             x,
-            r#"<ssd:SystemStructureDescription xmlns:ssc="{SSC}" xmlns:ssd="{SSD}" xmlns:ssv="{SSV}" xmlns:osp="{OSP}" version="1.0" name="{0}" generationTool="flexarm packaging">"#,
-            self.name
+            r#"<ssd:SystemStructureDescription xmlns:ssc="{SSC}" xmlns:ssd="{SSD}" xmlns:ssv="{SSV}" xmlns:osp="{OSP}" version="1.0" name="{0}" author="{1}" fileversion="{2}" copyright="{3}" license="{4}" generationTool="flexarm packaging">"#,
+            self.name,
+            escape(&p.author()),
+            escape(&p.version),
+            escape(&p.copyright()),
+            escape(&p.license)
         );
         let _ = writeln!(x, r#"  <ssd:System name="{}">"#, self.name);
         let inputs: Vec<(&str, &Variable)> = self.inputs();
@@ -276,13 +282,19 @@ impl System {
         Ok(())
     }
 
-    /// Writes `path`: the `.ssd` and each component's `.fmu`, read from `fmu_file(its info)`.
+    /// Writes `path`: the `.ssd`, each component's `.fmu`, read from `fmu_file(its info)`, and
+    /// `docs` (`documentation/…`).
     pub fn write(
         &self,
         path: &Path,
         fmu_file: impl Fn(&ModelInfo) -> PathBuf,
+        docs: &[Entry],
     ) -> Result<(), String> {
         let mut entries = vec![Entry::file("SystemStructure.ssd", self.ssd()?)];
+        entries.extend(
+            docs.iter()
+                .map(|e| Entry::file(e.name.clone(), e.bytes.clone())),
+        );
         for c in &self.components {
             let file = fmu_file(c.info);
             let bytes = std::fs::read(&file).map_err(|e| format!("{}: {e}", file.display()))?;

@@ -1,7 +1,10 @@
-//! The packaging tool from outside: byte-identical archives from the same inputs, and clear
-//! errors for a missing or stale binary. It packages stand-in binaries in a private target folder
+//! The packaging tool from outside: byte-identical archives from the same inputs, each file's
+//! licences those of exactly the crates `cargo tree` lists for its binaries, and clear errors for
+//! a missing or stale binary. It packages stand-in binaries in a private target folder
 //! (`--no-build`), so these tests build nothing.
 
+use std::collections::BTreeSet;
+use std::io::Read;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -67,6 +70,7 @@ fn the_same_inputs_give_byte_identical_fmus() {
         std::io::Read::read_to_string(&mut zip.by_name("modelDescription.xml").unwrap(), &mut xml)
             .unwrap();
         assert_eq!(xml, fmu.info.model_description);
+        says_its_version_and_source(&mut zip, fmu.info.name, &name);
     }
     for (ssp, members) in SYSTEMS {
         let (x, y) = (
@@ -79,8 +83,11 @@ fn the_same_inputs_give_byte_identical_fmus() {
         names.sort();
         let mut want = vec!["SystemStructure.ssd".to_string()];
         want.extend(members.iter().map(|m| format!("resources/{m}.fmu")));
+        names.retain(|n| !n.starts_with("documentation/"));
         want.sort();
-        assert_eq!(names, want);
+        assert_eq!(names, want, "and documentation/ only");
+        let system = ssp.trim_end_matches(".ssp").rsplit('/').next().unwrap();
+        says_its_version_and_source(&mut zip, system, ssp);
         for (m, path) in members.iter().zip(member_paths(members)) {
             let mut inner = Vec::new();
             std::io::Read::read_to_end(
@@ -90,6 +97,129 @@ fn the_same_inputs_give_byte_identical_fmus() {
             .unwrap();
             assert_eq!(inner, std::fs::read(a.join(path)).unwrap(), "{ssp}: {m}");
         }
+    }
+}
+
+/// `documentation/version.txt` names the file and its version and the commit of the workspace
+/// (no clock), and `index.html` points to it and to the licences.
+fn says_its_version_and_source<R: Read + std::io::Seek>(
+    zip: &mut zip::ZipArchive<R>,
+    name: &str,
+    file: &str,
+) {
+    let text = read(zip, "documentation/version.txt");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let source = packaging::provenance::Source::of(root);
+    let want = format!("{name} {}\nsource: {source}\n", env!("CARGO_PKG_VERSION"));
+    assert!(text.starts_with(&want), "{file}: {text}");
+    let page = read(zip, "documentation/index.html");
+    for link in ["href=\"version.txt\"", "href=\"licenses/license.txt\""] {
+        assert!(page.contains(link), "{file}: index.html links {link}");
+    }
+}
+
+fn read<R: Read + std::io::Seek>(zip: &mut zip::ZipArchive<R>, name: &str) -> String {
+    let mut text = String::new();
+    zip.by_name(name)
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+        .read_to_string(&mut text)
+        .unwrap();
+    text
+}
+
+/// A crate as `cargo tree` prints it (`{p}`): name and version.
+fn crate_of(line: &str) -> Option<(String, String)> {
+    let mut words = line.split_whitespace();
+    let name = words.next()?;
+    let version = words.next()?.strip_prefix('v')?;
+    Some((name.to_string(), version.to_string()))
+}
+
+/// The crates `cargo tree` lists for `package`'s library on linux64: its normal dependencies,
+/// for the target, itself included.
+fn tree(package: &str) -> BTreeSet<(String, String)> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .args(["tree", "--locked", "-p", package, "-e", "normal"])
+        .args([
+            "--target",
+            "x86_64-unknown-linux-gnu",
+            "--prefix",
+            "none",
+            "--format",
+            "{p}",
+        ])
+        .output()
+        .expect("cargo tree runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .filter_map(crate_of)
+        .collect()
+}
+
+/// The crates `documentation/licenses/license.txt` lists (`- name version: …`), each but the
+/// workspace's with its folder of licence files in the archive, and the workspace's LICENSE.
+fn listed<R: Read + std::io::Seek>(zip: &mut zip::ZipArchive<R>) -> BTreeSet<(String, String)> {
+    let index = read(zip, "documentation/licenses/license.txt");
+    assert!(
+        index.ends_with(include_str!("../../LICENSE")),
+        "ends with LICENSE"
+    );
+    let names = entry_names(zip);
+    let mut crates = BTreeSet::new();
+    for line in index.lines().filter_map(|l| l.strip_prefix("- ")) {
+        let (id, texts) = line.split_once(": ").unwrap();
+        let (name, version) = id.split_once(' ').unwrap();
+        let (name, version) = (name.to_string(), version.to_string());
+        if !texts.contains("this project's crate") {
+            let folder = format!("documentation/licenses/{name}-{version}/");
+            assert!(
+                names.iter().any(|n| n.starts_with(&folder)),
+                "{folder} holds its licence"
+            );
+        }
+        crates.insert((name, version));
+    }
+    crates
+}
+
+#[test]
+fn each_file_carries_the_licences_of_exactly_the_crates_in_its_binaries() {
+    let dir = tempfile::tempdir().unwrap();
+    fake_binaries(dir.path(), true);
+    let out = dir.path().join("out");
+    let run = package(dir.path(), &out, &[]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let fmus = packaging::fmus();
+    let trees: Vec<_> = fmus.iter().map(|f| tree(f.package)).collect();
+    for (fmu, crates) in fmus.iter().zip(&trees) {
+        assert!(crates.iter().any(|(n, _)| n == "fmi-export"), "{crates:?}");
+        let name = fmu_path(fmu);
+        let fmi3 = fmu.fmi3.then(|| out.join("fmi3").join(&name));
+        for file in std::iter::once(out.join(&name)).chain(fmi3) {
+            let mut zip = zip::ZipArchive::new(std::fs::File::open(&file).unwrap()).unwrap();
+            assert_eq!(&listed(&mut zip), crates, "{}", file.display());
+        }
+    }
+    for (ssp, members) in SYSTEMS {
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(out.join(ssp)).unwrap()).unwrap();
+        let union: BTreeSet<_> = fmus
+            .iter()
+            .zip(&trees)
+            .filter(|(f, _)| members.contains(&f.info.name))
+            .flat_map(|(_, t)| t.iter().cloned())
+            .collect();
+        assert_eq!(listed(&mut zip), union, "{ssp}");
     }
 }
 

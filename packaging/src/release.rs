@@ -1,0 +1,147 @@
+//! What each shipped file says of itself, under `documentation/`: its version and the source it
+//! was built from (`version.txt`, and a section of `index.html`) and its licences (`licenses/`,
+//! see [`crate::licenses`]). Nothing of a clock: the same commit gives the same words.
+
+use crate::archive::{Documentation, Entry};
+use crate::licenses::{self, Crate};
+use crate::provenance::Source;
+use fmi_export::ModelInfo;
+use fmi_export_build::{escape, Package};
+use std::process::Command;
+
+/// What every file of one packaging run shares: the source, the compiler, the workspace's
+/// `LICENSE`.
+pub struct Release {
+    pub source: Source,
+    /// `rustc -V` of the compiler that built the libraries here.
+    pub rustc: String,
+    /// The text of the workspace's `LICENSE`.
+    pub license: String,
+}
+
+impl Release {
+    /// The release of the workspace at `root`: its source, the compiler cargo uses, `LICENSE`.
+    pub fn of(root: &std::path::Path) -> Result<Self, String> {
+        let path = root.join("LICENSE");
+        let license =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(Release {
+            source: Source::of(root),
+            rustc: rustc_version(),
+            license,
+        })
+    }
+
+    /// The documentation a model's `.fmu` adds to the generated page: `version.txt`, a section
+    /// of `index.html` and `licenses/` of `crates`, the crates of its binaries.
+    pub fn fmu(&self, info: &ModelInfo, crates: &[&Crate]) -> Result<Documentation, String> {
+        let name = format!("{} {}", info.name, version(info));
+        let lines = [
+            format!(
+                "interface: GUID {} (FMI 3.0: the instantiationToken)",
+                info.guid
+            ),
+            format!("compiler: {}", self.rustc),
+        ];
+        let built = format!(
+            "{name}, built from {} with {}",
+            self.html_source(),
+            escape(&self.rustc)
+        );
+        self.documentation(&name, &lines, &built, crates)
+    }
+
+    /// The documentation of a system file of `members`: `index.html`, `version.txt` and
+    /// `licenses/` of `crates`, every crate of its FMUs.
+    pub fn system(
+        &self,
+        name: &str,
+        members: &[&ModelInfo],
+        crates: &[&Crate],
+    ) -> Result<Vec<Entry>, String> {
+        let name = format!("{name} {}", workspace_package().version);
+        let fmus: Vec<String> = members
+            .iter()
+            .map(|m| format!("resources/{0}.fmu ({0} {1})", m.name, version(m)))
+            .collect();
+        let lines = [format!("FMUs: {}", fmus.join(", "))];
+        let built = format!("{name}, packaged from {}", self.html_source());
+        let docs = self.documentation(&name, &lines, &built, crates)?;
+        let page = format!(
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title></head><body>\n<h1>{0}</h1>\n<p>An SSP 1.0 system of {1}; each FMU's documentation is inside it.</p>\n</body></html>\n",
+            escape(&name),
+            escape(&fmus.join(", "))
+        );
+        docs.entries(&page)
+    }
+
+    /// `version.txt` (`title`, the source, `lines`), `licenses/` and the section of
+    /// `index.html` that says `built` and points to both.
+    fn documentation(
+        &self,
+        title: &str,
+        lines: &[String],
+        built: &str,
+        crates: &[&Crate],
+    ) -> Result<Documentation, String> {
+        let mut text = format!("{title}\nsource: {}\n", self.source);
+        for line in lines {
+            text.push_str(line);
+            text.push('\n');
+        }
+        text.push_str("licences: licenses/license.txt\n");
+        let mut files = licenses::entries(&format!("Licences of {title}"), crates, &self.license)?;
+        files.push(Entry::file("version.txt", text));
+        let section = format!(
+            "<h2>Version, source and licences</h2>\n<p>{built} (<a href=\"version.txt\">version.txt</a>).</p>\n<p>Licences: <a href=\"licenses/license.txt\">licenses/license.txt</a>, this project's and those of the {} crates compiled into its binaries.</p>\n",
+            crates.len()
+        );
+        Ok(Documentation { section, files })
+    }
+
+    fn html_source(&self) -> String {
+        match &self.source {
+            Source::Commit { id, modified } => {
+                let changes = if *modified {
+                    " with uncommitted changes"
+                } else {
+                    ""
+                };
+                format!("git commit <code>{}</code>{changes}", escape(id))
+            }
+            Source::Unknown => escape(&self.source.to_string()),
+        }
+    }
+}
+
+/// The workspace's package, as the packaging was built with it: the version, authors and
+/// licence that the system files state (the FMUs' descriptions state their own).
+pub fn workspace_package() -> Package {
+    Package::from_cargo(
+        env!("CARGO_PKG_NAME"),
+        env!("CARGO_PKG_VERSION"),
+        env!("CARGO_PKG_AUTHORS"),
+        env!("CARGO_PKG_LICENSE"),
+    )
+    .expect("the workspace's Cargo.toml states authors and licence")
+}
+
+/// The `version` attribute of a model's FMI 2.0 description.
+fn version(info: &ModelInfo) -> String {
+    let doc = roxmltree::Document::parse(info.model_description).ok();
+    let version = doc
+        .as_ref()
+        .and_then(|d| d.root_element().attribute("version"));
+    version.unwrap_or("(no version)").to_string()
+}
+
+fn rustc_version() -> String {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    Command::new(rustc)
+        .arg("-V")
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "rustc of unknown version".into())
+}
