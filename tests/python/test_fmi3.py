@@ -36,10 +36,10 @@ def test_fmpy_validates_each_fmu(name):
 @pytest.mark.parametrize("name", MODELS)
 def test_the_layout_and_token_are_fmi3_and_the_fmi2_guid(name):
     """binaries/x86_64-linux/, fmiVersion 3.0, instantiationToken = the FMI 2.0 GUID (one
-    interface hash), the same documentation."""
+    interface hash), the same documentation (the licences: test_provenance)."""
     with zipfile.ZipFile(fmi3_path(name)) as z:
-        names = set(z.namelist())
-    assert names == {"modelDescription.xml", "documentation/index.html",
+        names = {n for n in z.namelist() if not n.startswith("documentation/licenses/")}
+    assert names == {"modelDescription.xml", "documentation/index.html", "documentation/version.txt",
                      f"binaries/x86_64-linux/{name}.so"}
     md3, md2 = read_model_description(fmi3_path(name)), read_model_description(fmu_path(name))
     assert md3.fmiVersion == "3.0"
