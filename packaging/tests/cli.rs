@@ -135,20 +135,15 @@ fn crate_of(line: &str) -> Option<(String, String)> {
     Some((name.to_string(), version.to_string()))
 }
 
-/// The crates `cargo tree` lists for `package`'s library on linux64: its normal dependencies,
+/// The crates `cargo tree` lists for `package`'s library on `target`: its normal dependencies,
 /// for the target, itself included.
-fn tree(package: &str) -> BTreeSet<(String, String)> {
+fn tree_for(package: &str, target: &str) -> BTreeSet<(String, String)> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
-        .args(["tree", "--locked", "-p", package, "-e", "normal"])
         .args([
-            "--target",
-            "x86_64-unknown-linux-gnu",
-            "--prefix",
-            "none",
-            "--format",
-            "{p}",
+            "tree", "--locked", "-p", package, "-e", "normal", "--target", target,
         ])
+        .args(["--prefix", "none", "--format", "{p}"])
         .output()
         .expect("cargo tree runs");
     assert!(
@@ -161,6 +156,11 @@ fn tree(package: &str) -> BTreeSet<(String, String)> {
         .lines()
         .filter_map(crate_of)
         .collect()
+}
+
+/// [`tree_for`] linux64, where the packaging builds.
+fn tree(package: &str) -> BTreeSet<(String, String)> {
+    tree_for(package, "x86_64-unknown-linux-gnu")
 }
 
 /// The crates `documentation/licenses/license.txt` lists (`- name version: …`), each but the
@@ -287,11 +287,23 @@ fn binaries_of_other_platforms_are_added_and_checked() {
     assert!(package(dir.path(), &out, &["--binary", &spec])
         .status
         .success());
-    let zip = zip::ZipArchive::new(
+    let mut zip = zip::ZipArchive::new(
         std::fs::File::open(out.join(format!("{}.fmu", fmu.info.name))).unwrap(),
     )
     .unwrap();
     assert!(entry_names(&zip).contains(&format!("binaries/win64/{}.dll", fmu.info.name)));
+    let mut both = tree(fmu.package);
+    let windows = tree_for(fmu.package, "x86_64-pc-windows-msvc");
+    assert_ne!(
+        windows, both,
+        "the targets' crates differ, so the test tells them apart"
+    );
+    both.extend(windows);
+    assert_eq!(
+        listed(&mut zip),
+        both,
+        "the licences of both binaries' crates"
+    );
     std::fs::write(&dll, "MZ, stale").unwrap();
     assert!(!package(dir.path(), &out, &["--binary", &spec])
         .status
