@@ -267,18 +267,31 @@ pub(crate) fn ident(name: &str) -> String {
     out
 }
 
+/// The FMI 3.0 value reference of the independent variable `time`, the first of
+/// `ModelVariables`. Every FMI 3.0 value reference is its variable's 1-based position there
+/// (`time` 1, the declared variables 2, 3, … in order): the standard allows any numbering, and
+/// importers that read `dependencies` as FMI 2.0's 1-based indices into the variable list then
+/// read them right.
+pub(crate) const FMI3_TIME_VR: u32 = 1;
+
 /// One declared variable as FMI 3.0 sees it: a scalar, or an array (`size`) whose elements are
-/// the consecutive scalars `name[1]` … `name[size]` of the FMI 2.0 interface. Its FMI 3.0 value
-/// reference is its first element's, so a scalar keeps the same reference in both interfaces.
+/// the consecutive scalars `name[1]` … `name[size]` of the FMI 2.0 interface.
 pub(crate) struct Array<'a> {
     pub name: &'a str,
     pub size: Option<usize>,
     pub elements: &'a [Var],
+    vr: u32,
 }
 
 impl Array<'_> {
-    /// The FMI 3.0 value reference.
+    /// The FMI 3.0 value reference: the position in `ModelVariables` (see [`FMI3_TIME_VR`]).
     pub fn vr(&self) -> u32 {
+        self.vr
+    }
+
+    /// The FMI 2.0 value reference of the first element, where the elements begin in the
+    /// scalar table.
+    pub fn first(&self) -> u32 {
         self.elements[0].vr
     }
 
@@ -288,18 +301,20 @@ impl Array<'_> {
     }
 }
 
-/// The declaration's variables in order, each with its expanded scalars.
+/// The declaration's variables in order, each with its expanded scalars and its FMI 3.0 value
+/// reference.
 pub(crate) fn arrays<'a>(spec: &'a Spec, vars: &'a [Var]) -> Vec<Array<'a>> {
     let mut rest = vars;
-    spec.variables
-        .iter()
-        .map(|s| {
+    (FMI3_TIME_VR + 1..)
+        .zip(&spec.variables)
+        .map(|(vr, s)| {
             let (elements, tail) = rest.split_at(s.size.unwrap_or(1));
             rest = tail;
             Array {
                 name: &s.name,
                 size: s.size,
                 elements,
+                vr,
             }
         })
         .collect()

@@ -6,8 +6,8 @@
 //! - `<Model>.rs`: the Rust side (variable table, value-reference constants, GUID, both texts),
 //!
 //! so the XML, the value references and the GUID cannot drift apart. The GUID is a hash of
-//! everything a master relies on (names, value references, types, causality, variability, units,
-//! start values, bounds, dependencies, capabilities) and of nothing else, so it changes when the
+//! everything a master relies on (names, value references of both versions, types, causality,
+//! variability, units, start values, bounds, dependencies, capabilities) and of nothing else, so it changes when the
 //! interface changes and only then (descriptions may change freely).
 //!
 //! Call [`generate_dir`] from a model crate's `build.rs`.
@@ -162,6 +162,10 @@ fn guid(spec: &Spec, vars: &[Var]) -> String {
             v.declared_type,
             v.items.iter().map(|i| &i[0]).collect::<Vec<_>>()
         );
+    }
+    // The FMI 3.0 value references, its instantiationToken being this GUID too.
+    for a in declaration::arrays(spec, vars) {
+        let _ = write!(canon, "fmi3|{}|{};", a.name, a.vr());
     }
     let d = Sha256::digest(canon.as_bytes());
     let h: String = d.iter().take(16).map(|b| format!("{b:02x}")).collect();

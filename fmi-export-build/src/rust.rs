@@ -1,6 +1,6 @@
 //! The Rust side of a declaration: the variable table, value references and GUID as constants.
 
-use crate::declaration::{arrays, ident, Spec, Var};
+use crate::declaration::{arrays, ident, Spec, Var, FMI3_TIME_VR};
 use crate::fmt_real;
 use crate::shared::used_units;
 use crate::units::base_units;
@@ -56,7 +56,7 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r.push_str("];\n");
     let _ = writeln!(
         r,
-        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, marker: marker(GUID), variables: &VARIABLES, units: &UNITS, log_categories: &{categories:?}, provides_directional_derivative: {}, max_output_derivative_order: {}, can_interpolate_inputs: {}, model_description: MODEL_DESCRIPTION, fmi3_variables: &FMI3_VARIABLES, model_description_fmi3: MODEL_DESCRIPTION_FMI3, documentation: DOCUMENTATION }};",
+        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, marker: marker(GUID), variables: &VARIABLES, units: &UNITS, log_categories: &{categories:?}, provides_directional_derivative: {}, max_output_derivative_order: {}, can_interpolate_inputs: {}, model_description: MODEL_DESCRIPTION, fmi3_variables: &FMI3_VARIABLES, fmi3_time_vr: {FMI3_TIME_VR}, model_description_fmi3: MODEL_DESCRIPTION_FMI3, documentation: DOCUMENTATION }};",
         spec.provides_directional_derivative, spec.max_output_derivative_order, spec.can_interpolate_inputs
     );
     r.push_str("/// Value references by name (`arm.q[3]` is `ARM_Q_3`; arrays also as `ARM_Q`).\n#[allow(dead_code)]\npub mod vr {\n");
@@ -82,17 +82,19 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r
 }
 
-/// The FMI 3.0 variables: each declared variable, an array over its scalars' value references.
+/// The FMI 3.0 variables: each declared variable with its FMI 3.0 value reference, over its
+/// scalars in `VARIABLES`.
 fn fmi3_variables(r: &mut String, spec: &Spec, vars: &[Var]) {
     let arrays = arrays(spec, vars);
-    let _ = writeln!(r, "/// The FMI 3.0 variables, by value reference: scalars and arrays over `VARIABLES`.\npub static FMI3_VARIABLES: [Fmi3Variable; {}] = [", arrays.len());
+    let _ = writeln!(r, "/// The FMI 3.0 variables, by FMI 3.0 value reference: scalars and arrays over `VARIABLES`.\npub static FMI3_VARIABLES: [Fmi3Variable; {}] = [", arrays.len());
     for a in arrays {
         let size = a.size.map_or("None".into(), |n| format!("Some({n})"));
         let _ = writeln!(
             r,
-            "    Fmi3Variable {{ name: {:?}, vr: {}, size: {size} }},",
+            "    Fmi3Variable {{ name: {:?}, vr: {}, first: {}, size: {size} }},",
             a.name,
-            a.vr()
+            a.vr(),
+            a.first()
         );
     }
     r.push_str("];\n");

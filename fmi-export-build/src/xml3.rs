@@ -2,15 +2,17 @@
 //! escaped). Same variables, units, log categories and dependencies as the FMI 2.0 one; each
 //! `size` variable is one array with a `<Dimension>` instead of `size` scalars. A Float64's unit
 //! and display unit are those of its declared type, one `Float64Type` per pair, as the Reference
-//! FMUs write them (importers such as `fmi-sim` read units only there).
+//! FMUs write them (importers such as `fmi-sim` read units only there). Value references are
+//! positions in `ModelVariables` (`declaration::FMI3_TIME_VR`), their own numbering, not FMI
+//! 2.0's.
 
-use crate::declaration::{arrays, Array, Spec, Var};
+use crate::declaration::{arrays, Array, Spec, Var, FMI3_TIME_VR};
 use crate::shared::{
     default_experiment, enumeration_items, log_categories, unit_definitions, value_text,
 };
 use crate::xmlw::{some, Xml};
 
-/// The independent variable FMI 3.0 asks for; its value reference follows the last scalar's.
+/// The independent variable FMI 3.0 asks for, first in `ModelVariables`.
 const TIME: &str = "time";
 
 pub(crate) fn xml(spec: &Spec, vars: &[Var], token: &str) -> Result<String, String> {
@@ -42,7 +44,7 @@ pub(crate) fn xml(spec: &Spec, vars: &[Var], token: &str) -> Result<String, Stri
         "Float64",
         vec![
             ("name", some(TIME)),
-            ("valueReference", some(vars.len())),
+            ("valueReference", some(FMI3_TIME_VR)),
             ("description", some("Simulation time")),
             ("causality", some("independent")),
             ("variability", some("continuous")),

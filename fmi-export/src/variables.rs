@@ -67,22 +67,25 @@ pub struct Variable {
 }
 
 /// An FMI 3.0 variable: a scalar, or an array (`<Dimension>`) over the consecutive scalars
-/// `vr .. vr + size` of [`ModelInfo::variables`] (the FMI 2.0 `name[1]` … `name[size]`). Its
-/// FMI 3.0 value reference is its first scalar's, so a scalar has the same one in both APIs.
+/// `first .. first + size` of [`ModelInfo::variables`] (the FMI 2.0 `name[1]` … `name[size]`).
+/// FMI 3.0 numbers its value references on its own: each is the variable's 1-based position in
+/// `ModelVariables`, after the independent variable [`ModelInfo::fmi3_time_vr`].
 #[derive(Debug)]
 pub struct Fmi3Variable {
     /// The name without index, e.g. `arm.q`.
     pub name: &'static str,
-    /// The FMI 3.0 value reference, also the first scalar's.
+    /// The FMI 3.0 value reference.
     pub vr: u32,
+    /// The FMI 2.0 value reference of the first scalar, its index in [`ModelInfo::variables`].
+    pub first: u32,
     /// The array's length; `None` for a scalar.
     pub size: Option<u32>,
 }
 
 impl Fmi3Variable {
-    /// The scalars' value references.
+    /// The scalars' FMI 2.0 value references.
     pub fn scalars(&self) -> std::ops::Range<u32> {
-        self.vr..self.vr + self.size.unwrap_or(1)
+        self.first..self.first + self.size.unwrap_or(1)
     }
 }
 
@@ -123,8 +126,10 @@ pub struct ModelInfo {
     pub can_interpolate_inputs: bool,
     /// modelDescription.xml as packaged.
     pub model_description: &'static str,
-    /// The FMI 3.0 variables, sorted by value reference.
+    /// The FMI 3.0 variables, sorted by FMI 3.0 value reference.
     pub fmi3_variables: &'static [Fmi3Variable],
+    /// The FMI 3.0 value reference of the independent variable `time`.
+    pub fmi3_time_vr: u32,
     /// The FMI 3.0 modelDescription.xml as packaged.
     pub model_description_fmi3: &'static str,
     /// documentation/index.html as packaged.
@@ -149,13 +154,20 @@ impl ModelInfo {
         self.variables.get(vr as usize)
     }
 
-    /// The FMI 3.0 variable with value reference `vr`.
+    /// The FMI 3.0 variable with FMI 3.0 value reference `vr`.
     pub fn fmi3_variable(&self, vr: u32) -> Option<&'static Fmi3Variable> {
         let i = self
             .fmi3_variables
             .binary_search_by_key(&vr, |v| v.vr)
             .ok()?;
         self.fmi3_variables.get(i)
+    }
+
+    /// The FMI 3.0 variable that holds the scalar with FMI 2.0 value reference `scalar`.
+    pub fn fmi3_variable_of(&self, scalar: u32) -> Option<&'static Fmi3Variable> {
+        self.fmi3_variables
+            .iter()
+            .find(|v| v.scalars().contains(&scalar))
     }
 
     /// The variable named `name`.

@@ -22,7 +22,7 @@ fn the_fmi3_xml_and_the_fmi3_table_agree() {
             .unwrap();
         let vars: Vec<_> = list.children().filter(|n| n.is_element()).collect();
         assert_eq!(vars[0].attribute("causality"), Some("independent"));
-        let time = info.variables.len().to_string();
+        let time = info.fmi3_time_vr.to_string();
         assert_eq!(vars[0].attribute("valueReference"), Some(time.as_str()));
         assert_eq!(vars.len() - 1, info.fmi3_variables.len());
         for (node, v) in vars[1..].iter().zip(info.fmi3_variables) {
@@ -49,6 +49,68 @@ fn the_fmi3_xml_and_the_fmi3_table_agree() {
                 .map(|k| info.variables[k as usize].start.unwrap())
                 .collect();
             assert_eq!(starts, scalars, "{}", v.name);
+        }
+    }
+}
+
+/// FMI 3.0 value references are positions in `ModelVariables` (1-based, `time` first), so every
+/// reference of the ModelStructure (an unknown's `valueReference`, each of its `dependencies`)
+/// names the same variable read either way: as the standard's value reference, or as FMI 2.0's
+/// 1-based index into the variable list (OMSimulator 3.0.0 reads it so). The outputs are listed
+/// in the order of `ModelVariables`, and each dependency is an input or a parameter.
+#[test]
+fn the_fmi3_value_references_are_the_positions_in_model_variables() {
+    for fmu in fmus::all().into_iter().filter(|f| f.fmi3) {
+        let doc = roxmltree::Document::parse(fmu.info.model_description_fmi3).unwrap();
+        let root = doc.root_element();
+        let child = |name: &str| root.children().find(|n| n.has_tag_name(name)).unwrap();
+        let vars: Vec<_> = child("ModelVariables")
+            .children()
+            .filter(|n| n.is_element())
+            .collect();
+        for (position, node) in (1..).zip(&vars) {
+            let vr = node.attribute("valueReference").unwrap();
+            assert_eq!(vr, position.to_string(), "{:?}", node.attribute("name"));
+        }
+        let at = |vr: &str| vars[vr.parse::<usize>().unwrap() - 1];
+        let causality = |vr: &str| at(vr).attribute("causality").unwrap_or("local");
+        let structure: Vec<_> = child("ModelStructure")
+            .children()
+            .filter(|n| n.is_element())
+            .collect();
+        let outputs: Vec<&str> = vars
+            .iter()
+            .filter(|n| n.attribute("causality") == Some("output"))
+            .map(|n| n.attribute("valueReference").unwrap())
+            .collect();
+        let listed: Vec<&str> = structure
+            .iter()
+            .filter(|n| n.has_tag_name("Output"))
+            .map(|n| n.attribute("valueReference").unwrap())
+            .collect();
+        assert_eq!(
+            listed, outputs,
+            "{}: Outputs in ModelVariables' order",
+            fmu.package
+        );
+        for unknown in structure {
+            let vr = unknown.attribute("valueReference").unwrap();
+            assert!(
+                matches!(causality(vr), "output" | "calculatedParameter"),
+                "{vr}"
+            );
+            for d in unknown
+                .attribute("dependencies")
+                .unwrap()
+                .split_whitespace()
+            {
+                assert!(
+                    matches!(causality(d), "input" | "parameter"),
+                    "{}: {vr} depends on {d}, a {}",
+                    fmu.package,
+                    causality(d)
+                );
+            }
         }
     }
 }

@@ -66,7 +66,7 @@ fn calls_out_of_sequence_are_refused() {
         .log
         .last()
         .contains("fmi3DoStep is not allowed in state Instantiated"));
-    assert_eq!(i.try_get_reals(&[0]).0, ERROR);
+    assert_eq!(i.try_get_reals(&[i.var("rod.force").vr]).0, ERROR);
     assert_eq!(i.exit_init(), ERROR);
     assert_eq!(unsafe { fmu.lib.fmi3EnterStepMode(i.c) }, ERROR);
     i.initialize();
@@ -123,7 +123,7 @@ fn bad_arguments_are_errors_with_a_message() {
         unsafe { fmu.lib.fmi3SetInt64(i.c, &family, 1, &3, 1) },
         ERROR
     );
-    let time = fmus::arm::info().variables.len() as u32;
+    let time = fmus::arm::info().fmi3_time_vr;
     assert_eq!(i.set_f64(&[time], &[1.0]), ERROR, "time cannot be set");
     let calls: [(&str, &dyn Fn() -> u32); 3] = [
         ("Float32", &|| unsafe {
@@ -275,15 +275,15 @@ fn directional(a: &Instance, b: &Instance3) {
     let info = fmus::actuator::info();
     let force = vr(info, "rod.force");
     let mut nonzero = 0;
-    for known in ["valve.command", "piston.position", "piston.velocity"].map(|n| vr(info, n)) {
-        let (s2, d2) = a.derivative(force, known);
-        let (s3, d3) = b.derivative(force, known);
+    for known in ["valve.command", "piston.position", "piston.velocity"] {
+        let (s2, d2) = a.derivative(force, vr(info, known));
+        let (s3, d3) = b.derivative(b.var("rod.force").vr, b.var(known).vr);
         assert_eq!((s2, s3), (OK, OK), "{}", b.log.last());
         assert_eq!(d2.to_bits(), d3.to_bits());
         nonzero += usize::from(d2 != 0.0);
     }
     assert!(nonzero > 0, "some partial is not zero");
-    let x = vr(info, "piston.position");
+    let (force, x) = (b.var("rod.force").vr, b.var("piston.position").vr);
     let (seed, mut out) = ([1.0, 1.0], [0.0]);
     let two = unsafe {
         b.lib().fmi3GetDirectionalDerivative(

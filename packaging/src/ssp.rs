@@ -206,7 +206,9 @@ impl System {
             .collect();
         let scalar = |v: &Variable| {
             self.version == Version::Fmi2
-                || c.info.fmi3_variable(v.vr).is_some_and(|a| a.size.is_none())
+                || c.info
+                    .fmi3_variable_of(v.vr)
+                    .is_some_and(|a| a.size.is_none())
         };
         let exposed = c.info.variables.iter().filter(|v| {
             let kind = matches!(

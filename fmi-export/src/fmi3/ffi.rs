@@ -2,10 +2,10 @@
 //! model; the rest are in [`crate::abi`]. [`crate::export_fmi3!`] defines the exported `fmi3…`
 //! symbols on top of both.
 //!
-//! FMI 3.0 addresses a declared variable, scalar or array, by one value reference (its first
-//! scalar's, see [`Fmi3Variable`](crate::Fmi3Variable)); an array's values are passed in order,
-//! `nValues` counting them all. The independent variable `time` has the value reference after
-//! the last scalar's and can be read as a Float64.
+//! FMI 3.0 addresses a declared variable, scalar or array, by one value reference of its own
+//! numbering (its position in `ModelVariables`, see [`Fmi3Variable`](crate::Fmi3Variable)),
+//! mapped here onto the model's scalars; an array's values are passed in order, `nValues`
+//! counting them all. The independent variable `time` can be read as a Float64.
 //!
 //! # Safety
 //! Every `unsafe fn` here takes the pointers of the FMI 3.0 function of the same name and must be
@@ -36,30 +36,25 @@ pub fn type_name(ty: VarType) -> &'static str {
     }
 }
 
-/// The value reference of the independent variable `time`.
-fn time_vr<M: Model>() -> u32 {
-    M::info().variables.len() as u32
-}
-
-/// The scalars behind FMI 3.0 value references of type `ty`, in order (`time` as [`time_vr`]
-/// where `with_time`).
-fn scalars<M: Model>(vrs: &[u32], ty: VarType, with_time: bool) -> Result<Vec<u32>, String> {
+/// The scalars behind FMI 3.0 value references of type `ty`, in order: each scalar's FMI 2.0
+/// value reference, `None` for `time` where `with_time` (reading), else `time` is refused.
+fn slots<M: Model>(vrs: &[u32], ty: VarType, with_time: bool) -> Result<Vec<Option<u32>>, String> {
     let info = M::info();
     let mut out = Vec::with_capacity(vrs.len());
     for &vr in vrs {
-        if vr == time_vr::<M>() && ty == VarType::Real {
+        if vr == info.fmi3_time_vr && ty == VarType::Real {
             if !with_time {
                 return Err(
                     "time is the independent variable: it cannot be set or differentiated".into(),
                 );
             }
-            out.push(vr);
+            out.push(None);
             continue;
         }
         let v = info
             .fmi3_variable(vr)
             .ok_or_else(|| format!("unknown value reference {vr}"))?;
-        let declared = info.variables[vr as usize].ty;
+        let declared = info.variables[v.first as usize].ty;
         if declared != ty {
             return Err(format!(
                 "{} (value reference {vr}) is {}, not {}",
@@ -68,19 +63,19 @@ fn scalars<M: Model>(vrs: &[u32], ty: VarType, with_time: bool) -> Result<Vec<u3
                 type_name(ty)
             ));
         }
-        out.extend(v.scalars());
+        out.extend(v.scalars().map(Some));
     }
     Ok(out)
 }
 
+/// The scalars behind FMI 3.0 value references of type `ty` other than `time`, in order.
+fn scalars<M: Model>(vrs: &[u32], ty: VarType) -> Result<Vec<u32>, String> {
+    Ok(slots::<M>(vrs, ty, false)?.into_iter().flatten().collect())
+}
+
 /// `scalars` of `vrs`, which must be `n_values` in all.
-fn counted<M: Model>(
-    vrs: &[u32],
-    ty: VarType,
-    n_values: usize,
-    with_time: bool,
-) -> Result<Vec<u32>, String> {
-    let out = scalars::<M>(vrs, ty, with_time)?;
+fn counted<M: Model>(vrs: &[u32], ty: VarType, n_values: usize) -> Result<Vec<u32>, String> {
+    let out = scalars::<M>(vrs, ty)?;
     check_count(out.len(), n_values)?;
     Ok(out)
 }
@@ -190,19 +185,16 @@ pub unsafe fn get<M: Model, T>(
         // SAFETY: the importer passes `n` references and room for `n_values` values.
         let vrs = unsafe { slice(vr, n, "valueReferences") }?;
         let out = unsafe { slice_mut(value, n_values, "values") }?;
-        let slots = counted::<M>(vrs, ty, n_values, true)?;
-        let model: Vec<u32> = slots
-            .iter()
-            .copied()
-            .filter(|&s| s != time_vr::<M>())
-            .collect();
+        let slots = slots::<M>(vrs, ty, true)?;
+        check_count(slots.len(), n_values)?;
+        let model: Vec<u32> = slots.iter().flatten().copied().collect();
         let mut got = Vec::with_capacity(model.len());
         instance.get(&model, ty, &mut |_, v| got.push(v))?;
         let mut got = got.into_iter();
-        for (o, &s) in out.iter_mut().zip(&slots) {
-            let v = match s == time_vr::<M>() {
-                true => instance.time(),
-                false => got.next().unwrap_or(f64::NAN),
+        for (o, s) in out.iter_mut().zip(&slots) {
+            let v = match s {
+                None => instance.time(),
+                Some(_) => got.next().unwrap_or(f64::NAN),
             };
             *o = convert(v);
         }
@@ -225,7 +217,7 @@ pub unsafe fn set<M: Model, T: Copy>(
         // SAFETY: the importer passes `n` references and `n_values` values.
         let vrs = unsafe { slice(vr, n, "valueReferences") }?;
         let values = unsafe { slice(value, n_values, "values") }?;
-        let slots = counted::<M>(vrs, ty, n_values, false)?;
+        let slots = counted::<M>(vrs, ty, n_values)?;
         Ok(instance.set(&slots, values, ty, convert)?)
     })
 }
@@ -277,8 +269,8 @@ pub unsafe fn get_directional_derivative<M: Model>(
         let knowns = unsafe { slice(known, n_known, "knowns") }?;
         let seed = unsafe { slice(seed, n_seed, "seed") }?;
         let sensitivity = unsafe { slice_mut(sensitivity, n_sensitivity, "sensitivity") }?;
-        let unknowns = counted::<M>(unknowns, VarType::Real, n_sensitivity, false)?;
-        let knowns = counted::<M>(knowns, VarType::Real, n_seed, false)?;
+        let unknowns = counted::<M>(unknowns, VarType::Real, n_sensitivity)?;
+        let knowns = counted::<M>(knowns, VarType::Real, n_seed)?;
         Ok(instance.directional_derivative(&unknowns, &knowns, seed, sensitivity)?)
     })
 }
@@ -301,7 +293,7 @@ pub unsafe fn get_output_derivatives<M: Model>(
         let mut scalar_vrs = Vec::with_capacity(n_values);
         let mut scalar_orders = Vec::with_capacity(n_values);
         for (&vr, &order) in vrs.iter().zip(orders) {
-            let each = scalars::<M>(&[vr], VarType::Real, false)?;
+            let each = scalars::<M>(&[vr], VarType::Real)?;
             scalar_orders.extend(std::iter::repeat_n(order, each.len()));
             scalar_vrs.extend(each);
         }

@@ -213,8 +213,7 @@ impl Driver for Instance3<'_> {
         unsafe { self.lib().fmi3ExitInitializationMode(self.c) }
     }
     fn now(&self) -> f64 {
-        let time = self.fmu.info.variables.len() as u32;
-        self.get_f64(&[time], 1).1[0]
+        self.get_f64(&[self.fmu.info.fmi3_time_vr], 1).1[0]
     }
     fn do_step(&self, t: f64, h: f64) -> u32 {
         self.step(t, h).0
@@ -226,7 +225,11 @@ impl Driver for Instance3<'_> {
     /// `fmi3SetInt64` for an enumeration (as FMI 3.0 sets them), `fmi3SetInt32` otherwise.
     fn set_integer(&self, vr: u32, value: i32) -> u32 {
         let n = self.count(&[vr]);
-        let enumeration = self.fmu.info.variable(vr).map(|v| v.ty) == Some(VarType::Enumeration);
+        let info = self.fmu.info;
+        let ty = info
+            .fmi3_variable(vr)
+            .map(|v| info.variables[v.first as usize].ty);
+        let enumeration = ty == Some(VarType::Enumeration);
         unsafe {
             if enumeration {
                 let values = vec![i64::from(value); n];
@@ -243,7 +246,7 @@ impl Driver for Instance3<'_> {
     fn outputs(&self) -> Vec<u32> {
         let info = self.fmu.info;
         let output = |v: &&Fmi3Variable| {
-            info.variables[v.vr as usize].causality == fmi_export::Causality::Output
+            info.variables[v.first as usize].causality == fmi_export::Causality::Output
         };
         info.fmi3_variables
             .iter()
