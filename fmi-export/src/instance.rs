@@ -247,8 +247,9 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DoStep`: any finite h > 0. A failed step leaves the outputs as they were and the
     /// instance in `Error`; a discarded one leaves it in `StepFailed` at the time the model
-    /// reached, its outputs there. A step too short to integrate ([`resolution`]) advances the
-    /// time and holds the model, which integrates the time held with the next longer step.
+    /// reached, its outputs there. A step too short to integrate (`instance_core::resolution`)
+    /// advances the time and holds the model, which integrates the time held with the next
+    /// longer step.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
         let now = self.core.time;
         if !(h.is_finite() && h > 0.0) {
