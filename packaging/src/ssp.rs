@@ -295,13 +295,15 @@ impl System {
 }
 
 /// OMSimulator's vendor annotation: the system is weakly coupled (`oms-ma`, its fixed-step
-/// master) at a 1 ms macro step, the step at which every coupling scheme holds.
+/// master) at a 1 ms macro step, the step at which every coupling scheme holds, with its own
+/// default relative tolerance: OMSimulator takes the FMUs' tolerance from here when no tolerance
+/// is set through its API, and without the attribute it passes them 0, which they refuse.
 const OMS_ANNOTATION: &str = concat!(
     "    <ssd:Annotations>\n",
     "      <ssc:Annotation type=\"org.openmodelica\">\n",
     "        <oms:Annotations xmlns:oms=\"https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd\">\n",
     "          <oms:SimulationInformation>\n",
-    "            <oms:FixedStepMaster description=\"oms-ma\" stepSize=\"1e-3\"/>\n",
+    "            <oms:FixedStepMaster description=\"oms-ma\" stepSize=\"1e-3\" relativeTolerance=\"1e-4\"/>\n",
     "          </oms:SimulationInformation>\n",
     "        </oms:Annotations>\n",
     "      </ssc:Annotation>\n",

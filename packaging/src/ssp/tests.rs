@@ -114,6 +114,7 @@ fn the_system_ends_with_the_openmodelica_annotation() {
             .unwrap();
         assert_eq!(master.attribute("description"), Some("oms-ma"));
         assert_eq!(master.attribute("stepSize"), Some("1e-3"));
+        assert_eq!(master.attribute("relativeTolerance"), Some("1e-4"));
     }
 }
 
