@@ -1,5 +1,6 @@
 """Shared fixtures: the packaged FMUs and system files in dist/, their declared start values, the
-interface contract (docs/contract.json), and the reference run of our FMPy master (master.py)."""
+interface contract (docs/contract.json), the reference run of our FMPy master (master.py), and
+the third-party importers found outside the package registries (thirdparty.py)."""
 import json
 import pathlib
 
@@ -8,6 +9,7 @@ from fmpy import read_model_description
 from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
 
 import master
+import thirdparty
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
@@ -65,3 +67,21 @@ def contract():
 def reference(actuator, arm):
     """Our Gauss-Seidel FMPy master on the scenario: the trajectories every importer is compared to."""
     return master.run(actuator, arm)
+
+
+def tool_or_skip(tool):
+    """The executable of a third-party tool (thirdparty.py), or the test skips with the reason."""
+    exe, why = thirdparty.find(tool)
+    if exe is None:
+        pytest.skip(why)
+    return exe
+
+
+@pytest.fixture(scope="session")
+def omsimulator():
+    return tool_or_skip(thirdparty.OMSIMULATOR)
+
+
+@pytest.fixture(scope="session")
+def fmucheck():
+    return tool_or_skip(thirdparty.FMUCHECK)

@@ -33,15 +33,20 @@ REFERENCE_STEP = 1e-3
 STEPS_MS = [1, 2, 3, 4, 5, 10, 20]
 
 
-def rust_angle(out_dir):
-    """base.angle of the Rust master at 0, 1 ms, ..., 10 s."""
+def rust_rows(out_dir):
+    """The Rust master's run of scenarios/paper.toml: its CSV rows at 0, 1 ms, ..., 10 s."""
     pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
     subprocess.run(["cargo", "run", "--release", "--locked", "-q", "-p", "cosim", "--bin", "flexarm-cosim", "--",
                     "run", str(ROOT / "scenarios" / "paper.toml"), "--actuator", fmu_path("PneumaticActuator"),
                     "--arm", fmu_path("FlexibleArm"), "--out", str(out_dir), "--no-plots"],
                    check=True, cwd=ROOT, capture_output=True)
     with open(pathlib.Path(out_dir) / "flexarm.csv", newline="") as f:
-        return np.array([float(r["arm.base.angle"]) for r in csv.DictReader(f)])
+        return list(csv.DictReader(f))
+
+
+def rust_angle(out_dir):
+    """base.angle of the Rust master at 0, 1 ms, ..., 10 s."""
+    return np.array([float(r["arm.base.angle"]) for r in rust_rows(out_dir)])
 
 
 class Failed(Exception):
