@@ -69,22 +69,24 @@ class Slave3(Slave):
         self.fmu.setFloat64([self.vr[n] for n in names], list(values))
 
 
-def initialize(act, arm):
+def initialize(act, arm, valve=command):
     """The actuator starts holding the arm's static force at the arm's piston position."""
     force, = arm.get("rod.staticForce")
-    act.set(["initial.force", "valve.command"], [force, command(0.0)])
+    act.set(["initial.force", "valve.command"], [force, valve(0.0)])
     act.set(PISTON, arm.get(*PISTON))
     arm.set(["rod.force"], act.get("rod.force"))
     return force
 
 
-def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.rod.force"), slave=Slave):
+def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.rod.force"), slave=Slave,
+        valve=command):
     """Runs the scenario; returns {"time": ..., name: ...} sampled at every communication point.
-    `slave` is `Slave` for FMI 2.0 FMUs, `Slave3` for FMI 3.0 ones."""
+    `slave` is `Slave` for FMI 2.0 FMUs, `Slave3` for FMI 3.0 ones; `valve(t)` is the command
+    (default: the scenario's schedule)."""
     act, arm = slave(actuator_path, "actuator"), slave(arm_path, "arm")
     slaves = {"actuator": act, "arm": arm}
     try:
-        initialize(act, arm)
+        initialize(act, arm, valve)
         act.fmu.exitInitializationMode()
         arm.fmu.exitInitializationMode()
         steps = int(round(stop / STEP))
@@ -99,7 +101,7 @@ def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.
         for k in range(steps):
             t = k * STEP
             act.set(PISTON, arm.get(*PISTON))
-            act.set(["valve.command"], [command(t)])
+            act.set(["valve.command"], [valve(t)])
             act.fmu.doStep(t, STEP)
             arm.set(["rod.force"], act.get("rod.force"))
             arm.fmu.doStep(t, STEP)

@@ -12,11 +12,6 @@ a piston at 0 without admittance), which adds a transient over the first 0.05 s.
 At the ends of the rest phases (3, 6, 10 s) the arm is at rest and the lag gone: measured
 <= 4e-5 rad, bound 1e-3 rad.
 """
-import csv
-import os
-import shutil
-import subprocess
-
 import numpy as np
 import pytest
 from fmpy.ssp.simulation import simulate_ssp
@@ -113,33 +108,3 @@ def test_the_importers_page_is_current(rust, tmp_path):
         fresh = table.cell(tool, ms * 1e-3, rust, tmp_path)
         print(f"{name} at {ms} ms: {fresh}")
         assert rows[name][table.STEPS_MS.index(ms)] == fresh, name
-
-
-@pytest.fixture
-def omsimulator():
-    tool = os.environ.get("OMSIMULATOR") or shutil.which("OMSimulator")
-    if not tool:
-        pytest.skip("OMSimulator is not installed: its Python package builds by downloading the "
-                    "binaries from the OpenModelica build server, and no binary wheel exists; set "
-                    "OMSIMULATOR to the executable to run this test")
-    return tool
-
-
-def test_omsimulator_runs_it_as_shipped_without_an_algebraic_loop(omsimulator, rust, tmp_path):
-    """`OMSimulator PaperExperiment.ssp`: the annotation makes it a weakly coupled fixed-step system
-    (oms-ma, 1 ms, Jacobi), the DefaultExperiment gives the 10 s, the InitialUnknowns' dependencies
-    leave no loop to solve; base.angle at the rest-phase ends as from the Rust master."""
-    run = subprocess.run([omsimulator, "--resultFile=paper.csv", dist_path(SSP)], cwd=tmp_path,
-                         capture_output=True, text=True, timeout=900)
-    log = run.stdout + run.stderr
-    assert run.returncode == 0 and "error:" not in log, log
-    assert "Alg. loop" not in log, log
-    with open(tmp_path / "paper.csv", newline="") as f:
-        rows = list(csv.DictReader(f))
-    column = next(c for c in rows[0] if c.endswith("arm.base.angle"))
-    time = np.array([float(r["time"]) for r in rows])
-    angle = np.array([float(r[column]) for r in rows])
-    assert time[-1] == pytest.approx(10.0) and np.all(np.isfinite(angle))
-    rest = max(abs(np.interp(k * STEP, time, angle) - rust[k]) for k in REST_ENDS)
-    print(f"OMSimulator: {rest:.1e} rad at the rest-phase ends")
-    assert rest < 1e-3

@@ -4,9 +4,15 @@ from its prebuilt tarball in ../shared/tools/ (beside the repository, where this
 machines keep them; a user's clone has none) into the tools cache, $FLEXARM_TOOLS (default
 ~/.cache/flexarm-tools, where scripts/setup.sh puts fmi-sim). The tests skip with the reason
 where neither exists.
+
+OMSimulator exits 0 even after an FMU answered fmi2Error: a run is judged by its log, the lines
+that start with `error:`.
 """
+import csv
 import os
 import pathlib
+import subprocess
+import sys
 import tarfile
 import tempfile
 from typing import NamedTuple
@@ -52,3 +58,67 @@ def unpack(archive):
         for top in pathlib.Path(tmp).iterdir():
             if not (CACHE / top.name).exists():
                 top.rename(CACHE / top.name)
+
+
+class OmsRun(NamedTuple):
+    log: str
+    errors: list
+    rows: list  # the result file's rows as dicts, OMSimulator's full names as keys
+
+
+def omsimulator(exe, path, work, *options, timeout=900):
+    """OMSimulator's command line on `path` in the folder `work` (it unpacks there), writing its
+    result file there."""
+    result = pathlib.Path(work) / "result.csv"
+    run = subprocess.run([exe, *options, f"--resultFile={result.name}", str(path)], cwd=work,
+                         capture_output=True, text=True, timeout=timeout)
+    log = run.stdout + run.stderr
+    assert run.returncode == 0, log
+    errors = [line for line in log.splitlines() if line.startswith("error:")]
+    rows = []
+    if result.exists():
+        with open(result, newline="") as f:
+            rows = list(csv.DictReader(f))
+    return OmsRun(log, errors, rows)
+
+
+# OMSimulator's library through its C API, in a process of its own (an abort in it ends only
+# that): import the file, simulate it with what the file says, write result.csv and library.log.
+LIBRARY_RUN = """
+import ctypes, sys
+lib, s = ctypes.CDLL(sys.argv[1]), ctypes.c_char_p
+for f in ("oms_setLogFile", "oms_instantiate", "oms_initialize", "oms_simulate", "oms_terminate"):
+    getattr(lib, f).argtypes = [s]
+lib.oms_importFile.argtypes = [s, ctypes.POINTER(s)]
+lib.oms_setResultFile.argtypes = [s, s, ctypes.c_int]
+lib.oms_setLogFile(b"library.log")
+model = s()
+status = [lib.oms_importFile(sys.argv[2].encode(), ctypes.byref(model))]
+for call in (lambda m: lib.oms_setResultFile(m, b"result.csv", 1), lib.oms_instantiate,
+             lib.oms_initialize, lib.oms_simulate, lib.oms_terminate):
+    status.append(call(model.value))
+print("statuses", status)
+"""
+
+
+def omsimulator_library(exe, path, work):
+    """`oms_importFile`, then `oms_simulate` and nothing set, through the library beside the
+    executable (lib/x86_64-linux-gnu/ in OMSimulator's installation); None without it."""
+    library = pathlib.Path(exe).resolve().parents[1] / "lib" / "x86_64-linux-gnu" / "libOMSimulator.so"
+    if not library.exists():
+        return None
+    run = subprocess.run([sys.executable, "-c", LIBRARY_RUN, str(library), str(path)], cwd=work,
+                         capture_output=True, text=True, timeout=900)
+    log = run.stdout + run.stderr + (pathlib.Path(work) / "library.log").read_text()
+    assert run.returncode == 0 and "statuses [0, 0, 0, 0, 0, 0]" in run.stdout, log
+    errors = [line for line in log.splitlines() if "| error:" in line]
+    with open(pathlib.Path(work) / "result.csv", newline="") as f:
+        return OmsRun(log, errors, list(csv.DictReader(f)))
+
+
+def series(rows, name, step):
+    """{k: value at k·step} of the column ending in `name`. OMSimulator writes each
+    communication point twice (before and after it passes the outputs on); the last row of
+    each time is kept."""
+    column = name if name in rows[0] else next(c for c in rows[0] if c.endswith("." + name))
+    return {int(round(float(r["time"]) / step)): float(r[column]) for r in rows}
