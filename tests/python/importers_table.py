@@ -9,11 +9,14 @@ The tools: FMPy's `simulate_ssp` (Jacobi, every connection starting at 0; the .s
 passed as its parameter_set), libcosim's `CosimExecution.from_ssp_file` (its fixed-step
 algorithm, Jacobi; the step given overrides the annotation's), and fmu-manipulation-toolbox's
 `fmucontainer` of the three FMUs run in FMPy's `simulate_fmu`, parallel (Jacobi) and sequential
-(Gauss-Seidel in the .ssd's order). test_paper_experiment.py checks the page against a fresh run.
+(Gauss-Seidel in the .ssd's order), and OMSimulator's command line (found as thirdparty.py says;
+without it the page is not written). test_paper_experiment.py checks the page against a fresh
+run.
 """
 import csv
 import json
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -24,6 +27,7 @@ import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+import thirdparty  # noqa: E402
 from conftest import ROOT, dist_path, fmu_path, ssp_parameter_set  # noqa: E402
 
 SSP = "PaperExperiment.ssp"
@@ -163,12 +167,40 @@ def container(sequential):
     return run
 
 
+def with_oms_step(ssp, h, copy):
+    """A copy of the .ssp whose OMSimulator annotation (FixedStepMaster) says the step h."""
+    with zipfile.ZipFile(ssp) as z, zipfile.ZipFile(copy, "w") as out:
+        for member in z.namelist():
+            data = z.read(member)
+            if member == "SystemStructure.ssd":
+                ssd, n = re.subn(r'(<oms:FixedStepMaster [^>]*stepSize=")[^"]*"', rf'\g<1>{h!r}"', data.decode())
+                assert n == 1, "no FixedStepMaster annotation"
+                data = ssd.encode()
+            out.writestr(member, data)
+    return copy
+
+
+def omsimulator(h, work):
+    """(times, base.angle) of OMSimulator's command line for 10 s. Its --stepSize does not
+    change the step of a system whose annotation gives one, so the step is set in a copy."""
+    exe, why = thirdparty.find(thirdparty.OMSIMULATOR)
+    assert exe, why
+    copy = with_oms_step(dist_path(SSP), h, work / f"Paper{int(round(h * 1e3))}.ssp")
+    run = thirdparty.omsimulator(exe, copy, work, f"--stopTime={STOP:g}")
+    angle = thirdparty.series(run.rows, "arm.base.angle", h)
+    if run.errors:
+        raise Failed(max(angle) * h if angle else 0.0)
+    steps = np.array(sorted(angle))
+    return steps * h, np.array([angle[k] for k in steps])
+
+
 TOOLS = [
     ("FMPy `simulate_ssp`, Jacobi, connections start at 0", fmpy_ssp),
     ("libcosim `from_ssp_file`, fixed-step (Jacobi)", libcosim),
     ("fmucontainer, parallel (Jacobi), in FMPy", container(False)),
     ("fmucontainer `sequential` (Gauss-Seidel in the .ssd's order: schedule, actuator, arm), in FMPy",
      container(True)),
+    ("OMSimulator `--stopTime=10` (`oms-ma`, the annotation's step), its command line", omsimulator),
 ]
 
 
@@ -209,6 +241,9 @@ def page(rows):
 
 
 def main():
+    exe, why = thirdparty.find(thirdparty.OMSIMULATOR)
+    if exe is None:
+        sys.exit(f"importers_table: {why}; the page has a row for every tool")
     with tempfile.TemporaryDirectory() as tmp:
         work = pathlib.Path(tmp)
         rust = rust_angle(work / "rust")

@@ -17,6 +17,7 @@ import pytest
 from fmpy.ssp.simulation import simulate_ssp
 
 import importers_table
+import thirdparty
 from conftest import dist_path, ssp_parameter_set
 
 SSP = "PaperExperiment.ssp"
@@ -94,8 +95,9 @@ def test_libcosim_from_ssp_file(rust):
 
 
 def test_the_importers_page_is_current(rust, tmp_path):
-    """docs/results/importers.md, written by importers_table.py: every tool has its row, and two
-    of its cells are what a fresh run gives (libcosim at 1 ms, FMPy's runner at 10 ms)."""
+    """docs/results/importers.md, written by importers_table.py: every tool has its row, and some
+    of its cells are what a fresh run gives (libcosim at 1 ms, FMPy's runner at 10 ms, and
+    OMSimulator at 1 ms where it is found)."""
     table = importers_table
     rows = {}
     for line in table.PAGE.read_text().splitlines():
@@ -104,7 +106,13 @@ def test_the_importers_page_is_current(rust, tmp_path):
             rows[cells[0]] = cells[1:]
     assert list(rows) == [name for name, _ in table.TOOLS]
     assert all(len(cells) == len(table.STEPS_MS) for cells in rows.values())
-    for (name, tool), ms in [(table.TOOLS[1], 1), (table.TOOLS[0], 10)]:
+    checks = [(table.TOOLS[1], 1), (table.TOOLS[0], 10)]
+    exe, why = thirdparty.find(thirdparty.OMSIMULATOR)
+    if exe:
+        checks.append((next(t for t in table.TOOLS if t[1] is table.omsimulator), 1))
+    else:
+        print(f"OMSimulator's cell not rerun: {why}")
+    for (name, tool), ms in checks:
         fresh = table.cell(tool, ms * 1e-3, rust, tmp_path)
         print(f"{name} at {ms} ms: {fresh}")
         assert rows[name][table.STEPS_MS.index(ms)] == fresh, name
