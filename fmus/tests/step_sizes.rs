@@ -161,6 +161,60 @@ fn the_longest_steps_end_done_or_discarded() {
                 s == OK && v.iter().all(|x| x.is_finite()),
                 "{who}: after h = {h:e}: {v:?}"
             );
+            assert_state_round_trips(i, &format!("{who}: after h = {h:e}"));
+        }
+    });
+}
+
+/// The instance's state serializes and deserializes to the same bytes (every number in it
+/// finite: an infinite step-size proposal after a step near the largest double was refused).
+fn assert_state_round_trips(i: &dyn Driver, who: &str) {
+    let mut state = std::ptr::null_mut();
+    assert_eq!(i.get_state(&mut state), OK, "{who}: {}", i.last_log());
+    let bytes = i.serialized(state).expect("serializes");
+    let mut copy = i
+        .deserialize(&bytes)
+        .unwrap_or_else(|e| panic!("{who}: its own state is refused ({e}): {}", i.last_log()));
+    assert_eq!(i.serialized(copy), Some(bytes), "{who}");
+    assert_eq!(i.free_state(&mut copy), OK);
+    assert_eq!(i.free_state(&mut state), OK);
+}
+
+/// The arm at rest (held at its static equilibrium by rod.force = rod.staticForce, or with its
+/// base locked) accepts the longest steps; its state stays serializable after them (the
+/// step-size proposal after a step near the largest double had overflowed to infinity, and the
+/// FMU refused its own state).
+#[test]
+fn an_arm_at_rest_takes_the_longest_steps_and_keeps_a_serializable_state() {
+    let info = fmus::arm::info();
+    let fmu = Fmu::load_release("FlexibleArm", info.guid);
+    within(300, move || {
+        for (locked, gravity) in [(false, 9.81), (true, 9.81), (false, 0.0)] {
+            let who = format!("FlexibleArm at rest (base.locked = {locked}, gravity = {gravity})");
+            let i = fmu.instantiate("rest");
+            let lock = vr(info, "base.locked");
+            assert_eq!(
+                unsafe { i.fmu.lib.fmi2SetBoolean(i.c, &lock, 1, &i32::from(locked)) },
+                OK
+            );
+            assert_eq!(i.set_real(vr(info, "gravity"), gravity), OK);
+            initialized_at(&i, 0.0, &who);
+            let held = i.get_real(vr(info, "rod.staticForce"));
+            assert_eq!(i.set_real(vr(info, "rod.force"), held), OK);
+            let mut now = 0.0;
+            for h in [1e3, 1e20, 1e300, f64::MAX] {
+                let status = i.do_step(now, h);
+                assert!(
+                    status == OK || status == DISCARD,
+                    "{who}: h = {h:e}: {}",
+                    i.log.last()
+                );
+                now = i.now();
+                assert_state_round_trips(&i, &format!("{who} after h = {h:e}"));
+                if status == DISCARD {
+                    break;
+                }
+            }
         }
     });
 }

@@ -355,7 +355,8 @@ where
         }
     }
     *y = start.y;
-    rep.next_step = h;
+    // Finite even after a span near the largest double (the state must stay serializable).
+    rep.next_step = h.min(f64::MAX);
     Ok(rep)
 }
 

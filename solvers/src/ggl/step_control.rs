@@ -97,7 +97,8 @@ impl History {
         }
         self.first = false;
         self.reject_last = false;
-        h_new
+        // Finite even after a step near the largest double (the state must stay serializable).
+        h_new.min(f64::MAX)
     }
 
     /// Next attempt after the error test rejected step h.
