@@ -182,8 +182,10 @@ fn assert_state_round_trips(i: &dyn Driver, who: &str) {
 
 /// The arm at rest (held at its static equilibrium by rod.force = rod.staticForce, or with its
 /// base locked) accepts the longest steps; its state stays serializable after them (the
-/// step-size proposal after a step near the largest double had overflowed to infinity, and the
-/// FMU refused its own state).
+/// step-size proposal after an internal step above an eighth of the largest double had
+/// overflowed to infinity, and the FMU refused its own state). The steps end within the
+/// doubles: after a step of 1e300 one of the largest double would end beyond them and never
+/// come near the overflow (the test missed it so).
 #[test]
 fn an_arm_at_rest_takes_the_longest_steps_and_keeps_a_serializable_state() {
     let info = fmus::arm::info();
@@ -201,20 +203,50 @@ fn an_arm_at_rest_takes_the_longest_steps_and_keeps_a_serializable_state() {
             initialized_at(&i, 0.0, &who);
             let held = i.get_real(vr(info, "rod.staticForce"));
             assert_eq!(i.set_real(vr(info, "rod.force"), held), OK);
-            let mut now = 0.0;
-            for h in [1e3, 1e20, 1e300, f64::MAX] {
+            for h in [1e3, 1e20, f64::MAX] {
+                let now = i.now();
                 let status = i.do_step(now, h);
                 assert!(
                     status == OK || status == DISCARD,
                     "{who}: h = {h:e}: {}",
                     i.log.last()
                 );
-                now = i.now();
                 assert_state_round_trips(&i, &format!("{who} after h = {h:e}"));
                 if status == DISCARD {
                     break;
                 }
             }
+            // Held by gravity the arm takes them all. Without it the internal steps beyond about
+            // 1e160 s are discarded: a pivot of the complex iteration matrix is then so small
+            // that its squared modulus underflows, and the matrix counts as singular.
+            if gravity > 0.0 {
+                assert_eq!(i.now(), f64::MAX, "{who}: {}", i.log.last());
+            }
         }
+    });
+}
+
+/// The fuzz test's failure as a fixed call sequence: the arm at its defaults comes to rest over
+/// a step of 1000 s, and its next step, of the largest double, ends in internal steps above an
+/// eighth of it, after which the Radau solver's step-size proposal (up to 8 times the step) had
+/// overflowed to infinity: the FMU then refused its own serialized state ("model.solver.h: inf
+/// is not a finite number"). Through FMI 2.0 and 3.0.
+#[test]
+fn the_arm_takes_the_largest_double_after_a_long_step_and_keeps_a_serializable_state() {
+    let info = fmus::arm::info();
+    common::library_in("FlexibleArm", false);
+    let check = |i: &dyn Driver, who: &str| {
+        initialized_at(i, 0.0, who);
+        for (t, h) in [(0.0, 1e3), (1e3, f64::MAX)] {
+            assert_eq!(i.do_step(t, h), OK, "{who}: h = {h:e}: {}", i.last_log());
+            assert_state_round_trips(i, &format!("{who}: after h = {h:e}"));
+        }
+        assert_eq!(i.now(), f64::MAX, "{who}");
+    };
+    within(120, move || {
+        let fmu = Fmu::load_release("FlexibleArm", info.guid);
+        check(&fmu.instantiate("long"), "FlexibleArm (FMI 2.0)");
+        let fmu = Fmu3::load_release("FlexibleArm", info);
+        check(&fmu.instantiate("long"), "FlexibleArm (FMI 3.0)");
     });
 }
