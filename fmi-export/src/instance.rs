@@ -249,7 +249,7 @@ impl<M: Model> Instance<M> {
     /// instance in `Error`; a discarded one leaves it in `StepFailed` at the time the model
     /// reached, its outputs there. A step too short to integrate (`instance_core::resolution`)
     /// advances the time and holds the model, which integrates the time held with the next
-    /// longer step.
+    /// longer step. A step whose end lies beyond the largest double is discarded at its start.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
         let now = self.core.time;
         if !(h.is_finite() && h > 0.0) {
@@ -263,6 +263,19 @@ impl<M: Model> Instance<M> {
                 "currentCommunicationPoint = {t} but the instance is at t = {now}"
             )
             .into());
+        }
+        if !(t + h).is_finite() {
+            // No double holds the step's end, so no time could report it (the instance's time
+            // had become infinite, and the FMU refused its own state): as a step longer than one
+            // call's work, it ends at the time reached, its start, the model untouched.
+            self.core.time = t;
+            self.core.state = State::StepFailed;
+            return Err(StepError::Discard {
+                reached: t,
+                reason: format!(
+                    "step from t = {t:?} by h = {h:e} s discarded: it ends beyond the largest double"
+                ),
+            });
         }
         let held = self.core.held;
         if held + h < resolution(t - held) {

@@ -250,3 +250,32 @@ fn the_arm_takes_the_largest_double_after_a_long_step_and_keeps_a_serializable_s
         check(&fmu.instantiate("long"), "FlexibleArm (FMI 3.0)");
     });
 }
+
+/// A step whose end lies beyond the largest double is discarded at its start, by every FMU
+/// through each API, whether it would have been held or integrated: no double holds its end
+/// (the instance's time had become infinite, and the FMU refused its own state). A step from
+/// there that rounds back to the largest double is held as any short step.
+#[test]
+fn a_step_ending_beyond_the_largest_double_is_discarded_at_its_start() {
+    on_every_instance(120, false, |i, who| {
+        // 1e294 is shorter than the time resolution there (4e295 s), 1e300 longer.
+        for h in [1e294, 1e300, f64::MAX] {
+            i.reset();
+            initialized_at(i, f64::MAX, who);
+            assert_eq!(i.do_step(f64::MAX, 1e291), OK, "{who}: {}", i.last_log());
+            assert_eq!(
+                i.now(),
+                f64::MAX,
+                "{who}: f64::MAX + 1e291 rounds to f64::MAX"
+            );
+            assert_eq!(i.do_step(f64::MAX, h), DISCARD, "{who}: h = {h:e}");
+            let message = i.last_log();
+            assert!(
+                message.contains("beyond the largest double"),
+                "{who}: {message}"
+            );
+            assert_eq!(i.now(), f64::MAX, "{who}: h = {h:e}");
+            assert_state_round_trips(i, &format!("{who}: after h = {h:e}"));
+        }
+    });
+}
