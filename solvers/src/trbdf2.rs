@@ -536,6 +536,34 @@ mod tests {
         assert!(integrate(&sys, &tol, 1.0, 1.0, &mut y, &mut q, 0.1).is_err());
     }
 
+    /// y' = -y with the quadrature of y: at y = 0 every substep is exact, however long.
+    struct Decay;
+
+    impl StiffOde<1, 1> for Decay {
+        fn rhs(
+            &self,
+            _: f64,
+            y: &SVector<f64, 1>,
+            dy: &mut SVector<f64, 1>,
+            dq: &mut SVector<f64, 1>,
+        ) {
+            dy[0] = -y[0];
+            dq[0] = y[0];
+        }
+    }
+
+    /// A quiet span of the largest double is one exact substep, after which the step control
+    /// would propose 5 times that: the proposal stays the largest double (callers keep it in
+    /// their FMU state, which holds finite numbers only).
+    #[test]
+    fn the_proposal_after_a_span_near_the_largest_double_is_finite() {
+        let mut y = SVector::<f64, 1>::zeros();
+        let mut q = SVector::<f64, 1>::zeros();
+        let rep = integrate(&Decay, &tol1(1e-6), 0.0, f64::MAX, &mut y, &mut q, 0.0).unwrap();
+        assert_eq!((y[0], q[0], rep.stats.steps), (0.0, 0.0, 1));
+        assert_eq!(rep.next_step, f64::MAX);
+    }
+
     /// A system that no stage can be admitted for: every substep is rejected.
     struct Inadmissible;
 

@@ -135,6 +135,15 @@ mod tests {
         assert!((shrunk - 1e-3 * 0.9 / 10f64.powf(0.25)).abs() < 1e-3 * 0.05);
     }
 
+    /// A step above an eighth of the largest double, accepted with the smallest error, grows by
+    /// the full factor 8 beyond it: the proposal stays the largest double (it is part of the
+    /// FMU state, which holds finite numbers only).
+    #[test]
+    fn the_proposal_after_a_step_near_the_largest_double_is_finite() {
+        let mut h = History::new();
+        assert_eq!(h.accepted(f64::MAX / 2.0, MIN_ERROR, 1, 7), f64::MAX);
+    }
+
     #[test]
     fn first_rejection_cuts_hard() {
         let mut h = History::new();
