@@ -412,6 +412,15 @@ mod tests {
         }
     }
 
+    /// Two states to 1e-6, their quadratures not controlled.
+    fn tol2() -> Tolerances<2, 2> {
+        Tolerances {
+            rtol: 1e-6,
+            atol: SVector::<f64, 2>::repeat(1e-6),
+            atol_q: SVector::<f64, 2>::repeat(f64::INFINITY),
+        }
+    }
+
     #[test]
     fn tableau_order_conditions() {
         let c = [0.0, GAMMA, 1.0];
@@ -512,11 +521,7 @@ mod tests {
         let sys = Exchange { k: 1e6 };
         let mut y = SVector::<f64, 2>::new(3.0, 1.0);
         let mut q = SVector::<f64, 2>::zeros();
-        let tol = Tolerances {
-            rtol: 1e-6,
-            atol: SVector::<f64, 2>::repeat(1e-6),
-            atol_q: SVector::<f64, 2>::repeat(f64::INFINITY),
-        };
+        let tol = tol2();
         integrate(&sys, &tol, 0.0, 1e-3, &mut y, &mut q, 1e-3).unwrap();
         assert_relative_eq!(y[0] + y[1], 4.0, epsilon = 1e-14);
         assert_relative_eq!(q[0] + q[1], 4.0 * 1e-3, epsilon = 1e-16);
@@ -528,39 +533,24 @@ mod tests {
         let sys = Exchange { k: 1.0 };
         let mut y = SVector::<f64, 2>::zeros();
         let mut q = SVector::<f64, 2>::zeros();
-        let tol = Tolerances {
-            rtol: 1e-6,
-            atol: SVector::<f64, 2>::repeat(1e-6),
-            atol_q: SVector::<f64, 2>::repeat(f64::INFINITY),
-        };
+        let tol = tol2();
         assert!(integrate(&sys, &tol, 1.0, 1.0, &mut y, &mut q, 0.1).is_err());
     }
 
-    /// y' = -y with the quadrature of y: at y = 0 every substep is exact, however long.
-    struct Decay;
-
-    impl StiffOde<1, 1> for Decay {
-        fn rhs(
-            &self,
-            _: f64,
-            y: &SVector<f64, 1>,
-            dy: &mut SVector<f64, 1>,
-            dq: &mut SVector<f64, 1>,
-        ) {
-            dy[0] = -y[0];
-            dq[0] = y[0];
-        }
-    }
-
-    /// A quiet span of the largest double is one exact substep, after which the step control
-    /// would propose 5 times that: the proposal stays the largest double (callers keep it in
-    /// their FMU state, which holds finite numbers only).
+    /// A quiet span of the largest double (two states at 0 that exchange nothing) is one exact
+    /// substep, after which the step control would propose 5 times that: the proposal stays the
+    /// largest double (callers keep it in their FMU state, which holds finite numbers only).
     #[test]
     fn the_proposal_after_a_span_near_the_largest_double_is_finite() {
-        let mut y = SVector::<f64, 1>::zeros();
-        let mut q = SVector::<f64, 1>::zeros();
-        let rep = integrate(&Decay, &tol1(1e-6), 0.0, f64::MAX, &mut y, &mut q, 0.0).unwrap();
-        assert_eq!((y[0], q[0], rep.stats.steps), (0.0, 0.0, 1));
+        let mut y = SVector::<f64, 2>::zeros();
+        let mut q = SVector::<f64, 2>::zeros();
+        let tol = tol2();
+        let quiet = Exchange { k: 0.0 };
+        let rep = integrate(&quiet, &tol, 0.0, f64::MAX, &mut y, &mut q, 0.0).unwrap();
+        assert_eq!(
+            (y, q, rep.stats.steps),
+            (SVector::zeros(), SVector::zeros(), 1)
+        );
         assert_eq!(rep.next_step, f64::MAX);
     }
 
