@@ -427,6 +427,15 @@ impl Actuator {
             &mut q,
             self.next_substep,
         )?;
+        // The masses are quadratures without error control: a piston driven far faster than
+        // the gas can follow (some 70 m/s at the defaults) can overdraw a volume.
+        if y.iter().chain(&q.as_slice()[..STATES]).any(|&v| v.is_nan() || v <= 0.0) {
+            return Err(format!(
+                "the gas cannot follow the piston at {} m/s over {h} s: a chamber's pressure or \
+                 gas mass would not stay positive",
+                inputs.velocity
+            ));
+        }
         self.pressures = y.into();
         self.masses = q.into();
         let displacement = (inputs.velocity + 0.5 * acceleration * h) * h;

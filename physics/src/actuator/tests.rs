@@ -487,3 +487,37 @@ fn rod_work_accumulates_force_times_velocity() {
         max_relative = 1e-14
     );
 }
+
+/// A piston driven far faster than the gas can follow (100 m/s, the top of piston.velocity's
+/// range, valve open either way) once overdrew a volume: the step returned with negative gas
+/// masses and pressures of 1e9 Pa, a state the actuator then refused to restore. Such a step
+/// now fails, and the actuator is as it was; every state it does reach keeps positive
+/// pressures and masses.
+#[test]
+fn a_step_the_gas_cannot_follow_fails_and_leaves_the_state_as_it_was() {
+    let p = ActuatorParams::default();
+    for command in [-1.0, 1.0] {
+        for velocity in [-100.0, 100.0] {
+            let mut act = Actuator::new(p, 0.5 * p.stroke).unwrap();
+            let inputs = Inputs {
+                command,
+                position: 0.5 * p.stroke,
+                velocity,
+                ..Inputs::default()
+            };
+            let before = act.clone();
+            match act.step(&inputs, 1e-3) {
+                Ok(()) => {
+                    let fresh = Actuator::new(p, 0.5 * p.stroke).unwrap();
+                    act.check_against(&fresh)
+                        .expect("a state it reached is sound");
+                }
+                Err(e) => {
+                    assert!(e.contains("cannot follow"), "{e}");
+                    assert_eq!(act.pressures, before.pressures);
+                    assert_eq!(act.masses, before.masses);
+                }
+            }
+        }
+    }
+}
