@@ -429,7 +429,10 @@ impl Actuator {
         )?;
         // The masses are quadratures without error control: a piston driven far faster than
         // the gas can follow (some 70 m/s at the defaults) can overdraw a volume.
-        if y.iter().chain(&q.as_slice()[..STATES]).any(|&v| v.is_nan() || v <= 0.0) {
+        if y.iter()
+            .chain(&q.as_slice()[..STATES])
+            .any(|&v| v.is_nan() || v <= 0.0)
+        {
             return Err(format!(
                 "the gas cannot follow the piston at {} m/s over {h} s: a chamber's pressure or \
                  gas mass would not stay positive",
