@@ -142,10 +142,8 @@ impl Actuator {
         if (self.params, self.geom, self.flow) != (fresh.params, fresh.geom, fresh.flow) {
             return Err("the actuator's constants differ from those its parameters give".into());
         }
-        if self.pressures.iter().any(|&p| p <= 0.0)
-            || self.masses[..STATES].iter().any(|&m| m <= 0.0)
-        {
-            return Err("a chamber pressure or gas mass is not positive".into());
+        if !gas_is_sound(&self.pressures, &self.masses) {
+            return Err("a chamber pressure is not positive or a gas mass not finite".into());
         }
         if !(self.last_step > 0.0 && self.next_substep > 0.0) {
             return Err("a step size is not positive".into());
@@ -427,15 +425,12 @@ impl Actuator {
             &mut q,
             self.next_substep,
         )?;
-        // The masses are quadratures without error control: a piston driven far faster than
-        // the gas can follow (some 70 m/s at the defaults) can overdraw a volume.
-        if y.iter()
-            .chain(&q.as_slice()[..STATES])
-            .any(|&v| v.is_nan() || v <= 0.0)
-        {
+        // A piston driven far faster than the gas can follow (some 70 m/s at the defaults)
+        // overdraws the chambers.
+        if !gas_is_sound(&y.into(), &q.into()) {
             return Err(format!(
-                "the gas cannot follow the piston at {} m/s over {h} s: a chamber's pressure or \
-                 gas mass would not stay positive",
+                "the gas cannot follow the piston at {} m/s over {h} s: a chamber's pressure \
+                 would not stay positive",
                 inputs.velocity
             ));
         }
@@ -506,4 +501,12 @@ impl Actuator {
             [0.0, 0.0, -f.slope(inputs.velocity), 0.0, 0.0]
         }
     }
+}
+
+/// Positive pressures and finite masses. The masses are quadratures outside the error
+/// control, bookkeeping of the flows: exact in their balance with supply and exhaust, not
+/// each kept positive (a volume that nearly vanishes in a cushion at the end of the stroke, or
+/// a master that moves the piston by leaps, can take one below zero).
+fn gas_is_sound(pressures: &[f64; STATES], masses: &[f64; QUADRATURES]) -> bool {
+    pressures.iter().all(|&p| p > 0.0 && p.is_finite()) && masses.iter().all(|m| m.is_finite())
 }

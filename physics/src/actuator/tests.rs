@@ -489,10 +489,9 @@ fn rod_work_accumulates_force_times_velocity() {
 }
 
 /// A piston driven far faster than the gas can follow (100 m/s, the top of piston.velocity's
-/// range, valve open either way) once overdrew a volume: the step returned with negative gas
-/// masses and pressures of 1e9 Pa, a state the actuator then refused to restore. Such a step
-/// now fails, and the actuator is as it was; every state it does reach keeps positive
-/// pressures and masses.
+/// range, valve open either way) once returned with negative gas masses and pressures of
+/// 1e9 Pa, a state the actuator then refused to restore. Such a step now either fails and
+/// leaves the actuator as it was, or reaches a state the actuator restores.
 #[test]
 fn a_step_the_gas_cannot_follow_fails_and_leaves_the_state_as_it_was() {
     let p = ActuatorParams::default();
