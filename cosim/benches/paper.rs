@@ -1,7 +1,8 @@
 //! The paper's experiment through the master and the packaged FMUs' C API: Gauss-Seidel with
-//! admittance at 1 ms and the adaptive scheme with the
-//! scenario's `[adaptive]` bounds, side by side; wall time per run (the real-time factor is
-//! 10 s / that). Beside them,
+//! admittance at 1 ms, Gauss-Seidel with admittance and the rod force law at 5 ms (the longest
+//! step at which it keeps `base.angle` within 0.1 % of the swing, coupling-error page), and the
+//! adaptive scheme with the scenario's `[adaptive]` bounds, side by side; wall time per run
+//! (the real-time factor is 10 s / that). Beside them,
 //! the monolithic reference on the same 10 s (tolerance 1e-8, sampled every 0.1 ms), which the
 //! coupling-error table is measured against. Needs dist/*.fmu (`bash scripts/build.sh`).
 //!
@@ -52,10 +53,22 @@ fn paper(c: &mut Criterion) {
     let mut group = c.benchmark_group("cosim");
     group.sample_size(10);
     let schemes = [
-        cosim::Scheme::GaussSeidel { admittance: true },
+        cosim::Scheme::GaussSeidel(cosim::Connected::ADMITTANCE),
         cosim::Scheme::Adaptive,
     ];
     print_phase_costs(&s, &fmus, &schemes);
+    let law = cosim::Scheme::GaussSeidel(cosim::Connected::BOTH);
+    let long = cosim::Scenario {
+        macro_step: 5e-3,
+        ..s.clone()
+    };
+    group.bench_function(format!("paper_10s_5ms_{}", law.name()), |b| {
+        b.iter(|| {
+            let r = cosim::run(&long, &fmus, law);
+            assert!(r.error.is_none(), "{:?}", r.error);
+            std::hint::black_box(r.stats.wall_time)
+        })
+    });
     for scheme in schemes {
         let name = match scheme {
             cosim::Scheme::Adaptive => "paper_10s_adaptive".to_string(),

@@ -142,7 +142,8 @@ struct Master {
 
 impl Master {
     fn new(act: Instance, arm: Instance, scheme: Scheme) -> Result<Self> {
-        let ports = Ports::new(&act, &arm, scheme.admittance())?;
+        let c = scheme.connected();
+        let ports = Ports::new(&act, &arm, c.admittance, c.law)?;
         let outputs = |i: &Instance| -> (Vec<u32>, Vec<f64>) {
             let vrs: Vec<u32> = setup::real_outputs(i.fmu()).iter().map(|v| v.vr).collect();
             let n = vrs.len();
@@ -210,18 +211,18 @@ impl Master {
     fn step(&mut self, t: f64, h: f64) -> Result<()> {
         self.stats.fmu_steps += 1;
         match self.scheme {
-            Scheme::GaussSeidel { .. } => {
+            Scheme::GaussSeidel(_) => {
                 self.act_step(t, h)?;
                 self.force_to_arm()?;
                 self.arm.do_step(t, h)
             }
-            Scheme::ArmFirst { .. } => {
+            Scheme::ArmFirst(_) => {
                 self.arm.do_step(t, h)?;
                 self.piston_inputs()?;
                 self.act_step(t, h)?;
                 self.force_to_arm().map(|_| ())
             }
-            Scheme::Jacobi { .. } => {
+            Scheme::Jacobi(_) => {
                 self.act_step(t, h)?;
                 self.arm.do_step(t, h)?;
                 self.force_to_arm().map(|_| ())
@@ -310,12 +311,15 @@ impl Master {
             .set_input_rates(&self.ports.act_piston[1..2], &rate)
     }
 
-    /// The actuator's rod.force, as it reads now, to the arm's input.
+    /// The actuator's rod.force (and its law, where connected), as it reads now, to the arm's
+    /// inputs.
     fn force_to_arm(&mut self) -> Result<f64> {
-        let f = self.actuator_force()?;
-        self.arm.set_reals(&[self.ports.arm_force], &[f])?;
-        self.arm_force = f;
-        Ok(f)
+        let mut forces = [0.0; setup::FORCE.len()];
+        let forces = &mut forces[..self.ports.act_forces.len()];
+        self.act.get_reals(&self.ports.act_forces, forces)?;
+        self.arm.set_reals(&self.ports.arm_forces, forces)?;
+        self.arm_force = forces[0];
+        Ok(forces[0])
     }
 
     /// The arm's piston outputs and the valve command to the actuator's inputs.

@@ -16,4 +16,4 @@ pub mod scenario;
 
 pub use coupling::{run, run_with_progress, Fmus};
 pub use results::{ErrorEstimate, Results, Stats};
-pub use scenario::{Scenario, Scheme};
+pub use scenario::{Connected, Scenario, Scheme};

@@ -110,7 +110,7 @@ fn main() -> ExitCode {
                 false => steps.iter().map(|ms| ms * 1e-3).collect(),
             };
             let schemes = match schemes.is_empty() {
-                true => Scheme::ALL.to_vec(),
+                true => Scheme::all(),
                 false => schemes,
             };
             coupling_error(scenario.as_deref(), &fmus, &out, &steps, &schemes)

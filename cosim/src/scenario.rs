@@ -10,15 +10,56 @@ use std::str::FromStr;
 /// The paper's experiment (section III), built into the CLI as its default.
 pub const PAPER: &str = include_str!("../../scenarios/paper.toml");
 
+/// Which of the contract's optional ports a fixed-step scheme connects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Connected {
+    /// The arm's `piston.effectiveMass` and `piston.freeAcceleration` to the actuator (else 0).
+    pub admittance: bool,
+    /// The actuator's `forceLaw.*` to the arm (else the arm's stay 0: rod.force held).
+    pub law: bool,
+}
+
+impl Connected {
+    /// None of the optional ports: the contract's rod.force and piston.position, velocity.
+    pub const NONE: Connected = Connected::new(false, false);
+    /// The admittance ports.
+    pub const ADMITTANCE: Connected = Connected::new(true, false);
+    /// The force law's ports.
+    pub const LAW: Connected = Connected::new(false, true);
+    /// Both.
+    pub const BOTH: Connected = Connected::new(true, true);
+
+    const fn new(admittance: bool, law: bool) -> Self {
+        Connected { admittance, law }
+    }
+
+    /// The suffix of the scheme's name: `-admittance`, `-law`, both or none.
+    fn suffix(self) -> &'static str {
+        match (self.admittance, self.law) {
+            (false, false) => "",
+            (true, false) => "-admittance",
+            (false, true) => "-law",
+            (true, true) => "-admittance-law",
+        }
+    }
+
+    const ALL: [Connected; 4] = [
+        Connected::NONE,
+        Connected::ADMITTANCE,
+        Connected::LAW,
+        Connected::BOTH,
+    ];
+}
+
 /// How the two FMUs exchange values each macro step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scheme {
     /// Actuator first with the arm's outputs at t, then the arm with the new rod.force.
-    GaussSeidel { admittance: bool },
+    GaussSeidel(Connected),
     /// The arm first with rod.force at t, then the actuator with the arm's outputs at t + h.
-    ArmFirst { admittance: bool },
+    ArmFirst(Connected),
     /// Both from the values at t.
-    Jacobi { admittance: bool },
+    Jacobi(Connected),
     /// Jacobi with admittance, the arm given rod.force at its mean over the step as its first
     /// derivative extrapolates it (`fmi2GetRealOutputDerivatives`): F + h/2 dF/dt.
     JacobiExtrapolated,
@@ -35,40 +76,41 @@ pub enum Scheme {
 
 impl Scheme {
     /// Every scheme, in the order of the coupling-error table (docs/results/coupling-error.md).
-    pub const ALL: [Scheme; 9] = [
-        Scheme::GaussSeidel { admittance: false },
-        Scheme::GaussSeidel { admittance: true },
-        Scheme::ArmFirst { admittance: false },
-        Scheme::ArmFirst { admittance: true },
-        Scheme::Jacobi { admittance: false },
-        Scheme::Jacobi { admittance: true },
-        Scheme::JacobiExtrapolated,
-        Scheme::JacobiInterpolated,
-        Scheme::Adaptive,
-    ];
+    pub fn all() -> Vec<Scheme> {
+        let fixed = [Scheme::GaussSeidel, Scheme::ArmFirst, Scheme::Jacobi];
+        let mut all: Vec<Scheme> = fixed.iter().flat_map(|f| Connected::ALL.map(f)).collect();
+        all.extend([
+            Scheme::JacobiExtrapolated,
+            Scheme::JacobiInterpolated,
+            Scheme::Adaptive,
+        ]);
+        all
+    }
 
-    /// Whether the actuator is given the arm's admittance.
-    pub fn admittance(self) -> bool {
+    /// The optional ports the scheme connects.
+    pub fn connected(self) -> Connected {
         match self {
-            Scheme::GaussSeidel { admittance }
-            | Scheme::ArmFirst { admittance }
-            | Scheme::Jacobi { admittance } => admittance,
-            Scheme::JacobiExtrapolated | Scheme::JacobiInterpolated | Scheme::Adaptive => true,
+            Scheme::GaussSeidel(c) | Scheme::ArmFirst(c) | Scheme::Jacobi(c) => c,
+            Scheme::JacobiExtrapolated | Scheme::JacobiInterpolated | Scheme::Adaptive => {
+                Connected::ADMITTANCE
+            }
         }
     }
 
+    /// Whether the actuator is given the arm's admittance.
+    pub fn admittance(self) -> bool {
+        self.connected().admittance
+    }
+
     /// The name used in files and on the command line.
-    pub fn name(self) -> &'static str {
+    pub fn name(self) -> String {
         match self {
-            Scheme::GaussSeidel { admittance: false } => "gauss-seidel",
-            Scheme::GaussSeidel { admittance: true } => "gauss-seidel-admittance",
-            Scheme::ArmFirst { admittance: false } => "gauss-seidel-arm-first",
-            Scheme::ArmFirst { admittance: true } => "gauss-seidel-arm-first-admittance",
-            Scheme::Jacobi { admittance: false } => "jacobi",
-            Scheme::Jacobi { admittance: true } => "jacobi-admittance",
-            Scheme::JacobiExtrapolated => "jacobi-extrapolated-admittance",
-            Scheme::JacobiInterpolated => "jacobi-interpolated-admittance",
-            Scheme::Adaptive => "adaptive",
+            Scheme::GaussSeidel(c) => format!("gauss-seidel{}", c.suffix()),
+            Scheme::ArmFirst(c) => format!("gauss-seidel-arm-first{}", c.suffix()),
+            Scheme::Jacobi(c) => format!("jacobi{}", c.suffix()),
+            Scheme::JacobiExtrapolated => "jacobi-extrapolated-admittance".into(),
+            Scheme::JacobiInterpolated => "jacobi-interpolated-admittance".into(),
+            Scheme::Adaptive => "adaptive".into(),
         }
     }
 }
@@ -76,11 +118,11 @@ impl Scheme {
 impl FromStr for Scheme {
     type Err = String;
     fn from_str(s: &str) -> std::result::Result<Self, String> {
-        Scheme::ALL
+        Scheme::all()
             .into_iter()
             .find(|k| k.name() == s)
             .ok_or_else(|| {
-                let names: Vec<_> = Scheme::ALL.iter().map(|k| k.name()).collect();
+                let names: Vec<_> = Scheme::all().iter().map(|k| k.name()).collect();
                 format!("unknown coupling scheme {s:?}; known: {}", names.join(", "))
             })
     }

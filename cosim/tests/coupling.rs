@@ -2,10 +2,10 @@
 
 mod common;
 
-use cosim::{run, Fmus, Results, Scheme};
+use cosim::{run, Connected, Fmus, Results, Scheme};
 
-const GS: Scheme = Scheme::GaussSeidel { admittance: false };
-const GS_ADMITTANCE: Scheme = Scheme::GaussSeidel { admittance: true };
+const GS: Scheme = Scheme::GaussSeidel(Connected::NONE);
+const GS_ADMITTANCE: Scheme = Scheme::GaussSeidel(Connected::ADMITTANCE);
 
 fn fmus() -> Fmus {
     Fmus::open(&common::actuator(), &common::arm()).unwrap()
@@ -46,7 +46,7 @@ fn chatter(r: &Results, name: &str, from: f64) -> usize {
 
 #[test]
 fn the_system_starts_and_stays_at_rest_with_the_valve_closed() {
-    for scheme in [GS_ADMITTANCE, Scheme::Jacobi { admittance: true }] {
+    for scheme in [GS_ADMITTANCE, Scheme::Jacobi(Connected::ADMITTANCE)] {
         let r = simulate("[[0.0, 0.0]]", 2.0, scheme);
         let angle = col(&r, "arm.base.angle");
         let drift = angle

@@ -9,7 +9,7 @@ mod common;
 
 use cosim::accuracy::{all_rows, compare, page, range, reference_for, MACRO_STEPS, RESULTS_PAGE};
 use cosim::reference::ReferenceResults;
-use cosim::{Fmus, Scenario, Scheme};
+use cosim::{Connected, Fmus, Scenario, Scheme};
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -60,8 +60,8 @@ fn assert_goal_at_1_ms(schemes: &[Scheme]) {
 #[test]
 fn gauss_seidel_admittance_at_1_ms_is_within_1_percent_of_the_swing_in_either_order() {
     assert_goal_at_1_ms(&[
-        Scheme::GaussSeidel { admittance: true },
-        Scheme::ArmFirst { admittance: true },
+        Scheme::GaussSeidel(Connected::ADMITTANCE),
+        Scheme::ArmFirst(Connected::ADMITTANCE),
     ]);
 }
 
@@ -74,8 +74,8 @@ fn gauss_seidel_admittance_runs_at_every_step_up_to_20_ms_in_either_order() {
     let swing = range(reference, |s| s.base_angle);
     for h in [5e-3, 1e-2, 2e-2] {
         for scheme in [
-            Scheme::GaussSeidel { admittance: true },
-            Scheme::ArmFirst { admittance: true },
+            Scheme::GaussSeidel(Connected::ADMITTANCE),
+            Scheme::ArmFirst(Connected::ADMITTANCE),
         ] {
             let row = compare(&Scenario::paper(), &fmus(), scheme, h, reference).expect("run");
             let name = format!("{} at {h} s", scheme.name());
@@ -83,7 +83,7 @@ fn gauss_seidel_admittance_runs_at_every_step_up_to_20_ms_in_either_order() {
             assert_eq!(row.deviation.chatter, 0, "{name}");
             let share = row.deviation.base_angle / swing;
             println!("{name}: base.angle {:.2} % of the swing", 100.0 * share);
-            if h == 5e-3 && matches!(scheme, Scheme::GaussSeidel { .. }) {
+            if h == 5e-3 && matches!(scheme, Scheme::GaussSeidel(_)) {
                 assert!(share < ANGLE_FRACTION, "{name}: {share}");
             }
         }
@@ -145,7 +145,7 @@ fn the_committed_coupling_error_page_is_current() {
         &scenario,
         &fmus,
         &MACRO_STEPS,
-        &Scheme::ALL,
+        &Scheme::all(),
         reference,
         &mut |_| {},
     )

@@ -3,6 +3,7 @@
 use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
 use interface::vr;
 use physics::actuator::{Actuator, ActuatorParams, FrictionParams, Inputs, Outputs};
+use physics::force_law::ForceLaw;
 use serde::{Deserialize, Serialize};
 
 /// Variable table, value references and GUID, generated from `modelDescription/PneumaticActuator.toml`.
@@ -68,9 +69,18 @@ const KNOWNS: [u32; 5] = [
     vr::PISTON_FREE_ACCELERATION,
 ];
 
-fn write(values: &mut Values, o: &Outputs) {
+/// The outputs and the rod force law at `time`.
+fn write(values: &mut Values, o: &Outputs, law: &ForceLaw, time: f64) {
     for (r, x) in [
+        (vr::FORCE_LAW_STIFFNESS, law.stiffness),
+        (vr::FORCE_LAW_DAMPING, law.damping),
+        (vr::FORCE_LAW_RATE, law.rate),
+        (vr::FORCE_LAW_TIME, time),
+        (vr::FORCE_LAW_POSITION, law.position),
+        (vr::FORCE_LAW_VELOCITY, law.velocity),
         (vr::ROD_FORCE, o.rod_force),
+        (vr::FORCE_LAW_DAMPING_BAND, law.damping_band),
+        (vr::FORCE_LAW_FAR_DAMPING, law.far_damping),
         (vr::CHAMBER1_PRESSURE, o.chamber1_pressure),
         (vr::CHAMBER2_PRESSURE, o.chamber2_pressure),
         (vr::CUSHION1_PRESSURE, o.cushion1_pressure),
@@ -92,18 +102,31 @@ fn write(values: &mut Values, o: &Outputs) {
 #[derive(Clone, Serialize, Deserialize)]
 pub struct PneumaticActuator(Actuator, Option<f64>);
 
+impl PneumaticActuator {
+    /// Every output for `input`, the force law's time `time`.
+    fn write(&self, values: &mut Values, input: &Inputs, time: f64) {
+        write(
+            values,
+            &self.0.outputs(input),
+            &self.0.force_law(input),
+            time,
+        );
+    }
+}
+
 impl Model for PneumaticActuator {
     fn info() -> &'static ModelInfo {
         info()
     }
 
     /// The initial pressures hold `initial.force` at the `piston.position` input's value.
-    fn initialize(values: &mut Values, _ctx: &Context) -> Result<Self, ModelError> {
+    fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError> {
         let input = inputs(values);
         let actuator = Actuator::new(params(values), input.position)?;
         actuator.check_inputs(&input)?;
-        write(values, &actuator.outputs(&input));
-        Ok(PneumaticActuator(actuator, None))
+        let model = PneumaticActuator(actuator, None);
+        model.write(values, &input, ctx.time());
+        Ok(model)
     }
 
     fn validate(&self, fresh: &Self) -> Result<(), ModelError> {
@@ -114,10 +137,10 @@ impl Model for PneumaticActuator {
         Ok(self.0.check_inputs(&inputs(values))?)
     }
 
-    fn update_outputs(&mut self, values: &mut Values, _ctx: &Context) -> Result<(), ModelError> {
+    fn update_outputs(&mut self, values: &mut Values, ctx: &Context) -> Result<(), ModelError> {
         let input = inputs(values);
         self.0.check_inputs(&input)?;
-        write(values, &self.0.outputs(&input));
+        self.write(values, &input, ctx.time());
         Ok(())
     }
 
@@ -139,7 +162,7 @@ impl Model for PneumaticActuator {
             None => self.0.step(&input, h),
         }
         .map_err(|reason| StepError::Discard { reached: t, reason })?;
-        write(values, &self.0.outputs(&input));
+        self.write(values, &input, t + h);
         Ok(())
     }
 

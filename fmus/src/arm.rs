@@ -7,6 +7,7 @@ use physics::arm::model::{ArmConfig, FlexibleArm};
 use physics::arm::outputs::ArmOutputs;
 use physics::arm::params::ArmParams;
 use physics::defaults::arm as d;
+use physics::force_law::ForceLaw;
 use physics::step::StepFailure;
 use serde::{Deserialize, Serialize};
 
@@ -71,6 +72,21 @@ pub fn config(values: &Values) -> Result<ArmConfig, String> {
         base_locked: values.get_bool(vr::BASE_LOCKED),
         tolerance: values.get(vr::SOLVER_RELATIVE_TOLERANCE),
     })
+}
+
+/// The rod force law the inputs give, its time counted from `now` (the communication point).
+fn law(values: &Values, now: f64) -> ForceLaw {
+    ForceLaw {
+        force: values.get(vr::ROD_FORCE),
+        rate: values.get(vr::FORCE_LAW_RATE),
+        time: values.get(vr::FORCE_LAW_TIME) - now,
+        stiffness: values.get(vr::FORCE_LAW_STIFFNESS),
+        damping: values.get(vr::FORCE_LAW_DAMPING),
+        position: values.get(vr::FORCE_LAW_POSITION),
+        velocity: values.get(vr::FORCE_LAW_VELOCITY),
+        damping_band: values.get(vr::FORCE_LAW_DAMPING_BAND),
+        far_damping: values.get(vr::FORCE_LAW_FAR_DAMPING),
+    }
 }
 
 fn write(values: &mut Values, o: &ArmOutputs) {
@@ -193,7 +209,7 @@ impl Model for FlexibleArmFmu {
         {
             values.set(*r, f);
         }
-        write(values, &arm.outputs(values.get(vr::ROD_FORCE)));
+        write(values, &arm.outputs(arm.force_by(&law(values, ctx.time()))));
         Ok(FlexibleArmFmu(arm, 0.0, ForceWatch::default()))
     }
 
@@ -201,8 +217,10 @@ impl Model for FlexibleArmFmu {
         Ok(self.0.check_against(&fresh.0)?)
     }
 
-    fn update_outputs(&mut self, values: &mut Values, _ctx: &Context) -> Result<(), ModelError> {
-        write(values, &self.0.outputs(values.get(vr::ROD_FORCE)));
+    /// The outputs with the rod force the inputs' law gives at the arm's piston now.
+    fn update_outputs(&mut self, values: &mut Values, ctx: &Context) -> Result<(), ModelError> {
+        let force = self.0.force_by(&law(values, ctx.time()));
+        write(values, &self.0.outputs(force));
         Ok(())
     }
 
@@ -232,8 +250,9 @@ impl Model for FlexibleArmFmu {
         Ok(())
     }
 
-    /// The rod force follows its rate (if set) over the step; the outputs are written with the
-    /// force reached. On a discard the arm is at the time it reached, its outputs written there.
+    /// The rod force follows the inputs' law (and the rate of `fmi2SetRealInputDerivatives`, if
+    /// set) over the step; the outputs are written with the force reached. On a discard the arm
+    /// is at the time it reached, its outputs written there.
     fn do_step(
         &mut self,
         values: &mut Values,
@@ -241,16 +260,18 @@ impl Model for FlexibleArmFmu {
         h: f64,
         _ctx: &Context,
     ) -> Result<(), StepError> {
-        let force = values.get(vr::ROD_FORCE);
-        self.2.push(force);
+        let mut law = law(values, t);
+        self.2.push(law.force);
+        // d rod.force/dt from the step's start, folded into the law's rate about its own time.
         let rate = std::mem::take(&mut self.1);
+        law.force += rate * law.time;
+        law.rate += rate;
         let start = self.0.time();
-        let result = self.0.step_linear(force, rate, h);
+        let result = self.0.step_law(law, h);
         if let Err(StepFailure::Invalid(e)) = result {
             return Err(StepError::Error(e));
         }
-        let elapsed = self.0.time() - start;
-        write(values, &self.0.outputs(force + rate * elapsed));
+        write(values, &self.0.outputs(self.0.held_force()));
         result.map_err(|e| match e {
             StepFailure::Stopped { reached, reason } => StepError::Discard {
                 reached: t + (reached - start),

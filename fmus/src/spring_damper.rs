@@ -55,12 +55,17 @@ impl SpringDamper {
         }
     }
 
+    /// The spring's part of the force at the command and position in `values` (N).
+    fn spring(&self, values: &Values) -> f64 {
+        let x = values.get(vr::PISTON_POSITION);
+        self.preload + self.gain * values.get(vr::VALVE_COMMAND)
+            - self.stiffness * (x - self.rest_position)
+    }
+
     /// The rod force for the inputs in `values`, the damper implicit against the admittance.
     pub fn rod_force(&self, values: &Values) -> f64 {
-        let x = values.get(vr::PISTON_POSITION);
         let v = values.get(vr::PISTON_VELOCITY);
-        let spring = self.preload + self.gain * values.get(vr::VALVE_COMMAND)
-            - self.stiffness * (x - self.rest_position);
+        let spring = self.spring(values);
         let mass = values.get(vr::PISTON_EFFECTIVE_MASS);
         if mass > 0.0 {
             // (spring - d (v + h a0)) / (1 + k), k = d h / m, written with w = k / (1 + k) so
@@ -73,9 +78,29 @@ impl SpringDamper {
         }
     }
 
-    fn write(&self, values: &mut Values) {
-        values.set(vr::ROD_FORCE, self.rod_force(values));
-        values.set(vr::ROD_WORK, self.rod_work);
+    /// rod.force, its law at `time` (this model's law exactly: the spring and the damper about
+    /// the piston given, the velocity the force belongs to) and rod.work.
+    fn write(&self, values: &mut Values, time: f64) {
+        let force = self.rod_force(values);
+        let spring = self.spring(values);
+        let velocity = match self.damping > 0.0 {
+            true => (spring - force) / self.damping,
+            false => values.get(vr::PISTON_VELOCITY),
+        };
+        for (r, x) in [
+            (vr::ROD_FORCE, force),
+            (vr::FORCE_LAW_STIFFNESS, self.stiffness),
+            (vr::FORCE_LAW_DAMPING, self.damping),
+            (vr::FORCE_LAW_RATE, 0.0),
+            (vr::FORCE_LAW_TIME, time),
+            (vr::FORCE_LAW_POSITION, values.get(vr::PISTON_POSITION)),
+            (vr::FORCE_LAW_VELOCITY, velocity),
+            (vr::FORCE_LAW_DAMPING_BAND, 0.0),
+            (vr::FORCE_LAW_FAR_DAMPING, 0.0),
+            (vr::ROD_WORK, self.rod_work),
+        ] {
+            values.set(r, x);
+        }
     }
 }
 
@@ -84,14 +109,14 @@ impl Model for SpringDamper {
         info()
     }
 
-    fn initialize(values: &mut Values, _ctx: &Context) -> Result<Self, ModelError> {
+    fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError> {
         let model = SpringDamper::new(values);
-        model.write(values);
+        model.write(values, ctx.time());
         Ok(model)
     }
 
-    fn update_outputs(&mut self, values: &mut Values, _ctx: &Context) -> Result<(), ModelError> {
-        self.write(values);
+    fn update_outputs(&mut self, values: &mut Values, ctx: &Context) -> Result<(), ModelError> {
+        self.write(values, ctx.time());
         Ok(())
     }
 
@@ -114,7 +139,7 @@ impl Model for SpringDamper {
             });
         }
         *self = next;
-        self.write(values);
+        self.write(values, t + h);
         Ok(())
     }
 }

@@ -135,3 +135,34 @@ fn a_position_outside_the_stroke_is_refused_when_set() {
         "declared range: refused at once"
     );
 }
+
+/// Where the force law and the directional derivative describe the same thing, they agree:
+/// with the admittance unconnected, -forceLaw.damping is d rod.force / d piston.velocity (at
+/// rest, eq. 45's steep slope), and the law belongs to the velocity given.
+#[test]
+fn the_force_laws_damping_is_the_directional_derivative_unconnected() {
+    let info = fmus::actuator::info();
+    let fmu = fmu();
+    let i = fmu.instantiate("law");
+    i.initialize();
+    let (velocity, force) = (vr(info, "piston.velocity"), vr(info, "rod.force"));
+    for v in [0.0, 0.02, -0.3] {
+        assert_eq!(i.set_real(velocity, v), OK);
+        assert_eq!(i.do_step(step_time(&i), 1e-3), OK, "{}", i.log.last());
+        let (dk, mut du) = (1.0, f64::NAN);
+        let status = unsafe {
+            fmu.lib
+                .fmi2GetDirectionalDerivative(i.c, &force, 1, &velocity, 1, &dk, &mut du)
+        };
+        assert_eq!(status, OK);
+        let damping = i.get_real(vr(info, "forceLaw.damping"));
+        assert!(
+            (du + damping).abs() <= 1e-9 * damping,
+            "{du} vs {damping} at {v} m/s"
+        );
+        assert_eq!(i.get_real(vr(info, "forceLaw.velocity")), v);
+        if v == 0.0 {
+            assert!((damping - 19_339.0).abs() < 1.0, "{damping}");
+        }
+    }
+}

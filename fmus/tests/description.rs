@@ -269,7 +269,11 @@ fn the_guid_follows_the_interface_and_nothing_else() {
             );
         }
         let mut fewer = spec(fmu.info.name);
-        fewer.variables.pop();
+        let last = fewer
+            .variables
+            .iter()
+            .rposition(|v| v.causality == "parameter");
+        fewer.variables.remove(last.expect("a parameter"));
         assert_ne!(guid(&fewer), fmu.info.guid);
     }
 }

@@ -4,9 +4,11 @@
 //! - [`actuator`]: the pneumatic cylinder, valve and friction of paper section II-D.
 //! - [`arm`]: the flexible bar by assumed modes (II-A to II-C) and the driving linkage (II-E).
 //! - [`defaults`]: the documented defaults, the start values of the FMUs' declarations.
+//! - [`force_law`]: the rod force as a law of the piston's motion, from actuator to arm.
 //! - [`step`]: how a step can fail.
 
 pub mod actuator;
 pub mod arm;
 pub mod defaults;
+pub mod force_law;
 pub mod step;

@@ -1,5 +1,5 @@
 """Our reference FMPy master: a Gauss-Seidel loop over `fmpy.fmi2.FMU2Slave` (or, for the FMI 3.0
-FMUs, `fmpy.fmi3.FMU3Slave`: `Slave3`) with the admittance ports, the same sequence as the Rust master's Gauss-Seidel scheme (cosim/): at each macro step
+FMUs, `fmpy.fmi3.FMU3Slave`: `Slave3`) with the admittance ports and the rod force law, the same sequence as the Rust master's Gauss-Seidel scheme (cosim/): at each macro step
 t -> t + h the actuator gets the arm's outputs at t and the valve command, steps, and its rod.force
 (now the force over the interval) goes to the arm, which steps.
 
@@ -18,6 +18,9 @@ STOP = 6.0
 PHASE = 1.5
 SCHEDULE = (1.0, 0.0, -1.0, 0.0)
 PISTON = ("piston.position", "piston.velocity", "piston.effectiveMass", "piston.freeAcceleration")
+# rod.force and its law (docs/contract.md, extension 1), where both FMUs declare them.
+FORCE = ("rod.force", "forceLaw.stiffness", "forceLaw.damping", "forceLaw.dampingBand", "forceLaw.farDamping",
+         "forceLaw.rate", "forceLaw.time", "forceLaw.position", "forceLaw.velocity")
 
 
 def command(t):
@@ -74,8 +77,14 @@ def initialize(act, arm, valve=command):
     force, = arm.get("rod.staticForce")
     act.set(["initial.force", "valve.command"], [force, valve(0.0)])
     act.set(PISTON, arm.get(*PISTON))
-    arm.set(["rod.force"], act.get("rod.force"))
+    pass_force(act, arm)
     return force
+
+
+def pass_force(act, arm):
+    """The actuator's rod.force and the law of it that both FMUs declare, to the arm."""
+    names = [n for n in FORCE if n in act.vr and n in arm.vr]
+    arm.set(names, act.get(*names))
 
 
 def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.rod.force"), slave=Slave,
@@ -103,7 +112,7 @@ def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.
             act.set(PISTON, arm.get(*PISTON))
             act.set(["valve.command"], [valve(t)])
             act.fmu.doStep(t, STEP)
-            arm.set(["rod.force"], act.get("rod.force"))
+            pass_force(act, arm)
             arm.fmu.doStep(t, STEP)
             sample(k + 1)
     finally:

@@ -1,5 +1,5 @@
 """The FMUs in real importers, each compared with our FMPy master (master.py, Gauss-Seidel with
-the admittance ports) on the same scenario: valve +1, 0, -1, 0 in 1.5 s phases to 6 s, 1 ms macro
+the admittance ports and the rod force law, as the system files connect them) on the same scenario: valve +1, 0, -1, 0 in 1.5 s phases to 6 s, 1 ms macro
 step, starting at rest.
 
 What is compared: base.angle over the whole run and at each phase end, and rod.force as its mean
@@ -264,15 +264,15 @@ def test_fmi_sim_runs_the_valve_schedule(tmp_path):
 # ---------------------------------------------------------------- the Rust master
 
 def rust_master(actuator, arm, tmp_path):
-    """The Rust master of cosim/ (flexarm-cosim) on the scenario with Gauss-Seidel and the
-    admittance ports, for the FMUs at `actuator` and `arm`: base.angle and rod.force at every
+    """The Rust master of cosim/ (flexarm-cosim) on the scenario with Gauss-Seidel, the
+    admittance ports and the rod force law, for the FMUs at `actuator` and `arm`: base.angle and rod.force at every
     communication point."""
     schedule = [[master.PHASE * i, c] for i, c in enumerate(master.SCHEDULE)]
     scenario = tmp_path / "importers.toml"
     scenario.write_text(f"""description = "the importer comparison scenario"
 stop_time = {master.STOP}
 macro_step = {master.STEP}
-scheme = "gauss-seidel-admittance"
+scheme = "gauss-seidel-admittance-law"
 [valve]
 schedule = {schedule}
 [output]
@@ -290,8 +290,8 @@ plots = "rust"
 
 
 def test_rust_master_matches_the_fmpy_loop(reference, tmp_path):
-    """The Rust master of cosim/ (flexarm-cosim) with Gauss-Seidel and the admittance ports on
-    this scenario: the same scheme and order as master.py, so base.angle agrees bit for bit.
+    """The Rust master of cosim/ (flexarm-cosim) with Gauss-Seidel, the admittance ports and the
+    rod force law on this scenario: the same scheme and order as master.py, so base.angle agrees bit for bit.
     rod.force depends directly on the admittance inputs (its friction is solved against them), and
     the two masters sample it at a different point of the exchange (before and after the next
     inputs are set), so its phase means agree to the size of the friction's change over a step."""

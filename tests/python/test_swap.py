@@ -12,7 +12,8 @@ from conftest import dist_path, fmu_path, starts
 from test_importers import ssp_parameter_set
 
 ROLES = {"inputs": "input", "outputs": "output", "parameters": "parameter",
-         "calculatedParameters": "calculatedParameter"}
+         "calculatedParameters": "calculatedParameter", "optionalOutputs": "output",
+         "optionalInputs": "input"}
 
 
 @pytest.fixture(scope="module")

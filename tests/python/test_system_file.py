@@ -68,12 +68,14 @@ def test_the_paper_experiment_is_closed_and_runs_10_s():
 
 def test_the_connections_are_the_contracts(contract):
     """Derived here from contract.json alone: every arm output that is an actuator input goes to
-    the actuator, the actuator's rod.force to the arm, valve.command from the system input."""
+    the actuator, the actuator's rod.force and its force law to the arm, valve.command from the
+    system input."""
     ssd = read_ssd(dist_path("FlexibleArmSystem.ssp"))
     got = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
     act, arm = contract["PneumaticActuator"], contract["FlexibleArm"]
+    act_out, arm_in = {**act["outputs"], **act["optionalOutputs"]}, {**arm["inputs"], **arm["optionalInputs"]}
     want = {("arm", n, "actuator", n) for n in arm["outputs"] if n in act["inputs"]}
-    want |= {("actuator", n, "arm", n) for n in act["outputs"] if n in arm["inputs"]}
+    want |= {("actuator", n, "arm", n) for n in act_out if n in arm_in}
     want.add((None, "valveCommand", "actuator", "valve.command"))
     assert got == want
     assert [(c.name, c.kind) for c in ssd.system.connectors] == [("valveCommand", "input")]

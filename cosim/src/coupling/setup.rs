@@ -13,12 +13,29 @@ const PISTON: [&str; 4] = [
     "piston.freeAcceleration",
 ];
 
+/// The rod force and its law, in this order, under the same names on both sides.
+pub const FORCE: [&str; 9] = [
+    "rod.force",
+    "forceLaw.stiffness",
+    "forceLaw.damping",
+    "forceLaw.dampingBand",
+    "forceLaw.farDamping",
+    "forceLaw.rate",
+    "forceLaw.time",
+    "forceLaw.position",
+    "forceLaw.velocity",
+];
+
 /// Value references of the coupled variables.
 pub struct Ports {
     pub arm_piston: [u32; 4],
     pub act_piston: [u32; 4],
     pub act_force: u32,
     pub arm_force: u32,
+    /// rod.force and its law from the actuator to the arm, when the law is connected (else
+    /// rod.force alone).
+    pub act_forces: Vec<u32>,
+    pub arm_forces: Vec<u32>,
     pub act_command: u32,
     pub arm_work: u32,
     /// Whether the admittance ports are connected (else the actuator gets mass 0).
@@ -26,7 +43,13 @@ pub struct Ports {
 }
 
 impl Ports {
-    pub fn new(act: &Instance, arm: &Instance, admittance: bool) -> Result<Self> {
+    pub fn new(act: &Instance, arm: &Instance, admittance: bool, law: bool) -> Result<Self> {
+        let forces = |i: &Instance| -> Result<Vec<u32>> {
+            FORCE[..if law { FORCE.len() } else { 1 }]
+                .iter()
+                .map(|name| i.vr(name))
+                .collect()
+        };
         let four = |i: &Instance| -> Result<[u32; 4]> {
             Ok([
                 i.vr(PISTON[0])?,
@@ -40,6 +63,8 @@ impl Ports {
             act_piston: four(act)?,
             act_force: act.vr("rod.force")?,
             arm_force: arm.vr("rod.force")?,
+            act_forces: forces(act)?,
+            arm_forces: forces(arm)?,
             act_command: act.vr("valve.command")?,
             arm_work: arm.vr("rod.work")?,
             admittance,
@@ -111,9 +136,9 @@ pub fn initialize(act: &Instance, arm: &Instance, ports: &Ports, command: f64) -
     }
     act.set_reals(&ports.act_piston, &piston)?;
     act.set_reals(&[ports.act_command], &[command])?;
-    let mut force = [0.0];
-    act.get_reals(&[ports.act_force], &mut force)?;
-    arm.set_reals(&[ports.arm_force], &force)?;
+    let mut force = vec![0.0; ports.act_forces.len()];
+    act.get_reals(&ports.act_forces, &mut force)?;
+    arm.set_reals(&ports.arm_forces, &force)?;
     for i in [act, arm] {
         i.exit_initialization()?;
     }

@@ -27,6 +27,7 @@ use physics::actuator::force::pressure_force;
 use physics::actuator::ActuatorParams;
 use physics::arm::equations::BASE;
 use physics::arm::system::{ArmSystem, Linkage};
+use physics::force_law::ForceLaw;
 use solvers::ggl::GglSystem;
 use solvers::StiffOde;
 
@@ -215,7 +216,7 @@ impl GglSystem for CoupledSystem {
     fn forces(&mut self, t: f64, q: &DVector<f64>, z: &DVector<f64>, h: &mut DVector<f64>) {
         let n = self.n;
         let pt = self.point(q, z);
-        self.arm.rod_force = pt.rod_force;
+        self.arm.law = ForceLaw::held(pt.rod_force);
         let s = &mut self.scratch;
         self.arm.forces(t, &s.q, &s.z, &mut s.h);
         h.rows_mut(0, n).copy_from(&s.h);

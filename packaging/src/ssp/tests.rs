@@ -41,10 +41,22 @@ fn connections(s: &System) -> Vec<String> {
     got
 }
 
-/// The connections of interface.md, "The system", written out by hand.
+/// The connections of the contract's "The system" and of its force law (docs/contract.md),
+/// written out by hand.
 #[test]
 fn the_connections_are_the_contracts() {
     let got = connections(&contract_system());
+    let law = [
+        "stiffness",
+        "damping",
+        "dampingBand",
+        "farDamping",
+        "rate",
+        "time",
+        "position",
+        "velocity",
+    ]
+    .map(|n| format!("actuator.forceLaw.{n} -> arm.forceLaw.{n}"));
     let mut want = vec![
         "actuator.rod.force -> arm.rod.force",
         "arm.piston.position -> actuator.piston.position",
@@ -53,6 +65,7 @@ fn the_connections_are_the_contracts() {
         "arm.piston.freeAcceleration -> actuator.piston.freeAcceleration",
         "system.valveCommand -> actuator.valve.command",
     ];
+    want.extend(law.iter().map(String::as_str));
     want.sort();
     assert_eq!(got, want);
 }

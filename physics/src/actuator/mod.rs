@@ -28,6 +28,7 @@ pub mod smooth;
 mod tests;
 pub mod valve;
 
+use crate::force_law::ForceLaw;
 use chambers::{ChamberOde, Geometry, EXHAUST, P1A, P1C, P2A, P2C, QUADRATURES, STATES, SUPPLY};
 use flow::FlowFunction;
 use friction::FrictionSolution;
@@ -99,6 +100,16 @@ pub const PATH_GAP: f64 = 2.0;
 /// a lighter load would make the rod force overflow.
 pub const MIN_EFFECTIVE_MASS: f64 = 1e-6;
 
+/// The velocity span (m/s) over which the force law's damping band is fitted to eq. 45
+/// ([`Actuator::force_law`]): about the piston's speed change over a 10 ms step in the paper's
+/// motion (0.3 m/s peak reached in some 60 ms). A choice of ours, measured on the
+/// coupling-error page.
+pub const LAW_BAND_FIT: f64 = 0.05;
+
+/// How far (m) the volumes may be from the given piston position and still count as where the
+/// master put it (round-off of the path's end; [`Actuator::follow`]).
+const SYNC_TOLERANCE: f64 = 1e-9;
+
 /// Where a step took the piston, as the actuator assumed it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Path {
@@ -130,6 +141,16 @@ pub struct Actuator {
     /// The last step's path (`None` before the first step): the next step starts by moving
     /// the volumes from its end to the given position.
     path: Option<Path>,
+    /// The piston position the volumes are at (m): where the last step's path ended, or where
+    /// the actuator was built, moved on by [`Self::follow`].
+    position: f64,
+    /// Whether the last step started with the volumes where the master put the piston: not
+    /// before the first step (a master may have built the actuator at another position than
+    /// the arm's: fmucontainer leaves `piston.position` at its start value 0 in Initialization
+    /// Mode), nor after a leap that [`Self::follow`] followed only in part (FMPy's SSP runner's
+    /// first step at X = 0) until the path has caught up. The force law then leaves out the
+    /// spring, whose point would be elsewhere than the master's piston.
+    synced: bool,
     /// What the integrator did in the last step (diagnostics only, not part of the state).
     #[serde(skip)]
     last_report: StepReport,
@@ -147,6 +168,9 @@ impl Actuator {
         }
         if !(self.last_step > 0.0 && self.next_substep > 0.0) {
             return Err("a step size is not positive".into());
+        }
+        if !self.position.is_finite() {
+            return Err("the piston position the volumes are at is not finite".into());
         }
         if let Some(p) = self.path {
             let values = [
@@ -186,6 +210,8 @@ impl Actuator {
             last_step: DEFAULT_FRICTION_STEP,
             next_substep: DEFAULT_FRICTION_STEP,
             path: None,
+            position,
+            synced: false,
             last_report: StepReport::default(),
         };
         actuator.check_inputs(&Inputs {
@@ -374,25 +400,34 @@ impl Actuator {
     /// that moved the piston (FMPy's SSP runner starts every connection at 0, so its first
     /// step puts the piston at X = 0), and only that much of it is followed.
     fn follow(&mut self, inputs: &Inputs) {
-        if let Some(Path {
-            start,
-            end,
-            velocity,
-            ..
-        }) = self.path
-        {
-            let travel = 0.5 * (velocity.abs() + inputs.velocity.abs()) * self.last_step;
-            let bound = PATH_GAP * (end - start).abs().max(travel);
-            let to = end + (inputs.position - end).clamp(-bound, bound);
-            if to == end {
-                return;
+        let to = match self.path {
+            Some(Path {
+                start,
+                end,
+                velocity,
+                ..
+            }) => {
+                let travel = 0.5 * (velocity.abs() + inputs.velocity.abs()) * self.last_step;
+                let bound = PATH_GAP * (end - start).abs().max(travel);
+                let to = end + (inputs.position - end).clamp(-bound, bound);
+                if to != end {
+                    self.move_volumes(end, to);
+                }
+                to
             }
-            let (assumed, _) = self.geom.volumes(end, 0.0);
-            let (actual, _) = self.geom.volumes(to, 0.0);
-            let n = self.params.polytropic_exponent;
-            for (p, (va, v)) in self.pressures.iter_mut().zip(assumed.iter().zip(actual)) {
-                *p *= (va / v).powf(n);
-            }
+            None => self.position,
+        };
+        self.synced = (inputs.position - to).abs() <= SYNC_TOLERANCE;
+    }
+
+    /// Moves every volume's gas along its polytrope from the piston at `from` to `to`.
+    fn move_volumes(&mut self, from: f64, to: f64) {
+        self.position = to;
+        let (assumed, _) = self.geom.volumes(from, 0.0);
+        let (actual, _) = self.geom.volumes(to, 0.0);
+        let n = self.params.polytropic_exponent;
+        for (p, (va, v)) in self.pressures.iter_mut().zip(assumed.iter().zip(actual)) {
+            *p *= (va / v).powf(n);
         }
     }
 
@@ -438,9 +473,10 @@ impl Actuator {
         self.masses = q.into();
         let displacement = (inputs.velocity + 0.5 * acceleration * h) * h;
         self.rod_work += rod_force * displacement;
+        self.position = inputs.position + displacement;
         self.path = Some(Path {
             start: inputs.position,
-            end: inputs.position + displacement,
+            end: self.position,
             velocity: inputs.velocity,
             model_acceleration: None,
         });
@@ -455,18 +491,68 @@ impl Actuator {
         self.last_report
     }
 
+    /// d(pressure force)/dt now (N/s) for these inputs: the pressures' rates (eq. 29 through
+    /// eq. 46).
+    fn pressure_force_rate(&self, inputs: &Inputs) -> f64 {
+        use solvers::StiffOde;
+        let mut dp = SVector::<f64, STATES>::zeros();
+        let mut dq = SVector::<f64, QUADRATURES>::zeros();
+        self.ode(inputs)
+            .rhs(0.0, &SVector::from(self.pressures), &mut dp, &mut dq);
+        let a = self.geom.face_areas();
+        dp[P1A] * a[P1A] + dp[P1C] * a[P1C] - dp[P2A] * a[P2A] - dp[P2C] * a[P2C]
+    }
+
+    /// `rod.force` now as a law of the piston's motion (its time 0: now): the force at the
+    /// position the volumes are at and the velocity the friction was taken at; the pneumatic
+    /// spring `Σ n p A²/V` there; eq. 45's slope there, banded (fitted over [`LAW_BAND_FIT`]); and
+    /// the rate of the flows alone, the piston held.
+    pub fn force_law(&self, inputs: &Inputs) -> ForceLaw {
+        let inputs = inputs.sanitized();
+        let friction = self.friction(&inputs);
+        let held = Inputs {
+            position: self.position,
+            velocity: 0.0,
+            ..inputs
+        };
+        let (damping, damping_band, far_damping) = self.damping_band(friction.velocity);
+        ForceLaw {
+            force: self.pressure_force() - friction.force,
+            rate: self.pressure_force_rate(&held),
+            time: 0.0,
+            stiffness: match self.synced {
+                true => self.pneumatic_stiffness(self.position),
+                false => 0.0,
+            },
+            damping,
+            position: self.position,
+            velocity: friction.velocity,
+            damping_band,
+            far_damping,
+        }
+    }
+
+    /// Eq. 45 about `v0` as (slope at v0, band, slope beyond): the slope beyond is the mean of
+    /// eq. 45's at v0 ± [`LAW_BAND_FIT`], and the band's width makes the law's change over that
+    /// span eq. 45's (its odd part). No band where eq. 45 is near linear there.
+    fn damping_band(&self, v0: f64) -> (f64, f64, f64) {
+        let f = &self.params.friction;
+        let (d0, span) = (f.slope(v0), LAW_BAND_FIT);
+        let far = 0.5 * (f.slope(v0 + span) + f.slope(v0 - span));
+        if d0 <= 1.01 * far {
+            return (d0, 0.0, 0.0);
+        }
+        let change = 0.5 * (f.force(v0 + span) - f.force(v0 - span));
+        let band = ((change - far * span) / (d0 - far)).clamp(1e-9, span);
+        (d0, band, far)
+    }
+
     /// d rod_force / dt now (N/s), with the inputs held: the pressure force's rate from the
     /// pressures' (eq. 29 through eq. 46), passed through the implicit friction as it passes a
     /// change of the pressure force (unchanged when unconnected, 0 while the piston sticks).
     pub fn rod_force_rate(&self, inputs: &Inputs) -> f64 {
-        use solvers::StiffOde;
         let inputs = inputs.sanitized();
-        let mut dp = SVector::<f64, STATES>::zeros();
-        let mut dq = SVector::<f64, QUADRATURES>::zeros();
-        self.ode(&inputs)
-            .rhs(0.0, &SVector::from(self.pressures), &mut dp, &mut dq);
-        let a = self.geom.face_areas();
-        let rate = dp[P1A] * a[P1A] + dp[P1C] * a[P1C] - dp[P2A] * a[P2A] - dp[P2C] * a[P2C];
+        let rate = self.pressure_force_rate(&inputs);
         if inputs.effective_mass <= 0.0 {
             return rate;
         }

@@ -520,3 +520,87 @@ fn a_step_the_gas_cannot_follow_fails_and_leaves_the_state_as_it_was() {
         }
     }
 }
+
+/// The force law's coefficients against finite differences of the actuator itself: the
+/// stiffness is the pressure force's fall as the volumes move along their polytropes, the rate
+/// the force's change over a short step with the piston held, and the law's point the
+/// position the volumes are at.
+#[test]
+fn the_force_law_is_the_actuators_own_linearization() {
+    let p = ActuatorParams::default();
+    for (x, command) in [(0.05, 1.0), (0.0205, -1.0), (0.09, 0.4)] {
+        let mut act = Actuator::new(p, x).unwrap();
+        let inputs = Inputs {
+            command,
+            position: x,
+            ..Inputs::default()
+        };
+        act.step(&inputs, 2e-3).unwrap();
+        let law = act.force_law(&inputs);
+        assert_eq!(law.position, x);
+        assert_eq!(law.force, act.outputs(&inputs).rod_force);
+        let moved = |dx: f64| {
+            let mut a = act.clone();
+            a.move_volumes(x, x + dx);
+            a.pressure_force()
+        };
+        let d = 1e-6;
+        let stiffness = (moved(-d) - moved(d)) / (2.0 * d);
+        assert_relative_eq!(law.stiffness, stiffness, max_relative = 1e-6);
+        let h = 1e-7;
+        let mut later = act.clone();
+        later.step(&inputs, h).unwrap();
+        let rate = (later.pressure_force() - act.pressure_force()) / h;
+        assert_relative_eq!(law.rate, rate, max_relative = 1e-3);
+    }
+}
+
+/// The banded damping: eq. 45's slope at the law's velocity, and over the fitted span the law's
+/// friction change within a few percent of eq. 45's, where a linear law would be many times off.
+#[test]
+fn the_banded_damping_follows_eq_45_over_the_span() {
+    let p = ActuatorParams::default();
+    let f = p.friction;
+    let act = Actuator::new(p, 0.05).unwrap();
+    let law = act.force_law(&Inputs {
+        position: 0.05,
+        ..Inputs::default()
+    });
+    assert_relative_eq!(law.damping, f.slope(0.0), max_relative = 1e-12);
+    assert!(law.damping_band > 0.0 && law.far_damping < 0.1 * law.damping);
+    let v = LAW_BAND_FIT;
+    let friction = f.force(v) - f.force(0.0);
+    let by_law = law.at(0.0, 0.05, 0.0) - law.at(0.0, 0.05, v);
+    assert!(
+        (by_law - friction).abs() < 0.05 * friction,
+        "{by_law} vs {friction}"
+    );
+    assert!(law.damping * v > 5.0 * friction);
+}
+
+/// The law's spring is reported only where the volumes are where the master put the piston:
+/// not before the first step, not after a leap the volumes followed only in part, and again
+/// once the path starts where the master says.
+#[test]
+fn the_law_leaves_the_spring_out_where_the_volumes_are_not_at_the_masters_piston() {
+    let p = ActuatorParams::default();
+    let mut act = Actuator::new(p, 0.05).unwrap();
+    let at = |position: f64| Inputs {
+        position,
+        ..Inputs::default()
+    };
+    assert_eq!(
+        act.force_law(&at(0.05)).stiffness,
+        0.0,
+        "before the first step"
+    );
+    act.step(&at(0.05), 1e-3).unwrap();
+    assert!(act.force_law(&at(0.05)).stiffness > 1e4);
+    act.step(&at(0.0), 1e-3).unwrap();
+    assert_eq!(act.force_law(&at(0.0)).stiffness, 0.0, "after a leap");
+    act.step(&at(0.0), 1e-3).unwrap();
+    assert!(
+        act.force_law(&at(0.0)).stiffness > 1e4,
+        "the path starts there now"
+    );
+}

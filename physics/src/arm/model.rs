@@ -9,6 +9,7 @@ use super::outputs::{ArmOutputs, Probes, GAUGES};
 use super::params::{ArmParams, MAX_MODES};
 use super::system::{ArmSystem, EndStops, Linkage, Response, MAX_DIM};
 use super::FlexibleBar;
+use crate::force_law::ForceLaw;
 use crate::step::StepFailure;
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
@@ -213,48 +214,74 @@ impl FlexibleArm {
     /// solver cannot go on, [`StepFailure::Stopped`]: the arm stays at the last internal step the
     /// solver accepted (a consistent state, `reached`), or at the step's start.
     pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), StepFailure> {
-        self.step_linear(rod_force, 0.0, h)
+        self.step_law(ForceLaw::held(rod_force), h)
     }
 
-    /// [`Self::step`] with the rod force linear over the step, `rod_force + rate s` at s after
-    /// its start; afterwards the arm holds the force at the end of the step.
-    pub fn step_linear(&mut self, rod_force: f64, rate: f64, h: f64) -> Result<(), StepFailure> {
-        if !(rod_force.is_finite() && rate.is_finite()) {
-            return Err(
-                format!("rod.force and its rate must be finite, got {rod_force}, {rate}").into(),
-            );
-        }
+    /// [`Self::step`] with the rod force by `law` over the step (its `time` counted from the
+    /// step's start): linear in time and in the piston's position and velocity, which the solver
+    /// treats implicitly. Afterwards the arm holds the force the law gave at the step's end.
+    pub fn step_law(&mut self, law: ForceLaw, h: f64) -> Result<(), StepFailure> {
+        law.check_finite()?;
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("step size must be finite and positive, got {h}").into());
         }
         let saved = Saved::take(self);
-        self.system.rod_force = rod_force;
-        self.system.rod_force_rate = rate;
-        self.system.step_start = self.solver.t();
+        let start_force = self.force_by(&law);
+        self.system.law = law.shifted(self.solver.t());
         let t_end = self.solver.t() + h;
         let advanced = self.solver.advance_to(&mut self.system, t_end);
-        let end_force = self.system.rod_force_at(self.solver.t());
+        let end_force = self.force_now();
         let result = advanced.map_err(String::from).and_then(|()| {
-            self.system.rod_force = end_force;
-            self.system.rod_force_rate = 0.0;
+            self.system.law = ForceLaw::held(end_force);
             self.refresh()
         });
         if let Err(e) = result {
             let reason = format!("arm: {e}{}", self.diagnosis());
             let reached = self.stop_early(&saved)?;
-            self.rod_work += rod_force * (self.linkage.x - saved.linkage.x);
+            self.rod_work += start_force * (self.linkage.x - saved.linkage.x);
             return Err(StepFailure::Stopped { reached, reason });
         }
-        let mean_force = 0.5 * (rod_force + end_force);
+        let mean_force = 0.5 * (start_force + end_force);
         self.rod_work += mean_force * (self.linkage.x - saved.linkage.x);
         Ok(())
+    }
+
+    /// The rod force the arm holds between steps (N): the one its last step ended with.
+    pub fn held_force(&self) -> f64 {
+        self.system.law.force
+    }
+
+    /// The piston's position (m) and velocity (m/s) now.
+    fn piston(&self) -> (f64, f64) {
+        let l = &self.linkage;
+        (l.x, l.dx * self.solver.z()[BASE])
+    }
+
+    /// The rod force `law` gives now (its `time` counted from now).
+    pub fn force_by(&self, law: &ForceLaw) -> f64 {
+        let (x, v) = self.piston();
+        law.at(0.0, x, v)
+    }
+
+    /// The rod force the system's law gives at the solver's state.
+    fn force_now(&mut self) -> f64 {
+        let (t, q6, w6) = (
+            self.solver.t(),
+            self.solver.q()[BASE],
+            self.solver.z()[BASE],
+        );
+        match self.system.linkage(q6) {
+            Ok(l) => self.system.law.at(t, l.x, l.dx * w6),
+            Err(_) => f64::NAN,
+        }
     }
 
     /// After a failed solver call: a fresh solver at the last internal step the solver
     /// accepted, when that lies past the step's start and its constrained response is
     /// well defined, else back at the start. Returns the time the arm is at.
     fn stop_early(&mut self, start: &Saved) -> Result<f64, String> {
-        let reached = Saved::take(self);
+        let mut reached = Saved::take(self);
+        reached.law = ForceLaw::held(self.force_now());
         let sound = reached.t > start.t
             && self.inertia_is_positive()
             && reached.restore(self).and_then(|()| self.refresh()).is_ok();
@@ -355,7 +382,7 @@ struct Saved {
     q: [f64; MAX_DIM],
     z: [f64; MAX_DIM],
     dissipated: f64,
-    rod_force: f64,
+    law: ForceLaw,
     linkage: Linkage,
     response: Response,
 }
@@ -367,7 +394,7 @@ impl Saved {
             q: [0.0; MAX_DIM],
             z: [0.0; MAX_DIM],
             dissipated: arm.dissipated(),
-            rod_force: arm.system.rod_force,
+            law: arm.system.law,
             linkage: arm.linkage,
             response: arm.response,
         };
@@ -380,8 +407,7 @@ impl Saved {
     /// A fresh solver at the saved state (rare: only after a failed step).
     fn restore(&self, arm: &mut FlexibleArm) -> Result<(), String> {
         let n = arm.solver.q().len();
-        arm.system.rod_force = self.rod_force;
-        arm.system.rod_force_rate = 0.0;
+        arm.system.law = self.law;
         let q = DVector::from_column_slice(&self.q[..n]);
         let z = DVector::from_column_slice(&self.z[..n]);
         arm.solver = GglSolver::new(&mut arm.system, self.t, q, z, arm.tolerances)?;

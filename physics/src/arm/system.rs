@@ -21,6 +21,7 @@ use super::mechanism::{
 };
 use super::params::MAX_MODES;
 use super::FlexibleBar;
+use crate::force_law::ForceLaw;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 use solvers::ggl::{GglSolver, GglSystem};
@@ -112,14 +113,9 @@ pub struct ArmSystem {
     pub locked_theta6: Option<f64>,
     /// The linkage tabulated over its working range (None: the closed form everywhere).
     table: Option<LinkageTable>,
-    /// F (N) at the start of the current step.
-    pub rod_force: f64,
-    /// dF/dt (N/s) over the current step: F(t) = rod_force + rate (t − step_start).
-    #[serde(default)]
-    pub rod_force_rate: f64,
-    /// Start of the current step (s).
-    #[serde(default)]
-    pub step_start: f64,
+    /// The rod force over the current step, as a law of the piston's motion, on the solver's
+    /// clock; between steps the force held at the last step's end.
+    pub law: ForceLaw,
     /// See [`ArmSystem::contact_frequency`].
     contact_frequency: f64,
     /// The linkage at the last theta6 asked for (every stage evaluation asks twice).
@@ -142,9 +138,7 @@ impl ArmSystem {
             mechanism,
             stops,
             locked_theta6,
-            rod_force: 0.0,
-            rod_force_rate: 0.0,
-            step_start: 0.0,
+            law: ForceLaw::default(),
             contact_frequency: 0.0,
             cache: None,
             scratch: Scratch::default(),
@@ -174,16 +168,14 @@ impl ArmSystem {
         Ok(l)
     }
 
-    /// The rod force at time t (N).
-    pub fn rod_force_at(&self, t: f64) -> f64 {
-        self.rod_force + self.rod_force_rate * (t - self.step_start)
-    }
-
-    /// Generalised force on theta6 from links 2–5, the rod and the end stops at t (N.m).
+    /// Generalised force on theta6 from links 2–5, the rod and the end stops at t (N.m): the rod
+    /// force by its law at the piston's position and velocity, so that the solver's Newton
+    /// iteration (its Jacobian by finite differences of the forces) treats the law's stiffness
+    /// and damping implicitly.
     fn base_force(&self, l: &Linkage, theta6_dot: f64, t: f64) -> f64 {
         let xdot = l.dx * theta6_dot;
         l.reduced().generalized_force(theta6_dot)
-            + (self.rod_force_at(t) + self.stops.force(l.x, xdot)) * l.dx
+            + (self.law.at(t, l.x, xdot) + self.stops.force(l.x, xdot)) * l.dx
     }
 
     /// Power (W) taken out by modal damping and end stops at (q, z).
@@ -271,7 +263,8 @@ impl ArmSystem {
         s.g.fill(0.0);
         s.g[BASE] = dx;
         let solved = solver.constrained_response(self, &s.g, &mut s.acc, &mut s.mult);
-        let f = self.rod_force;
+        // Between steps the law holds the force of the step's end.
+        let f = self.law.force;
         let mut r = Response::default();
         for i in 0..n {
             r.per_newton[i] = s.acc[i];

@@ -427,7 +427,11 @@ fn a_linear_rod_force_is_the_limit_of_small_constant_steps() {
     let mut linear = arm_with(|_| {});
     let mut pieced = linear.clone();
     let mut held = linear.clone();
-    linear.step_linear(f0, rate, h).expect("step");
+    let ramp = ForceLaw {
+        rate,
+        ..ForceLaw::held(f0)
+    };
+    linear.step_law(ramp, h).expect("step");
     let dt = h / pieces as f64;
     for k in 0..pieces {
         pieced
@@ -443,4 +447,45 @@ fn a_linear_rod_force_is_the_limit_of_small_constant_steps() {
     println!("linear vs pieced {off:.3e} m, held vs pieced {effect:.3e} m");
     assert!(effect > 1e-5, "the ramp matters: {effect:e}");
     assert!(off < 1e-3 * effect, "{off:e} against {effect:e}");
+}
+
+/// A rod force law in the piston's position and velocity (a spring and a damper about a point)
+/// matches the same law evaluated afresh at the start of each of many small steps and held over
+/// it, and differs from the force held at its start: the law acts within the step.
+#[test]
+fn a_force_law_is_the_limit_of_small_steps_that_evaluate_it() {
+    let (h, pieces) = (0.02, 400);
+    let mut lawful = arm_with(|_| {});
+    let mut pieced = lawful.clone();
+    let mut held = lawful.clone();
+    let o = lawful.outputs(0.0);
+    let law = ForceLaw {
+        force: lawful.static_force() + 150.0,
+        rate: 3e3,
+        time: 0.0,
+        stiffness: 6e4,
+        damping: 400.0,
+        position: o.piston_position,
+        velocity: o.piston_velocity,
+        ..ForceLaw::default()
+    };
+    lawful.step_law(law, h).expect("step");
+    let dt = h / pieces as f64;
+    for k in 0..pieces {
+        let now = ForceLaw {
+            time: law.time - k as f64 * dt,
+            ..law
+        };
+        let force = pieced.force_by(&now);
+        pieced.step(force, dt).expect("step");
+    }
+    held.step(law.force, h).expect("step");
+    let x = |a: &FlexibleArm| a.outputs(0.0).piston_position;
+    let (off, effect) = (
+        (x(&lawful) - x(&pieced)).abs(),
+        (x(&held) - x(&pieced)).abs(),
+    );
+    println!("law vs pieced {off:.3e} m, held vs pieced {effect:.3e} m");
+    assert!(effect > 1e-4, "the law matters: {effect:e}");
+    assert!(off < 2e-2 * effect, "{off:e} against {effect:e}");
 }
