@@ -3,7 +3,8 @@
 //! unit (its own or its declared type's) and, for an enumeration, its items in order. An FMI 3.0
 //! FMU is checked by the same contract: its types by their FMI 2.0 names (`Float64` is `Real`,
 //! `Int32` is `Integer`), an array `arm.q` with `<Dimension start="8"/>` as `arm.q[1]` …
-//! `arm.q[8]`.
+//! `arm.q[8]`. Optional variables (the rod force law's ports, an extension) may be left out;
+//! declared, they are checked like the others.
 
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -24,6 +25,11 @@ struct ModelContract {
     outputs: Names,
     parameters: Names,
     calculated_parameters: Names,
+    /// Outputs and inputs a model may leave out (the extensions of `docs/contract.md`).
+    #[serde(default)]
+    optional_outputs: Names,
+    #[serde(default)]
+    optional_inputs: Names,
 }
 
 /// `contract.json`: the two models, the non-Real types, the enumerations' items.
@@ -90,15 +96,20 @@ impl Contract {
             .ok_or_else(|| format!("modelIdentifier {ident:?} is not in the contract"))?;
         let (types, vars) = (simple_types(root), variables(root));
         let roles = [
-            ("input", &model.inputs),
-            ("output", &model.outputs),
-            ("parameter", &model.parameters),
-            ("calculatedParameter", &model.calculated_parameters),
+            ("input", &model.inputs, false),
+            ("output", &model.outputs, false),
+            ("parameter", &model.parameters, false),
+            ("calculatedParameter", &model.calculated_parameters, false),
+            ("output", &model.optional_outputs, true),
+            ("input", &model.optional_inputs, true),
         ];
         Ok(roles
             .into_iter()
-            .flat_map(|(causality, names)| names.iter().map(move |n| (causality, n)))
-            .filter_map(|(causality, (name, unit))| {
+            .flat_map(|(causality, names, optional)| {
+                names.iter().map(move |n| (causality, n, optional))
+            })
+            .filter(|(_, (name, _), optional)| !optional || vars.contains_key(name.as_str()))
+            .filter_map(|(causality, (name, unit), _)| {
                 self.breach(ident, name, causality, unit.as_deref(), &vars, &types)
             })
             .collect())

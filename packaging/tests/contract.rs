@@ -146,8 +146,11 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// Every name of the team's reference contract is still in ours, in the same role with the same
+/// unit (ours may add: the rod force law), and its text is still ours word for word, the
+/// extensions after it.
 #[test]
-fn the_repository_copy_equals_the_reference_contract() {
+fn the_repository_copy_extends_the_reference_contract() {
     let spec = reference_spec();
     let Ok(reference) = std::fs::read_to_string(spec.join("contract.json")) else {
         println!(
@@ -156,16 +159,58 @@ fn the_repository_copy_equals_the_reference_contract() {
         );
         return;
     };
-    assert_eq!(
-        packaging::contract::CONTRACT_JSON,
-        reference,
-        "docs/contract.json has drifted"
-    );
+    let parse = |text: &str| -> serde_json::Value { serde_json::from_str(text).unwrap() };
+    let (reference, ours) = (parse(&reference), parse(packaging::contract::CONTRACT_JSON));
+    assert_eq!(missing(&reference, &ours, ""), Vec::<String>::new());
     let text = std::fs::read_to_string(spec.join("interface.md")).unwrap();
     let ours = std::fs::read_to_string(repo().join("docs/contract.md")).unwrap();
     let body = ours
         .split_once("\n---\n\n")
         .expect("the note, a rule, then the text")
         .1;
-    assert_eq!(body, text, "docs/contract.md has drifted from interface.md");
+    assert!(
+        body.starts_with(&text),
+        "docs/contract.md no longer holds interface.md word for word"
+    );
+}
+
+/// The paths of `reference` that `ours` lacks or gives another value (objects may add keys).
+fn missing(reference: &serde_json::Value, ours: &serde_json::Value, at: &str) -> Vec<String> {
+    match (reference, ours) {
+        (serde_json::Value::Object(r), serde_json::Value::Object(o)) => r
+            .iter()
+            .flat_map(|(k, v)| match o.get(k) {
+                Some(ov) => missing(v, ov, &format!("{at}/{k}")),
+                None => vec![format!("{at}/{k}")],
+            })
+            .collect(),
+        (r, o) if r == o => vec![],
+        (r, o) => vec![format!("{at}: {r} became {o}")],
+    }
+}
+
+#[test]
+fn the_subset_check_finds_a_lost_name_and_a_changed_unit() {
+    let reference = serde_json::json!({"A": {"outputs": {"x": "m", "y": "N"}}});
+    let ours = serde_json::json!({"A": {"outputs": {"x": "mm", "z": "s"}, "inputs": {}}});
+    assert_eq!(
+        missing(&reference, &ours, ""),
+        ["/A/outputs/x: \"m\" became \"mm\"", "/A/outputs/y"]
+    );
+}
+
+/// The force law's ports are optional: an arm without them honours the contract, one that
+/// declares them with another unit does not.
+#[test]
+fn the_force_law_ports_are_optional_but_checked_where_declared() {
+    let arm = description("FlexibleArm");
+    let renamed = arm.replace("name=\"forceLaw.stiffness\"", "name=\"other.k\"");
+    assert_eq!(breaches(&renamed), Vec::<String>::new());
+    let at = arm.find("name=\"forceLaw.stiffness\"").unwrap();
+    let (head, tail) = arm.split_at(at);
+    let reunit = format!("{head}{}", tail.replacen("unit=\"N/m\"", "unit=\"N\"", 1));
+    assert_eq!(
+        breaches(&reunit),
+        ["FlexibleArm: forceLaw.stiffness has unit Some(\"N\"), the contract says \"N/m\""]
+    );
 }
