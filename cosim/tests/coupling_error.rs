@@ -167,3 +167,29 @@ fn the_committed_coupling_error_page_is_current() {
         "{RESULTS_PAGE} has a stale number of lines"
     );
 }
+
+/// The rod force law (issue 24): Gauss-Seidel with admittance and law within 0.3 % of the
+/// swing at 10 ms, where admittance alone is 1.26 % off; Jacobi with both runs to the end at
+/// 5, 10 and 20 ms without chatter up to 10 ms, where admittance alone diverges at 5 and 20 ms.
+#[test]
+fn the_force_law_takes_gauss_seidel_to_0_3_percent_at_10_ms_and_jacobi_through_every_step() {
+    let reference = paper_reference();
+    let swing = range(reference, |s| s.base_angle);
+    let share = |scheme: Scheme, h: f64| {
+        let row = compare(&Scenario::paper(), &fmus(), scheme, h, reference).expect("run");
+        let name = format!("{} at {h} s", scheme.name());
+        assert!(row.failure.is_none(), "{name}: {:?}", row.failure);
+        let share = row.deviation.base_angle / swing;
+        println!("{name}: base.angle {:.2} % of the swing", 100.0 * share);
+        (share, row.deviation.chatter)
+    };
+    let (gs, chatter) = share(Scheme::GaussSeidel(Connected::BOTH), 1e-2);
+    assert!(gs < 3e-3 && chatter == 0, "{gs}");
+    let (held, _) = share(Scheme::GaussSeidel(Connected::ADMITTANCE), 1e-2);
+    assert!(held > 3.0 * gs, "{held} against {gs}");
+    for h in [5e-3, 1e-2, 2e-2] {
+        let (jacobi, chatter) = share(Scheme::Jacobi(Connected::BOTH), h);
+        assert!(jacobi < 0.2, "{jacobi}");
+        assert!(h > 1e-2 || chatter == 0);
+    }
+}

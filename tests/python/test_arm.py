@@ -40,7 +40,8 @@ def test_the_piston_outputs_do_not_depend_directly_on_the_input(arm):
     deps = {u.variable.name: [d.name for d in u.dependencies] for u in md.outputs}
     for name in ("piston.position", "piston.velocity", "piston.effectiveMass", "piston.freeAcceleration"):
         assert deps[name] == [], name
-    assert deps["piston.acceleration"] == ["rod.force"]
+    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+    assert set(deps["piston.acceleration"]) == inputs == {"rod.force"} | {n for n in inputs if n.startswith("forceLaw.")}
 
 
 def test_clamped_family_frequencies_are_the_clamped_free_beam(arm):

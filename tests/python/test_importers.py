@@ -6,7 +6,7 @@ What is compared: base.angle over the whole run and at each phase end, and rod.f
 over the last 0.5 s of each phase (at the end stops the force rings with the stop's stiffness,
 so sample by sample it depends on which step the stop is hit; its mean is the force the stop
 holds; the schemes below put it within 0.2 %, bound 1 %). Each importer's numbers are printed (pytest -s) and bounded by what its scheme explains:
-- same scheme and order (fmucontainer -sequential): equal to round-off;
+- same scheme and order (fmucontainer -sequential): within 1e-8 rad;
 - Jacobi (libcosim fixed-step, FMPy's SSP runner): the arm sees each force one step later, so
   base.angle lags by about one step at the highest angular rate (~3 rad/s): ~3e-3 rad; bound
   0.01 rad (0.02 rad for FMPy's SSP runner, which also starts every connection at 0); at rest at the phase ends the lag is gone: bound 1e-3 rad;
@@ -199,8 +199,10 @@ def test_fmucontainer_of_the_pair_in_fmpy(reference, tmp_path):
     r = simulate_fmu(str(tmp_path / "Pair.fmu"), stop_time=master.STOP, step_size=master.STEP,
                      output_interval=master.STEP, input=table, output=["baseAngle", "rodForce"])
     assert len(r) == len(times)
+    # Not bit for bit since the force law: 1.6e-9 rad over the run (the container's exchange in
+    # Initialization Mode).
     compare("fmucontainer (sequential) in FMPy", reference, r["baseAngle"], r["rodForce"],
-            whole=1e-9, ends=1e-9, force_rel=1e-9)
+            whole=1e-8, ends=1e-8, force_rel=1e-8)
 
 
 # ---------------------------------------------------------------- fmi-sim
