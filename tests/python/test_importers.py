@@ -1,12 +1,12 @@
 """The FMUs in real importers, each compared with our FMPy master (master.py, Gauss-Seidel with
-the admittance ports) on the same scenario: valve +1, 0, -1, 0 in 1.5 s phases to 6 s, 1 ms macro
+the admittance ports and the rod force law, as the system files connect them) on the same scenario: valve +1, 0, -1, 0 in 1.5 s phases to 6 s, 1 ms macro
 step, starting at rest.
 
 What is compared: base.angle over the whole run and at each phase end, and rod.force as its mean
 over the last 0.5 s of each phase (at the end stops the force rings with the stop's stiffness,
 so sample by sample it depends on which step the stop is hit; its mean is the force the stop
 holds; the schemes below put it within 0.2 %, bound 1 %). Each importer's numbers are printed (pytest -s) and bounded by what its scheme explains:
-- same scheme and order (fmucontainer -sequential): equal to round-off;
+- same scheme and order (fmucontainer -sequential): within 1e-8 rad;
 - Jacobi (libcosim fixed-step, FMPy's SSP runner): the arm sees each force one step later, so
   base.angle lags by about one step at the highest angular rate (~3 rad/s): ~3e-3 rad; bound
   0.01 rad (0.02 rad for FMPy's SSP runner, which also starts every connection at 0); at rest at the phase ends the lag is gone: bound 1e-3 rad;
@@ -199,8 +199,10 @@ def test_fmucontainer_of_the_pair_in_fmpy(reference, tmp_path):
     r = simulate_fmu(str(tmp_path / "Pair.fmu"), stop_time=master.STOP, step_size=master.STEP,
                      output_interval=master.STEP, input=table, output=["baseAngle", "rodForce"])
     assert len(r) == len(times)
+    # Not bit for bit since the force law: 1.6e-9 rad over the run (the container's exchange in
+    # Initialization Mode).
     compare("fmucontainer (sequential) in FMPy", reference, r["baseAngle"], r["rodForce"],
-            whole=1e-9, ends=1e-9, force_rel=1e-9)
+            whole=1e-8, ends=1e-8, force_rel=1e-8)
 
 
 # ---------------------------------------------------------------- fmi-sim
@@ -264,15 +266,15 @@ def test_fmi_sim_runs_the_valve_schedule(tmp_path):
 # ---------------------------------------------------------------- the Rust master
 
 def rust_master(actuator, arm, tmp_path):
-    """The Rust master of cosim/ (flexarm-cosim) on the scenario with Gauss-Seidel and the
-    admittance ports, for the FMUs at `actuator` and `arm`: base.angle and rod.force at every
+    """The Rust master of cosim/ (flexarm-cosim) on the scenario with Gauss-Seidel, the
+    admittance ports and the rod force law, for the FMUs at `actuator` and `arm`: base.angle and rod.force at every
     communication point."""
     schedule = [[master.PHASE * i, c] for i, c in enumerate(master.SCHEDULE)]
     scenario = tmp_path / "importers.toml"
     scenario.write_text(f"""description = "the importer comparison scenario"
 stop_time = {master.STOP}
 macro_step = {master.STEP}
-scheme = "gauss-seidel-admittance"
+scheme = "gauss-seidel-admittance-law"
 [valve]
 schedule = {schedule}
 [output]
@@ -290,8 +292,8 @@ plots = "rust"
 
 
 def test_rust_master_matches_the_fmpy_loop(reference, tmp_path):
-    """The Rust master of cosim/ (flexarm-cosim) with Gauss-Seidel and the admittance ports on
-    this scenario: the same scheme and order as master.py, so base.angle agrees bit for bit.
+    """The Rust master of cosim/ (flexarm-cosim) with Gauss-Seidel, the admittance ports and the
+    rod force law on this scenario: the same scheme and order as master.py, so base.angle agrees bit for bit.
     rod.force depends directly on the admittance inputs (its friction is solved against them), and
     the two masters sample it at a different point of the exchange (before and after the next
     inputs are set), so its phase means agree to the size of the friction's change over a step."""
