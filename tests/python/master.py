@@ -88,17 +88,17 @@ def pass_force(act, arm):
 
 
 def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.rod.force"), slave=Slave,
-        valve=command):
+        valve=command, step=STEP):
     """Runs the scenario; returns {"time": ..., name: ...} sampled at every communication point.
     `slave` is `Slave` for FMI 2.0 FMUs, `Slave3` for FMI 3.0 ones; `valve(t)` is the command
-    (default: the scenario's schedule)."""
+    (default: the scenario's schedule); `step` the macro step (default: the scenario's 1 ms)."""
     act, arm = slave(actuator_path, "actuator"), slave(arm_path, "arm")
     slaves = {"actuator": act, "arm": arm}
     try:
         initialize(act, arm, valve)
         act.fmu.exitInitializationMode()
         arm.fmu.exitInitializationMode()
-        steps = int(round(stop / STEP))
+        steps = int(round(stop / step))
         rows = np.empty((steps + 1, len(record)))
 
         def sample(k):
@@ -108,16 +108,16 @@ def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.
 
         sample(0)
         for k in range(steps):
-            t = k * STEP
+            t = k * step
             act.set(PISTON, arm.get(*PISTON))
             act.set(["valve.command"], [valve(t)])
-            act.fmu.doStep(t, STEP)
+            act.fmu.doStep(t, step)
             pass_force(act, arm)
-            arm.fmu.doStep(t, STEP)
+            arm.fmu.doStep(t, step)
             sample(k + 1)
     finally:
         act.free()
         arm.free()
-    out = {"time": np.arange(steps + 1) * STEP}
+    out = {"time": np.arange(steps + 1) * step}
     out.update({name: rows[:, j] for j, name in enumerate(record)})
     return out

@@ -65,3 +65,16 @@ def test_the_ssp_runner_drives_the_swapped_system(swap_run):
     assert np.all(np.isfinite(angle)) and np.all(np.isfinite(r["actuator.rod.force"]))
     for k in (1500, 3000, 4500, 6000):
         assert abs(angle[k - 1] - swap_run["arm.base.angle"][k]) < 0.02
+
+
+def test_a_linear_partner_is_coupled_exactly_by_its_force_law(swap, arm):
+    """SpringDamperActuator reports its law exactly (docs/contract.md, extension 1), so our loop's
+    Gauss-Seidel at 20 ms is its 0.1 ms run but for the arm's own solver: within 1e-3 of the swing
+    (measured 2.5e-8)."""
+    fine = master.run(swap, arm, record=("arm.base.angle",), step=1e-4)
+    angle = fine["arm.base.angle"]
+    swing = angle.max() - angle.min()
+    coarse = master.run(swap, arm, record=("arm.base.angle",), step=2e-2)
+    deviation = np.abs(coarse["arm.base.angle"] - np.interp(coarse["time"], fine["time"], angle)).max()
+    print(f"swap-in pair at 20 ms: {deviation / swing:.1e} of the swing from its 0.1 ms run")
+    assert swing > 0.01 and deviation < 1e-3 * swing
