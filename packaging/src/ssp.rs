@@ -7,9 +7,11 @@
 //!   their units (so an importer records every output, not only the coupled ones), plus the
 //!   parameters the system binds;
 //! - a connection joins every output of one component to the input of the same name of another
-//!   (for the contract's FMUs: actuator `rod.force` → arm, arm `piston.position`,
+//!   (for the contract's FMUs: actuator `rod.force` and its `forceLaw.*` → arm, arm `piston.position`,
 //!   `piston.velocity`, `piston.effectiveMass`, `piston.freeAcceleration` → actuator; the
 //!   schedule's `valve.command` → actuator);
+//! - a diagram: the components in a row in the system's order, inputs and parameters on each
+//!   box's left edge, outputs on its right (`ssd:ElementGeometry`, `ssd:ConnectorGeometry`);
 //! - every input left unconnected becomes a system input, its name without dots
 //!   (`valve.command` → `valveCommand`: OMSimulator rejects dots in system connector names);
 //!   a system without one is closed, which libcosim's loader needs (it refuses connections from
@@ -198,6 +200,14 @@ impl System {
         Ok(x)
     }
 
+    /// Where `c` stands among the components, counted from the left.
+    fn position(&self, c: &Component) -> usize {
+        self.components
+            .iter()
+            .position(|d| d.name == c.name)
+            .unwrap_or(0)
+    }
+
     fn component_xml(&self, x: &mut String, c: &Component) {
         let _ = writeln!(
             x,
@@ -227,6 +237,11 @@ impl System {
             x,
             "        ",
             exposed.map(|v| (v.name, kind(v.causality), v)),
+        );
+        let (x1, y1, x2, y2) = element_box(self.position(c));
+        let _ = writeln!(
+            x,
+            r#"        <ssd:ElementGeometry x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}"/>"#
         );
         if !bound.is_empty() {
             x.push_str("        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
@@ -355,19 +370,37 @@ fn kind(c: Causality) -> &'static str {
     }
 }
 
-/// `ssd:Connectors` with each connector's type and unit; none when `list` is empty (the schema
-/// wants at least one connector in it).
+/// The diagram: the components as boxes of [`BOX`] side in a row, left to right in the
+/// system's order (the signal source, the actuator, the arm), [`BOX`] apart. No
+/// `ssd:SystemGeometry`: OMSimulator 3.0.0 refuses the file with it ("Wrong xml schema
+/// detected. Unexpected tag"), though the SSP 1.0 schema allows it.
+const BOX: i32 = 20;
+
+/// `ssd:ElementGeometry` of the component at `position` (x1, y1, x2, y2: lower left, upper right).
+fn element_box(position: usize) -> (i32, i32, i32, i32) {
+    let x1 = 2 * BOX * position as i32;
+    (x1, 0, x1 + BOX, BOX)
+}
+
+/// `ssd:Connectors` with each connector's type, unit and place; none when `list` is empty (the
+/// schema wants at least one connector in it). Inputs and parameters sit on the element's left
+/// edge, outputs and calculated parameters on its right, each side spread evenly from the top
+/// (`ssd:ConnectorGeometry`: 0,0 the lower-left corner, 1,1 the upper-right).
 fn connectors<'a>(
     x: &mut String,
     indent: &str,
     list: impl Iterator<Item = (&'a str, &'static str, &'a Variable)>,
 ) {
-    let mut list = list.peekable();
-    if list.peek().is_none() {
+    let list: Vec<_> = list.collect();
+    if list.is_empty() {
         return;
     }
+    let left = |kind: &str| matches!(kind, "input" | "parameter");
+    let count = |on_left: bool| list.iter().filter(|c| left(c.1) == on_left).count();
+    let (n_left, n_right) = (count(true), count(false));
+    let (mut k_left, mut k_right) = (0, 0);
     let _ = writeln!(x, "{indent}<ssd:Connectors>");
-    for (name, kind, v) in list {
+    for &(name, kind, v) in &list {
         let ty = match (v.ty, v.unit) {
             (VarType::Real, Some(u)) => format!(r#"<ssc:Real unit="{u}"/>"#),
             (VarType::Real, None) => "<ssc:Real/>".into(),
@@ -376,9 +409,15 @@ fn connectors<'a>(
             // The enumeration's type comes from the FMU (the standard's default).
             (VarType::Enumeration, _) => String::new(),
         };
+        let (side, k, n) = match left(kind) {
+            true => (0, &mut k_left, n_left),
+            false => (1, &mut k_right, n_right),
+        };
+        *k += 1;
+        let y = 1.0 - *k as f64 / (n + 1) as f64;
         let _ = writeln!(
             x,
-            r#"{indent}  <ssd:Connector name="{name}" kind="{kind}">{ty}</ssd:Connector>"#
+            r#"{indent}  <ssd:Connector name="{name}" kind="{kind}">{ty}<ssd:ConnectorGeometry x="{side}" y="{y:.4}"/></ssd:Connector>"#
         );
     }
     let _ = writeln!(x, "{indent}</ssd:Connectors>");

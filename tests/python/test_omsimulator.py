@@ -150,3 +150,30 @@ def test_omsimulator_reads_no_fmi3_array(path, omsimulator, tmp_path):
     assert set(fetched) <= ARM_ARRAYS, set(fetched) - ARM_ARRAYS
     assert len(fetched) >= 1000, "a clean log: OMSimulator reads FMI 3.0 arrays now (update docs/importers.md)"
     assert run.rows == [], "no row written"
+
+
+def diagram(path):
+    """{component: ElementGeometry corners, (component, connector): ConnectorGeometry} of an .ssp."""
+    import xml.etree.ElementTree as ET
+    import zipfile
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
+    root = ET.fromstring(zipfile.ZipFile(path).read("SystemStructure.ssd"))
+    places = {}
+    for c in root.iter(f"{{{ns['ssd']}}}Component"):
+        g = c.find("ssd:ElementGeometry", ns)
+        places[c.get("name")] = g is not None and tuple(float(g.get(a)) for a in ("x1", "y1", "x2", "y2"))
+        for k in c.iterfind("ssd:Connectors/ssd:Connector", ns):
+            cg = k.find("ssd:ConnectorGeometry", ns)
+            places[(c.get("name"), k.get("name"))] = cg is not None and (float(cg.get("x")), float(cg.get("y")))
+    return places
+
+
+@pytest.mark.parametrize("ssp", ["PaperExperiment.ssp", "FlexibleArmSystem.ssp", "extra/SpringDamperSystem.ssp"])
+def test_omsimulator_writes_the_diagram_back_as_it_read_it(ssp, omsimulator, tmp_path):
+    """oms_importFile, then oms_export: every element's and connector's geometry as shipped."""
+    out = tmp_path / "exported.ssp"
+    if not thirdparty.omsimulator_export(omsimulator, dist_path(ssp), out, tmp_path):
+        pytest.skip(f"no libOMSimulator.so in the installation of {omsimulator}")
+    shipped = diagram(dist_path(ssp))
+    assert all(shipped.values()), "every element and connector placed"
+    assert diagram(out) == shipped

@@ -116,6 +116,30 @@ def omsimulator_library(exe, path, work):
         return OmsRun(log, errors, list(csv.DictReader(f)))
 
 
+# Import a file and export it again through the library (OMSimulator's own writer).
+LIBRARY_EXPORT = """
+import ctypes, sys
+lib, s = ctypes.CDLL(sys.argv[1]), ctypes.c_char_p
+lib.oms_importFile.argtypes = [s, ctypes.POINTER(s)]
+lib.oms_export.argtypes = [s, s]
+model = s()
+print("statuses", [lib.oms_importFile(sys.argv[2].encode(), ctypes.byref(model)),
+                   lib.oms_export(model.value, sys.argv[3].encode())])
+"""
+
+
+def omsimulator_export(exe, path, out, work):
+    """The .ssp at `path` imported and exported to `out` by OMSimulator's library; False without
+    the library."""
+    library = pathlib.Path(exe).resolve().parents[1] / "lib" / "x86_64-linux-gnu" / "libOMSimulator.so"
+    if not library.exists():
+        return False
+    run = subprocess.run([sys.executable, "-c", LIBRARY_EXPORT, str(library), str(path), str(out)], cwd=work,
+                         capture_output=True, text=True, timeout=900)
+    assert run.returncode == 0 and "statuses [0, 0]" in run.stdout, run.stdout + run.stderr
+    return True
+
+
 def series(rows, name, step):
     """{k: value at k·step} of the column ending in `name`. OMSimulator writes each
     communication point twice (before and after it passes the outputs on); the last row of

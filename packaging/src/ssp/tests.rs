@@ -205,3 +205,50 @@ fn every_connector_unit_is_declared() {
     assert!(used.iter().all(|u| declared.contains(u)), "{used:?}");
     assert!(ssd.contains(r#"<ssd:Connector name="rod.force" kind="output"><ssc:Real unit="N"/>"#));
 }
+
+/// The diagram as a person would draw it: every element in a row in the system's order (the
+/// signal source, the actuator, the arm), none overlapping or flipped; every connector placed, inputs on the left edge and outputs on the right.
+#[test]
+fn the_elements_stand_in_a_row_with_inputs_left_and_outputs_right() {
+    let ssd = closed_system().ssd().unwrap();
+    let doc = roxmltree::Document::parse(&ssd).unwrap();
+    let number = |n: roxmltree::Node, a: &str| n.attribute(a).unwrap().parse::<f64>().unwrap();
+    let boxes: Vec<(String, [f64; 4])> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("Component"))
+        .map(|c| {
+            let g = c
+                .children()
+                .find(|n| n.has_tag_name("ElementGeometry"))
+                .expect("every element placed");
+            let corners = ["x1", "y1", "x2", "y2"].map(|a| number(g, a));
+            (c.attribute("name").unwrap().to_string(), corners)
+        })
+        .collect();
+    let names: Vec<&str> = boxes.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["schedule", "actuator", "arm"]);
+    for pair in boxes.windows(2) {
+        assert!(
+            pair[0].1[2] < pair[1].1[0],
+            "{} overlaps {}",
+            pair[0].0,
+            pair[1].0
+        );
+    }
+    assert!(
+        boxes.iter().all(|(_, b)| b[0] < b[2] && b[1] < b[3]),
+        "unflipped"
+    );
+    for c in doc.descendants().filter(|n| n.has_tag_name("Connector")) {
+        let g = c
+            .children()
+            .find(|n| n.has_tag_name("ConnectorGeometry"))
+            .expect("every connector placed");
+        let (x, y) = (number(g, "x"), number(g, "y"));
+        let side = match c.attribute("kind") {
+            Some("input" | "parameter") => 0.0,
+            _ => 1.0,
+        };
+        assert!(x == side && 0.0 < y && y < 1.0, "{:?}", c.attribute("name"));
+    }
+}
