@@ -257,7 +257,7 @@ impl Master {
 
     fn actuator_force(&self) -> Result<f64> {
         let mut f = [0.0];
-        self.act.get_reals(&[self.ports.act_force], &mut f)?;
+        self.act.get_reals(&[self.ports.act_force()], &mut f)?;
         Ok(f[0])
     }
 
@@ -289,10 +289,11 @@ impl Master {
     fn extrapolate(&mut self, h: f64) -> Result<()> {
         let mut force = [0.0];
         let mut rate = [0.0];
-        self.act.get_reals(&[self.ports.act_force], &mut force)?;
-        self.act.output_rates(&[self.ports.act_force], &mut rate)?;
+        self.act.get_reals(&[self.ports.act_force()], &mut force)?;
+        self.act
+            .output_rates(&[self.ports.act_force()], &mut rate)?;
         self.arm
-            .set_reals(&[self.ports.arm_force], &[force[0] + 0.5 * h * rate[0]])?;
+            .set_reals(&[self.ports.arm_force()], &[force[0] + 0.5 * h * rate[0]])?;
         Ok(())
     }
 
@@ -302,8 +303,9 @@ impl Master {
     fn interpolate(&mut self) -> Result<()> {
         let mut rate = [0.0];
         self.force_to_arm()?;
-        self.act.output_rates(&[self.ports.act_force], &mut rate)?;
-        self.arm.set_input_rates(&[self.ports.arm_force], &rate)?;
+        self.act
+            .output_rates(&[self.ports.act_force()], &mut rate)?;
+        self.arm.set_input_rates(&[self.ports.arm_force()], &rate)?;
         self.arm
             .output_rates(&self.ports.arm_piston[1..2], &mut rate)?;
         self.piston_rate = rate[0];

@@ -105,12 +105,8 @@ pub struct PneumaticActuator(Actuator, Option<f64>);
 impl PneumaticActuator {
     /// Every output for `input`, the force law's time `time`.
     fn write(&self, values: &mut Values, input: &Inputs, time: f64) {
-        write(
-            values,
-            &self.0.outputs(input),
-            &self.0.force_law(input),
-            time,
-        );
+        let (outputs, law) = self.0.outputs_and_law(input);
+        write(values, &outputs, &law, time);
     }
 }
 

@@ -170,8 +170,8 @@ impl System {
         let inputs: Vec<(&str, &Variable)> = self.inputs();
         connectors(&mut x, "    ", inputs.iter().map(|&(n, v)| (n, "input", v)));
         x.push_str("    <ssd:Elements>\n");
-        for c in &self.components {
-            self.component_xml(&mut x, c);
+        for (position, c) in self.components.iter().enumerate() {
+            self.component_xml(&mut x, c, position);
         }
         x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
         for c in &self.connections {
@@ -200,15 +200,8 @@ impl System {
         Ok(x)
     }
 
-    /// Where `c` stands among the components, counted from the left.
-    fn position(&self, c: &Component) -> usize {
-        self.components
-            .iter()
-            .position(|d| d.name == c.name)
-            .unwrap_or(0)
-    }
-
-    fn component_xml(&self, x: &mut String, c: &Component) {
+    /// `c`, the component at `position` from the left of the diagram.
+    fn component_xml(&self, x: &mut String, c: &Component, position: usize) {
         let _ = writeln!(
             x,
             r#"      <ssd:Component name="{}" type="application/x-fmu-sharedlibrary" source="{}">"#,
@@ -238,7 +231,7 @@ impl System {
             "        ",
             exposed.map(|v| (v.name, kind(v.causality), v)),
         );
-        let (x1, y1, x2, y2) = element_box(self.position(c));
+        let (x1, y1, x2, y2) = element_box(position);
         let _ = writeln!(
             x,
             r#"        <ssd:ElementGeometry x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}"/>"#

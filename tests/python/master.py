@@ -77,13 +77,17 @@ def initialize(act, arm, valve=command):
     force, = arm.get("rod.staticForce")
     act.set(["initial.force", "valve.command"], [force, valve(0.0)])
     act.set(PISTON, arm.get(*PISTON))
-    pass_force(act, arm)
+    pass_force(act, arm, force_ports(act, arm))
     return force
 
 
-def pass_force(act, arm):
-    """The actuator's rod.force and the law of it that both FMUs declare, to the arm."""
-    names = [n for n in FORCE if n in act.vr and n in arm.vr]
+def force_ports(act, arm):
+    """rod.force and the part of its law that both FMUs declare."""
+    return [n for n in FORCE if n in act.vr and n in arm.vr]
+
+
+def pass_force(act, arm, names):
+    """The actuator's `names` (force_ports) to the arm."""
     arm.set(names, act.get(*names))
 
 
@@ -99,6 +103,7 @@ def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.
         act.fmu.exitInitializationMode()
         arm.fmu.exitInitializationMode()
         steps = int(round(stop / step))
+        ports = force_ports(act, arm)
         rows = np.empty((steps + 1, len(record)))
 
         def sample(k):
@@ -112,7 +117,7 @@ def run(actuator_path, arm_path, stop=STOP, record=("arm.base.angle", "actuator.
             act.set(PISTON, arm.get(*PISTON))
             act.set(["valve.command"], [valve(t)])
             act.fmu.doStep(t, step)
-            pass_force(act, arm)
+            pass_force(act, arm, ports)
             arm.fmu.doStep(t, step)
             sample(k + 1)
     finally:

@@ -101,11 +101,18 @@ print("statuses", status)
 """
 
 
+def oms_library(exe):
+    """libOMSimulator.so beside the executable (lib/x86_64-linux-gnu/ in OMSimulator's
+    installation), or None."""
+    library = pathlib.Path(exe).resolve().parents[1] / "lib" / "x86_64-linux-gnu" / "libOMSimulator.so"
+    return library if library.exists() else None
+
+
 def omsimulator_library(exe, path, work):
     """`oms_importFile`, then `oms_simulate` and nothing set, through the library beside the
     executable (lib/x86_64-linux-gnu/ in OMSimulator's installation); None without it."""
-    library = pathlib.Path(exe).resolve().parents[1] / "lib" / "x86_64-linux-gnu" / "libOMSimulator.so"
-    if not library.exists():
+    library = oms_library(exe)
+    if library is None:
         return None
     run = subprocess.run([sys.executable, "-c", LIBRARY_RUN, str(library), str(path)], cwd=work,
                          capture_output=True, text=True, timeout=900)
@@ -131,8 +138,8 @@ print("statuses", [lib.oms_importFile(sys.argv[2].encode(), ctypes.byref(model))
 def omsimulator_export(exe, path, out, work):
     """The .ssp at `path` imported and exported to `out` by OMSimulator's library; False without
     the library."""
-    library = pathlib.Path(exe).resolve().parents[1] / "lib" / "x86_64-linux-gnu" / "libOMSimulator.so"
-    if not library.exists():
+    library = oms_library(exe)
+    if library is None:
         return False
     run = subprocess.run([sys.executable, "-c", LIBRARY_EXPORT, str(library), str(path), str(out)], cwd=work,
                          capture_output=True, text=True, timeout=900)

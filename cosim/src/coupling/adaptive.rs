@@ -186,7 +186,8 @@ impl Master {
         }
         let force = self.actuator_force()?;
         let rate = (force - self.arm_force) / h;
-        self.arm.set_input_rates(&[self.ports.arm_force], &[rate])?;
+        self.arm
+            .set_input_rates(&[self.ports.arm_force()], &[rate])?;
         if discarded(self.arm.do_step(t, h))? {
             return Ok(Attempt::Discarded);
         }
@@ -240,7 +241,7 @@ impl Master {
         let command = scenario.valve.command(t, h);
         self.note_step(h, residual);
         self.record(t, command, results)?;
-        self.arm.set_reals(&[self.ports.arm_force], &[force])?;
+        self.arm.set_reals(&[self.ports.arm_force()], &[force])?;
         self.arm_force = force;
         self.piston_to_actuator(command)?;
         self.read_acceleration()

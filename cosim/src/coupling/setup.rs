@@ -30,10 +30,8 @@ pub const FORCE: [&str; 9] = [
 pub struct Ports {
     pub arm_piston: [u32; 4],
     pub act_piston: [u32; 4],
-    pub act_force: u32,
-    pub arm_force: u32,
     /// rod.force and its law from the actuator to the arm, when the law is connected (else
-    /// rod.force alone).
+    /// rod.force alone): rod.force first.
     pub act_forces: Vec<u32>,
     pub arm_forces: Vec<u32>,
     pub act_command: u32,
@@ -61,14 +59,22 @@ impl Ports {
         Ok(Ports {
             arm_piston: four(arm)?,
             act_piston: four(act)?,
-            act_force: act.vr("rod.force")?,
-            arm_force: arm.vr("rod.force")?,
             act_forces: forces(act)?,
             arm_forces: forces(arm)?,
             act_command: act.vr("valve.command")?,
             arm_work: arm.vr("rod.work")?,
             admittance,
         })
+    }
+
+    /// The actuator's rod.force.
+    pub fn act_force(&self) -> u32 {
+        self.act_forces[0]
+    }
+
+    /// The arm's rod.force.
+    pub fn arm_force(&self) -> u32 {
+        self.arm_forces[0]
     }
 }
 

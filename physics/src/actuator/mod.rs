@@ -141,9 +141,9 @@ pub struct Actuator {
     /// The last step's path (`None` before the first step): the next step starts by moving
     /// the volumes from its end to the given position.
     path: Option<Path>,
-    /// The piston position the volumes are at (m): where the last step's path ended, or where
-    /// the actuator was built, moved on by [`Self::follow`].
-    position: f64,
+    /// Where the actuator was built (m): the position its volumes are at before the first step
+    /// ([`Self::position`]).
+    built_at: f64,
     /// Whether the last step started with the volumes where the master put the piston: not
     /// before the first step (a master may have built the actuator at another position than
     /// the arm's: fmucontainer leaves `piston.position` at its start value 0 in Initialization
@@ -169,8 +169,8 @@ impl Actuator {
         if !(self.last_step > 0.0 && self.next_substep > 0.0) {
             return Err("a step size is not positive".into());
         }
-        if !self.position.is_finite() {
-            return Err("the piston position the volumes are at is not finite".into());
+        if !self.built_at.is_finite() {
+            return Err("the piston position the actuator was built at is not finite".into());
         }
         if let Some(p) = self.path {
             let values = [
@@ -210,7 +210,7 @@ impl Actuator {
             last_step: DEFAULT_FRICTION_STEP,
             next_substep: DEFAULT_FRICTION_STEP,
             path: None,
-            position,
+            built_at: position,
             synced: false,
             last_report: StepReport::default(),
         };
@@ -303,8 +303,22 @@ impl Actuator {
     /// Outputs now, for these inputs (non-finite inputs read as 0, so never NaN).
     pub fn outputs(&self, inputs: &Inputs) -> Outputs {
         let inputs = inputs.sanitized();
+        self.outputs_with(&inputs, &self.friction(&inputs))
+    }
+
+    /// [`Self::outputs`] and [`Self::force_law`] together, the friction solved once.
+    pub fn outputs_and_law(&self, inputs: &Inputs) -> (Outputs, ForceLaw) {
+        let inputs = inputs.sanitized();
         let friction = self.friction(&inputs);
-        let ode = self.ode(&inputs);
+        (
+            self.outputs_with(&inputs, &friction),
+            self.law_with(&inputs, &friction),
+        )
+    }
+
+    /// The outputs for sanitized `inputs` with the friction solved for them.
+    fn outputs_with(&self, inputs: &Inputs, friction: &FrictionSolution) -> Outputs {
+        let ode = self.ode(inputs);
         let flows = ode.mass_flows(inputs.position, &self.pressures);
         let p = &self.pressures;
         Outputs {
@@ -370,8 +384,8 @@ impl Actuator {
     }
 
     /// Checks the inputs and the step, moves the volumes to the given piston position
-    /// ([`Self::follow`]) and runs `step`; when it fails, the pressures are put back, so the
-    /// state is as it was.
+    /// ([`Self::follow`]) and runs `step`; when it fails, the pressures (and whether they
+    /// followed the piston) are put back, so the state is as it was.
     fn checked_step(
         &mut self,
         inputs: &Inputs,
@@ -382,11 +396,11 @@ impl Actuator {
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("step size {h} s must be positive and finite"));
         }
-        let before = self.pressures;
+        let before = (self.pressures, self.synced);
         self.follow(inputs);
         let stepped = step(self);
         if stepped.is_err() {
-            self.pressures = before;
+            (self.pressures, self.synced) = before;
         }
         stepped
     }
@@ -415,14 +429,19 @@ impl Actuator {
                 }
                 to
             }
-            None => self.position,
+            None => self.built_at,
         };
         self.synced = (inputs.position - to).abs() <= SYNC_TOLERANCE;
     }
 
+    /// The piston position the volumes are at (m): where the last step's path ended, or where
+    /// the actuator was built.
+    fn position(&self) -> f64 {
+        self.path.map_or(self.built_at, |p| p.end)
+    }
+
     /// Moves every volume's gas along its polytrope from the piston at `from` to `to`.
     fn move_volumes(&mut self, from: f64, to: f64) {
-        self.position = to;
         let (assumed, _) = self.geom.volumes(from, 0.0);
         let (actual, _) = self.geom.volumes(to, 0.0);
         let n = self.params.polytropic_exponent;
@@ -473,10 +492,9 @@ impl Actuator {
         self.masses = q.into();
         let displacement = (inputs.velocity + 0.5 * acceleration * h) * h;
         self.rod_work += rod_force * displacement;
-        self.position = inputs.position + displacement;
         self.path = Some(Path {
             start: inputs.position,
-            end: self.position,
+            end: inputs.position + displacement,
             velocity: inputs.velocity,
             model_acceleration: None,
         });
@@ -509,11 +527,16 @@ impl Actuator {
     /// the rate of the flows alone, the piston held.
     pub fn force_law(&self, inputs: &Inputs) -> ForceLaw {
         let inputs = inputs.sanitized();
-        let friction = self.friction(&inputs);
+        self.law_with(&inputs, &self.friction(&inputs))
+    }
+
+    /// The force law for sanitized `inputs` with the friction solved for them.
+    fn law_with(&self, inputs: &Inputs, friction: &FrictionSolution) -> ForceLaw {
+        let position = self.position();
         let held = Inputs {
-            position: self.position,
+            position,
             velocity: 0.0,
-            ..inputs
+            ..*inputs
         };
         let (damping, damping_band, far_damping) = self.damping_band(friction.velocity);
         ForceLaw {
@@ -521,11 +544,11 @@ impl Actuator {
             rate: self.pressure_force_rate(&held),
             time: 0.0,
             stiffness: match self.synced {
-                true => self.pneumatic_stiffness(self.position),
+                true => self.pneumatic_stiffness(position),
                 false => 0.0,
             },
             damping,
-            position: self.position,
+            position,
             velocity: friction.velocity,
             damping_band,
             far_damping,
