@@ -1,5 +1,7 @@
 //! The declaration of one model (`<Model>.toml`), checked and expanded into scalar variables.
 
+use crate::icon::IconSpec;
+use crate::terminals::TerminalSpec;
 use crate::units::base_units;
 use serde::Deserialize;
 
@@ -31,6 +33,12 @@ pub struct Spec {
     /// The `[[variable]]` entries, in value-reference order.
     #[serde(rename = "variable")]
     pub variables: Vec<VarSpec>,
+    /// The `[[terminal]]` entries: groups of variables that connect together.
+    #[serde(default, rename = "terminal")]
+    pub terminals: Vec<TerminalSpec>,
+    /// `[icon]`: the shapes of the model's icon.
+    #[serde(default)]
+    pub icon: Option<IconSpec>,
 }
 
 impl Spec {
@@ -92,6 +100,8 @@ pub struct VarSpec {
     pub items: Vec<[String; 2]>,
     /// Where the default comes from (documentation only).
     pub source: Option<String>,
+    /// The `[[terminal]]` this variable is a member of.
+    pub terminal: Option<String>,
 }
 
 /// One scalar variable after expansion of arrays; its value reference is its index.
@@ -166,6 +176,7 @@ pub(crate) fn expand(spec: &Spec) -> Result<Vec<Var>, String> {
     if let Some(d) = spec.initial_inputs.iter().find(|d| !is_input(d)) {
         return Err(format!("initialInputs: {d:?} is not an input"));
     }
+    crate::terminals::check(spec)?;
     Ok(vars)
 }
 

@@ -5,6 +5,8 @@
 //! - `<Model>.html`: documentation/index.html (every variable with unit, default and meaning, and
 //!   the model's version, authors and licence),
 //! - `<Model>.rs`: the Rust side (variable table, value-reference constants, GUID, both texts),
+//! - `<Model>.terminals.xml`, `<Model>.icon.svg`, `<Model>.icon.png`: the terminals and the icon
+//!   (`[[terminal]]`, each variable's `terminal`, `[icon]`),
 //!
 //! so the XML, the value references and the GUID cannot drift apart. The GUID is a hash of
 //! everything a master relies on (names, value references of both versions, types, causality,
@@ -21,9 +23,11 @@
 
 mod declaration;
 mod html;
+mod icon;
 mod package;
 mod rust;
 mod shared;
+mod terminals;
 mod units;
 mod xml2;
 mod xml3;
@@ -32,7 +36,9 @@ mod xmlw;
 use declaration::Var;
 pub use declaration::{Experiment, Spec, VarSpec};
 pub use html::escape;
+pub use icon::{IconSpec, Kind, Shape};
 pub use package::Package;
+pub use terminals::TerminalSpec;
 
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
@@ -49,6 +55,10 @@ pub struct Generated {
     pub html: String,
     /// The Rust table (`include!`d by the model's crate).
     pub rust: String,
+    /// terminalsAndIcons/terminalsAndIcons.xml, for a model with an icon or terminals.
+    pub terminals: Option<String>,
+    /// The icon as SVG and as PNG, for a model that declares one.
+    pub icon: Option<(String, Vec<u8>)>,
 }
 
 /// The log categories of every model (name, meaning), stated here once: the modelDescription
@@ -76,6 +86,8 @@ pub fn generate(spec: &Spec, package: &Package) -> Result<Generated, String> {
         xml3: xml3::xml(spec, package, &vars, &guid)?,
         html: html::html(spec, package, &vars, &guid),
         rust: rust::rust(spec, &vars, &guid),
+        terminals: terminals::xml(spec)?,
+        icon: spec.icon.as_ref().map(icon::draw).transpose()?,
     })
 }
 
@@ -96,8 +108,9 @@ pub fn declarations(dir: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(paths)
 }
 
-/// For `build.rs`: every declaration in `dir` to `<Model>.xml`, `<Model>.html` and `<Model>.rs`
-/// in cargo's `OUT_DIR`, with the version, authors and licence of the build script's package;
+/// For `build.rs`: every declaration in `dir` to `<Model>.xml`, `<Model>.html`, `<Model>.rs`,
+/// `<Model>.terminals.xml` and `<Model>.icon.{svg,png}` (empty where not declared) in cargo's
+/// `OUT_DIR`, with the version, authors and licence of the build script's package;
 /// tells cargo to rerun when `dir` changes. A declaration that does not check, or a package
 /// without authors or licence, fails the build with its message.
 pub fn generate_dir(dir: &Path) {
@@ -115,8 +128,16 @@ pub fn generate_dir(dir: &Path) {
             ("rs", &g.rust),
         ];
         for (ext, body) in files {
-            write(&out.join(format!("{name}.{ext}")), body);
+            write(&out.join(format!("{name}.{ext}")), body.as_bytes());
         }
+        let terminals = g.terminals.as_deref().unwrap_or_default();
+        write(
+            &out.join(format!("{name}.terminals.xml")),
+            terminals.as_bytes(),
+        );
+        let (svg, png) = g.icon.unwrap_or_default();
+        write(&out.join(format!("{name}.icon.svg")), svg.as_bytes());
+        write(&out.join(format!("{name}.icon.png")), &png);
     }
 }
 
@@ -130,7 +151,10 @@ pub fn generate_defaults(dir: &Path) {
         let spec = read(&path).unwrap_or_else(|e| panic!("{e}"));
         let vars = declaration::expand(&spec).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let body = rust::defaults(&spec, &vars);
-        write(&out.join(format!("defaults_{}.rs", spec.model_name)), &body);
+        write(
+            &out.join(format!("defaults_{}.rs", spec.model_name)),
+            body.as_bytes(),
+        );
     }
 }
 
@@ -138,7 +162,7 @@ fn out_dir() -> PathBuf {
     PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR for build scripts"))
 }
 
-fn write(path: &Path, body: &str) {
+fn write(path: &Path, body: &[u8]) {
     std::fs::write(path, body).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
 }
 

@@ -6,6 +6,23 @@ use crate::shared::used_units;
 use crate::units::base_units;
 use std::fmt::Write;
 
+/// The `terminals_and_icons` and `icon` of the model's `ModelInfo`: the generated files where
+/// declared, else `None`.
+fn graphics(spec: &Spec) -> (String, String) {
+    let file = |ext: &str| format!("concat!(env!(\"OUT_DIR\"), \"/{}.{ext}\")", spec.model_name);
+    let terminals = (spec.icon.is_some() || !spec.terminals.is_empty())
+        .then(|| format!("Some(include_str!({}))", file("terminals.xml")));
+    let icon = spec.icon.as_ref().map(|_| {
+        format!(
+            "Some(Icon {{ png: include_bytes!({}), svg: include_str!({}) }})",
+            file("icon.png"),
+            file("icon.svg")
+        )
+    });
+    let none = || "None".to_string();
+    (terminals.unwrap_or_else(none), icon.unwrap_or_else(none))
+}
+
 pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     let name = &spec.model_name;
     let mut r = String::new();
@@ -15,7 +32,7 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     );
     let _ = writeln!(
         r,
-        "use ::fmi_export::{{marker, Causality, Fmi3Variable, ModelInfo, Unit, VarType, Variability, Variable}};"
+        "use ::fmi_export::{{marker, Causality, Fmi3Variable, Icon, ModelInfo, Unit, VarType, Variability, Variable}};"
     );
     let _ = writeln!(
         r,
@@ -56,8 +73,9 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r.push_str("];\n");
     let _ = writeln!(
         r,
-        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, marker: marker(GUID), variables: &VARIABLES, units: &UNITS, log_categories: &{categories:?}, provides_directional_derivative: {}, max_output_derivative_order: {}, can_interpolate_inputs: {}, model_description: MODEL_DESCRIPTION, fmi3_variables: &FMI3_VARIABLES, fmi3_time_vr: {FMI3_TIME_VR}, model_description_fmi3: MODEL_DESCRIPTION_FMI3, documentation: DOCUMENTATION }};",
-        spec.provides_directional_derivative, spec.max_output_derivative_order, spec.can_interpolate_inputs
+        "/// The interface as the FMI layer sees it.\npub static INFO: ModelInfo = ModelInfo {{ name: {name:?}, guid: GUID, marker: marker(GUID), variables: &VARIABLES, units: &UNITS, log_categories: &{categories:?}, provides_directional_derivative: {}, max_output_derivative_order: {}, can_interpolate_inputs: {}, model_description: MODEL_DESCRIPTION, fmi3_variables: &FMI3_VARIABLES, fmi3_time_vr: {FMI3_TIME_VR}, model_description_fmi3: MODEL_DESCRIPTION_FMI3, documentation: DOCUMENTATION, terminals_and_icons: {}, icon: {} }};",
+        spec.provides_directional_derivative, spec.max_output_derivative_order, spec.can_interpolate_inputs,
+        graphics(spec).0, graphics(spec).1
     );
     r.push_str("/// Value references by name (`arm.q[3]` is `ARM_Q_3`; arrays also as `ARM_Q`).\n#[allow(dead_code)]\npub mod vr {\n");
     for v in vars {

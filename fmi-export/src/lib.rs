@@ -40,5 +40,5 @@ pub use model::{Model, ModelError, StepError};
 pub use state::State;
 pub use values::Values;
 pub use variables::{
-    marker, Causality, Fmi3Variable, ModelInfo, Unit, VarType, Variability, Variable,
+    marker, Causality, Fmi3Variable, Icon, ModelInfo, Unit, VarType, Variability, Variable,
 };

@@ -134,6 +134,20 @@ pub struct ModelInfo {
     pub model_description_fmi3: &'static str,
     /// documentation/index.html as packaged.
     pub documentation: &'static str,
+    /// terminalsAndIcons/terminalsAndIcons.xml as packaged, for a model that declares an icon or
+    /// terminals.
+    pub terminals_and_icons: Option<&'static str>,
+    /// The icon, for a model that declares one.
+    pub icon: Option<Icon>,
+}
+
+/// A model's icon, drawn from its declaration: `terminalsAndIcons/icon.png` and `icon.svg`.
+#[derive(Debug)]
+pub struct Icon {
+    /// The PNG (also FMI 2.0's `model.png`).
+    pub png: &'static [u8],
+    /// The same drawing as SVG.
+    pub svg: &'static str,
 }
 
 /// A 64-bit FNV-1a hash of `guid`, computed at compile time into [`ModelInfo::marker`].

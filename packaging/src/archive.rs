@@ -101,7 +101,7 @@ impl Documentation {
 }
 
 /// Writes `path` with the model's description (of `version`), its documentation with `docs`
-/// added, and `binaries` (FMI 2.0 platform name, file).
+/// added, its terminals and icon, and `binaries` (FMI 2.0 platform name, file).
 pub fn write_fmu(
     path: &Path,
     info: &ModelInfo,
@@ -114,6 +114,7 @@ pub fn write_fmu(
         version.model_description(info),
     )];
     entries.extend(docs.entries(info.documentation)?);
+    entries.extend(graphics(info, version));
     for (platform, file) in binaries {
         let bytes = read_binary(file, info)?;
         let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("so");
@@ -125,6 +126,26 @@ pub fn write_fmu(
         });
     }
     write_zip(path, entries)
+}
+
+/// The model's terminals and icon where it declares them: `terminalsAndIcons/` (FMI 3.0, and
+/// FMI 2.0.4's back-port), and for FMI 2.0 the icon also as `model.png`, where FMI 2.0 tools
+/// look for it.
+fn graphics(info: &ModelInfo, version: Version) -> Vec<Entry> {
+    let dir = |name: &str| format!("terminalsAndIcons/{name}");
+    let mut entries: Vec<Entry> = info
+        .terminals_and_icons
+        .map(|xml| Entry::file(dir("terminalsAndIcons.xml"), xml))
+        .into_iter()
+        .collect();
+    if let Some(icon) = &info.icon {
+        entries.push(Entry::file(dir("icon.png"), icon.png));
+        entries.push(Entry::file(dir("icon.svg"), icon.svg));
+        if version == Version::Fmi2 {
+            entries.push(Entry::file("model.png", icon.png));
+        }
+    }
+    entries
 }
 
 /// Writes the zip `path` with `entries`, sorted by name.

@@ -39,8 +39,9 @@ def test_the_layout_and_token_are_fmi3_and_the_fmi2_guid(name):
     interface hash), the same documentation (the licences: test_provenance)."""
     with zipfile.ZipFile(fmi3_path(name)) as z:
         names = {n for n in z.namelist() if not n.startswith("documentation/licenses/")}
+    icons = {f"terminalsAndIcons/{f}" for f in ("terminalsAndIcons.xml", "icon.png", "icon.svg")}
     assert names == {"modelDescription.xml", "documentation/index.html", "documentation/version.txt",
-                     f"binaries/x86_64-linux/{name}.so"}
+                     f"binaries/x86_64-linux/{name}.so"} | icons
     md3, md2 = read_model_description(fmi3_path(name)), read_model_description(fmu_path(name))
     assert md3.fmiVersion == "3.0"
     assert md3.instantiationToken == md2.guid

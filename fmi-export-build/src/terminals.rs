@@ -1,0 +1,190 @@
+//! `terminalsAndIcons/terminalsAndIcons.xml` (FMI 3.0, 2.4.9; back-ported to FMI 2.0 by 2.0.4):
+//! the icon's place and the terminals, each the group of variables that name it in their
+//! `terminal` key. A terminal's members are found from the variables, so a renamed variable
+//! renames its member and a terminal cannot list a variable that is not there.
+
+use crate::declaration::Spec;
+use crate::xmlw::{some, Attrs, Xml};
+use serde::Deserialize;
+
+/// One `[[terminal]]` of the declaration.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct TerminalSpec {
+    /// The terminal's name, which variables give as their `terminal`.
+    pub name: String,
+    /// What the terminal is.
+    pub description: String,
+    /// `terminalKind`: what it connects to (vendor kinds start with `_`).
+    pub terminal_kind: Option<String>,
+    /// `matchingRule` (default `bus`: members match by name, a partner may lack some).
+    pub matching_rule: Option<String>,
+}
+
+/// The predefined matching rules (FMI 3.0, table 20).
+const RULES: [&str; 4] = ["plug", "bus", "sequence", "none"];
+
+/// The file's text, or `None` for a model with neither icon nor terminals.
+pub(crate) fn xml(spec: &Spec) -> Result<Option<String>, String> {
+    if spec.icon.is_none() && spec.terminals.is_empty() {
+        return Ok(None);
+    }
+    let mut x = Xml::document();
+    x.open("fmiTerminalsAndIcons", vec![("fmiVersion", some("3.0"))]);
+    if spec.icon.is_some() {
+        let corners = || -> Attrs {
+            ["x1", "y1", "x2", "y2"]
+                .into_iter()
+                .zip([-100, -100, 100, 100])
+                .map(|(k, v)| (k, some(v)))
+                .collect()
+        };
+        let mut system = corners();
+        system.push(("suggestedScalingFactorTo_mm", some(0.1)));
+        x.open("GraphicalRepresentation", vec![]);
+        x.empty("CoordinateSystem", system);
+        x.empty("Icon", corners());
+        x.close("GraphicalRepresentation");
+    }
+    if !spec.terminals.is_empty() {
+        x.open("Terminals", vec![]);
+        for t in &spec.terminals {
+            terminal(&mut x, spec, t)?;
+        }
+        x.close("Terminals");
+    }
+    x.close("fmiTerminalsAndIcons");
+    x.finish().map(Some)
+}
+
+fn terminal(x: &mut Xml, spec: &Spec, t: &TerminalSpec) -> Result<(), String> {
+    let rule = t.matching_rule.as_deref().unwrap_or("bus");
+    if !RULES.contains(&rule) {
+        return Err(format!(
+            "terminal {}: matchingRule {rule:?} is none of {RULES:?}",
+            t.name
+        ));
+    }
+    let members: Vec<_> = spec
+        .variables
+        .iter()
+        .filter(|v| v.terminal.as_deref() == Some(&t.name))
+        .collect();
+    if members.is_empty() {
+        return Err(format!(
+            "terminal {}: no variable names it as its `terminal`",
+            t.name
+        ));
+    }
+    x.open(
+        "Terminal",
+        vec![
+            ("name", some(&t.name)),
+            ("matchingRule", some(rule)),
+            ("terminalKind", t.terminal_kind.clone()),
+            ("description", some(&t.description)),
+        ],
+    );
+    for v in members {
+        if v.size.is_some() {
+            return Err(format!("{}: an array cannot be a terminal member", v.name));
+        }
+        x.empty(
+            "TerminalMemberVariable",
+            vec![
+                ("variableName", some(&v.name)),
+                ("memberName", some(&v.name)),
+                ("variableKind", some("signal")),
+            ],
+        );
+    }
+    x.close("Terminal");
+    Ok(())
+}
+
+/// A variable's `terminal` must be declared.
+pub(crate) fn check(spec: &Spec) -> Result<(), String> {
+    for v in &spec.variables {
+        if let Some(t) = &v.terminal {
+            if !spec.terminals.iter().any(|d| &d.name == t) {
+                return Err(format!("{}: terminal {t:?} is not declared", v.name));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::declaration::{expand, Spec};
+
+    fn spec(extra: &str, terminal: &str) -> Spec {
+        let text = format!(
+            r#"modelName = "M"
+description = "m"
+providesDirectionalDerivative = false
+initialInputs = []
+[defaultExperiment]
+startTime = 0.0
+stopTime = 1.0
+stepSize = 0.1
+[[variable]]
+name = "flange.force"
+causality = "input"
+unit = "N"
+start = 0.0
+description = "f"
+{terminal}
+[[variable]]
+name = "flange.position"
+causality = "output"
+unit = "m"
+description = "x"
+{terminal}
+{extra}"#
+        );
+        toml::from_str(&text).unwrap()
+    }
+
+    const FLANGE: &str = "[[terminal]]\nname = \"flange\"\ndescription = \"the flange\"";
+
+    #[test]
+    fn a_terminal_holds_the_variables_that_name_it_under_their_names() {
+        let s = spec(FLANGE, "terminal = \"flange\"");
+        let xml = super::xml(&s).unwrap().unwrap();
+        let member = |v: &str| {
+            format!("<TerminalMemberVariable variableName=\"{v}\" memberName=\"{v}\" variableKind=\"signal\"/>")
+        };
+        assert!(xml.contains(&member("flange.force")), "{xml}");
+        assert!(xml.contains(&member("flange.position")), "{xml}");
+        assert!(
+            xml.contains(
+                "<Terminal name=\"flange\" matchingRule=\"bus\" description=\"the flange\">"
+            ),
+            "{xml}"
+        );
+        assert!(
+            !xml.contains("GraphicalRepresentation"),
+            "no icon declared: {xml}"
+        );
+    }
+
+    #[test]
+    fn an_undeclared_or_empty_terminal_is_refused() {
+        let e = expand(&spec("", "terminal = \"flange\"")).err().unwrap();
+        assert_eq!(e, "flange.force: terminal \"flange\" is not declared");
+        let e = super::xml(&spec(FLANGE, "")).unwrap_err();
+        assert_eq!(e, "terminal flange: no variable names it as its `terminal`");
+        let bad = format!("{FLANGE}\nmatchingRule = \"any\"");
+        let e = super::xml(&spec(&bad, "terminal = \"flange\"")).unwrap_err();
+        assert!(
+            e.starts_with("terminal flange: matchingRule \"any\""),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_model_without_icon_or_terminals_has_no_file() {
+        assert_eq!(super::xml(&spec("", "")).unwrap(), None);
+    }
+}
