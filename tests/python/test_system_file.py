@@ -1,7 +1,10 @@
 """The system files: FlexibleArmSystem.ssp, PaperExperiment.ssp and extra/SpringDamperSystem.ssp
 validate against the SSP 1.0 schema that FMPy ships, carry OMSimulator's annotation, hold the
 contract's connections, declare every connector's unit as the FMU does, bind the shared parameters
-consistently, and give OMSimulator no algebraic loop to solve."""
+consistently, give OMSimulator no algebraic loop to solve, and are pictured in docs/diagrams as
+they draw themselves."""
+import subprocess
+import xml.etree.ElementTree as ET
 import zipfile
 
 import pytest
@@ -10,7 +13,7 @@ from fmpy import read_model_description
 from fmpy.ssp.ssd import read_ssd
 
 import master
-from conftest import dist_path, fmu_path
+from conftest import ROOT, dist_path, fmu_path
 
 # Each system file and its FMUs, in the .ssd's order.
 SYSTEMS = {"FlexibleArmSystem.ssp": ["PneumaticActuator", "FlexibleArm"],
@@ -166,3 +169,21 @@ def test_omsimulator_finds_no_algebraic_loop(ssp, section):
     assert a_cycle(oms_graph(ssp, section)) is None
     loop = a_cycle(oms_graph(ssp, section, drop_dependencies=True))
     assert loop is not None and {c for c, _ in loop} == {"actuator", "arm"}
+
+
+DIAGRAMS = ["FlexibleArmSystem.ssp", "PaperExperiment.ssp", "SpringDamperSystem.ssp"]
+
+
+def test_the_docs_diagrams_are_drawn_from_the_shipped_geometry(tmp_path):
+    """docs/diagrams/*.svg are what the `diagram` command draws from the shipped system files'
+    own geometry and icons, so the pictures cannot drift from the files."""
+    ssps = [dist_path(name) for name in DIAGRAMS]
+    subprocess.run(["cargo", "run", "--release", "--locked", "-q", "-p", "packaging", "--bin", "diagram", "--",
+                    str(tmp_path), *ssps], check=True, cwd=ROOT)
+    for name in DIAGRAMS:
+        svg = name.replace(".ssp", ".svg")
+        drawn = (tmp_path / svg).read_text()
+        assert drawn == (ROOT / "docs" / "diagrams" / svg).read_text(), f"docs/diagrams/{svg} is stale: rerun the command"
+        root = ET.fromstring(drawn)
+        texts = {t.text for t in root.iter("{http://www.w3.org/2000/svg}text")}
+        assert {"actuator", "arm", "rod.force", "piston.position"} <= texts, texts

@@ -1,0 +1,31 @@
+//! `diagram OUT_DIR SSP...`: draws each system file's diagram from its own geometry (see
+//! [`packaging::diagram`]) into `OUT_DIR/<file name>.svg`; `docs/diagrams/` holds those of the
+//! shipped FMI 2.0 systems.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args: Vec<PathBuf> = std::env::args_os().skip(1).map(PathBuf::from).collect();
+    let Some((out, ssps)) = args.split_first().filter(|(_, s)| !s.is_empty()) else {
+        eprintln!("usage: diagram OUT_DIR SSP [SSP ...]");
+        return ExitCode::from(2);
+    };
+    match ssps.iter().try_for_each(|ssp| draw(out, ssp)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("diagram: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn draw(out: &Path, ssp: &Path) -> Result<(), String> {
+    let svg = packaging::diagram::svg(ssp)?;
+    let stem = ssp.file_stem().ok_or("a system file has a name")?;
+    let path = out.join(stem).with_extension("svg");
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    std::fs::write(&path, svg).map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("diagram: wrote {}", path.display());
+    Ok(())
+}
