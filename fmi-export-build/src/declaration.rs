@@ -1,7 +1,6 @@
 //! The declaration of one model (`<Model>.toml`), checked and expanded into scalar variables.
 
 use crate::icon::IconSpec;
-use crate::terminals::TerminalSpec;
 use crate::units::base_units;
 use serde::Deserialize;
 
@@ -60,6 +59,20 @@ pub struct Experiment {
     pub stop_time: f64,
     /// `stepSize` (s): the communication step the model is meant for.
     pub step_size: f64,
+}
+
+/// One `[[terminal]]` of the declaration.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct TerminalSpec {
+    /// The terminal's name, which variables give as their `terminal`.
+    pub name: String,
+    /// What the terminal is.
+    pub description: String,
+    /// `terminalKind`: what it connects to (vendor kinds start with `_`).
+    pub terminal_kind: Option<String>,
+    /// `matchingRule` (default `bus`: members match by name, a partner may lack some).
+    pub matching_rule: Option<String>,
 }
 
 /// One `[[variable]]` of the declaration (an array when it has a `size`).
@@ -176,7 +189,6 @@ pub(crate) fn expand(spec: &Spec) -> Result<Vec<Var>, String> {
     if let Some(d) = spec.initial_inputs.iter().find(|d| !is_input(d)) {
         return Err(format!("initialInputs: {d:?} is not an input"));
     }
-    crate::terminals::check(spec)?;
     Ok(vars)
 }
 

@@ -34,11 +34,10 @@ mod xml3;
 mod xmlw;
 
 use declaration::Var;
-pub use declaration::{Experiment, Spec, VarSpec};
+pub use declaration::{Experiment, Spec, TerminalSpec, VarSpec};
 pub use html::escape;
 pub use icon::{IconSpec, Kind, Shape};
 pub use package::Package;
-pub use terminals::TerminalSpec;
 
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
@@ -80,6 +79,7 @@ pub const LOG_CATEGORIES: [(&str, &str); 4] = [
 /// Generates everything for one declaration of a model that `package` builds.
 pub fn generate(spec: &Spec, package: &Package) -> Result<Generated, String> {
     let vars = declaration::expand(spec)?;
+    terminals::check(spec)?;
     let guid = guid(spec, &vars);
     Ok(Generated {
         xml: xml2::xml(spec, package, &vars, &guid)?,

@@ -3,23 +3,8 @@
 //! `terminal` key. A terminal's members are found from the variables, so a renamed variable
 //! renames its member and a terminal cannot list a variable that is not there.
 
-use crate::declaration::Spec;
+use crate::declaration::{Spec, TerminalSpec};
 use crate::xmlw::{some, Attrs, Xml};
-use serde::Deserialize;
-
-/// One `[[terminal]]` of the declaration.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
-pub struct TerminalSpec {
-    /// The terminal's name, which variables give as their `terminal`.
-    pub name: String,
-    /// What the terminal is.
-    pub description: String,
-    /// `terminalKind`: what it connects to (vendor kinds start with `_`).
-    pub terminal_kind: Option<String>,
-    /// `matchingRule` (default `bus`: members match by name, a partner may lack some).
-    pub matching_rule: Option<String>,
-}
 
 /// The predefined matching rules (FMI 3.0, table 20).
 const RULES: [&str; 4] = ["plug", "bus", "sequence", "none"];
@@ -116,7 +101,7 @@ pub(crate) fn check(spec: &Spec) -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
-    use crate::declaration::{expand, Spec};
+    use crate::declaration::Spec;
 
     fn spec(extra: &str, terminal: &str) -> Spec {
         let text = format!(
@@ -171,7 +156,7 @@ description = "x"
 
     #[test]
     fn an_undeclared_or_empty_terminal_is_refused() {
-        let e = expand(&spec("", "terminal = \"flange\"")).err().unwrap();
+        let e = super::check(&spec("", "terminal = \"flange\"")).unwrap_err();
         assert_eq!(e, "flange.force: terminal \"flange\" is not declared");
         let e = super::xml(&spec(FLANGE, "")).unwrap_err();
         assert_eq!(e, "terminal flange: no variable names it as its `terminal`");
