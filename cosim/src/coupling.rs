@@ -45,6 +45,7 @@ pub const MASTER_COLUMNS: [&str; 3] = [
 ];
 
 pub use adaptive::Controller;
+pub use setup::connected_inputs;
 
 /// Runs `scenario` under `scheme` (which overrides the scenario's own).
 pub fn run(scenario: &Scenario, fmus: &Fmus, scheme: Scheme) -> Results {

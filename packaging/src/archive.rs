@@ -101,13 +101,15 @@ impl Documentation {
 }
 
 /// Writes `path` with the model's description (of `version`), its documentation with `docs`
-/// added, its terminals and icon, and `binaries` (FMI 2.0 platform name, file).
+/// added, its terminals and icon, `binaries` (FMI 2.0 platform name, file) and the `extra` files
+/// (such as [`crate::references`]).
 pub fn write_fmu(
     path: &Path,
     info: &ModelInfo,
     version: Version,
     binaries: &[(String, PathBuf)],
     docs: &Documentation,
+    extra: &[Entry],
 ) -> Result<(), String> {
     let mut entries = vec![Entry::file(
         "modelDescription.xml",
@@ -115,6 +117,7 @@ pub fn write_fmu(
     )];
     entries.extend(docs.entries(info.documentation)?);
     entries.extend(graphics(info, version));
+    entries.extend(extra.iter().cloned());
     for (platform, file) in binaries {
         let bytes = read_binary(file, info)?;
         let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("so");

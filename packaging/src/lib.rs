@@ -3,14 +3,16 @@
 //! `fmi-export`); [`licenses`], [`provenance`] and [`release`], what each shipped file says of
 //! itself (the licences of every crate in its binaries, the commit it was built from, its
 //! version); [`contract`], the interface contract check of packaged FMUs, shared by the
-//! packaging run (which checks what it wrote) and the `check-contract` command; and [`diagram`],
-//! a system file's picture drawn from its own geometry (the `diagram` command).
+//! packaging run (which checks what it wrote) and the `check-contract` command; [`references`],
+//! the reference results inside each FMU; and [`diagram`], a system file's picture drawn from its
+//! own geometry (the `diagram` command).
 
 pub mod archive;
 pub mod contract;
 pub mod diagram;
 pub mod licenses;
 pub mod provenance;
+pub mod references;
 pub mod release;
 
 use fmus::{Fmu, Role};

@@ -18,13 +18,16 @@
 //! licences of every crate in its binaries (`documentation/licenses/`, see
 //! [`packaging::licenses`]). The same sources give a byte-identical `.fmu`.
 
+mod cases;
 mod ssp;
 
 use archive::Version;
 use clap::Parser;
+use fmi_export::Causality;
 use fmus::{Fmu, Role};
 use packaging::archive;
 use packaging::licenses::{Crate, Inventory};
+use packaging::references;
 use packaging::release::Release;
 use physics::arm::model::{ArmConfig, FlexibleArm};
 use std::path::{Path, PathBuf};
@@ -43,6 +46,10 @@ struct Args {
     /// `PneumaticActuator:win64=build/PneumaticActuator.dll`. May be repeated.
     #[arg(long = "binary", value_name = "MODEL:PLATFORM=PATH")]
     extra: Vec<String>,
+    /// Leave out the reference results, which come from running the FMUs: for binaries that
+    /// cannot run here.
+    #[arg(long)]
+    no_references: bool,
 }
 
 fn main() -> ExitCode {
@@ -77,21 +84,65 @@ fn run(args: Args) -> Result<(), String> {
     let release = Release::of(&root)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let mut shipped = Vec::new();
-    for (fmu, binaries) in fmus.iter().zip(&binaries) {
+    let mut written = Vec::new();
+    for (i, (fmu, binaries)) in fmus.iter().zip(&binaries).enumerate() {
         let crates = inventory.crates(fmu.package, &targets(binaries)?)?;
         let docs = release.fmu(fmu.info, &crates)?;
         for version in versions(fmu) {
             let dir = folder(&args.out, fmu.role, version)?;
             let path = dir.join(format!("{}.fmu", fmu.info.name));
-            archive::write_fmu(&path, fmu.info, version, binaries, &docs)?;
-            println!("packaging: wrote {}", path.display());
-            if fmu.role == Role::Contract {
-                check_contract(&path)?;
-            }
+            archive::write_fmu(&path, fmu.info, version, binaries, &docs, &[])?;
+            written.push((i, version, path));
         }
-        shipped.push(crates);
+        shipped.push((crates, docs));
     }
-    write_systems(&args.out, &fmus, &shipped, &release)
+    let static_force = FlexibleArm::new(ArmConfig::default())?.static_force();
+    let dist = |name: &str| args.out.join(format!("{name}.fmu"));
+    let paper = match args.no_references {
+        true => None,
+        false => Some(cases::paper_run(
+            &dist("PneumaticActuator"),
+            &dist("FlexibleArm"),
+        )?),
+    };
+    // Each FMU again, with the references of a run of itself.
+    for (i, version, path) in &written {
+        let (fmu, docs) = (&fmus[*i], &shipped[*i].1);
+        let extra = match &paper {
+            Some(paper) => references_of(fmu, path, paper, static_force)?,
+            None => Vec::new(),
+        };
+        archive::write_fmu(path, fmu.info, *version, &binaries[*i], docs, &extra)?;
+        println!("packaging: wrote {}", path.display());
+        if fmu.role == Role::Contract {
+            check_contract(path)?;
+        }
+    }
+    let crates: Vec<_> = shipped.into_iter().map(|(c, _)| c).collect();
+    write_systems(&args.out, &fmus, &crates, &release, static_force)
+}
+
+/// The reference files of the FMU at `path`: its cases ([`cases::of`]), each with every input of
+/// the FMU, run.
+fn references_of(
+    fmu: &Fmu,
+    path: &Path,
+    paper: &(cosim::Scenario, cosim::Results),
+    static_force: f64,
+) -> Result<Vec<archive::Entry>, String> {
+    let inputs = fmu
+        .info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Input);
+    let inputs: Vec<_> = inputs.map(|v| (v.name, v.start.unwrap_or(0.0))).collect();
+    let mut runs = Vec::new();
+    for case in cases::of(fmu.info, paper, static_force)? {
+        let case = case.complete(inputs.iter().copied())?;
+        let result = references::run(path, &case)?;
+        runs.push((case, result));
+    }
+    Ok(references::entries(&runs))
 }
 
 /// An FMU's binaries (FMI 2.0 platform, file): the library built here and those given for it.
@@ -184,6 +235,7 @@ fn write_systems(
     fmus: &[Fmu],
     crates: &[Vec<&Crate>],
     release: &Release,
+    static_force: f64,
 ) -> Result<(), String> {
     let find = |name: &str| {
         fmus.iter()
@@ -202,7 +254,6 @@ fn write_systems(
         all
     };
     let arm = find("FlexibleArm")?;
-    let static_force = FlexibleArm::new(ArmConfig::default())?.static_force();
     for (name, source, actuator, stop_time) in SYSTEMS {
         let actuator = find(actuator)?;
         let source = source.map(find).transpose()?;

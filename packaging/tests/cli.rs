@@ -1,7 +1,7 @@
 //! The packaging tool from outside: byte-identical archives from the same inputs, each file's
 //! licences those of exactly the crates `cargo tree` lists for its binaries, and clear errors for
 //! a missing or stale binary. It packages stand-in binaries in a private target folder
-//! (`--no-build`), so these tests build nothing.
+//! (`--no-build`, `--no-references`: they cannot run), so these tests build nothing.
 
 use std::collections::BTreeSet;
 use std::io::Read;
@@ -11,7 +11,7 @@ use std::process::{Command, Output};
 fn package(target: &Path, out: &Path, extra: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_packaging"))
         .env("CARGO_TARGET_DIR", target)
-        .args(["--no-build", "--out"])
+        .args(["--no-build", "--no-references", "--out"])
         .arg(out)
         .args(extra)
         .output()

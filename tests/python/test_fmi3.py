@@ -36,9 +36,10 @@ def test_fmpy_validates_each_fmu(name):
 @pytest.mark.parametrize("name", MODELS)
 def test_the_layout_and_token_are_fmi3_and_the_fmi2_guid(name):
     """binaries/x86_64-linux/, fmiVersion 3.0, instantiationToken = the FMI 2.0 GUID (one
-    interface hash), the same documentation (the licences: test_provenance)."""
+    interface hash), the same documentation (the licences: test_provenance; extra/: the reference
+    results, test_references)."""
     with zipfile.ZipFile(fmi3_path(name)) as z:
-        names = {n for n in z.namelist() if not n.startswith("documentation/licenses/")}
+        names = {n for n in z.namelist() if not n.startswith(("documentation/licenses/", "extra/"))}
     icons = {f"terminalsAndIcons/{f}" for f in ("terminalsAndIcons.xml", "icon.png", "icon.svg")}
     assert names == {"modelDescription.xml", "documentation/index.html", "documentation/version.txt",
                      f"binaries/x86_64-linux/{name}.so"} | icons

@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, Instance, VarType, Variable};
+use crate::scenario::Connected;
 use std::collections::BTreeMap;
 
 /// The arm's outputs that the actuator takes, in this order, under the same names.
@@ -25,6 +26,15 @@ pub const FORCE: [&str; 9] = [
     "forceLaw.position",
     "forceLaw.velocity",
 ];
+
+/// The inputs the master sets on (the actuator, the arm) when it connects `c`, each from the
+/// other FMU's output of the same name but `valve.command`, which is the schedule's.
+pub fn connected_inputs(c: Connected) -> (Vec<&'static str>, Vec<&'static str>) {
+    let piston = &PISTON[..if c.admittance { PISTON.len() } else { 2 }];
+    let forces = &FORCE[..if c.law { FORCE.len() } else { 1 }];
+    let actuator = std::iter::once("valve.command").chain(piston.iter().copied());
+    (actuator.collect(), forces.to_vec())
+}
 
 /// Value references of the coupled variables.
 pub struct Ports {

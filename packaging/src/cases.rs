@@ -1,0 +1,144 @@
+//! The reference cases of this project's FMUs ([`packaging::references`]): a short one named after
+//! each FMU, and for the contract's two also `paper`, the paper's experiment, whose inputs are
+//! what the other FMU gave in the coupled run of `scenarios/paper.toml`.
+
+use cosim::{Results, Scenario};
+use fmi_export::ModelInfo;
+use packaging::references::Case;
+use std::f64::consts::TAU;
+use std::path::Path;
+
+/// The coupled run is sampled at every `PAPER_SAMPLE`-th communication point (5 ms).
+const PAPER_SAMPLE: usize = 5;
+
+/// The paper's experiment, run by the master on the two packaged FMUs.
+pub fn paper_run(actuator: &Path, arm: &Path) -> Result<(Scenario, Results), String> {
+    let scenario = Scenario::paper();
+    let fmus = cosim::Fmus::open(actuator, arm).map_err(|e| e.to_string())?;
+    let results = cosim::run(&scenario, &fmus, scenario.scheme);
+    match &results.error {
+        Some(e) => Err(format!("the paper's experiment for the references: {e}")),
+        None => Ok((scenario, results)),
+    }
+}
+
+/// The cases of the FMU described by `info`; `static_force` is the arm's rod.staticForce.
+pub fn of(
+    info: &ModelInfo,
+    paper: &(Scenario, Results),
+    static_force: f64,
+) -> Result<Vec<Case>, String> {
+    let name = info.name;
+    let start = |input: &str| {
+        let declared = info.variables.iter().find(|v| v.name == input);
+        declared.and_then(|v| v.start).unwrap_or(0.0)
+    };
+    let (x0, h) = (start("piston.position"), 1e-3);
+    // The piston swinging 20 mm about its start at 1 Hz.
+    let position = |t: f64| x0 + 0.02 * (TAU * t).sin();
+    let velocity = |t: f64| 0.02 * TAU * (TAU * t).cos();
+    let own = match name {
+        "PneumaticActuator" => Case::of(
+            name,
+            "The valve opened fully at 0.1 s, the piston held at its start",
+            h,
+            1000,
+            &[("valve.command", &|t| if t >= 0.1 { 1.0 } else { 0.0 })],
+        ),
+        "FlexibleArm" => Case::of(
+            name,
+            "The rod force swinging 5 N about the static force at 1 Hz",
+            h,
+            2000,
+            &[("rod.force", &|t| static_force + 5.0 * (TAU * t).sin())],
+        ),
+        "ValveSchedule" => Case::of(name, "The default schedule", 0.01, 1000, &[]),
+        "SpringDamperActuator" => Case::of(
+            name,
+            "The piston swinging 20 mm about its start at 1 Hz",
+            h,
+            1000,
+            &[
+                ("piston.position", &position),
+                ("piston.velocity", &velocity),
+            ],
+        ),
+        "PneumaticSpring" => Case::of(
+            name,
+            "The piston swinging 20 mm about its start at 1 Hz",
+            0.01,
+            200,
+            &[("piston.position", &position)],
+        ),
+        other => return Err(format!("no reference case for {other}")),
+    };
+    let mut cases = vec![own];
+    if let Some(other) = coupled_to(name) {
+        cases.push(paper_case(name, other, paper)?);
+    }
+    Ok(cases)
+}
+
+/// The prefix of the other FMU's columns in the coupled run, for the contract's two.
+fn coupled_to(name: &str) -> Option<&'static str> {
+    match name {
+        "PneumaticActuator" => Some("arm"),
+        "FlexibleArm" => Some("actuator"),
+        _ => None,
+    }
+}
+
+/// `paper` for `name`: each input the master connected, from the coupled run's column of the
+/// `other` FMU's output (`valve.command`: the master's own column), sampled at 5 ms.
+fn paper_case(
+    name: &str,
+    other: &str,
+    (scenario, results): &(Scenario, Results),
+) -> Result<Case, String> {
+    let (actuator, arm) = cosim::coupling::connected_inputs(scenario.scheme.connected());
+    let inputs = if other == "arm" { actuator } else { arm };
+    let h = scenario.macro_step * PAPER_SAMPLE as f64;
+    let steps = scenario.steps() / PAPER_SAMPLE;
+    let sampled = |column: &str| -> Result<Vec<f64>, String> {
+        let values = results.require(column).map_err(|e| e.to_string())?;
+        let picked: Vec<f64> = values
+            .iter()
+            .step_by(PAPER_SAMPLE)
+            .take(steps + 1)
+            .copied()
+            .collect();
+        match picked.len() == steps + 1 {
+            true => Ok(picked),
+            false => Err(format!(
+                "the coupled run has {} rows of {column}",
+                values.len()
+            )),
+        }
+    };
+    let times = sampled("time")?;
+    if let Some(k) = (0..=steps).find(|&k| (times[k] - k as f64 * h).abs() > 1e-9) {
+        return Err(format!(
+            "the coupled run's row {} is at {} s, not {} s",
+            k * PAPER_SAMPLE,
+            times[k],
+            k as f64 * h
+        ));
+    }
+    let columns = inputs.iter().map(|input| {
+        let column = match *input {
+            "valve.command" => input.to_string(),
+            _ => format!("{other}.{input}"),
+        };
+        Ok((input.to_string(), sampled(&column)?))
+    });
+    Ok(Case {
+        name: "paper".into(),
+        description: format!(
+            "{} ({name} alone, {h} s steps, on what the other FMU gave it in the coupled run)",
+            scenario.description
+        ),
+        step: h,
+        steps,
+        inputs: columns.collect::<Result<_, String>>()?,
+    })
+}
