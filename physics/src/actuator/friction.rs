@@ -30,7 +30,15 @@ pub struct FrictionParams {
 impl Default for FrictionParams {
     /// Paper II-D.3, Fig. 3 (the declaration's start values).
     fn default() -> Self {
-        super::ActuatorParams::default().friction
+        use crate::defaults::actuator as d;
+        FrictionParams {
+            kv: d::FRICTION_KV,
+            kc: d::FRICTION_KC,
+            ks: d::FRICTION_KS,
+            alpha: d::FRICTION_ALPHA,
+            beta: d::FRICTION_BETA,
+            delta: d::FRICTION_DELTA,
+        }
     }
 }
 

@@ -31,9 +31,10 @@ pub mod valve;
 use crate::force_law::ForceLaw;
 use chambers::{ChamberOde, Geometry, EXHAUST, P1A, P1C, P2A, P2C, QUADRATURES, STATES, SUPPLY};
 use flow::FlowFunction;
+pub use friction::FrictionParams;
 use friction::FrictionSolution;
 use nalgebra::SVector;
-pub use params::{ActuatorParams, FrictionParams};
+pub use params::ActuatorParams;
 use serde::{Deserialize, Serialize};
 use solvers::{integrate, StepReport, Tolerances};
 

@@ -1,6 +1,6 @@
 //! Parameters of the pneumatic actuator (contract names in brackets) with documented defaults.
 
-pub use super::friction::FrictionParams;
+use super::friction::FrictionParams;
 use serde::{Deserialize, Serialize};
 
 // The defaults, with their sources, are the start values of
@@ -145,14 +145,7 @@ impl Default for ActuatorParams {
             gas_r: d::GAS_R,
             gas_kappa: d::GAS_KAPPA,
             polytropic_exponent: d::GAS_POLYTROPIC_EXPONENT,
-            friction: FrictionParams {
-                kv: d::FRICTION_KV,
-                kc: d::FRICTION_KC,
-                ks: d::FRICTION_KS,
-                alpha: d::FRICTION_ALPHA,
-                beta: d::FRICTION_BETA,
-                delta: d::FRICTION_DELTA,
-            },
+            friction: FrictionParams::default(),
             initial_force: d::INITIAL_FORCE,
             initial_pressure2: d::INITIAL_PRESSURE2,
         }
