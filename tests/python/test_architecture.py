@@ -1,66 +1,169 @@
-"""No module of a workspace crate depends on itself through others: the modules' `use` paths
-(`super::…`, `crate::…`, outside test modules) form no cycle. Edges to a module's own ancestors
-are left out (a parent declares and re-exports its children)."""
+"""No module of a workspace crate depends on itself through others: the paths its code names
+(`use` trees and paths in expressions, outside test code) form no cycle.
+
+Each crate root (`lib.rs`, `main.rs`, `bin/*.rs`) is a crate of its own, its modules those its
+`mod name;` declarations reach (a `#[cfg(test)]` item, such as a `mod tests;`, is left out with
+all it declares; an inline `mod x { … }` is read as part of its file). A path names a module
+from `crate::`, `self::`, `super::` or a child module's name; a name a module imports (`use`,
+`pub` or not: its descendants see both) leads on to the module that defines it, so a module that
+names a re-export depends on the re-exported module too. Edges to a module's own ancestors are
+left out (a parent declares and re-exports its children), but not those through them."""
 import re
 
 import pytest
 
 from conftest import ROOT
 
-PATH = re.compile(r"\b(super|crate)((?:::[A-Za-z_]\w*)+)")
-GROUP = re.compile(r"\b(super|crate)::\{([^}]*)\}")
+# Comments, string and char literals (one pass, so that each hides the others' markers).
+LEXEME = re.compile(
+    r"//[^\n]*|/\*.*?\*/|\bb?r(#*)\".*?\"\1|b?\"(?:\\.|[^\"\\])*\"|b?'(?:\\.|[^'\\])'", re.S
+)
+TEST_ITEM = re.compile(r"#\[cfg\(test\)\]")
+ATTRIBUTE = re.compile(r"\s*#!?\[[^\]]*\]")
+USE = re.compile(r"\buse\s+([^;]+);")
+MOD = re.compile(r"\bmod\s+([A-Za-z_]\w*)\s*;")
+PATH = re.compile(r"(?<![\w:])\$?[A-Za-z_]\w*(?:\s*::\s*[A-Za-z_]\w*)+")
+DEFINES = r"\b(?:fn|struct|enum|union|const|static|type|trait|mod|macro_rules!)\s+{}\b"
 
 
-def modules(src):
-    """Module path (tuple of names) -> its file, for a crate's source tree."""
-    found = {}
-    for file in src.rglob("*.rs"):
-        parts = list(file.relative_to(src).with_suffix("").parts)
-        if parts[-1] == "mod":
-            parts.pop()
-        found[() if parts in (["lib"], ["main"]) else tuple(parts)] = file
-    return found
+def code(file):
+    """The file's code: comments and literals emptied, `#[cfg(test)]` items cut out."""
+    text = LEXEME.sub(lambda m: " " if m.group(0)[0] == "/" else '""', file.read_text())
+    while found := TEST_ITEM.search(text):
+        end = found.end()
+        while attribute := ATTRIBUTE.match(text, end):
+            end = attribute.end()
+        depth = 0
+        for end in range(end, len(text)):
+            depth += {"(": 1, "[": 1, "{": 1, ")": -1, "]": -1, "}": -1}.get(text[end], 0)
+            if depth == 0 and text[end] in ";}":
+                break
+        text = text[: found.start()] + text[end + 1 :]
+    return text
 
 
-def resolve(base, names, known):
-    """The deepest known module along `base` + `names`."""
-    path = tuple(base)
-    for name in names:
-        if path + (name,) not in known:
-            break
-        path += (name,)
-    return path
+def top_level(text, pattern):
+    """The matches of `pattern` outside any braces (a module's own items, not a function's)."""
+    depth = lambda at: text.count("{", 0, at) - text.count("}", 0, at)
+    return [m for m in pattern.finditer(text) if depth(m.start()) == 0]
 
 
-def uses(module, file, known):
-    """The modules `module` names in its code (test modules and comments left out)."""
-    text = re.sub(r"//.*", "", file.read_text().split("#[cfg(test)]")[0])
-    base = lambda kind: module[:-1] if kind == "super" else ()
-    out = {resolve(base(k), p.split("::")[1:], known) for k, p in PATH.findall(text)}
-    for kind, group in GROUP.findall(text):
-        out |= {resolve(base(kind), [i.strip().split("::")[0]], known) for i in group.split(",")}
-    return {m for m in out if m != module[: len(m)]}
+def flatten(tree, prefix=()):
+    """A `use` tree as (path, name bound) pairs: `a::{self, b as c, d::*}` -> (a, a), (a::b, c),
+    (a::d::*, *)."""
+    tree = re.sub(r"\s*(::|[{},])\s*", r"\1", tree.strip()).lstrip(":")
+    head, brace, rest = tree.partition("{")
+    if not brace:
+        path, _, alias = tree.partition(" as ")
+        segments = [*prefix, *path.split("::")]
+        if segments[-1] == "self" and len(segments) > 1:
+            segments.pop()
+        return [(segments, alias.strip() or segments[-1])]
+    prefix = [*prefix, *(s for s in head.split("::") if s)]
+    out, depth, start, body = [], 0, 0, rest[:-1]
+    for i, char in enumerate(body + ","):
+        depth += {"{": 1, "}": -1}.get(char, 0)
+        if char == "," and depth == 0:
+            if item := body[start:i]:
+                out += flatten(item, prefix)
+            start = i + 1
+    return out
+
+
+class Crate:
+    """One crate's modules (path tuple -> code) and the names each imports."""
+
+    def __init__(self, root):
+        self.code, self.imports, self.globs = {}, {}, {}
+        self.read((), root, root.parent)
+
+    def read(self, module, file, folder):
+        text = code(file)
+        self.code[module] = text
+        self.imports[module], self.globs[module] = {}, []
+        for use in top_level(text, USE):
+            for path, name in flatten(use.group(1)):
+                if name == "*":
+                    self.globs[module].append(path[:-1])
+                else:
+                    self.imports[module][name] = path
+        for name in (m.group(1) for m in top_level(text, MOD)):
+            for child in (folder / f"{name}.rs", folder / name / "mod.rs"):
+                if child.is_file():
+                    self.read(module + (name,), child, folder / name)
+                    break
+
+    def modules(self, module, path, seen=frozenset()):
+        """The modules `path`, named in `module`, leads to: the deepest one it walks, and where
+        the item it then names comes from if that module imports it."""
+        if (module, tuple(path)) in seen or not path:
+            return set()
+        seen = seen | {(module, tuple(path))}
+        first, rest = path[0].lstrip("$"), path[1:]
+        if first == "crate":
+            base = ()
+        elif first == "self":
+            base = module
+        elif first == "super":
+            base = module[:-1]
+            while rest and rest[0] == "super":
+                base, rest = base[:-1], rest[1:]
+        elif module + (first,) in self.code:
+            base, rest = module, path
+        elif first in self.imports[module]:
+            return self.modules(module, self.imports[module][first] + rest, seen)
+        else:
+            return set()  # another crate, or a local name
+        while rest and base + (rest[0],) in self.code:
+            base, rest = base + (rest[0],), rest[1:]
+        found = {base}
+        if rest:
+            item, after = rest[0], rest[1:]
+            if item in self.imports[base]:
+                found |= self.modules(base, self.imports[base][item] + after, seen)
+            elif item != "*" and not re.search(DEFINES.format(item), self.code[base]):
+                for glob in self.globs[base]:
+                    found |= self.modules(base, glob + rest, seen)
+        return found
+
+    def uses(self, module):
+        """The modules `module`'s code depends on, its own ancestors left out."""
+        text = self.code[module]
+        paths = [p for use in USE.finditer(text) for p, _ in flatten(use.group(1))]
+        for named in PATH.finditer(USE.sub(";", text)):
+            paths.append(re.sub(r"\s+", "", named.group(0)).split("::"))
+        out = set().union(*(self.modules(module, p) for p in paths))
+        return {m for m in out if m != module[: len(m)]}
+
+    def cycle(self):
+        """One cycle of the module graph, or None."""
+        graph = {m: self.uses(m) for m in self.code}
+        state, stack = {}, []
+
+        def visit(m):
+            state[m] = "open"
+            stack.append(m)
+            for n in sorted(graph[m]):
+                if state.get(n) == "open":
+                    return stack[stack.index(n) :] + [n]
+                if n not in state and (found := visit(n)):
+                    return found
+            stack.pop()
+            state[m] = "done"
+            return None
+
+        return next((c for m in sorted(graph) if m not in state and (c := visit(m))), None)
+
+
+def roots(src):
+    """A source tree's crate roots: the library, the binary, the binaries of `bin/`."""
+    found = [src / "lib.rs", src / "main.rs", *sorted((src / "bin").glob("*.rs"))]
+    return [f for f in found + sorted((src / "bin").glob("*/main.rs")) if f.is_file()]
 
 
 def cycle(src):
-    """One cycle of the crate's module graph, or None."""
-    known = modules(src)
-    graph = {m: uses(m, f, known) for m, f in known.items()}
-    state, stack = {}, []
-
-    def visit(m):
-        state[m] = "open"
-        stack.append(m)
-        for n in sorted(graph.get(m, ())):
-            if state.get(n) == "open":
-                return stack[stack.index(n):] + [n]
-            if n not in state and (found := visit(n)):
-                return found
-        stack.pop()
-        state[m] = "done"
-        return None
-
-    return next((c for m in sorted(graph) if m not in state and (c := visit(m))), None)
+    """One cycle in the module graph of any of the tree's crates, or None."""
+    return next((c for root in roots(src) if (c := Crate(root).cycle())), None)
 
 
 def crates():
@@ -84,3 +187,47 @@ def test_a_cycle_is_found(tmp_path):
     assert cycle(tmp_path) == [("a",), ("b",), ("a",)]
     (tmp_path / "b.rs").write_text("// use super::a::Y;\n")
     assert cycle(tmp_path) is None
+
+
+# How the parent `m` re-exports `B` of its child `b`, and how its child `a` then names it.
+REEXPORTS = [
+    "pub use b::B;",
+    "pub use self::b::{B, C};",
+    "pub(crate) use crate::m::b::{self as bee, B};",
+    "pub use b::*;",
+    "use b::B as B;",
+]
+NAMINGS = [
+    "pub struct A(pub super::B);",
+    "use super::{B};",
+    "use crate::m::B;",
+    "fn f() { crate::m::B::new(); }",
+]
+
+
+@pytest.mark.parametrize("reexport", REEXPORTS)
+@pytest.mark.parametrize("naming", NAMINGS)
+def test_a_cycle_through_a_reexport_is_found(tmp_path, reexport, naming):
+    (tmp_path / "lib.rs").write_text("pub mod m;\n")
+    (tmp_path / "m").mkdir()
+    # A test module declared first hides nothing that follows it.
+    (tmp_path / "m" / "mod.rs").write_text(f"#[cfg(test)]\nmod tests;\nmod a;\nmod b;\n{reexport}")
+    (tmp_path / "m" / "tests.rs").write_text("use super::a::A;\nuse super::b::B;\n")
+    (tmp_path / "m" / "a.rs").write_text(f"{naming}\n")
+    (tmp_path / "m" / "b.rs").write_text("use super::a::A;\npub struct B(A);\npub struct C;\n")
+    assert cycle(tmp_path) == [("m", "b"), ("m", "a"), ("m", "b")]
+    (tmp_path / "m" / "b.rs").write_text("pub struct B;\npub struct C;\n")
+    assert cycle(tmp_path) is None
+
+
+def test_every_crate_root_is_read_with_the_modules_it_declares(tmp_path):
+    (tmp_path / "lib.rs").write_text("pub mod a;\npub mod b;\n")
+    (tmp_path / "a.rs").write_text("use crate::b::B;\n")
+    (tmp_path / "b.rs").write_text("pub struct B;\n")
+    (tmp_path / "main.rs").write_text("mod c;\nmod d;\n")
+    (tmp_path / "c.rs").write_text("use crate::d::D;\npub struct C;\n")
+    (tmp_path / "d.rs").write_text("pub struct D(crate::c::C);\n")
+    assert Crate(tmp_path / "lib.rs").code.keys() == {(), ("a",), ("b",)}
+    assert Crate(tmp_path / "lib.rs").cycle() is None
+    assert Crate(tmp_path / "main.rs").code.keys() == {(), ("c",), ("d",)}
+    assert cycle(tmp_path) == [("c",), ("d",), ("c",)]
