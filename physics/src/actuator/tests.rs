@@ -604,3 +604,62 @@ fn the_law_leaves_the_spring_out_where_the_volumes_are_not_at_the_masters_piston
         "the path starts there now"
     );
 }
+
+/// d rod.force/dt against the force's own change over a short step: the valve opened on a
+/// piston at rest (unconnected: the friction at rest is 0, the rod force the pressure force).
+#[test]
+fn rod_force_rate_matches_a_finite_difference() {
+    let p = ActuatorParams::default();
+    for command in [0.6, -0.4] {
+        let mut act = Actuator::new(p, 0.05).unwrap();
+        let inputs = Inputs {
+            command,
+            position: 0.05,
+            ..Inputs::default()
+        };
+        let rate = act.rod_force_rate(&inputs);
+        let f0 = act.outputs(&inputs).rod_force;
+        let dt = 1e-7;
+        act.step(&inputs, dt).unwrap();
+        let fd = (act.outputs(&inputs).rod_force - f0) / dt;
+        assert!(rate.abs() > 1e3, "the valve moves the force: {rate} N/s");
+        assert_relative_eq!(rate, fd, max_relative = 1e-3);
+    }
+}
+
+/// A piston accelerating over one step matches the same parabola followed by many short
+/// steps at constant velocity (each at the parabola's position and mean velocity there).
+#[test]
+fn an_accelerating_piston_is_the_limit_of_short_linear_steps() {
+    let p = ActuatorParams::default();
+    let (x0, v0, a, h, pieces) = (0.03, 0.2, 30.0, 0.01, 400);
+    let inputs = Inputs {
+        command: 0.5,
+        position: x0,
+        velocity: v0,
+        ..Inputs::default()
+    };
+    let mut curved = Actuator::new(p, x0).unwrap();
+    let mut pieced = curved.clone();
+    let mut straight = curved.clone();
+    curved.step_accelerating(&inputs, a, h).unwrap();
+    straight.step(&inputs, h).unwrap();
+    let dt = h / pieces as f64;
+    for k in 0..pieces {
+        let s = k as f64 * dt;
+        let piece = Inputs {
+            position: x0 + v0 * s + 0.5 * a * s * s,
+            velocity: v0 + a * (s + 0.5 * dt),
+            ..inputs
+        };
+        pieced.step(&piece, dt).unwrap();
+    }
+    let p2 = |act: &Actuator| act.outputs(&inputs).chamber2_pressure;
+    let (off, effect) = (
+        (p2(&curved) - p2(&pieced)).abs(),
+        (p2(&straight) - p2(&pieced)).abs(),
+    );
+    println!("curved vs pieced {off:.3e} Pa, straight vs pieced {effect:.3e} Pa");
+    assert!(effect > 100.0, "the acceleration matters: {effect} Pa");
+    assert!(off < 1e-2 * effect, "{off} against {effect}");
+}
