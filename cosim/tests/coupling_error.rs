@@ -168,9 +168,10 @@ fn the_committed_coupling_error_page_is_current() {
     );
 }
 
-/// The rod force law (issue 24): Gauss-Seidel with admittance and law within 0.3 % of the
-/// swing at 10 ms, where admittance alone is 1.26 % off; Jacobi with both runs to the end at
-/// 5, 10 and 20 ms without chatter up to 10 ms, where admittance alone diverges at 5 and 20 ms.
+/// The rod force law (the contract's extension 1): Gauss-Seidel with admittance and law within
+/// 0.3 % of the swing at 10 ms, where admittance alone is 1.26 % off; Jacobi with both runs to
+/// the end at 5, 10 and 20 ms without chatter up to 10 ms, where admittance alone diverges at 5
+/// and 20 ms.
 #[test]
 fn the_force_law_takes_gauss_seidel_to_0_3_percent_at_10_ms_and_jacobi_through_every_step() {
     let reference = paper_reference();

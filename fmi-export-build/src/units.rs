@@ -32,7 +32,7 @@ pub(crate) fn base_units(unit: &str) -> Result<[i32; 5], String> {
         "s" => [0, 0, 1, 0, 0],
         _ => {
             return Err(format!(
-                "unit {unit:?} has no base-unit definition in generator.rs"
+                "unit {unit:?} has no base-unit definition (fmi-export-build, units.rs)"
             ))
         }
     })
