@@ -1,7 +1,7 @@
 //! The declaration of one model (`<Model>.toml`), checked and expanded into scalar variables.
 
 use crate::icon::IconSpec;
-use crate::units::base_units;
+use crate::units::{UnitSpec, Units};
 use serde::Deserialize;
 
 /// A model's declaration, as written in `<Model>.toml` (the field names in camelCase there).
@@ -38,6 +38,10 @@ pub struct Spec {
     /// `[icon]`: the shapes of the model's icon.
     #[serde(default)]
     pub icon: Option<IconSpec>,
+    /// The `[[unit]]` entries: the model's own units, beside those built in (a unit declared
+    /// here under a built-in name replaces the built-in one for this model).
+    #[serde(default, rename = "unit")]
+    pub units: Vec<UnitSpec>,
 }
 
 impl Spec {
@@ -88,9 +92,10 @@ pub struct VarSpec {
     /// `Real` (default), `Integer`, `Boolean` or `Enumeration`.
     #[serde(rename = "type")]
     pub ty: Option<String>,
-    /// The SI unit (required for a Real), one of those the crate knows.
+    /// The unit (required for a Real): one built in (`src/units.toml`) or of the model's own
+    /// `[[unit]]`s.
     pub unit: Option<String>,
-    /// The unit a tool shows by default (`bar`, `mm`, `deg`, …).
+    /// The unit a tool shows by default, one of the unit's display units (`bar`, `mm`, `deg`, …).
     pub display_unit: Option<String>,
     /// The start value (an array for a sized variable, an item name for an enumeration):
     /// required for parameters and inputs, refused for the others.
@@ -146,10 +151,12 @@ pub(crate) const CAUSALITIES: [&str; 5] = [
 ];
 const TYPES: [&str; 4] = ["Real", "Integer", "Boolean", "Enumeration"];
 
-pub(crate) fn expand(spec: &Spec) -> Result<Vec<Var>, String> {
+/// The declaration's variables, each array expanded into its scalars, checked (with `units`, the
+/// units the declaration may use).
+pub(crate) fn expand(spec: &Spec, units: &Units) -> Result<Vec<Var>, String> {
     let mut vars = Vec::new();
     for v in &spec.variables {
-        check_spec(v)?;
+        check_spec(v, units)?;
         let names: Vec<String> = match v.size {
             None => vec![v.name.clone()],
             Some(n) => (1..=n).map(|i| format!("{}[{i}]", v.name)).collect(),
@@ -192,7 +199,7 @@ pub(crate) fn expand(spec: &Spec) -> Result<Vec<Var>, String> {
     Ok(vars)
 }
 
-fn check_spec(v: &VarSpec) -> Result<(), String> {
+fn check_spec(v: &VarSpec, units: &Units) -> Result<(), String> {
     if !CAUSALITIES.contains(&v.causality.as_str()) {
         return Err(format!("{}: unknown causality {:?}", v.name, v.causality));
     }
@@ -235,8 +242,25 @@ fn check_spec(v: &VarSpec) -> Result<(), String> {
     if ty == "Real" && v.unit.is_none() {
         return Err(format!("{}: a Real needs a unit", v.name));
     }
-    if let Some(u) = &v.unit {
-        base_units(u)?;
+    match (&v.unit, &v.display_unit) {
+        (Some(u), display) => {
+            let unit = units.get(u).map_err(|e| format!("{}: {e}", v.name))?;
+            if let Some(d) = display.as_ref().filter(|d| unit.display(d).is_none()) {
+                let known: Vec<&str> = unit.display.iter().map(|d| d.name.as_str()).collect();
+                return Err(format!(
+                    "{}: displayUnit {d:?} is no display unit of {u:?} (it has: {}); a `[[unit]]` \
+                     named {u:?} in the declaration may give it more",
+                    v.name,
+                    if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known.join(", ")
+                    }
+                ));
+            }
+        }
+        (None, Some(_)) => return Err(format!("{}: a displayUnit needs a unit", v.name)),
+        (None, None) => {}
     }
     Ok(())
 }
@@ -341,4 +365,16 @@ pub(crate) fn arrays<'a>(spec: &'a Spec, vars: &'a [Var]) -> Vec<Array<'a>> {
             }
         })
         .collect()
+}
+
+/// A declaration of the model `name` with what every one needs (no directional derivatives, no
+/// initial inputs, 0 to 1 s in steps of 0.1 s) and the tables `tables`, for tests.
+#[cfg(test)]
+pub(crate) fn test_spec(name: &str, description: &str, tables: &str) -> Spec {
+    let head = format!(
+        "modelName = {name:?}\ndescription = {description:?}\nprovidesDirectionalDerivative = \
+         false\ninitialInputs = []\n[defaultExperiment]\nstartTime = 0.0\nstopTime = 1.0\n\
+         stepSize = 0.1\n"
+    );
+    toml::from_str(&format!("{head}{tables}")).unwrap()
 }

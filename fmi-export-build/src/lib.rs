@@ -38,10 +38,12 @@ pub use declaration::{Experiment, Spec, TerminalSpec, VarSpec};
 pub use html::escape;
 pub use icon::{IconSpec, Kind, Shape};
 pub use package::Package;
+pub use units::{DisplayUnit, UnitSpec, BASE_UNITS};
 
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
+use units::Units;
 
 /// Everything generated for one model.
 #[derive(Debug)]
@@ -78,14 +80,15 @@ pub const LOG_CATEGORIES: [(&str, &str); 4] = [
 
 /// Generates everything for one declaration of a model that `package` builds.
 pub fn generate(spec: &Spec, package: &Package) -> Result<Generated, String> {
-    let vars = declaration::expand(spec)?;
+    let units = Units::of(&spec.units)?;
+    let vars = declaration::expand(spec, &units)?;
     terminals::check(spec)?;
-    let guid = guid(spec, &vars);
+    let guid = guid(spec, &vars, &units)?;
     Ok(Generated {
-        xml: xml2::xml(spec, package, &vars, &guid)?,
-        xml3: xml3::xml(spec, package, &vars, &guid)?,
+        xml: xml2::xml(spec, package, &vars, &units, &guid)?,
+        xml3: xml3::xml(spec, package, &vars, &units, &guid)?,
         html: html::html(spec, package, &vars, &guid),
-        rust: rust::rust(spec, &vars, &guid),
+        rust: rust::rust(spec, &vars, &units, &guid)?,
         terminals: terminals::xml(spec)?,
         icon: spec.icon.as_ref().map(icon::draw).transpose()?,
     })
@@ -149,7 +152,9 @@ pub fn generate_defaults(dir: &Path) {
     println!("cargo:rerun-if-changed={}", dir.display());
     for path in declarations(dir).unwrap_or_else(|e| panic!("{e}")) {
         let spec = read(&path).unwrap_or_else(|e| panic!("{e}"));
-        let vars = declaration::expand(&spec).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let vars = Units::of(&spec.units)
+            .and_then(|units| declaration::expand(&spec, &units))
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let body = rust::defaults(&spec, &vars);
         write(
             &out.join(format!("defaults_{}.rs", spec.model_name)),
@@ -170,7 +175,7 @@ fn fmt_real(x: f64) -> String {
     format!("{x:?}")
 }
 
-fn guid(spec: &Spec, vars: &[Var]) -> String {
+fn guid(spec: &Spec, vars: &[Var], units: &Units) -> Result<String, String> {
     let mut canon = format!(
         "{}|dd={}|init={:?}|od={}|ii={}|",
         spec.model_name,
@@ -197,18 +202,29 @@ fn guid(spec: &Spec, vars: &[Var]) -> String {
             v.items.iter().map(|i| &i[0]).collect::<Vec<_>>()
         );
     }
+    // The definition of each unit used that is not the built-in one of its name.
+    for u in shared::used_units(vars) {
+        if !units.is_built_in(u) {
+            let d = units.get(u)?;
+            let _ = write!(
+                canon,
+                "unit|{u}|{:?}|{:?}|{:?};",
+                d.exponents, d.factor, d.offset
+            );
+        }
+    }
     // The FMI 3.0 value references, its instantiationToken being this GUID too.
     for a in declaration::arrays(spec, vars) {
         let _ = write!(canon, "fmi3|{}|{};", a.name, a.vr());
     }
     let d = Sha256::digest(canon.as_bytes());
     let h: String = d.iter().take(16).map(|b| format!("{b:02x}")).collect();
-    format!(
+    Ok(format!(
         "{{{}-{}-{}-{}-{}}}",
         &h[0..8],
         &h[8..12],
         &h[12..16],
         &h[16..20],
         &h[20..32]
-    )
+    ))
 }

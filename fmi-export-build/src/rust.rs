@@ -3,7 +3,7 @@
 use crate::declaration::{arrays, ident, Spec, Var, FMI3_TIME_VR};
 use crate::fmt_real;
 use crate::shared::used_units;
-use crate::units::base_units;
+use crate::units::Units;
 use std::fmt::Write;
 
 /// The `terminals_and_icons` and `icon` of the model's `ModelInfo`: the generated files where
@@ -23,7 +23,7 @@ fn graphics(spec: &Spec) -> (String, String) {
     (terminals.unwrap_or_else(none), icon.unwrap_or_else(none))
 }
 
-pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
+pub(crate) fn rust(spec: &Spec, vars: &[Var], units: &Units, guid: &str) -> Result<String, String> {
     let name = &spec.model_name;
     let mut r = String::new();
     let _ = writeln!(
@@ -64,11 +64,17 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     r.push_str("];\n");
     fmi3_variables(&mut r, spec, vars);
     let categories = crate::LOG_CATEGORIES.map(|(name, _)| name);
-    let units = used_units(vars);
-    let _ = writeln!(r, "/// Every unit the variables use, with its SI base-unit exponents.\npub static UNITS: [Unit; {}] = [", units.len());
-    for u in units {
-        let base = base_units(u).unwrap_or_default();
-        let _ = writeln!(r, "    Unit {{ name: {u:?}, base: {base:?} }},");
+    let used = used_units(vars);
+    let _ = writeln!(r, "/// Every unit the variables use, with its SI base-unit exponents, factor and offset.\npub static UNITS: [Unit; {}] = [", used.len());
+    for u in used {
+        let unit = units.get(u)?;
+        let base: Vec<(&str, i32)> = unit.base().collect();
+        let _ = writeln!(
+            r,
+            "    Unit {{ name: {u:?}, base: &{base:?}, factor: {}, offset: {} }},",
+            fmt_real(unit.factor),
+            fmt_real(unit.offset)
+        );
     }
     r.push_str("];\n");
     let _ = writeln!(
@@ -97,7 +103,7 @@ pub(crate) fn rust(spec: &Spec, vars: &[Var], guid: &str) -> String {
     }
     r.push_str("}\n");
     enums(&mut r, vars);
-    r
+    Ok(r)
 }
 
 /// The FMI 3.0 variables: each declared variable with its FMI 3.0 value reference, over its

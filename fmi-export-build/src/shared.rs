@@ -1,7 +1,7 @@
 //! The elements the FMI 2.0 and FMI 3.0 modelDescriptions write alike.
 
 use crate::declaration::{Spec, Var};
-use crate::units::{base_units, display_units, BASE_UNITS};
+use crate::units::Units;
 use crate::xmlw::{some, Attrs, Xml};
 use crate::{fmt_real, Package, LOG_CATEGORIES};
 
@@ -39,22 +39,31 @@ pub(crate) fn used_units(vars: &[Var]) -> Vec<&str> {
     units
 }
 
-/// `<UnitDefinitions>`: every unit used, its SI base-unit exponents and display units.
-pub(crate) fn unit_definitions(x: &mut Xml, vars: &[Var]) -> Result<(), String> {
+/// `<UnitDefinitions>`: every unit used, with its SI base-unit exponents (those other than 0),
+/// its factor and offset (unless 1 and 0) and its display units.
+pub(crate) fn unit_definitions(x: &mut Xml, vars: &[Var], units: &Units) -> Result<(), String> {
     x.open("UnitDefinitions", vec![]);
     for u in used_units(vars) {
-        let exponents = base_units(u)?;
+        let unit = units.get(u)?;
         x.open("Unit", vec![("name", some(u))]);
-        let base = BASE_UNITS
-            .iter()
-            .zip(exponents)
-            .map(|(name, exp)| (*name, (exp != 0).then(|| exp.to_string())))
-            .collect();
+        let mut base: Attrs = unit.base().map(|(name, exp)| (name, some(exp))).collect();
+        base.push((
+            "factor",
+            (unit.factor != 1.0).then(|| fmt_real(unit.factor)),
+        ));
+        base.push((
+            "offset",
+            (unit.offset != 0.0).then(|| fmt_real(unit.offset)),
+        ));
         x.empty("BaseUnit", base);
-        for (name, factor) in display_units(u) {
+        for d in &unit.display {
             x.empty(
                 "DisplayUnit",
-                vec![("name", some(name)), ("factor", some(fmt_real(*factor)))],
+                vec![
+                    ("name", some(&d.name)),
+                    ("factor", some(fmt_real(d.factor))),
+                    ("offset", (d.offset != 0.0).then(|| fmt_real(d.offset))),
+                ],
             );
         }
         x.close("Unit");

@@ -101,19 +101,11 @@ pub(crate) fn check(spec: &Spec) -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
-    use crate::declaration::Spec;
+    use crate::declaration::{test_spec, Spec};
 
     fn spec(extra: &str, terminal: &str) -> Spec {
-        let text = format!(
-            r#"modelName = "M"
-description = "m"
-providesDirectionalDerivative = false
-initialInputs = []
-[defaultExperiment]
-startTime = 0.0
-stopTime = 1.0
-stepSize = 0.1
-[[variable]]
+        let variables = format!(
+            r#"[[variable]]
 name = "flange.force"
 causality = "input"
 unit = "N"
@@ -128,7 +120,7 @@ description = "x"
 {terminal}
 {extra}"#
         );
-        toml::from_str(&text).unwrap()
+        test_spec("M", "m", &variables)
     }
 
     const FLANGE: &str = "[[terminal]]\nname = \"flange\"\ndescription = \"the flange\"";

@@ -6,6 +6,7 @@ use crate::shared::{
     default_experiment, enumeration_items, log_categories, root_attributes, unit_definitions,
     value_text,
 };
+use crate::units::Units;
 use crate::xmlw::{some, Xml};
 use crate::Package;
 
@@ -13,6 +14,7 @@ pub(crate) fn xml(
     spec: &Spec,
     package: &Package,
     vars: &[Var],
+    units: &Units,
     guid: &str,
 ) -> Result<String, String> {
     let mut x = Xml::document();
@@ -26,7 +28,7 @@ pub(crate) fn xml(
     );
     x.open("fmiModelDescription", attrs);
     co_simulation(&mut x, spec);
-    unit_definitions(&mut x, vars)?;
+    unit_definitions(&mut x, vars, units)?;
     type_definitions(&mut x, vars);
     log_categories(&mut x);
     default_experiment(&mut x, spec);

@@ -11,6 +11,7 @@ use crate::shared::{
     default_experiment, enumeration_items, log_categories, root_attributes, unit_definitions,
     value_text,
 };
+use crate::units::Units;
 use crate::xmlw::{some, Xml};
 use crate::Package;
 
@@ -21,6 +22,7 @@ pub(crate) fn xml(
     spec: &Spec,
     package: &Package,
     vars: &[Var],
+    units: &Units,
     token: &str,
 ) -> Result<String, String> {
     if vars.iter().any(|v| v.name == TIME) {
@@ -33,7 +35,7 @@ pub(crate) fn xml(
     let attrs = root_attributes(spec, package, "3.0", id, vec![]);
     x.open("fmiModelDescription", attrs);
     co_simulation(&mut x, spec);
-    unit_definitions(&mut x, vars)?;
+    unit_definitions(&mut x, vars, units)?;
     type_definitions(&mut x, vars);
     log_categories(&mut x);
     default_experiment(&mut x, spec);

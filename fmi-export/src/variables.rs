@@ -89,18 +89,20 @@ impl Fmi3Variable {
     }
 }
 
-/// A unit and its SI base-unit exponents (kg, m, s, K, rad), as in `UnitDefinitions`.
-#[derive(Debug)]
+/// A unit as `UnitDefinitions` defines it: a value in this unit is `factor · value + offset` in
+/// the SI base units of [`Unit::base`].
+#[derive(Debug, PartialEq)]
 pub struct Unit {
     /// Modelica-style unit string, e.g. `N.s/m`.
     pub name: &'static str,
-    /// Exponents of [`Unit::BASE_NAMES`].
-    pub base: [i32; 5],
-}
-
-impl Unit {
-    /// The SI base units of [`Unit::base`], in its order (as `BaseUnit` attributes).
-    pub const BASE_NAMES: [&'static str; 5] = ["kg", "m", "s", "K", "rad"];
+    /// The exponent of each SI base unit the unit has (none of 0), named and ordered as
+    /// `<BaseUnit>`'s attributes (`fmi_export_build::BASE_UNITS`), e.g. `N`:
+    /// `[("kg", 1), ("m", 1), ("s", -2)]`.
+    pub base: &'static [(&'static str, i32)],
+    /// `<BaseUnit>`'s `factor`: 1 for a unit of the SI base units' scale.
+    pub factor: f64,
+    /// `<BaseUnit>`'s `offset`: 0 but for units such as `degC`.
+    pub offset: f64,
 }
 
 /// A model's interface as the layer needs it.

@@ -256,13 +256,14 @@ impl System {
         x.push_str("      </ssd:Component>\n");
     }
 
-    /// `ssd:Units`: every unit a connector uses, with its SI base-unit exponents.
+    /// `ssd:Units`: every unit a connector uses, with its SI base-unit exponents, factor and
+    /// offset.
     fn units(&self, x: &mut String) -> Result<(), String> {
         let mut units: Vec<&fmi_export::Unit> = Vec::new();
         for c in &self.components {
             for u in c.info.units {
                 match units.iter().find(|w| w.name == u.name) {
-                    Some(w) if w.base != u.base => {
+                    Some(w) if *w != u => {
                         return Err(format!(
                             "unit {:?}: {} and another FMU define it differently",
                             u.name, c.info.name
@@ -276,17 +277,7 @@ impl System {
         units.sort_by_key(|u| u.name);
         x.push_str("  <ssd:Units>\n");
         for u in units {
-            let mut attrs = String::new();
-            for (name, exp) in fmi_export::Unit::BASE_NAMES.iter().zip(u.base) {
-                if exp != 0 {
-                    let _ = write!(attrs, r#" {name}="{exp}""#);
-                }
-            }
-            let _ = writeln!(
-                x,
-                r#"    <ssc:Unit name="{}"><ssc:BaseUnit{attrs}/></ssc:Unit>"#,
-                u.name
-            );
+            x.push_str(&ssc_unit(u));
         }
         x.push_str("  </ssd:Units>\n");
         Ok(())
@@ -500,6 +491,24 @@ fn bindings(
         value: static_force,
     });
     Ok(list)
+}
+
+/// The `ssc:Unit` line of `u`: its SI base-unit exponents, its factor and offset unless 1 and 0.
+fn ssc_unit(u: &fmi_export::Unit) -> String {
+    let mut attrs = String::new();
+    for (name, exp) in u.base {
+        let _ = write!(attrs, r#" {name}="{exp}""#);
+    }
+    if u.factor != 1.0 {
+        let _ = write!(attrs, r#" factor="{:?}""#, u.factor);
+    }
+    if u.offset != 0.0 {
+        let _ = write!(attrs, r#" offset="{:?}""#, u.offset);
+    }
+    format!(
+        "    <ssc:Unit name=\"{}\"><ssc:BaseUnit{attrs}/></ssc:Unit>\n",
+        escape(u.name)
+    )
 }
 
 /// The value of a parameter both FMUs declare: their defaults must agree.

@@ -206,6 +206,28 @@ fn every_connector_unit_is_declared() {
     assert!(ssd.contains(r#"<ssd:Connector name="rod.force" kind="output"><ssc:Real unit="N"/>"#));
 }
 
+#[test]
+fn a_unit_states_its_factor_and_offset_unless_1_and_0() {
+    let unit = |base, factor, offset| fmi_export::Unit {
+        name: "u",
+        base,
+        factor,
+        offset,
+    };
+    assert_eq!(
+        ssc_unit(&unit(&[("kg", 1), ("m", 1), ("s", -2)], 1.0, 0.0)),
+        "    <ssc:Unit name=\"u\"><ssc:BaseUnit kg=\"1\" m=\"1\" s=\"-2\"/></ssc:Unit>\n"
+    );
+    assert_eq!(
+        ssc_unit(&unit(&[("K", 1)], 1.0, 273.15)),
+        "    <ssc:Unit name=\"u\"><ssc:BaseUnit K=\"1\" offset=\"273.15\"/></ssc:Unit>\n"
+    );
+    assert_eq!(
+        ssc_unit(&unit(&[("s", -1), ("mol", 1)], 1e-3, 0.0)),
+        "    <ssc:Unit name=\"u\"><ssc:BaseUnit s=\"-1\" mol=\"1\" factor=\"0.001\"/></ssc:Unit>\n"
+    );
+}
+
 /// The diagram as a person would draw it: every element in a row in the system's order (the
 /// signal source, the actuator, the arm), none overlapping or flipped; every connector placed, inputs on the left edge and outputs on the right.
 #[test]
