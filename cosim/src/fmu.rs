@@ -13,20 +13,11 @@ pub use instance::{Instance, State};
 pub use variable::{Element, VarType, Variable};
 
 use crate::error::{Error, Result};
+use fmi_platform::Platform;
 use fmi_sys::fmi2::Fmi2Binding;
 use fmi_sys::fmi3::Fmi3Binding;
 use std::path::Path;
 use std::sync::Arc;
-
-/// FMI 2.0 and FMI 3.0 platform folders and the library extension of this build.
-#[cfg(all(target_os = "linux", target_arch = "x86_64"))]
-const PLATFORM: (&str, &str, &str) = ("linux64", "x86_64-linux", "so");
-#[cfg(all(target_os = "linux", target_arch = "aarch64"))]
-const PLATFORM: (&str, &str, &str) = ("linux64", "aarch64-linux", "so");
-#[cfg(all(target_os = "macos", target_pointer_width = "64"))]
-const PLATFORM: (&str, &str, &str) = ("darwin64", "x86_64-darwin", "dylib");
-#[cfg(all(target_os = "windows", target_pointer_width = "64"))]
-const PLATFORM: (&str, &str, &str) = ("win64", "x86_64-windows", "dll");
 
 /// The library, opened with the binding of its FMI version (one per FMU, so their sizes do
 /// not matter).
@@ -63,15 +54,17 @@ impl Fmu {
         let xml = std::fs::read_to_string(&xml_path)
             .map_err(|e| Error::Load(format!("{label}: modelDescription.xml: {e}")))?;
         let description = ModelDescription::parse(&xml, &label)?;
+        // The platform this master was built for, whose binary it can load.
+        let host = Platform::host().map_err(Error::Load)?;
         let platform = match description.fmi_version {
-            FmiVersion::V2 => PLATFORM.0,
-            FmiVersion::V3 => PLATFORM.1,
+            FmiVersion::V2 => host.fmi2(),
+            FmiVersion::V3 => host.fmi3(),
         };
         let library = folder
             .path()
             .join("binaries")
-            .join(platform)
-            .join(format!("{}.{}", description.model_identifier, PLATFORM.2));
+            .join(&platform)
+            .join(host.binary(&description.model_identifier));
         if !library.is_file() {
             return Err(Error::Load(format!(
                 "{label} has no binary for {platform}: {} missing",

@@ -1,9 +1,9 @@
 //! What one `fmi2DoStep` or `fmi3DoStep` costs, through the C API of the release libraries
 //! (libloading), as a master pays it. `cargo bench -p fmus --bench fmu_steps`; the figures are
 //! in docs/performance.md. With `FMU_BASELINE=DIR` (a folder holding `libPneumaticActuator.so`
-//! and `libFlexibleArm.so` built from another commit, same interface) each one-step figure is
-//! also measured for those libraries (FMI 2.0) in the same run, so they compare under the same
-//! load.
+//! and `libFlexibleArm.so`, as cargo names them on Linux, built from another commit, same
+//! interface) each one-step figure is also measured for those libraries (FMI 2.0) in the same
+//! run, so they compare under the same load.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -108,7 +108,8 @@ fn libraries(package: &str, info: &'static fmi_export::ModelInfo) -> Vec<(&'stat
         (" [FMI 3.0]", Lib::V3(Box::new(Fmu3::load(package, info)))),
     ];
     if let Some(dir) = std::env::var_os("FMU_BASELINE") {
-        let path = std::path::Path::new(&dir).join(format!("lib{package}.so"));
+        let host = fmi_platform::Platform::host().unwrap();
+        let path = std::path::Path::new(&dir).join(host.cdylib(package));
         all.push((
             " [baseline]",
             Lib::V2(Box::new(Fmu::load_from(path, info.guid))),

@@ -2,6 +2,7 @@
 //! fixed permissions, forward slashes.
 
 use fmi_export::ModelInfo;
+pub use fmi_platform::{rust_target, Platform, HOST};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
@@ -41,36 +42,14 @@ impl Version {
         }
     }
 
-    /// The platform folder for an FMI 2.0 platform name (`linux64`, `win64`, …): FMI 3.0 names
-    /// it by architecture and system (`x86_64-linux`, `x86_64-windows`, …).
-    fn platform(self, fmi2: &str) -> Result<&str, String> {
+    /// The folder under `binaries/` of a binary for `platform`: FMI 2.0 names it by system and
+    /// word size (`linux64`), FMI 3.0 by architecture and system (`x86_64-linux`).
+    fn folder(self, platform: &Platform) -> String {
         match self {
-            Version::Fmi2 => Ok(fmi2),
-            Version::Fmi3 => Ok(platform(fmi2)?.1),
+            Version::Fmi2 => platform.fmi2(),
+            Version::Fmi3 => platform.fmi3(),
         }
     }
-}
-
-/// The platforms a binary may be packaged for: the FMI 2.0 name, the FMI 3.0 one, and the Rust
-/// target it is built for (whose dependencies its licences list).
-const PLATFORMS: [(&str, &str, &str); 5] = [
-    ("linux64", "x86_64-linux", "x86_64-unknown-linux-gnu"),
-    ("linux32", "x86-linux", "i686-unknown-linux-gnu"),
-    ("win64", "x86_64-windows", "x86_64-pc-windows-msvc"),
-    ("win32", "x86-windows", "i686-pc-windows-msvc"),
-    ("darwin64", "x86_64-darwin", "x86_64-apple-darwin"),
-];
-
-fn platform(fmi2: &str) -> Result<(&'static str, &'static str, &'static str), String> {
-    PLATFORMS
-        .into_iter()
-        .find(|p| p.0 == fmi2)
-        .ok_or_else(|| format!("platform {fmi2:?} is none of {:?}", PLATFORMS.map(|p| p.0)))
-}
-
-/// The Rust target of a binary for the FMI 2.0 platform `fmi2` (`linux64`: x86_64-unknown-linux-gnu).
-pub fn rust_target(fmi2: &str) -> Result<&'static str, String> {
-    Ok(platform(fmi2)?.2)
 }
 
 /// What the packaging adds to a model's generated documentation: a section of `index.html`
@@ -101,8 +80,9 @@ impl Documentation {
 }
 
 /// Writes `path` with the model's description (of `version`), its documentation with `docs`
-/// added, its terminals and icon, `binaries` (FMI 2.0 platform name, file) and the `extra` files
-/// (such as [`crate::references`]).
+/// added, its terminals and icon, `binaries` (the Rust target each is built for, as
+/// [`rust_target`] gives it; the file), each at `binaries/<platform folder>/<model>.<extension>`
+/// of its target, and the `extra` files (such as [`crate::references`]).
 pub fn write_fmu(
     path: &Path,
     info: &ModelInfo,
@@ -118,13 +98,19 @@ pub fn write_fmu(
     entries.extend(docs.entries(info.documentation)?);
     entries.extend(graphics(info, version));
     entries.extend(extra.iter().cloned());
-    for (platform, file) in binaries {
-        let bytes = read_binary(file, info)?;
-        let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("so");
-        let platform = version.platform(platform)?;
+    for (target, file) in binaries {
+        let platform = Platform::of(target)?;
+        let name = format!(
+            "binaries/{}/{}",
+            version.folder(&platform),
+            platform.binary(info.name)
+        );
+        if entries.iter().any(|e| e.name == name) {
+            return Err(format!("{}: two binaries for {name}", path.display()));
+        }
         entries.push(Entry {
-            name: format!("binaries/{platform}/{}.{ext}", info.name),
-            bytes,
+            name,
+            bytes: read_binary(file, info)?,
             executable: true,
         });
     }
@@ -188,4 +174,63 @@ fn read_binary(file: &Path, info: &ModelInfo) -> Result<Vec<u8>, String> {
         ));
     }
     Ok(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_binary_lies_in_its_targets_folder_of_each_version() {
+        let info = fmus::all()[0].info;
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("lib");
+        std::fs::write(&file, info.guid).unwrap();
+        let names = |version, targets: &[&str]| {
+            let path = dir.path().join("M.fmu");
+            let binaries: Vec<(String, PathBuf)> = targets
+                .iter()
+                .map(|t| (t.to_string(), file.clone()))
+                .collect();
+            write_fmu(
+                &path,
+                info,
+                version,
+                &binaries,
+                &Documentation::default(),
+                &[],
+            )?;
+            let zip = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+            let all = zip.file_names().map(|n| n.unwrap().into_owned());
+            Ok::<_, String>(
+                all.filter(|n| n.starts_with("binaries/"))
+                    .collect::<Vec<_>>(),
+            )
+        };
+        let targets = ["x86_64-unknown-linux-gnu", "aarch64-apple-darwin"];
+        let name = info.name;
+        assert_eq!(
+            names(Version::Fmi2, &targets).unwrap(),
+            [
+                format!("binaries/darwin64/{name}.dylib"),
+                format!("binaries/linux64/{name}.so")
+            ]
+        );
+        assert_eq!(
+            names(Version::Fmi3, &targets).unwrap(),
+            [
+                format!("binaries/aarch64-darwin/{name}.dylib"),
+                format!("binaries/x86_64-linux/{name}.so")
+            ]
+        );
+        let e = names(
+            Version::Fmi2,
+            &["x86_64-apple-darwin", "aarch64-apple-darwin"],
+        )
+        .unwrap_err();
+        assert!(
+            e.ends_with(&format!("two binaries for binaries/darwin64/{name}.dylib")),
+            "{e}"
+        );
+    }
 }

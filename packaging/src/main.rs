@@ -7,15 +7,16 @@
 //! `dist/extra/SpringDamperSystem.ssp`, with the signal source `dist/extra/ValveSchedule.fmu`
 //! (apart, as they are not the contract's FMUs). The FMUs whose library also exports FMI 3.0
 //! (all but the signal source) are written again as FMI 3.0 FMUs under `dist/fmi3/` in the same
-//! layout (`binaries/x86_64-linux/`), with the systems made of them (`dist/fmi3/FlexibleArmSystem.ssp`,
-//! `dist/fmi3/extra/SpringDamperSystem.ssp`).
+//! layout (`binaries/x86_64-linux/` on an x86-64 Linux host), with the systems made of them
+//! (`dist/fmi3/FlexibleArmSystem.ssp`, `dist/fmi3/extra/SpringDamperSystem.ssp`).
 //!
 //! Each `.fmu` holds `modelDescription.xml` and `documentation/index.html` as generated from the
-//! model's declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, plus any
-//! built elsewhere and given with `--binary`. A binary that does not carry the model's GUID is stale
-//! (built from another interface) and refused. Each `.fmu` and `.ssp` also says which commit it
-//! was built from (`documentation/version.txt`, and a section of `index.html`) and carries the
-//! licences of every crate in its binaries (`documentation/licenses/`, see
+//! model's declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, for the
+//! host (folder and file names derived from the host's Rust target, [`archive::Platform`]), plus
+//! any built elsewhere and given with `--binary`. A binary that does not carry the model's GUID
+//! is stale (built from another interface) and refused. Each `.fmu` and `.ssp` also says which
+//! commit it was built from (`documentation/version.txt`, and a section of `index.html`) and
+//! carries the licences of every crate in its binaries (`documentation/licenses/`, see
 //! [`packaging::licenses`]). The same sources give a byte-identical `.fmu`.
 
 mod cases;
@@ -42,8 +43,9 @@ struct Args {
     /// Package binaries that are already built instead of running `cargo build --release`.
     #[arg(long)]
     no_build: bool,
-    /// A binary built elsewhere: `MODEL:PLATFORM=PATH`, e.g.
-    /// `PneumaticActuator:win64=build/PneumaticActuator.dll`. May be repeated.
+    /// A binary built elsewhere: `MODEL:PLATFORM=PATH`, PLATFORM an FMI 2.0 platform name or a
+    /// Rust target, e.g. `PneumaticActuator:win64=build/PneumaticActuator.dll` or
+    /// `PneumaticActuator:aarch64-apple-darwin=build/libPneumaticActuator.dylib`. May be repeated.
     #[arg(long = "binary", value_name = "MODEL:PLATFORM=PATH")]
     extra: Vec<String>,
     /// Leave out the reference results, which come from running the FMUs: for binaries that
@@ -74,11 +76,12 @@ fn run(args: Args) -> Result<(), String> {
         .iter()
         .map(|e| parse_extra(e))
         .collect::<Result<Vec<_>, _>>()?;
+    let host = archive::Platform::host()?;
     let binaries: Vec<Vec<(String, PathBuf)>> = fmus
         .iter()
-        .map(|fmu| binaries_of(&root, fmu, &extra))
+        .map(|fmu| binaries_of(&root, &host, fmu, &extra))
         .collect();
-    let all_targets = targets(binaries.iter().flatten())?;
+    let all_targets = targets(binaries.iter().flatten());
     let supplements = root.join("packaging").join("licenses");
     let inventory = Inventory::new(&root, &packages, &all_targets, &supplements)?;
     let release = Release::of(&root)?;
@@ -86,7 +89,7 @@ fn run(args: Args) -> Result<(), String> {
     let mut shipped = Vec::new();
     let mut written = Vec::new();
     for (i, (fmu, binaries)) in fmus.iter().zip(&binaries).enumerate() {
-        let crates = inventory.crates(fmu.package, &targets(binaries)?)?;
+        let crates = inventory.crates(fmu.package, &targets(binaries))?;
         let docs = release.fmu(fmu.info, &crates)?;
         for version in versions(fmu) {
             let dir = folder(&args.out, fmu.role, version)?;
@@ -145,36 +148,35 @@ fn references_of(
     Ok(references::entries(&runs))
 }
 
-/// An FMU's binaries (FMI 2.0 platform, file): the library built here and those given for it.
+/// An FMU's binaries (Rust target, file): the library built here, for the `host`, and those
+/// given for it.
 fn binaries_of(
     root: &Path,
+    host: &archive::Platform,
     fmu: &Fmu,
     extra: &[(String, String, PathBuf)],
 ) -> Vec<(String, PathBuf)> {
     let built = target_dir(root)
         .join("release")
-        .join(format!("lib{}.so", fmu.package));
+        .join(host.cdylib(fmu.package));
     let given = extra
         .iter()
         .filter(|(m, _, _)| m == fmu.info.name)
-        .map(|(_, p, path)| (p.clone(), path.clone()));
-    std::iter::once(("linux64".to_string(), built))
+        .map(|(_, target, path)| (target.clone(), path.clone()));
+    std::iter::once((archive::HOST.to_string(), built))
         .chain(given)
         .collect()
 }
 
 /// The Rust targets of binaries, each once.
-fn targets<'a>(
-    binaries: impl IntoIterator<Item = &'a (String, PathBuf)>,
-) -> Result<Vec<&'static str>, String> {
+fn targets<'a>(binaries: impl IntoIterator<Item = &'a (String, PathBuf)>) -> Vec<&'a str> {
     let mut targets = Vec::new();
-    for (platform, _) in binaries {
-        let target = archive::rust_target(platform)?;
-        if !targets.contains(&target) {
-            targets.push(target);
+    for (target, _) in binaries {
+        if !targets.contains(&target.as_str()) {
+            targets.push(target.as_str());
         }
     }
-    Ok(targets)
+    targets
 }
 
 /// A contract FMU that breaches the contract (`docs/contract.json`) is not shipped.
@@ -318,10 +320,11 @@ fn build(root: &Path, packages: &[&str]) -> Result<(), String> {
         .ok_or_else(|| format!("cargo build failed ({status})"))
 }
 
-/// `MODEL:PLATFORM=PATH`.
+/// `MODEL:PLATFORM=PATH`: the model, the Rust target of the platform, the file.
 fn parse_extra(spec: &str) -> Result<(String, String, PathBuf), String> {
     let bad = || format!("--binary {spec:?}: expected MODEL:PLATFORM=PATH");
     let (target, path) = spec.split_once('=').ok_or_else(bad)?;
     let (model, platform) = target.split_once(':').ok_or_else(bad)?;
-    Ok((model.to_string(), platform.to_string(), PathBuf::from(path)))
+    let target = archive::rust_target(platform).map_err(|e| format!("--binary {spec:?}: {e}"))?;
+    Ok((model.to_string(), target, PathBuf::from(path)))
 }

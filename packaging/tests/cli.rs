@@ -3,6 +3,7 @@
 //! a missing or stale binary. It packages stand-in binaries in a private target folder
 //! (`--no-build`, `--no-references`: they cannot run), so these tests build nothing.
 
+use packaging::archive::{Platform, HOST};
 use std::collections::BTreeSet;
 use std::io::Read;
 use std::path::Path;
@@ -18,6 +19,11 @@ fn package(target: &Path, out: &Path, extra: &[&str]) -> Output {
         .expect("packaging runs")
 }
 
+/// The platform of the libraries the packaging builds here.
+fn host() -> Platform {
+    Platform::host().unwrap()
+}
+
 /// A stand-in shared library that carries each model's GUID, as a real build does.
 fn fake_binaries(target: &Path, with_guid: bool) {
     std::fs::create_dir_all(target.join("release")).unwrap();
@@ -28,9 +34,7 @@ fn fake_binaries(target: &Path, with_guid: bool) {
             "ELF, another interface".into()
         };
         std::fs::write(
-            target
-                .join("release")
-                .join(format!("lib{}.so", fmu.package)),
+            target.join("release").join(host().cdylib(fmu.package)),
             body,
         )
         .unwrap();
@@ -61,7 +65,12 @@ fn the_same_inputs_give_byte_identical_fmus() {
         let mut zip = zip::ZipArchive::new(std::io::Cursor::new(x)).unwrap();
         let names = entry_names(&zip);
         assert!(names.contains(&"modelDescription.xml".to_string()));
-        assert!(names.contains(&format!("binaries/linux64/{}.so", fmu.info.name)));
+        let binary = format!(
+            "binaries/{}/{}",
+            host().fmi2(),
+            host().binary(fmu.info.name)
+        );
+        assert!(names.contains(&binary), "{binary} in {names:?}");
         assert!(
             names.iter().all(|n| !n.contains('\\')),
             "forward slashes only: {names:?}"
@@ -158,9 +167,9 @@ fn tree_for(package: &str, target: &str) -> BTreeSet<(String, String)> {
         .collect()
 }
 
-/// [`tree_for`] linux64, where the packaging builds.
+/// [`tree_for`] the host, where the packaging builds.
 fn tree(package: &str) -> BTreeSet<(String, String)> {
-    tree_for(package, "x86_64-unknown-linux-gnu")
+    tree_for(package, HOST)
 }
 
 /// The crates `documentation/licenses/license.txt` lists (`- name version: …`), each but the
@@ -308,4 +317,10 @@ fn binaries_of_other_platforms_are_added_and_checked() {
     assert!(!package(dir.path(), &out, &["--binary", &spec])
         .status
         .success());
+    // FMI 3.0's tuple is no platform a binary is given for: a Rust target or FMI 2.0's name is.
+    let spec = format!("{}:x86_64-windows={}", fmu.info.name, dll.display());
+    let unknown = package(dir.path(), &out, &["--binary", &spec]);
+    assert!(!unknown.status.success());
+    let stderr = String::from_utf8_lossy(&unknown.stderr);
+    assert!(stderr.contains(r#"platform "x86_64-windows""#), "{stderr}");
 }

@@ -4,6 +4,7 @@ the third-party importers found outside the package registries (thirdparty.py)."
 import json
 import pathlib
 
+import fmpy
 import pytest
 from fmpy import read_model_description
 from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
@@ -25,6 +26,14 @@ def dist_path(name):
 
 def fmu_path(name):
     return dist_path(f"{name}.fmu")
+
+
+def binary_entry(name, fmi_version):
+    """The archive entry of model NAME's binary for this machine, where FMPy looks for it (its
+    platform names, as the packaging derives them from the host's Rust target): on x86-64 Linux
+    binaries/linux64/NAME.so for FMI_VERSION "2.0", binaries/x86_64-linux/NAME.so for "3.0"."""
+    folder = {"2.0": fmpy.platform, "3.0": fmpy.platform_tuple}[fmi_version]
+    return f"binaries/{folder}/{name}{fmpy.sharedLibraryExtension}"
 
 
 def ssp_parameter_set(path):

@@ -13,7 +13,7 @@ from fmpy.ssp.ssd import read_ssd
 from fmpy.validation import validate_fmu
 
 import master
-from conftest import DIST, fmu_path, ssp_parameter_set
+from conftest import DIST, binary_entry, fmu_path, ssp_parameter_set
 from test_importers import fmi_sim_rows, rust_master
 
 FMI3 = DIST / "fmi3"
@@ -35,14 +35,16 @@ def test_fmpy_validates_each_fmu(name):
 
 @pytest.mark.parametrize("name", MODELS)
 def test_the_layout_and_token_are_fmi3_and_the_fmi2_guid(name):
-    """binaries/x86_64-linux/, fmiVersion 3.0, instantiationToken = the FMI 2.0 GUID (one
-    interface hash), the same documentation (the licences: test_provenance; extra/: the reference
-    results, test_references)."""
-    with zipfile.ZipFile(fmi3_path(name)) as z:
+    """binaries/x86_64-linux/ (on x86-64 Linux) with the binary of the FMI 2.0 FMU
+    (binaries/linux64/), fmiVersion 3.0, instantiationToken = the FMI 2.0 GUID (one interface
+    hash), the same documentation (the licences: test_provenance; extra/: the reference results,
+    test_references)."""
+    with zipfile.ZipFile(fmi3_path(name)) as z, zipfile.ZipFile(fmu_path(name)) as z2:
         names = {n for n in z.namelist() if not n.startswith(("documentation/licenses/", "extra/"))}
+        assert z.read(binary_entry(name, "3.0")) == z2.read(binary_entry(name, "2.0"))
     icons = {f"terminalsAndIcons/{f}" for f in ("terminalsAndIcons.xml", "icon.png", "icon.svg")}
     assert names == {"modelDescription.xml", "documentation/index.html", "documentation/version.txt",
-                     f"binaries/x86_64-linux/{name}.so"} | icons
+                     binary_entry(name, "3.0")} | icons
     md3, md2 = read_model_description(fmi3_path(name)), read_model_description(fmu_path(name))
     assert md3.fmiVersion == "3.0"
     assert md3.instantiationToken == md2.guid

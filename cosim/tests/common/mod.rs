@@ -32,15 +32,16 @@ pub fn dist() -> &'static Path {
             .map(PathBuf::from)
             .unwrap_or_else(|| root.join("target"));
         let dir = tempfile::tempdir().unwrap();
+        let host = fmi_platform::Platform::host().unwrap();
         for f in &fmus {
-            let so = target.join(profile).join(format!("lib{}.so", f.package));
+            let so = target.join(profile).join(host.cdylib(f.package));
             let entries = vec![
                 (
                     "modelDescription.xml".to_string(),
                     f.info.model_description.as_bytes().to_vec(),
                 ),
                 (
-                    format!("binaries/linux64/{}.so", f.info.name),
+                    format!("binaries/{}/{}", host.fmi2(), host.binary(f.info.name)),
                     std::fs::read(&so).unwrap(),
                 ),
             ];

@@ -40,7 +40,8 @@ pub fn library_in(package: &str, debug: bool) -> PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target"));
-    target.join(profile).join(format!("lib{package}.so"))
+    let host = fmi_platform::Platform::host().unwrap();
+    target.join(profile).join(host.cdylib(package))
 }
 
 /// What the FMU sent to the logger of one instance.
