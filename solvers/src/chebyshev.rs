@@ -10,6 +10,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::SolverError;
+
 /// Value, first and second derivative of one function at one point.
 pub type Jet2 = [f64; 3];
 
@@ -26,20 +28,22 @@ pub struct Chebyshev<const N: usize> {
 }
 
 impl<const N: usize> Chebyshev<N> {
-    /// Interpolates the `functions` values that `f(x, out)` writes at x. Fails when `f` does,
-    /// or on an empty interval or zero sizes.
-    pub fn fit(
+    /// Interpolates the `functions` values that `f(x, out)` writes at x. Fails with `f`'s error
+    /// when `f` does, or with [`SolverError::Invalid`] (converted to `f`'s error type) on an
+    /// empty interval or zero sizes.
+    pub fn fit<E: From<SolverError>>(
         (lo, hi): (f64, f64),
         pieces: usize,
         functions: usize,
-        mut f: impl FnMut(f64, &mut [f64]) -> Result<(), String>,
-    ) -> Result<Self, String> {
+        mut f: impl FnMut(f64, &mut [f64]) -> Result<(), E>,
+    ) -> Result<Self, E> {
         let sizes_ok = pieces > 0 && functions > 0 && N > 0;
         if !(lo.is_finite() && hi.is_finite() && lo < hi && sizes_ok) {
-            return Err(format!(
+            return Err(SolverError::Invalid(format!(
                 "Chebyshev: need lo < hi and at least one piece, function and node, got \
                  [{lo}, {hi}], {pieces} pieces, {functions} functions, {N} nodes"
-            ));
+            ))
+            .into());
         }
         let nodes = N;
         let mut table = Self {
@@ -160,7 +164,7 @@ mod tests {
         Chebyshev::fit((-0.7, 1.3), pieces, 2, |x, out| {
             out[0] = truth(x)[0];
             out[1] = x * x;
-            Ok(())
+            Ok::<(), SolverError>(())
         })
         .expect("fits")
     }
@@ -210,10 +214,19 @@ mod tests {
 
     #[test]
     fn bad_intervals_and_failing_functions_are_errors() {
-        assert!(Chebyshev::<5>::fit((1.0, 1.0), 1, 1, |_, _| Ok(())).is_err());
-        assert!(Chebyshev::<5>::fit((0.0, 1.0), 0, 1, |_, _| Ok(())).is_err());
-        assert!(Chebyshev::<0>::fit((0.0, 1.0), 1, 1, |_, _| Ok(())).is_err());
-        let e = Chebyshev::<5>::fit((0.0, 1.0), 2, 1, |_, _| Err("no pose".into()));
-        assert_eq!(e.unwrap_err(), "no pose");
+        let fine = |_: f64, _: &mut [f64]| Ok::<(), SolverError>(());
+        let invalid = |e: Result<(), SolverError>| matches!(e, Err(SolverError::Invalid(_)));
+        assert!(invalid(
+            Chebyshev::<5>::fit((1.0, 1.0), 1, 1, fine).map(drop)
+        ));
+        assert!(invalid(
+            Chebyshev::<5>::fit((0.0, 1.0), 0, 1, fine).map(drop)
+        ));
+        assert!(invalid(
+            Chebyshev::<0>::fit((0.0, 1.0), 1, 1, fine).map(drop)
+        ));
+        let no_pose = SolverError::Failed("no pose".into());
+        let e = Chebyshev::<5>::fit((0.0, 1.0), 2, 1, |_, _| Err(no_pose.clone()));
+        assert_eq!(e.unwrap_err(), no_pose);
     }
 }

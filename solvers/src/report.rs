@@ -45,7 +45,14 @@ pub enum SolverError {
         /// The limit.
         steps: usize,
     },
-    /// The model or a linear system failed (a singular matrix, values not finite).
+    /// A matrix the method must factor has a zero or non-finite pivot.
+    Singular {
+        /// Which matrix.
+        what: &'static str,
+        /// The column of the pivot.
+        column: usize,
+    },
+    /// The model or a linear system failed (values not finite, no acceptable step).
     Failed(String),
 }
 
@@ -53,6 +60,9 @@ impl std::fmt::Display for SolverError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             SolverError::Invalid(m) | SolverError::Failed(m) => f.write_str(m),
+            SolverError::Singular { what, column } => {
+                write!(f, "{what} is singular or not finite (column {column})")
+            }
             SolverError::StepTooSmall { t, h } => write!(f, "step size {h:e} too small at t = {t}"),
             SolverError::StepLimit { t, steps } => {
                 write!(

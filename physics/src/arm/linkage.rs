@@ -119,7 +119,7 @@ impl LinkageTable {
             |theta6, out| {
                 let l = Linkage::exact(mechanism, theta6)?;
                 out.copy_from_slice(&[l.x, l.j, l.v]);
-                Ok(())
+                Ok::<(), String>(())
             },
         )?;
         Ok(Self(fit))

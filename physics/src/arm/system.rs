@@ -275,7 +275,7 @@ impl ArmSystem {
             r.lambda_free[k] = solver.lambda1()[k] - f * s.mult[k];
         }
         self.scratch = s;
-        solved.map(|()| r)
+        solved.map(|()| r).map_err(String::from)
     }
 }
 

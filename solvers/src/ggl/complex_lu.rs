@@ -5,6 +5,8 @@
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use crate::SolverError;
+
 /// A square complex matrix re + i im and, after [`ComplexLu::factor`], its LU factors (unit L
 /// below the diagonal), column-major like [`super::lu::DenseLu`].
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -39,7 +41,7 @@ impl ComplexLu {
     }
 
     /// Overwrites `re`, `im` with the LU factors. Fails on a zero or non-finite pivot.
-    pub fn factor(&mut self, what: &str) -> Result<(), String> {
+    pub fn factor(&mut self, what: &'static str) -> Result<(), SolverError> {
         let n = self.re.nrows();
         let (re, im) = (self.re.as_mut_slice(), self.im.as_mut_slice());
         for k in 0..n {
@@ -50,7 +52,7 @@ impl ComplexLu {
             let (pr, pi) = (re[c + p], im[c + p]);
             let norm2 = pr * pr + pi * pi;
             if norm2 == 0.0 || !norm2.is_finite() {
-                return Err(format!("{what} is singular or not finite (column {k})"));
+                return Err(SolverError::Singular { what, column: k });
             }
             self.piv[k] = p;
             if p != k {
@@ -141,9 +143,14 @@ mod tests {
             .copy_from(&DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]));
         lu.im
             .copy_from(&DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]));
-        assert!(lu
-            .factor("pair matrix")
-            .unwrap_err()
-            .contains("pair matrix"));
+        let err = lu.factor("pair matrix").unwrap_err();
+        assert!(matches!(
+            err,
+            SolverError::Singular {
+                what: "pair matrix",
+                ..
+            }
+        ));
+        assert!(err.to_string().contains("pair matrix"));
     }
 }

@@ -10,6 +10,8 @@ use super::radau::Radau5;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use crate::SolverError;
+
 /// Newton iterations per step before the step is retried smaller (RADAU5's default).
 pub(super) const NEWTON_MAX_ITER: usize = 7;
 /// Contraction rate up to which the Jacobian is kept for the next step. RADAU5 suggests 0.001
@@ -146,7 +148,7 @@ impl IterationMatrices {
         self.valid && (h / self.h - 1.0).abs() <= LU_REUSE_TOLERANCE
     }
 
-    pub fn factor(&mut self, jac: &Jacobian, r: &Radau5, h: f64) -> Result<(), String> {
+    pub fn factor(&mut self, jac: &Jacobian, r: &Radau5, h: f64) -> Result<(), SolverError> {
         self.valid = false;
         let n = jac.mass.nrows();
         let (alpha, beta) = (r.block[(0, 0)], r.block[(1, 0)]);

@@ -5,6 +5,8 @@ use nalgebra::DMatrix;
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
+use crate::SolverError;
+
 /// A square matrix and, after [`DenseLu::factor`], its LU factors (unit L below the diagonal).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct DenseLu {
@@ -27,7 +29,7 @@ impl DenseLu {
     /// Works on the column-major storage directly (contiguous column updates the compiler can
     /// vectorize) and skips the updates with a zero multiplier: the iteration matrices are
     /// largely zero (constraint rows, multiplier columns, the off-diagonal mass blocks).
-    pub fn factor(&mut self, what: &str) -> Result<(), String> {
+    pub fn factor(&mut self, what: &'static str) -> Result<(), SolverError> {
         let n = self.a.nrows();
         let a = self.a.as_mut_slice();
         for k in 0..n {
@@ -40,7 +42,7 @@ impl DenseLu {
             }
             let pivot = col[p];
             if pivot == 0.0 || !pivot.is_finite() {
-                return Err(format!("{what} is singular or not finite (column {k})"));
+                return Err(SolverError::Singular { what, column: k });
             }
             self.piv[k] = p;
             if p != k {
@@ -118,6 +120,13 @@ mod tests {
         let mut lu = DenseLu::new(2);
         lu.a.copy_from(&DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]));
         let err = lu.factor("iteration matrix").unwrap_err();
-        assert!(err.contains("iteration matrix"));
+        assert_eq!(
+            err,
+            SolverError::Singular {
+                what: "iteration matrix",
+                column: 1
+            }
+        );
+        assert!(err.to_string().contains("iteration matrix"));
     }
 }

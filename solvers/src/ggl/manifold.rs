@@ -16,6 +16,7 @@
 use super::solver::GglSolver;
 use super::system::GglSystem;
 use super::work::ManifoldWork;
+use crate::SolverError;
 use nalgebra::{DMatrix, DVector};
 
 /// Gauss-Newton corrections of the position: the first takes the Newton residual of ~1e-9
@@ -36,7 +37,7 @@ fn factor_schur(
     w: &mut ManifoldWork,
     mass: &DMatrix<f64>,
     fq: &DMatrix<f64>,
-) -> Result<(), String> {
+) -> Result<(), SolverError> {
     w.lu_m.a.copy_from(mass);
     w.lu_m.factor("mass matrix")?;
     for i in 0..fq.nrows() {
@@ -72,7 +73,7 @@ impl GglSolver {
     pub(super) fn check_consistent<S: GglSystem + ?Sized>(
         &mut self,
         sys: &mut S,
-    ) -> Result<(), String> {
+    ) -> Result<(), SolverError> {
         let p = &mut self.ws.p;
         sys.constraint(&self.s.q, &mut p.f);
         sys.constraint_jacobian(&self.s.q, &mut p.fq);
@@ -81,16 +82,16 @@ impl GglSolver {
         w.vm.gemv(1.0, &p.fq, &self.s.z, 0.0);
         let vel = w.vm.amax();
         if !(pos <= self.tol.atol && vel <= self.tol.atol) {
-            return Err(format!(
+            return Err(SolverError::Failed(format!(
                 "initial state is not consistent: |f(q0)| = {pos:e}, |F z0| = {vel:e} (need ≤ atol = {:e})",
                 self.tol.atol
-            ));
+            )));
         }
         Ok(())
     }
 
     /// Projects (q, z) onto the manifold, then computes ż and λ1.
-    pub(super) fn settle<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+    pub(super) fn settle<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), SolverError> {
         if !self.project_with_last_factors(sys) {
             self.factor_at_q(sys)?;
             let (w, s) = (&mut self.ws.man, &mut self.s);
@@ -137,13 +138,16 @@ impl GglSolver {
     pub(super) fn accelerations<S: GglSystem + ?Sized>(
         &mut self,
         sys: &mut S,
-    ) -> Result<(), String> {
+    ) -> Result<(), SolverError> {
         self.factor_at_q(sys)?;
         self.kkt(sys)
     }
 
     /// M(q), F(q) into the point scratch, and the Schur factors made from them.
-    pub(super) fn factor_at_q<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+    pub(super) fn factor_at_q<S: GglSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+    ) -> Result<(), SolverError> {
         let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &self.s);
         w.factored = false;
         sys.mass_matrix(&s.q, &mut p.mass);
@@ -164,15 +168,15 @@ impl GglSolver {
         g: &DVector<f64>,
         acc: &mut DVector<f64>,
         mult: &mut DVector<f64>,
-    ) -> Result<(), String> {
+    ) -> Result<(), SolverError> {
         let (n, m) = (self.lay.n, self.lay.m);
         if g.len() != n || acc.len() != n || mult.len() != m {
-            return Err(format!(
+            return Err(SolverError::Invalid(format!(
                 "constrained response: g, acc, mult have {}, {}, {} entries, the system {n}, {n}, {m}",
                 g.len(),
                 acc.len(),
                 mult.len()
-            ));
+            )));
         }
         self.ensure_work();
         if !self.ws.man.factored {
@@ -183,16 +187,16 @@ impl GglSolver {
         if acc.iter().chain(mult.iter()).all(|v| v.is_finite()) {
             Ok(())
         } else {
-            Err(format!(
+            Err(SolverError::Failed(format!(
                 "constrained response is not finite at t = {}",
                 self.t
-            ))
+            )))
         }
     }
 
     /// The KKT system by its Schur complement, with M and F factored at the current q:
     /// S λ1 = F M⁻¹ h + (∂(F z)/∂q) z, ż = M⁻¹ (h - Fᵀ λ1).
-    fn kkt<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+    fn kkt<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), SolverError> {
         let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &mut self.s);
         curvature(sys, &s.q, &s.z, w);
         sys.forces(self.t, &s.q, &s.z, &mut p.h);
@@ -213,7 +217,10 @@ impl GglSolver {
         {
             Ok(())
         } else {
-            Err(format!("accelerations are not finite at t = {}", self.t))
+            Err(SolverError::Failed(format!(
+                "accelerations are not finite at t = {}",
+                self.t
+            )))
         }
     }
 }

@@ -78,7 +78,7 @@ impl GglSolver {
             n: sys.dim(),
             m: sys.constraints(),
         };
-        validate(lay, t0, &q0, &z0, tol).map_err(SolverError::Invalid)?;
+        validate(lay, t0, &q0, &z0, tol)?;
         let s = State {
             q: q0,
             z: z0,
@@ -130,7 +130,7 @@ impl GglSolver {
         }
         for _ in 0..MAX_STEPS_PER_CALL {
             if self.t >= t_end {
-                return Ok(self.settle(sys)?);
+                return self.settle(sys);
             }
             self.step(sys, t_end)?;
         }
@@ -154,7 +154,7 @@ impl GglSolver {
     /// the caller changed them, before reading accelerations at t).
     pub fn update_accelerations(&mut self, sys: &mut impl GglSystem) -> Result<(), SolverError> {
         self.ensure_work();
-        Ok(self.accelerations(sys)?)
+        self.accelerations(sys)
     }
 
     pub fn t(&self) -> f64 {
@@ -256,7 +256,7 @@ impl GglSolver {
         &mut self,
         sys: &mut S,
         h: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), SolverError> {
         if !self.jac_valid {
             let ws = &mut self.ws;
             self.jac
@@ -306,7 +306,7 @@ impl GglSolver {
         sys: &mut S,
         h: f64,
         count: usize,
-    ) -> Result<(), String> {
+    ) -> Result<(), SolverError> {
         self.ensure_work();
         for _ in 0..count {
             self.scale(sys)?;
@@ -324,7 +324,12 @@ impl GglSolver {
                     self.integrate_quadratures(sys, h);
                     self.accept(h, false, 0.0, theta)
                 }
-                Newton::Failed(_) => return Err(format!("Newton failed at t = {}", self.t)),
+                Newton::Failed(_) => {
+                    return Err(SolverError::Failed(format!(
+                        "Newton failed at t = {}",
+                        self.t
+                    )))
+                }
             }
         }
         self.settle(sys)
@@ -332,16 +337,16 @@ impl GglSolver {
 
     /// Error weights atol + rtol |q0| over q, atol ω + rtol |z0| over z with the system's
     /// velocity scales ω at q0.
-    fn scale<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), String> {
+    fn scale<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), SolverError> {
         let n = self.lay.n;
         let Internal { rtol, atol, .. } = self.internal;
         let omega = &mut self.ws.velocity_scales;
         sys.velocity_scales(&self.s.q, omega.as_mut_slice());
         if !omega.iter().all(|w| w.is_finite() && *w > 0.0) {
-            return Err(format!(
+            return Err(SolverError::Failed(format!(
                 "velocity scales must be finite and positive, got {:?}",
                 omega.as_slice()
-            ));
+            )));
         }
         for i in 0..n {
             self.ws.scal[i] = atol + rtol * self.s.q[i].abs();
@@ -357,30 +362,30 @@ fn validate(
     q0: &DVector<f64>,
     z0: &DVector<f64>,
     tol: Tolerances,
-) -> Result<(), String> {
+) -> Result<(), SolverError> {
     if lay.n == 0 || lay.m > lay.n {
-        return Err(format!(
+        return Err(SolverError::Invalid(format!(
             "system sizes n = {}, m = {} (need n > 0, m ≤ n)",
             lay.n, lay.m
-        ));
+        )));
     }
     if q0.len() != lay.n || z0.len() != lay.n {
-        return Err(format!(
+        return Err(SolverError::Invalid(format!(
             "q0, z0 have {} and {} entries, the system {}",
             q0.len(),
             z0.len(),
             lay.n
-        ));
+        )));
     }
     if !t0.is_finite() || !q0.iter().chain(z0.iter()).all(|v| v.is_finite()) {
-        return Err("t0, q0 and z0 must be finite".into());
+        return Err(SolverError::Invalid("t0, q0 and z0 must be finite".into()));
     }
     let ok = |v: f64| v.is_finite() && v > 0.0;
     if !ok(tol.rtol) || !ok(tol.atol) || tol.rtol >= 1.0 {
-        return Err(format!(
+        return Err(SolverError::Invalid(format!(
             "tolerances rtol = {}, atol = {} (need 0 < rtol < 1, atol > 0)",
             tol.rtol, tol.atol
-        ));
+        )));
     }
     Ok(())
 }

@@ -13,13 +13,14 @@
 use super::manifold::respond;
 use super::solver::GglSolver;
 use super::system::GglSystem;
+use crate::SolverError;
 
 impl GglSolver {
     /// φ(t, y0), M(q0), and the response to changed inputs while the state is the settled one.
     pub(super) fn evaluate_start<S: GglSystem + ?Sized>(
         &mut self,
         sys: &mut S,
-    ) -> Result<(), String> {
+    ) -> Result<(), SolverError> {
         self.ws.start.jump = false;
         if self.settled && !self.ws.man.factored {
             // After deserialization: the factors are scratch, the same ones are made again.
