@@ -48,7 +48,7 @@ pub struct Identified {
 impl StrainIdentification {
     /// G from the arm's modes (`arm.modes` of them) at the gauge positions (m from the root).
     pub fn new(arm: &ArmParams, gauges: &[f64; GAUGES]) -> Result<Self, String> {
-        let bar = FlexibleBar::new(arm)?;
+        let bar = FlexibleBar::new(arm).map_err(|e| e.to_string())?;
         let l = arm.length;
         if let Some((i, x)) = gauges
             .iter()

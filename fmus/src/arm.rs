@@ -8,7 +8,9 @@ use physics::arm::outputs::ArmOutputs;
 use physics::arm::params::ArmParams;
 use physics::defaults::arm as d;
 use physics::force_law::ForceLaw;
-use physics::step::StepFailure;
+use physics::Error;
+
+use crate::refused;
 use serde::{Deserialize, Serialize};
 
 /// Variable table, value references and GUID, generated from `modelDescription/FlexibleArm.toml`.
@@ -51,7 +53,7 @@ fn mechanism_params(values: &Values) -> Result<MechanismParams, String> {
         let v = info()
             .by_name(name)
             .ok_or_else(|| format!("{name} is not declared"))?;
-        m.set(name, values.get(v.vr))?;
+        m.set(name, values.get(v.vr)).map_err(|e| e.to_string())?;
     }
     Ok(m)
 }
@@ -195,7 +197,7 @@ impl Model for FlexibleArmFmu {
             config.tolerance = config.tolerance.min(tol.max(floor.unwrap_or(0.0)));
         }
         let tolerance = config.tolerance;
-        let arm = FlexibleArm::new(config)?;
+        let arm = FlexibleArm::new(config).map_err(refused)?;
         ctx.info(&format!(
             "FlexibleArm: natural frequencies {:.2?} Hz (base locked), static rod force {:.1} N, relative tolerance {:e}",
             &arm.natural_frequencies_hz()[..values.get_int(vr::ARM_MODES).max(0) as usize],
@@ -214,7 +216,7 @@ impl Model for FlexibleArmFmu {
     }
 
     fn validate(&self, fresh: &Self) -> Result<(), ModelError> {
-        Ok(self.0.check_against(&fresh.0)?)
+        self.0.check_against(&fresh.0).map_err(refused)
     }
 
     /// The outputs with the rod force the inputs' law gives at the arm's piston now.
@@ -267,17 +269,15 @@ impl Model for FlexibleArmFmu {
         law.force += rate * law.time;
         law.rate += rate;
         let start = self.0.time();
-        let result = self.0.step_law(law, h);
-        if let Err(StepFailure::Invalid(e)) = result {
-            return Err(StepError::Error(e));
-        }
+        let reached = match self.0.step_law(law, h) {
+            Ok(()) => Ok(()),
+            Err(Error::Stopped { reached, reason }) => Err((reached, reason)),
+            Err(e) => return Err(StepError::Error(e.to_string())),
+        };
         write(values, &self.0.outputs(self.0.held_force()));
-        result.map_err(|e| match e {
-            StepFailure::Stopped { reached, reason } => StepError::Discard {
-                reached: t + (reached - start),
-                reason: reason + &self.2.divergence(h).unwrap_or_default(),
-            },
-            StepFailure::Invalid(e) => StepError::Error(e),
+        reached.map_err(|(reached, reason)| StepError::Discard {
+            reached: t + (reached - start),
+            reason: reason.to_string() + &self.2.divergence(h).unwrap_or_default(),
         })
     }
 }

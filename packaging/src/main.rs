@@ -96,7 +96,9 @@ fn run(args: Args) -> Result<(), String> {
         }
         shipped.push((crates, docs));
     }
-    let static_force = FlexibleArm::new(ArmConfig::default())?.static_force();
+    let static_force = FlexibleArm::new(ArmConfig::default())
+        .map_err(|e| e.to_string())?
+        .static_force();
     let dist = |name: &str| args.out.join(format!("{name}.fmu"));
     let paper = match args.no_references {
         true => None,

@@ -5,6 +5,7 @@
 //! for coupled multibody system models"; Sicklinger et al. 2014, interface-Jacobian
 //! co-simulation). Carried by ordinary signals, so a master that connects them gets it.
 
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 
 /// `F(t, X, V) = force + rate (t − time) − stiffness (X − position) − damping (V − velocity)`.
@@ -73,7 +74,7 @@ impl ForceLaw {
     }
 
     /// Every coefficient finite, or the first that is not, by its role.
-    pub fn check_finite(&self) -> Result<(), String> {
+    pub fn check_finite(&self) -> Result<(), Error> {
         let named = [
             ("force", self.force),
             ("rate", self.rate),
@@ -86,7 +87,9 @@ impl ForceLaw {
             ("far damping", self.far_damping),
         ];
         match named.iter().find(|(_, v)| !v.is_finite()) {
-            Some((role, v)) => Err(format!("the rod force law's {role} is not finite ({v})")),
+            Some((role, v)) => Err(Error::InvalidArgument(format!(
+                "the rod force law's {role} is not finite ({v})"
+            ))),
             None => Ok(()),
         }
     }

@@ -5,10 +5,12 @@
 //! - [`arm`]: the flexible bar by assumed modes (II-A to II-C) and the driving linkage (II-E).
 //! - [`defaults`]: the documented defaults, the start values of the FMUs' declarations.
 //! - [`force_law`]: the rod force as a law of the piston's motion, from actuator to arm.
-//! - [`step`]: how a step can fail.
+//! - [`error`]: the crate's error type: refused parameters, inputs or state, a step that failed.
 
 pub mod actuator;
 pub mod arm;
 pub mod defaults;
+pub mod error;
 pub mod force_law;
-pub mod step;
+
+pub use error::Error;

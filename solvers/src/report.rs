@@ -75,15 +75,3 @@ impl std::fmt::Display for SolverError {
 }
 
 impl std::error::Error for SolverError {}
-
-impl From<SolverError> for String {
-    fn from(e: SolverError) -> Self {
-        e.to_string()
-    }
-}
-
-impl From<String> for SolverError {
-    fn from(message: String) -> Self {
-        SolverError::Failed(message)
-    }
-}

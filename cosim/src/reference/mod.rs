@@ -66,7 +66,8 @@ pub fn run_reference(
     sample_run(
         schedule,
         &times,
-        Run::new(actuator, arm, tolerance, TIME_SLACK * output_interval)?,
+        Run::new(actuator, arm, tolerance, TIME_SLACK * output_interval)
+            .map_err(|e| e.to_string())?,
     )
 }
 
@@ -87,7 +88,7 @@ pub fn run_reference_at(
     sample_run(
         schedule,
         times,
-        Run::new(actuator, arm, tolerance, TIME_SLACK * MIN_SPACING)?,
+        Run::new(actuator, arm, tolerance, TIME_SLACK * MIN_SPACING).map_err(|e| e.to_string())?,
     )
 }
 
@@ -166,7 +167,7 @@ impl Run {
         config: ArmConfig,
         tolerance: f64,
         min_advance: f64,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, physics::Error> {
         // The FlexibleArm validates the configuration exactly as the FMU does.
         let static_force = FlexibleArm::new(config.clone())?.static_force();
         let arm = physics::arm::model::assemble(&config)?;
@@ -253,7 +254,7 @@ impl Run {
 }
 
 /// The actuator's own initial pressures at rest at `x0` (its validation included), Pa.
-fn initial_pressures(params: ActuatorParams, x0: f64) -> Result<[f64; STATES], String> {
+fn initial_pressures(params: ActuatorParams, x0: f64) -> Result<[f64; STATES], physics::Error> {
     let actuator = Actuator::new(params, x0)?;
     let o = actuator.outputs(&Inputs {
         position: x0,

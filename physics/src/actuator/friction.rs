@@ -1,5 +1,6 @@
 //! Seal friction, paper eq. 45, and its implicit solution against the load's admittance.
 
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_2_PI;
 
@@ -55,7 +56,7 @@ pub struct FrictionSolution {
 
 impl FrictionParams {
     /// Checks that every constant is finite and non-negative.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Error> {
         let named = [
             ("friction.Kv", self.kv),
             ("friction.Kc", self.kc),
@@ -66,7 +67,10 @@ impl FrictionParams {
         ];
         for (name, v) in named {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{name} must be finite and >= 0 (got {v})"));
+                return Err(Error::parameter(
+                    name,
+                    format!("must be finite and >= 0 (got {v})"),
+                ));
             }
         }
         Ok(())
@@ -285,6 +289,17 @@ mod tests {
             kv: -1.0,
             ..Default::default()
         };
-        assert!(f.validate().unwrap_err().contains("friction.Kv"));
+        let err = f.validate().unwrap_err();
+        assert!(matches!(
+            err,
+            crate::Error::InvalidParameter {
+                name: "friction.Kv",
+                ..
+            }
+        ));
+        assert_eq!(
+            err.to_string(),
+            "friction.Kv must be finite and >= 0 (got -1)"
+        );
     }
 }

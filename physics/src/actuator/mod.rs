@@ -28,6 +28,7 @@ pub mod smooth;
 mod tests;
 pub mod valve;
 
+use crate::error::Error;
 use crate::force_law::ForceLaw;
 use chambers::{ChamberOde, Geometry, EXHAUST, P1A, P1C, P2A, P2C, QUADRATURES, STATES, SUPPLY};
 use flow::FlowFunction;
@@ -160,18 +161,24 @@ pub struct Actuator {
 impl Actuator {
     /// Checks an actuator decoded from an FMU state against `fresh`, the one its parameters
     /// build: the same parameters and constants, positive pressures and step sizes.
-    pub fn check_against(&self, fresh: &Actuator) -> Result<(), String> {
+    pub fn check_against(&self, fresh: &Actuator) -> Result<(), Error> {
         if (self.params, self.geom, self.flow) != (fresh.params, fresh.geom, fresh.flow) {
-            return Err("the actuator's constants differ from those its parameters give".into());
+            return Err(Error::StateMismatch(
+                "the actuator's constants differ from those its parameters give",
+            ));
         }
         if !gas_is_sound(&self.pressures, &self.masses) {
-            return Err("a chamber pressure is not positive or a gas mass not finite".into());
+            return Err(Error::StateMismatch(
+                "a chamber pressure is not positive or a gas mass not finite",
+            ));
         }
         if !(self.last_step > 0.0 && self.next_substep > 0.0) {
-            return Err("a step size is not positive".into());
+            return Err(Error::StateMismatch("a step size is not positive"));
         }
         if !self.built_at.is_finite() {
-            return Err("the piston position the actuator was built at is not finite".into());
+            return Err(Error::StateMismatch(
+                "the piston position the actuator was built at is not finite",
+            ));
         }
         if let Some(p) = self.path {
             let values = [
@@ -181,7 +188,7 @@ impl Actuator {
                 p.model_acceleration.unwrap_or(0.0),
             ];
             if !values.iter().all(|v| v.is_finite()) {
-                return Err("the last step's path is not finite".into());
+                return Err(Error::StateMismatch("the last step's path is not finite"));
             }
         }
         Ok(())
@@ -190,15 +197,18 @@ impl Actuator {
     /// Initial state at rest at `position`: p2 = initial_pressure2, p1 from initial_force
     /// (eq. 46 with ambient term, no friction), cushion volumes at their chamber's pressure,
     /// masses `p V / (R T0)`.
-    pub fn new(params: ActuatorParams, position: f64) -> Result<Self, String> {
+    pub fn new(params: ActuatorParams, position: f64) -> Result<Self, Error> {
         params.validate()?;
         let geom = Geometry::new(&params);
         let p2 = params.initial_pressure2;
         let p1 = force::holding_pressure1(&geom, params.initial_force, p2, params.ambient_pressure);
         if p1.is_nan() || p1 <= 0.0 {
-            return Err(format!(
-                "initial.force = {} N needs a chamber 1 pressure of {p1} Pa (must be > 0)",
-                params.initial_force
+            return Err(Error::parameter(
+                "initial.force",
+                format!(
+                    "= {} N needs a chamber 1 pressure of {p1} Pa (must be > 0)",
+                    params.initial_force
+                ),
             ));
         }
         let mut actuator = Self {
@@ -238,8 +248,8 @@ impl Actuator {
 
     /// Input check: non-finite values, |command| > 1, position outside
     /// [-dead_length, stroke + dead_length], an effective mass neither 0 nor at least
-    /// [`MIN_EFFECTIVE_MASS`] -> Err(message).
-    pub fn check_inputs(&self, inputs: &Inputs) -> Result<(), String> {
+    /// [`MIN_EFFECTIVE_MASS`] -> [`Error::InvalidInput`].
+    pub fn check_inputs(&self, inputs: &Inputs) -> Result<(), Error> {
         let named = [
             ("valve.command", inputs.command),
             ("piston.position", inputs.position),
@@ -248,12 +258,12 @@ impl Actuator {
             ("piston.freeAcceleration", inputs.free_acceleration),
         ];
         if let Some((name, v)) = named.iter().find(|(_, v)| !v.is_finite()) {
-            return Err(format!("{name} is not finite ({v})"));
+            return Err(Error::input(name, format!("is not finite ({v})")));
         }
         if inputs.command.abs() > 1.0 {
-            return Err(format!(
-                "valve.command = {} is outside -1..1",
-                inputs.command
+            return Err(Error::input(
+                "valve.command",
+                format!("= {} is outside -1..1", inputs.command),
             ));
         }
         let (lo, hi) = (
@@ -261,15 +271,19 @@ impl Actuator {
             self.params.stroke + self.params.dead_length,
         );
         if inputs.position < lo || inputs.position > hi {
-            return Err(format!(
-                "piston.position = {} m is outside [{lo}, {hi}] (stroke +- deadLength)",
-                inputs.position
+            return Err(Error::input(
+                "piston.position",
+                format!(
+                    "= {} m is outside [{lo}, {hi}] (stroke +- deadLength)",
+                    inputs.position
+                ),
             ));
         }
         let m = inputs.effective_mass;
         if m < 0.0 || (m > 0.0 && m < MIN_EFFECTIVE_MASS) {
-            return Err(format!(
-                "piston.effectiveMass = {m} kg must be 0 (not connected) or at least {MIN_EFFECTIVE_MASS} kg"
+            return Err(Error::input(
+                "piston.effectiveMass",
+                format!("= {m} kg must be 0 (not connected) or at least {MIN_EFFECTIVE_MASS} kg"),
             ));
         }
         Ok(())
@@ -354,7 +368,7 @@ impl Actuator {
     /// mass 0), the piston moves linearly, X(t+s) = position + velocity*s; connected, along the
     /// path its load's admittance predicts under the rod force reported at the step's end
     /// ([`predicted`]). On error the state is unchanged.
-    pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
+    pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), Error> {
         self.checked_step(inputs, h, |a| {
             if inputs.effective_mass > 0.0 {
                 a.step_predicted(inputs, h)
@@ -372,11 +386,11 @@ impl Actuator {
         inputs: &Inputs,
         acceleration: f64,
         h: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         if !acceleration.is_finite() {
-            return Err(format!(
+            return Err(Error::InvalidArgument(format!(
                 "the piston's acceleration {acceleration} is not finite"
-            ));
+            )));
         }
         self.checked_step(inputs, h, |a| {
             let force = a.outputs(inputs).rod_force;
@@ -391,11 +405,13 @@ impl Actuator {
         &mut self,
         inputs: &Inputs,
         h: f64,
-        step: impl FnOnce(&mut Self) -> Result<(), String>,
-    ) -> Result<(), String> {
+        step: impl FnOnce(&mut Self) -> Result<(), Error>,
+    ) -> Result<(), Error> {
         self.check_inputs(inputs)?;
         if !(h > 0.0 && h.is_finite()) {
-            return Err(format!("step size {h} s must be positive and finite"));
+            return Err(Error::InvalidArgument(format!(
+                "step size {h} s must be positive and finite"
+            )));
         }
         let before = (self.pressures, self.synced);
         self.follow(inputs);
@@ -459,7 +475,7 @@ impl Actuator {
         acceleration: f64,
         rod_force: f64,
         h: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         let mut y = SVector::from(self.pressures);
         let mut q = SVector::from(self.masses);
         let tol = Tolerances {
@@ -483,11 +499,10 @@ impl Actuator {
         // A piston driven far faster than the gas can follow (some 70 m/s at the defaults)
         // overdraws the chambers.
         if !gas_is_sound(&y.into(), &q.into()) {
-            return Err(format!(
-                "the gas cannot follow the piston at {} m/s over {h} s: a chamber's pressure \
-                 would not stay positive",
-                inputs.velocity
-            ));
+            return Err(Error::GasOverdrawn {
+                velocity: inputs.velocity,
+                h,
+            });
         }
         self.pressures = y.into();
         self.masses = q.into();

@@ -1,6 +1,7 @@
 //! Parameters of the pneumatic actuator (contract names in brackets) with documented defaults.
 
 use super::friction::FrictionParams;
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 
 // The defaults, with their sources, are the start values of
@@ -52,17 +53,20 @@ pub struct ActuatorParams {
 }
 
 /// `Err` naming `name` unless `ok`.
-fn require(ok: bool, name: &str, what: &str, value: f64) -> Result<(), String> {
+fn require(ok: bool, name: &'static str, what: &str, value: f64) -> Result<(), Error> {
     if ok && value.is_finite() {
         Ok(())
     } else {
-        Err(format!("{name} must be {what} (got {value})"))
+        Err(Error::parameter(
+            name,
+            format!("must be {what} (got {value})"),
+        ))
     }
 }
 
 impl ActuatorParams {
     /// Checks every parameter; the message names the first offending one (contract name).
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Error> {
         let positive = [
             ("cylinder.bore", self.bore),
             ("cylinder.stroke", self.stroke),
@@ -174,8 +178,8 @@ mod tests {
         for (spoil, name) in cases {
             let mut p = ActuatorParams::default();
             spoil(&mut p);
-            let msg = p.validate().unwrap_err();
-            assert!(msg.contains(name), "{msg}");
+            let msg = p.validate().unwrap_err().to_string();
+            assert!(msg.starts_with(name), "{msg}");
         }
     }
 }

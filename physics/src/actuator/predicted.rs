@@ -29,6 +29,7 @@
 //! root with `F0`; regula falsi (Illinois) closes the bracket.
 
 use super::{Actuator, Inputs, Path};
+use crate::error::Error;
 
 /// Rod-force resolution of the path's fixed point, N (the pressure integration's own
 /// tolerance, 1e-6 of a few bar on a few cm², is about this).
@@ -44,7 +45,7 @@ impl Actuator {
     /// [`Actuator::step`] for a connected load: the piston follows the path that the rod force
     /// reported at the step's end produces against `effective_mass` and `free_acceleration`,
     /// its end kept within the stroke (where the load's end stops hold it).
-    pub(super) fn step_predicted(&mut self, inputs: &Inputs, h: f64) -> Result<(), String> {
+    pub(super) fn step_predicted(&mut self, inputs: &Inputs, h: f64) -> Result<(), Error> {
         let weight = self.path_weight(inputs, h);
         let correction = self.model_error(inputs);
         // The point mass's acceleration under the force taken, for the next step's correction.
@@ -59,7 +60,7 @@ impl Actuator {
             model(self, force);
             return Ok(());
         }
-        let trial = |force: f64| -> Result<(Actuator, f64), String> {
+        let trial = |force: f64| -> Result<(Actuator, f64), Error> {
             let mut next = self.clone();
             let load = force + inputs.effective_mass * correction;
             let acceleration = self.path_acceleration(inputs, weight, load, h);
@@ -123,7 +124,7 @@ impl Actuator {
 /// The state of the trial force F that reproduces itself (`G(F) = F` to [`FORCE_TOL`]), or the
 /// best of [`MAX_EVALUATIONS`] trials: `F0`, then `G(F0)` (which brackets the root with `F0`,
 /// as `G` falls), then regula falsi (Illinois) inside the bracket.
-fn fixed_point<S>(f0: f64, trial: impl Fn(f64) -> Result<(S, f64), String>) -> Result<S, String> {
+fn fixed_point<S>(f0: f64, trial: impl Fn(f64) -> Result<(S, f64), Error>) -> Result<S, Error> {
     let residual = |f: f64| trial(f).map(|(s, g)| (s, g - f));
     let (s0, r0) = residual(f0)?;
     if r0.abs() <= FORCE_TOL {

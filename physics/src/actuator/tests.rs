@@ -423,7 +423,9 @@ fn bad_inputs_are_rejected_by_name() {
         ),
     ];
     for (inputs, name) in bad {
-        assert!(act.check_inputs(&inputs).unwrap_err().contains(name));
+        let err = act.check_inputs(&inputs).unwrap_err();
+        assert!(matches!(err, Error::InvalidInput { name: n, .. } if n == name));
+        assert!(err.to_string().starts_with(name), "{err}");
         let o = act.outputs(&inputs);
         assert!([o.rod_force, o.friction_force, o.chamber1_mass_flow]
             .iter()
@@ -436,7 +438,8 @@ fn bad_inputs_are_rejected_by_name() {
     };
     assert!(Actuator::new(p, 0.05)
         .unwrap_err()
-        .contains("initial.force"));
+        .to_string()
+        .starts_with("initial.force = -10000 N needs a chamber 1 pressure"));
 }
 
 #[test]
@@ -512,7 +515,8 @@ fn a_step_the_gas_cannot_follow_fails_and_leaves_the_state_as_it_was() {
                         .expect("a state it reached is sound");
                 }
                 Err(e) => {
-                    assert!(e.contains("cannot follow"), "{e}");
+                    assert!(matches!(e, Error::GasOverdrawn { .. }), "{e}");
+                    assert!(e.to_string().contains("cannot follow"), "{e}");
                     assert_eq!(act.pressures, before.pressures);
                     assert_eq!(act.masses, before.masses);
                 }

@@ -4,6 +4,7 @@
 use super::equations::{BASE, FRAME};
 use super::statics::static_equilibrium;
 use super::system::ArmSystem;
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 
 /// How the arm starts (contract enumeration `initial.state`).
@@ -24,7 +25,7 @@ pub struct Start {
 
 /// The static equilibrium at theta6_0 (statics.rs) gives `rod.staticForce` in both cases: for
 /// `undeformed` it is the force of the equilibrium about which the released arm oscillates.
-pub fn start(sys: &mut ArmSystem, theta6_0: f64, state: InitialState) -> Result<Start, String> {
+pub fn start(sys: &mut ArmSystem, theta6_0: f64, state: InitialState) -> Result<Start, Error> {
     let equilibrium = static_equilibrium(&sys.bar, theta6_0)?;
     let linkage = sys.linkage(theta6_0)?;
     // Inside the stroke the end stops exert no force at rest.

@@ -14,6 +14,7 @@
 //! `mechanism.strokeMargin` past an end stop) the closed form is used.
 
 use super::mechanism::{Mechanism, Pose, Reduced};
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 use solvers::chebyshev::{Chebyshev, Jet2};
 
@@ -40,7 +41,7 @@ pub struct Linkage {
 
 impl Linkage {
     /// By the closed-form position analysis.
-    pub fn exact(mechanism: &Mechanism, theta6: f64) -> Result<Self, String> {
+    pub fn exact(mechanism: &Mechanism, theta6: f64) -> Result<Self, Error> {
         let pose = mechanism.pose(theta6)?;
         Ok(Self::new(&pose, mechanism.reduce(&pose)))
     }
@@ -111,7 +112,7 @@ impl LinkageTable {
         None
     }
 
-    fn fit(mechanism: &Mechanism, pieces: usize) -> Result<Self, String> {
+    fn fit(mechanism: &Mechanism, pieces: usize) -> Result<Self, Error> {
         let fit = Chebyshev::fit(
             mechanism.theta6_range(),
             pieces,
@@ -119,14 +120,14 @@ impl LinkageTable {
             |theta6, out| {
                 let l = Linkage::exact(mechanism, theta6)?;
                 out.copy_from_slice(&[l.x, l.j, l.v]);
-                Ok::<(), String>(())
+                Ok::<(), Error>(())
             },
         )?;
         Ok(Self(fit))
     }
 
     /// Every quantity within its `AGREEMENT` of the closed form on an even grid over the range.
-    fn agrees(&self, mechanism: &Mechanism, pieces: usize) -> Result<bool, String> {
+    fn agrees(&self, mechanism: &Mechanism, pieces: usize) -> Result<bool, Error> {
         let (lo, hi) = self.0.interval();
         let points = pieces * CHECK_POINTS;
         let mut worst = [0.0_f64; 7];

@@ -9,6 +9,7 @@
 //! Cholesky factor of M_red and a symmetric eigen-decomposition.
 
 use super::integrals::Coefficients;
+use crate::error::Error;
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -28,21 +29,20 @@ pub struct LockedModes {
 
 impl LockedModes {
     /// Eigen-analysis with modal damping ratio zeta in every mode.
-    pub fn compute(c: &Coefficients, zeta: f64) -> Result<Self, String> {
+    pub fn compute(c: &Coefficients, zeta: f64) -> Result<Self, Error> {
         let d = &c.root_slope;
         let reduced_mass =
             &c.m - d * c.a.transpose() - &c.a * d.transpose() + d * d.transpose() * c.i0;
-        let chol = reduced_mass
-            .clone()
-            .cholesky()
-            .ok_or("arm.modes: the reduced modal mass matrix is not positive definite")?;
+        let chol = reduced_mass.clone().cholesky().ok_or(Error::Modes(
+            "the reduced modal mass matrix is not positive definite",
+        ))?;
         let l = chol.l();
         let l_inv_k = l
             .solve_lower_triangular(&c.k)
-            .ok_or("arm.modes: singular reduced modal mass matrix")?;
+            .ok_or(Error::Modes("singular reduced modal mass matrix"))?;
         let a = l
             .solve_lower_triangular(&l_inv_k.transpose())
-            .ok_or("arm.modes: singular reduced modal mass matrix")?;
+            .ok_or(Error::Modes("singular reduced modal mass matrix"))?;
         let eigen = SymmetricEigen::new((&a + a.transpose()) * 0.5);
         let mut order: Vec<usize> = (0..eigen.eigenvalues.len()).collect();
         order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
@@ -52,7 +52,7 @@ impl LockedModes {
         let shapes = l
             .transpose()
             .solve_upper_triangular(&y)
-            .ok_or("arm.modes: singular reduced modal mass matrix")?;
+            .ok_or(Error::Modes("singular reduced modal mass matrix"))?;
         let modal = DMatrix::from_diagonal(&omega.map(|w| 2.0 * zeta * w));
         let m_phi = &reduced_mass * &shapes;
         let damping = &m_phi * modal * m_phi.transpose();

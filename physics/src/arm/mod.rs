@@ -26,6 +26,7 @@ pub mod params;
 pub mod statics;
 pub mod system;
 
+use crate::error::Error;
 use constraint::RootConstraint;
 use equations::{ArmEquations, BaseInertia, FIRST_MODE};
 use integrals::Coefficients;
@@ -54,7 +55,7 @@ pub struct FlexibleBar {
 
 impl FlexibleBar {
     /// Validates the parameters and precomputes everything (integrals, eigen-analysis).
-    pub fn new(params: &ArmParams) -> Result<Self, String> {
+    pub fn new(params: &ArmParams) -> Result<Self, Error> {
         params.validate()?;
         let modes = AssumedModes::new(params.mode_family, params.modes, params.length);
         let coefficients = Coefficients::compute(
@@ -124,7 +125,7 @@ mod tests {
             outer_diameter: -1.0,
             ..ArmParams::default()
         };
-        let err = FlexibleBar::new(&p).unwrap_err();
+        let err = FlexibleBar::new(&p).unwrap_err().to_string();
         assert!(err.starts_with("arm.outerDiameter"), "{err}");
     }
 

@@ -9,8 +9,8 @@ use super::outputs::{ArmOutputs, Probes, GAUGES};
 use super::params::{ArmParams, MAX_MODES};
 use super::system::{ArmSystem, EndStops, Linkage, Response, MAX_DIM};
 use super::FlexibleBar;
+use crate::error::Error;
 use crate::force_law::ForceLaw;
-use crate::step::StepFailure;
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 use solvers::ggl::{GglSolver, GglSystem, Tolerances};
@@ -72,27 +72,33 @@ impl Default for ArmConfig {
 
 impl ArmConfig {
     /// Checks what the component constructors do not: gauges, initial position, tolerance.
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), Error> {
         for (i, &x) in self.gauges.iter().enumerate() {
             if !(x.is_finite() && (0.0..=self.arm.length).contains(&x)) {
-                return Err(format!(
-                    "gauge.position[{}] must lie on the arm, 0…arm.length = {} m, got {x}",
-                    i + 1,
-                    self.arm.length
-                ));
+                return Err(Error::InvalidParameter {
+                    name: "gauge.position",
+                    index: Some(i + 1),
+                    reason: format!(
+                        "must lie on the arm, 0…arm.length = {} m, got {x}",
+                        self.arm.length
+                    ),
+                });
             }
         }
         let x0 = self.initial_piston_position;
         if !(x0.is_finite() && (0.0..=self.stroke).contains(&x0)) {
-            return Err(format!(
-                "initial.pistonPosition must lie in the stroke, 0…{} m, got {x0}",
-                self.stroke
+            return Err(Error::parameter(
+                "initial.pistonPosition",
+                format!("must lie in the stroke, 0…{} m, got {x0}", self.stroke),
             ));
         }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(format!(
-                "tolerance (solver relative tolerance) must be in (0, 1), got {}",
-                self.tolerance
+            return Err(Error::parameter(
+                "tolerance",
+                format!(
+                    "(solver relative tolerance) must be in (0, 1), got {}",
+                    self.tolerance
+                ),
             ));
         }
         Ok(())
@@ -118,7 +124,7 @@ pub struct FlexibleArm {
 /// Bar, mechanism and end stops from the configuration, with θ6 held at the initial piston
 /// position when `base.locked`: the constrained system both the FMU and the monolithic
 /// reference integrate.
-pub fn assemble(config: &ArmConfig) -> Result<ArmSystem, String> {
+pub fn assemble(config: &ArmConfig) -> Result<ArmSystem, Error> {
     let bar = FlexibleBar::new(&config.arm)?;
     let mechanism = Mechanism::new(config.mechanism.clone(), config.stroke)?
         .with_gravity(config.arm.gravity)?;
@@ -136,7 +142,7 @@ pub fn assemble(config: &ArmConfig) -> Result<ArmSystem, String> {
 
 impl FlexibleArm {
     /// Validates every parameter and sets up the initial state at t = 0.
-    pub fn new(config: ArmConfig) -> Result<Self, String> {
+    pub fn new(config: ArmConfig) -> Result<Self, Error> {
         let mut system = assemble(&config)?;
         config.validate()?;
         let theta6_0 = system.mechanism.theta6_at(config.initial_piston_position)?;
@@ -167,8 +173,8 @@ impl FlexibleArm {
 
     /// Checks an arm decoded from an FMU state against `fresh`, the arm its parameters build:
     /// the same constants, solver layout and tolerances (the state may differ).
-    pub fn check_against(&self, fresh: &FlexibleArm) -> Result<(), String> {
-        let constants = |a: &FlexibleArm| -> Result<_, String> {
+    pub fn check_against(&self, fresh: &FlexibleArm) -> Result<(), Error> {
+        let constants = |a: &FlexibleArm| -> Result<_, Error> {
             let fixed = (
                 &a.probes,
                 a.tolerances,
@@ -177,12 +183,14 @@ impl FlexibleArm {
             );
             Ok((
                 a.system.constants()?,
-                postcard::to_allocvec(&fixed).map_err(|e| e.to_string())?,
+                postcard::to_allocvec(&fixed)?,
                 a.solver.layout(),
             ))
         };
         if constants(self)? != constants(fresh)? {
-            return Err("the arm's constants differ from those its parameters give".into());
+            return Err(Error::StateMismatch(
+                "the arm's constants differ from those its parameters give",
+            ));
         }
         Ok(())
     }
@@ -209,21 +217,23 @@ impl FlexibleArm {
         self.solver.stats()
     }
 
-    /// Integrates over [t, t + h] with the rod force held at `rod_force`. On
-    /// [`StepFailure::Invalid`] (bad arguments) the state is the one before the call. Where the
-    /// solver cannot go on, [`StepFailure::Stopped`]: the arm stays at the last internal step the
-    /// solver accepted (a consistent state, `reached`), or at the step's start.
-    pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), StepFailure> {
+    /// Integrates over [t, t + h] with the rod force held at `rod_force`. Where the solver
+    /// cannot go on, [`Error::Stopped`]: the arm stays at the last internal step the solver
+    /// accepted (a consistent state, `reached`), or at the step's start. On any other error
+    /// (bad arguments) the state is the one before the call.
+    pub fn step(&mut self, rod_force: f64, h: f64) -> Result<(), Error> {
         self.step_law(ForceLaw::held(rod_force), h)
     }
 
     /// [`Self::step`] with the rod force by `law` over the step (its `time` counted from the
     /// step's start): linear in time and in the piston's position and velocity, which the solver
     /// treats implicitly. Afterwards the arm holds the force the law gave at the step's end.
-    pub fn step_law(&mut self, law: ForceLaw, h: f64) -> Result<(), StepFailure> {
+    pub fn step_law(&mut self, law: ForceLaw, h: f64) -> Result<(), Error> {
         law.check_finite()?;
         if !(h.is_finite() && h > 0.0) {
-            return Err(format!("step size must be finite and positive, got {h}").into());
+            return Err(Error::InvalidArgument(format!(
+                "step size must be finite and positive, got {h}"
+            )));
         }
         let saved = Saved::take(self);
         let start_force = self.force_by(&law);
@@ -231,15 +241,21 @@ impl FlexibleArm {
         let t_end = self.solver.t() + h;
         let advanced = self.solver.advance_to(&mut self.system, t_end);
         let end_force = self.force_now();
-        let result = advanced.map_err(String::from).and_then(|()| {
+        let result = advanced.map_err(Error::from).and_then(|()| {
             self.system.law = ForceLaw::held(end_force);
             self.refresh()
         });
         if let Err(e) = result {
-            let reason = format!("arm: {e}{}", self.diagnosis());
+            let reason = Error::Arm {
+                source: Box::new(e),
+                indefinite_at: self.indefinite_at(),
+            };
             let reached = self.stop_early(&saved)?;
             self.rod_work += start_force * (self.linkage.x - saved.linkage.x);
-            return Err(StepFailure::Stopped { reached, reason });
+            return Err(Error::Stopped {
+                reached,
+                reason: Box::new(reason),
+            });
         }
         let mean_force = 0.5 * (start_force + end_force);
         self.rod_work += mean_force * (self.linkage.x - saved.linkage.x);
@@ -279,7 +295,7 @@ impl FlexibleArm {
     /// After a failed solver call: a fresh solver at the last internal step the solver
     /// accepted, when that lies past the step's start and its constrained response is
     /// well defined, else back at the start. Returns the time the arm is at.
-    fn stop_early(&mut self, start: &Saved) -> Result<f64, String> {
+    fn stop_early(&mut self, start: &Saved) -> Result<f64, Error> {
         let mut reached = Saved::take(self);
         reached.law = ForceLaw::held(self.force_now());
         let sound = reached.t > start.t
@@ -300,21 +316,17 @@ impl FlexibleArm {
         m.cholesky().is_some()
     }
 
-    /// Why the solver may have stopped, when the state shows it.
-    fn diagnosis(&mut self) -> String {
+    /// Why the solver may have stopped, when the state shows it: the modal coordinates q_r
+    /// where the inertia matrix M(q) is no longer positive definite.
+    fn indefinite_at(&mut self) -> Option<Vec<f64>> {
         if self.inertia_is_positive() {
-            return String::new();
+            return None;
         }
-        format!(
-            "; the inertia matrix M(q) is no longer positive definite at the deflection reached \
-             (q_r = {:.3?}): the second-order model of paper eqs. 6-8 holds for small \
-             deflections only",
-            &self.solver.q().as_slice()[FIRST_MODE..]
-        )
+        Some(self.solver.q().as_slice()[FIRST_MODE..].to_vec())
     }
 
     /// Linkage and constrained response at the solver's current state.
-    fn refresh(&mut self) -> Result<(), String> {
+    fn refresh(&mut self) -> Result<(), Error> {
         self.linkage = self.system.linkage(self.solver.q()[BASE])?;
         self.response = self.system.response(&mut self.solver)?;
         Ok(())
@@ -405,7 +417,7 @@ impl Saved {
     }
 
     /// A fresh solver at the saved state (rare: only after a failed step).
-    fn restore(&self, arm: &mut FlexibleArm) -> Result<(), String> {
+    fn restore(&self, arm: &mut FlexibleArm) -> Result<(), Error> {
         let n = arm.solver.q().len();
         arm.system.law = self.law;
         let q = DVector::from_column_slice(&self.q[..n]);

@@ -1,5 +1,6 @@
 //! Parameters of the flexible bar and its rigid base (contract names `arm.*`, `base.*`, `gravity`).
 
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -95,23 +96,29 @@ impl ArmParams {
     }
 
     /// Checks every parameter; the message names the offending contract parameter.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Error> {
         positive("arm.length", self.length)?;
         positive("arm.outerDiameter", self.outer_diameter)?;
         non_negative("arm.innerDiameter", self.inner_diameter)?;
         if self.inner_diameter >= self.outer_diameter {
-            return Err("arm.innerDiameter must be less than arm.outerDiameter".into());
+            return Err(Error::parameter(
+                "arm.innerDiameter",
+                "must be less than arm.outerDiameter",
+            ));
         }
         positive("arm.youngsModulus", self.youngs_modulus)?;
         positive("arm.density", self.density)?;
         non_negative("arm.dampingRatio", self.damping_ratio)?;
         if self.damping_ratio >= 1.0 {
-            return Err("arm.dampingRatio must be less than 1 (underdamped modes)".into());
+            return Err(Error::parameter(
+                "arm.dampingRatio",
+                "must be less than 1 (underdamped modes)",
+            ));
         }
         if !(1..=MAX_MODES).contains(&self.modes) {
-            return Err(format!(
-                "arm.modes must be 1…{MAX_MODES}, got {}",
-                self.modes
+            return Err(Error::parameter(
+                "arm.modes",
+                format!("must be 1…{MAX_MODES}, got {}", self.modes),
             ));
         }
         non_negative("gravity", self.gravity)?;
@@ -123,29 +130,38 @@ impl ArmParams {
     }
 }
 
-fn finite(name: &str, value: f64) -> Result<(), String> {
+fn finite(name: &'static str, value: f64) -> Result<(), Error> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(format!("{name} must be finite, got {value}"))
+        Err(Error::parameter(
+            name,
+            format!("must be finite, got {value}"),
+        ))
     }
 }
 
-fn positive(name: &str, value: f64) -> Result<(), String> {
+fn positive(name: &'static str, value: f64) -> Result<(), Error> {
     finite(name, value)?;
     if value > 0.0 {
         Ok(())
     } else {
-        Err(format!("{name} must be positive, got {value}"))
+        Err(Error::parameter(
+            name,
+            format!("must be positive, got {value}"),
+        ))
     }
 }
 
-fn non_negative(name: &str, value: f64) -> Result<(), String> {
+fn non_negative(name: &'static str, value: f64) -> Result<(), Error> {
     finite(name, value)?;
     if value >= 0.0 {
         Ok(())
     } else {
-        Err(format!("{name} must not be negative, got {value}"))
+        Err(Error::parameter(
+            name,
+            format!("must not be negative, got {value}"),
+        ))
     }
 }
 
@@ -168,20 +184,45 @@ mod tests {
             inner_diameter: 0.03,
             ..ArmParams::default()
         };
+        let err = p.validate().unwrap_err();
         assert_eq!(
-            p.validate().unwrap_err(),
+            err.to_string(),
             "arm.innerDiameter must be less than arm.outerDiameter"
         );
+        assert!(matches!(
+            err,
+            crate::Error::InvalidParameter {
+                name: "arm.innerDiameter",
+                index: None,
+                ..
+            }
+        ));
         p.inner_diameter = 0.022;
         p.modes = 9;
-        assert!(p.validate().unwrap_err().starts_with("arm.modes"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("arm.modes"));
         p.modes = 0;
-        assert!(p.validate().unwrap_err().starts_with("arm.modes"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("arm.modes"));
         p.modes = 4;
         p.length = f64::NAN;
-        assert!(p.validate().unwrap_err().starts_with("arm.length"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("arm.length"));
         p.length = 1.5;
         p.base_radius = 0.0;
-        assert!(p.validate().unwrap_err().starts_with("base.radius"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("base.radius"));
     }
 }

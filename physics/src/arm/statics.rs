@@ -3,6 +3,7 @@
 
 use super::equations::{BASE, FRAME};
 use super::FlexibleBar;
+use crate::error::Error;
 use nalgebra::{DMatrix, DVector};
 
 /// Newton iterations before giving up.
@@ -24,7 +25,7 @@ pub struct StaticState {
 }
 
 /// Solves for (theta, q, lambda) at the given theta6, starting from the undeformed arm.
-pub fn static_equilibrium(bar: &FlexibleBar, theta6: f64) -> Result<StaticState, String> {
+pub fn static_equilibrium(bar: &FlexibleBar, theta6: f64) -> Result<StaticState, Error> {
     let dim = bar.equations.dim();
     let mut x = DVector::zeros(dim); // (theta, q_1..q_n, lambda)
     x[0] = theta6 + bar.params.base_attachment_angle;
@@ -35,7 +36,7 @@ pub fn static_equilibrium(bar: &FlexibleBar, theta6: f64) -> Result<StaticState,
         let step = jac
             .lu()
             .solve(&(-r))
-            .ok_or("static equilibrium: singular Jacobian (check arm.* parameters)")?;
+            .ok_or(Error::Statics("singular Jacobian (check arm.* parameters)"))?;
         x += &step;
         let coords = step.rows(0, dim - 1);
         if coords.amax() < STEP_TOLERANCE * bar.params.length.max(1.0) {
@@ -50,7 +51,9 @@ pub fn static_equilibrium(bar: &FlexibleBar, theta6: f64) -> Result<StaticState,
             });
         }
     }
-    Err("static equilibrium: Newton did not converge (arm too soft for its weight?)".into())
+    Err(Error::Statics(
+        "Newton did not converge (arm too soft for its weight?)",
+    ))
 }
 
 struct Workspace {

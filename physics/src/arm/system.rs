@@ -21,6 +21,7 @@ use super::mechanism::{
 };
 use super::params::MAX_MODES;
 use super::FlexibleBar;
+use crate::error::Error;
 use crate::force_law::ForceLaw;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -47,7 +48,7 @@ pub struct EndStops {
 
 impl EndStops {
     /// Checks the contract parameters.
-    pub fn new(stroke: f64, stiffness: f64, damping: f64) -> Result<Self, String> {
+    pub fn new(stroke: f64, stiffness: f64, damping: f64) -> Result<Self, Error> {
         validate_end_stop(stiffness, damping)?;
         Ok(Self {
             stroke,
@@ -152,7 +153,7 @@ impl ArmSystem {
 
     /// The linkage at theta6: from the table where it has one, else by the closed form (cached
     /// for repeated calls at the same theta6).
-    pub fn linkage(&mut self, theta6: f64) -> Result<Linkage, String> {
+    pub fn linkage(&mut self, theta6: f64) -> Result<Linkage, Error> {
         if let Some(l) = self
             .cache
             .filter(|l| l.theta6.to_bits() == theta6.to_bits())
@@ -202,7 +203,7 @@ impl ArmSystem {
 
     /// What its parameters fix (bar, mechanism, end stops, the locked angle, the linkage
     /// table), serialized: equal for equal parameters.
-    pub fn constants(&self) -> Result<Vec<u8>, String> {
+    pub fn constants(&self) -> Result<Vec<u8>, Error> {
         let constants = (
             &self.bar,
             &self.mechanism,
@@ -210,7 +211,7 @@ impl ArmSystem {
             self.locked_theta6,
             &self.table,
         );
-        postcard::to_allocvec(&constants).map_err(|e| e.to_string())
+        postcard::to_allocvec(&constants).map_err(Error::from)
     }
 
     /// Sets [`ArmSystem::contact_frequency`] from the piston's effective mass at q.
@@ -249,7 +250,7 @@ impl ArmSystem {
     /// [M F'; F 0] [zdot; lambda] = [h + Q; −(d(F z)/dq) z] is linear in F, the solver has
     /// solved it at the present rod force (zdot, lambda1), and the part per newton reuses its
     /// factors.
-    pub fn response(&mut self, solver: &mut GglSolver) -> Result<Response, String> {
+    pub fn response(&mut self, solver: &mut GglSolver) -> Result<Response, Error> {
         let (n, m) = (self.dim(), self.constraints());
         let dx = self.linkage(solver.q()[BASE])?.dx;
         let mut s = std::mem::take(&mut self.scratch);
@@ -275,7 +276,7 @@ impl ArmSystem {
             r.lambda_free[k] = solver.lambda1()[k] - f * s.mult[k];
         }
         self.scratch = s;
-        solved.map(|()| r).map_err(String::from)
+        solved.map(|()| r).map_err(Error::from)
     }
 }
 

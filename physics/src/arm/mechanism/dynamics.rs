@@ -9,6 +9,7 @@
 use super::jet::{Jet, PointJet};
 use super::kinematics::Pose;
 use super::Mechanism;
+use crate::error::Error;
 use nalgebra::Vector2;
 
 /// Links 2–5 reduced to θ6.
@@ -47,7 +48,7 @@ pub(super) struct Body {
 
 impl Mechanism {
     /// The links 2–5 reduced to θ6: J, dJ/dθ6, V, dV/dθ6.
-    pub fn reduced_inertia(&self, theta6: f64) -> Result<Reduced, String> {
+    pub fn reduced_inertia(&self, theta6: f64) -> Result<Reduced, Error> {
         Ok(self.reduce(&self.pose(theta6)?))
     }
 

@@ -7,6 +7,8 @@
 //! not C1, at δ = 0. Power balance: F Ẋ = −d/dt(½ k δ²) − (F_n − k δ) δ̇, and (F_n − k δ) δ̇ ≥ 0
 //! in every case, so the law only stores (½ k δ²) and dissipates.
 
+use crate::error::Error;
+
 /// Penetration over which the damping is ramped in (m): small against the penetrations of
 /// 1e5…1e7 N/m stops under the arm's load (millimetres), large against round-off.
 pub const DAMPING_RAMP_DEPTH: f64 = 1e-4;
@@ -70,14 +72,15 @@ pub fn end_stop_dissipation(x: f64, xdot: f64, stroke: f64, stiffness: f64, damp
 }
 
 /// Checks `endStop.stiffness` and `endStop.damping`.
-pub fn validate_end_stop(stiffness: f64, damping: f64) -> Result<(), String> {
+pub fn validate_end_stop(stiffness: f64, damping: f64) -> Result<(), Error> {
     for (name, value) in [
         ("endStop.stiffness", stiffness),
         ("endStop.damping", damping),
     ] {
         if !(value.is_finite() && value >= 0.0) {
-            return Err(format!(
-                "{name} must be finite and not negative, got {value}"
+            return Err(Error::parameter(
+                name,
+                format!("must be finite and not negative, got {value}"),
             ));
         }
     }
@@ -177,10 +180,12 @@ mod tests {
     fn bad_parameters_are_named() {
         assert!(validate_end_stop(-1.0, 0.0)
             .unwrap_err()
-            .contains("endStop.stiffness"));
+            .to_string()
+            .starts_with("endStop.stiffness must be finite and not negative"));
         assert!(validate_end_stop(1.0, f64::NAN)
             .unwrap_err()
-            .contains("endStop.damping"));
+            .to_string()
+            .starts_with("endStop.damping"));
         assert!(validate_end_stop(1e6, 1e3).is_ok());
     }
 }

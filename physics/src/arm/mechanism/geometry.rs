@@ -31,6 +31,7 @@
 //! | 4 crank | 0.2 kg | 0.0424 m from O4 at θ4 + 45° | 6.0e-4 kg·m² (two 0.12 m arms at 90°) |
 //! | 5 coupler | 0.2 kg | 0.100 m from C towards D | 6.7e-4 kg·m² (0.2 m bar) |
 
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 
 /// What values a parameter may take; `validate` checks them.
@@ -47,7 +48,7 @@ enum Kind {
 }
 
 impl Kind {
-    fn check(self, name: &str, value: f64) -> Result<(), String> {
+    fn check(self, name: &'static str, value: f64) -> Result<(), Error> {
         let ok = value.is_finite()
             && match self {
                 Kind::Finite => true,
@@ -64,7 +65,10 @@ impl Kind {
         if ok {
             Ok(())
         } else {
-            Err(format!("{name} must be {rule}, got {value}"))
+            Err(Error::parameter(
+                name,
+                format!("must be {rule}, got {value}"),
+            ))
         }
     }
 }
@@ -100,16 +104,16 @@ macro_rules! mechanism_params {
             }
 
             /// Sets the parameter with this full FMU name (checked later by `validate`).
-            pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
+            pub fn set(&mut self, name: &str, value: f64) -> Result<(), Error> {
                 match name {
                     $( concat!("mechanism.", $name) => self.$field = value, )*
-                    _ => return Err(format!("unknown mechanism parameter {name}")),
+                    _ => return Err(Error::UnknownParameter(name.to_string())),
                 }
                 Ok(())
             }
 
             /// Checks each value on its own; whether the linkage assembles is `Mechanism::new`'s job.
-            pub fn validate(&self) -> Result<(), String> {
+            pub fn validate(&self) -> Result<(), Error> {
                 $( Kind::$kind.check(concat!("mechanism.", $name), self.$field)?; )*
                 Ok(())
             }
@@ -201,8 +205,8 @@ mod tests {
         for (name, value) in cases {
             let mut p = MechanismParams::default();
             p.set(name, value).unwrap();
-            let err = p.validate().unwrap_err();
-            assert!(err.contains(name), "{err}");
+            let err = p.validate().unwrap_err().to_string();
+            assert!(err.starts_with(name), "{err}");
         }
     }
 }

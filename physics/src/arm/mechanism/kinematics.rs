@@ -9,6 +9,7 @@
 
 use super::geometry::MechanismParams;
 use super::jet::{acute_angle, cross, unit, unit_perp, Jet, PointJet};
+use crate::error::Error;
 use nalgebra::Vector2;
 
 /// |sin(θ5 − θ4)| below this is a toggle position of the four-bar: θ6 cannot move on.
@@ -85,35 +86,39 @@ fn residual(p: &MechanismParams, d: &Vector2<f64>, theta4: f64, theta5: f64) -> 
 }
 
 /// Checks that the four-bar is away from a toggle and in the chosen assembly mode.
-pub fn check_branch(p: &MechanismParams, theta4: f64, theta5: f64) -> Result<(), String> {
+pub fn check_branch(p: &MechanismParams, theta4: f64, theta5: f64) -> Result<(), Error> {
     let sine = (theta5 - theta4).sin();
     if sine.abs() < TOGGLE_SINE {
-        return Err("the four-bar is at a toggle position (coupler along the crank)".into());
+        return Err(Error::Linkage(
+            "the four-bar is at a toggle position (coupler along the crank)".into(),
+        ));
     }
     if sine.signum() != p.assembly_mode {
-        return Err("the four-bar is in the other assembly mode".into());
+        return Err(Error::Linkage(
+            "the four-bar is in the other assembly mode".into(),
+        ));
     }
     Ok(())
 }
 
 /// Closed-form assembly of the four-bar at θ6 (intersection of the circles about O4 and D) in
 /// the chosen assembly mode.
-pub fn assemble_four_bar(p: &MechanismParams, theta6: f64) -> Result<(f64, f64), String> {
+pub fn assemble_four_bar(p: &MechanismParams, theta6: f64) -> Result<(f64, f64), Error> {
     let d = base_pin(p, theta6).p;
     let w = d - crank_pivot(p);
     let dist = w.norm();
     let (rc, l5) = (p.crank_radius, p.coupler_length);
     if dist > rc + l5 {
-        return Err(format!(
+        return Err(Error::Linkage(format!(
             "mechanism.couplerLength = {l5} m is too short: with mechanism.crankRadius = {rc} m \
              it cannot reach from the crank to the base pin {dist:.4} m away at theta6 = {theta6}"
-        ));
+        )));
     }
     if dist < (rc - l5).abs() {
-        return Err(format!(
+        return Err(Error::Linkage(format!(
             "mechanism.couplerLength = {l5} m does not fit mechanism.crankRadius = {rc} m: the base \
              pin is only {dist:.4} m from the crank pivot at theta6 = {theta6}"
-        ));
+        )));
     }
     let along = (rc * rc - l5 * l5 + dist * dist) / (2.0 * dist);
     let across = (rc * rc - along * along).max(0.0).sqrt();

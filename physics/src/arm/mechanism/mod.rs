@@ -24,6 +24,7 @@ pub use geometry::MechanismParams;
 pub use jet::Jet;
 pub use kinematics::Pose;
 
+use crate::error::Error;
 use kinematics::{assemble_four_bar, check_branch, pose_at};
 use serde::{Deserialize, Serialize};
 
@@ -63,11 +64,12 @@ impl Mechanism {
     /// extending as θ6 grows, over the whole stroke plus `mechanism.strokeMargin` at each end.
     /// The reference configuration, where the inversion of X(θ6) starts, is θ6 = 0 (the arm
     /// level).
-    pub fn new(params: MechanismParams, stroke: f64) -> Result<Self, String> {
+    pub fn new(params: MechanismParams, stroke: f64) -> Result<Self, Error> {
         params.validate()?;
         if !(stroke.is_finite() && stroke > 0.0) {
-            return Err(format!(
-                "cylinder.stroke must be finite and positive, got {stroke}"
+            return Err(Error::parameter(
+                "cylinder.stroke",
+                format!("must be finite and positive, got {stroke}"),
             ));
         }
         let margin = params.stroke_margin;
@@ -80,8 +82,9 @@ impl Mechanism {
         };
         mechanism.check_extends_upward(&mechanism.pose(REFERENCE_THETA6)?)?;
         let reach = |x: f64| {
-            mechanism.theta6_at(x).map_err(|e| {
-                format!("the linkage cannot reach X = {x} m (cylinder.stroke, mechanism.strokeMargin): {e}")
+            mechanism.theta6_at(x).map_err(|e| Error::Unreachable {
+                x,
+                source: Box::new(e),
             })
         };
         let range = (reach(-margin)?, reach(stroke + margin)?);
@@ -92,10 +95,11 @@ impl Mechanism {
     }
 
     /// Uses the arm's gravity (m/s², along −Y) for the links' potential.
-    pub fn with_gravity(mut self, gravity: f64) -> Result<Self, String> {
+    pub fn with_gravity(mut self, gravity: f64) -> Result<Self, Error> {
         if !(gravity.is_finite() && gravity >= 0.0) {
-            return Err(format!(
-                "gravity must be finite and not negative, got {gravity}"
+            return Err(Error::parameter(
+                "gravity",
+                format!("must be finite and not negative, got {gravity}"),
             ));
         }
         self.gravity = gravity;
@@ -128,14 +132,16 @@ impl Mechanism {
     /// Piston position and its first two derivatives with respect to θ6, by loop closure in
     /// closed form (the crank pin C where the circles about O4 and D meet, on the side of the
     /// chosen assembly mode): no iteration, so every θ6 costs the same few operations.
-    pub fn pose(&self, theta6: f64) -> Result<Pose, String> {
+    pub fn pose(&self, theta6: f64) -> Result<Pose, Error> {
         if !theta6.is_finite() {
-            return Err(format!("mechanism: theta6 must be finite, got {theta6}"));
+            return Err(Error::Linkage(format!(
+                "mechanism: theta6 must be finite, got {theta6}"
+            )));
         }
         if (theta6 - REFERENCE_THETA6).abs() > MAX_SPAN {
-            return Err(format!(
+            return Err(Error::Linkage(format!(
                 "mechanism: theta6 = {theta6} rad is beyond any position the linkage can reach"
-            ));
+            )));
         }
         let (theta4, theta5) = assemble_four_bar(&self.params, theta6)?;
         check_branch(&self.params, theta4, theta5)?;
@@ -143,11 +149,11 @@ impl Mechanism {
     }
 
     /// θ6 at which the piston is at `x` (Newton on X(θ6)), for initialisation.
-    pub fn theta6_at(&self, x: f64) -> Result<f64, String> {
+    pub fn theta6_at(&self, x: f64) -> Result<f64, Error> {
         if !x.is_finite() {
-            return Err(format!(
+            return Err(Error::Linkage(format!(
                 "mechanism: piston position must be finite, got {x}"
-            ));
+            )));
         }
         let mut theta6 = REFERENCE_THETA6;
         for _ in 0..MAX_INVERSE_ITERATIONS {
@@ -160,25 +166,25 @@ impl Mechanism {
             let step = -error / pose.dx_dtheta6;
             theta6 += step.clamp(-MAX_THETA6_STEP, MAX_THETA6_STEP);
         }
-        Err(format!(
+        Err(Error::Linkage(format!(
             "mechanism: no theta6 found for piston position {x} m"
-        ))
+        )))
     }
 
     /// Extending the rod must raise the arm: dX/dθ6 > 0.
-    fn check_extends_upward(&self, pose: &Pose) -> Result<(), String> {
+    fn check_extends_upward(&self, pose: &Pose) -> Result<(), Error> {
         if pose.dx_dtheta6 > 0.0 {
             return Ok(());
         }
-        Err(format!(
+        Err(Error::Linkage(format!(
             "mechanism: dX/dtheta6 = {:.4e} m/rad at theta6 = {:.4} rad; extending the rod must \
              raise the arm (check mechanism.crankRodAngle, mechanism.barrelPivotX/Y)",
             pose.dx_dtheta6, pose.theta6
-        ))
+        )))
     }
 
     /// Checks the linkage at evenly spaced θ6 over `range`.
-    fn scan(&self, range: (f64, f64)) -> Result<(), String> {
+    fn scan(&self, range: (f64, f64)) -> Result<(), Error> {
         for i in 0..=SCAN_POINTS {
             let theta6 = range.0 + (range.1 - range.0) * (i as f64 / SCAN_POINTS as f64);
             self.check_extends_upward(&self.pose(theta6)?)?;

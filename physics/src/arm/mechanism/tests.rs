@@ -162,14 +162,22 @@ fn geometries_that_cannot_work_are_rejected() {
         p.set(name, value).unwrap();
         Mechanism::new(p, STROKE)
     };
-    let short = with("mechanism.couplerLength", 0.05).unwrap_err();
+    let short = with("mechanism.couplerLength", 0.05)
+        .unwrap_err()
+        .to_string();
     assert!(short.contains("mechanism.couplerLength"), "{short}");
-    let reversed = with("mechanism.crankRodAngle", -std::f64::consts::FRAC_PI_2).unwrap_err();
+    let reversed = with("mechanism.crankRodAngle", -std::f64::consts::FRAC_PI_2)
+        .unwrap_err()
+        .to_string();
     assert!(reversed.contains("mechanism.crankRodAngle"), "{reversed}");
     // Assembles at mid-stroke but a 0.4 m stroke would drive the four-bar through its limits.
     let long = Mechanism::new(MechanismParams::default(), 0.4).unwrap_err();
+    assert!(matches!(long, Error::Unreachable { .. }), "{long}");
+    let long = long.to_string();
     assert!(long.contains("cylinder.stroke"), "{long}");
-    let none = Mechanism::new(MechanismParams::default(), 0.0).unwrap_err();
+    let none = Mechanism::new(MechanismParams::default(), 0.0)
+        .unwrap_err()
+        .to_string();
     assert!(none.contains("cylinder.stroke"), "{none}");
     assert!(default_mechanism().with_gravity(f64::NAN).is_err());
 }

@@ -38,15 +38,14 @@ fn checked_step(
             prop_assert!((arm.time() - (t + h)).abs() <= slack);
             false
         }
-        Err(StepFailure::Stopped { reached, reason }) => {
+        Err(Error::Stopped { reached, reason }) => {
+            let reason = reason.to_string();
             prop_assert!(reason.contains("no longer positive definite"), "{reason}");
             prop_assert!(t <= reached && reached <= t + h);
             prop_assert_eq!(arm.time(), reached);
             true
         }
-        Err(StepFailure::Invalid(e)) => {
-            return Err(TestCaseError::fail(format!("error for a valid input: {e}")))
-        }
+        Err(e) => return Err(TestCaseError::fail(format!("error for a valid input: {e}"))),
     };
     prop_assert!(finite(&arm.outputs(force)));
     Ok(stopped)

@@ -376,7 +376,8 @@ fn bad_parameters_are_named() {
     for (name, edit) in cases {
         let mut c = ArmConfig::default();
         edit(&mut c);
-        let err = FlexibleArm::new(c).err().unwrap_or_default();
+        let err = FlexibleArm::new(c).err().map(|e| e.to_string());
+        let err = err.unwrap_or_default();
         assert!(err.contains(name), "{name}: {err}");
     }
 }
