@@ -9,7 +9,7 @@ use solvers::SolverError;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Error {
     /// A parameter outside its domain, by the name the model declares it under (`name[index]`
-    /// for an element of an array): "`name`[`index`] `reason`".
+    /// for an element of an array): `"{name}[{index}] {reason}"`.
     InvalidParameter {
         /// The parameter's declared name.
         name: &'static str,
