@@ -1,5 +1,6 @@
 //! The declaration of one model (`<Model>.toml`), checked and expanded into scalar variables.
 
+use crate::error::Error;
 use crate::icon::IconSpec;
 use crate::units::{UnitSpec, Units};
 use serde::Deserialize;
@@ -153,7 +154,7 @@ const TYPES: [&str; 4] = ["Real", "Integer", "Boolean", "Enumeration"];
 
 /// The declaration's variables, each array expanded into its scalars, checked (with `units`, the
 /// units the declaration may use).
-pub(crate) fn expand(spec: &Spec, units: &Units) -> Result<Vec<Var>, String> {
+pub(crate) fn expand(spec: &Spec, units: &Units) -> Result<Vec<Var>, Error> {
     let mut vars = Vec::new();
     for v in &spec.variables {
         check_spec(v, units)?;
@@ -190,76 +191,82 @@ pub(crate) fn expand(spec: &Spec, units: &Units) -> Result<Vec<Var>, String> {
     let is_input = |d: &String| vars.iter().any(|w| &w.name == d && w.causality == "input");
     for v in &vars {
         if let Some(d) = v.depends_on.iter().find(|d| !is_input(d)) {
-            return Err(format!("{}: dependsOn {d:?} is not an input", v.name));
+            return Err(Error::DependsOnNoInput {
+                variable: v.name.clone(),
+                input: d.clone(),
+            });
         }
     }
     if let Some(d) = spec.initial_inputs.iter().find(|d| !is_input(d)) {
-        return Err(format!("initialInputs: {d:?} is not an input"));
+        return Err(Error::InitialInputNoInput { input: d.clone() });
     }
     Ok(vars)
 }
 
-fn check_spec(v: &VarSpec, units: &Units) -> Result<(), String> {
+fn check_spec(v: &VarSpec, units: &Units) -> Result<(), Error> {
+    let variable = || v.name.clone();
     if !CAUSALITIES.contains(&v.causality.as_str()) {
-        return Err(format!("{}: unknown causality {:?}", v.name, v.causality));
+        return Err(Error::UnknownCausality {
+            variable: variable(),
+            causality: v.causality.clone(),
+        });
     }
     if v.size == Some(0) {
-        return Err(format!("{}: size must be at least 1", v.name));
+        return Err(Error::ZeroSize {
+            variable: variable(),
+        });
     }
     let ty = v.ty.as_deref().unwrap_or("Real");
     if ty == "String" {
-        return Err(format!(
-            "{}: String variables are not supported by fmi-export (a model's variables are Real, Integer, Boolean or Enumeration)",
-            v.name
-        ));
+        return Err(Error::StringVariable {
+            variable: variable(),
+        });
     }
     if !TYPES.contains(&ty) {
-        return Err(format!(
-            "{}: unknown type {ty:?} (known: {})",
-            v.name,
-            TYPES.join(", ")
-        ));
+        return Err(Error::UnknownType {
+            variable: variable(),
+            ty: ty.into(),
+            known: TYPES.to_vec(),
+        });
     }
     let needs_start = matches!(v.causality.as_str(), "parameter" | "input");
     if needs_start != v.start.is_some() {
-        return Err(format!(
-            "{}: a {} {} a start value",
-            v.name,
-            v.causality,
-            if needs_start {
-                "needs"
-            } else {
-                "must not have"
-            }
-        ));
+        return Err(Error::Start {
+            variable: variable(),
+            causality: v.causality.clone(),
+            needed: needs_start,
+        });
     }
     if ty == "Enumeration" && (v.declared_type.is_none() || v.items.is_empty()) {
-        return Err(format!(
-            "{}: an Enumeration needs declaredType and items",
-            v.name
-        ));
+        return Err(Error::EnumerationIncomplete {
+            variable: variable(),
+        });
     }
     if ty == "Real" && v.unit.is_none() {
-        return Err(format!("{}: a Real needs a unit", v.name));
+        return Err(Error::RealWithoutUnit {
+            variable: variable(),
+        });
     }
     match (&v.unit, &v.display_unit) {
         (Some(u), display) => {
-            let unit = units.get(u).map_err(|e| format!("{}: {e}", v.name))?;
+            let unit = units.get(u).map_err(|e| Error::VariableUnit {
+                variable: variable(),
+                source: Box::new(e),
+            })?;
             if let Some(d) = display.as_ref().filter(|d| unit.display(d).is_none()) {
-                let known: Vec<&str> = unit.display.iter().map(|d| d.name.as_str()).collect();
-                return Err(format!(
-                    "{}: displayUnit {d:?} is no display unit of {u:?} (it has: {}); a `[[unit]]` \
-                     named {u:?} in the declaration may give it more",
-                    v.name,
-                    if known.is_empty() {
-                        "none".to_string()
-                    } else {
-                        known.join(", ")
-                    }
-                ));
+                return Err(Error::UnknownDisplayUnit {
+                    variable: variable(),
+                    display: d.clone(),
+                    unit: u.clone(),
+                    known: unit.display.iter().map(|d| d.name.clone()).collect(),
+                });
             }
         }
-        (None, Some(_)) => return Err(format!("{}: a displayUnit needs a unit", v.name)),
+        (None, Some(_)) => {
+            return Err(Error::DisplayUnitWithoutUnit {
+                variable: variable(),
+            })
+        }
         (None, None) => {}
     }
     Ok(())
@@ -274,14 +281,16 @@ fn default_variability(causality: &str, ty: &str) -> String {
     .into()
 }
 
-fn start_value(v: &VarSpec, index: usize, ty: &str) -> Result<Option<f64>, String> {
+fn start_value(v: &VarSpec, index: usize, ty: &str) -> Result<Option<f64>, Error> {
     let Some(start) = &v.start else {
         return Ok(None);
     };
     let value = match (start, v.size) {
         (toml::Value::Array(a), Some(n)) if a.len() == n => &a[index],
         (toml::Value::Array(_), _) => {
-            return Err(format!("{}: start array length must equal size", v.name))
+            return Err(Error::StartLength {
+                variable: v.name.clone(),
+            })
         }
         (s, _) => s,
     };
@@ -291,9 +300,19 @@ fn start_value(v: &VarSpec, index: usize, ty: &str) -> Result<Option<f64>, Strin
         (toml::Value::Boolean(b), "Boolean") => f64::from(u8::from(*b)),
         (toml::Value::String(s), "Enumeration") => {
             let pos = v.items.iter().position(|[item, _]| item == s);
-            pos.ok_or(format!("{}: start {s:?} is not an item", v.name))? as f64 + 1.0
+            let no_item = || Error::StartNoItem {
+                variable: v.name.clone(),
+                start: s.clone(),
+            };
+            pos.ok_or_else(no_item)? as f64 + 1.0
         }
-        _ => return Err(format!("{}: start {value} does not fit type {ty}", v.name)),
+        _ => {
+            return Err(Error::StartType {
+                variable: v.name.clone(),
+                start: value.clone(),
+                ty: ty.into(),
+            })
+        }
     };
     Ok(Some(number))
 }

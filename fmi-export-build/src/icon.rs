@@ -3,6 +3,7 @@
 //! also as `model.png`). The shapes are in the icon's coordinates, −100 … 100 both ways with y up
 //! (the default `CoordinateSystem` of `terminalsAndIcons.xml`), painted in order.
 
+use crate::error::Error;
 use serde::Deserialize;
 use std::fmt::Write;
 
@@ -63,17 +64,18 @@ struct Paint {
 }
 
 /// The icon as SVG text and as PNG bytes.
-pub(crate) fn draw(icon: &IconSpec) -> Result<(String, Vec<u8>), String> {
+pub(crate) fn draw(icon: &IconSpec) -> Result<(String, Vec<u8>), Error> {
     let shapes = icon
         .shape
         .iter()
         .enumerate()
-        .map(|(i, s)| check(s).map_err(|e| format!("icon shape {}: {e}", i + 1)))
+        .map(|(i, s)| check(s, i + 1))
         .collect::<Result<Vec<_>, _>>()?;
     Ok((svg(&shapes), png(&raster(&shapes))?))
 }
 
-fn check(s: &Shape) -> Result<Paint, String> {
+/// Shape number `shape` (from 1), checked.
+fn check(s: &Shape, shape: usize) -> Result<Paint, Error> {
     let wanted = match s.kind {
         Kind::Rect => s.points.len() == 2,
         Kind::Circle => s.points.len() == 1 && s.radius.is_some_and(|r| r > 0.0),
@@ -81,12 +83,13 @@ fn check(s: &Shape) -> Result<Paint, String> {
         Kind::Line => s.points.len() >= 2 && s.fill.is_none(),
     };
     if !wanted {
-        return Err("a rect has 2 points, a circle 1 and a radius > 0, a polygon 3 or more, a line 2 or more and no fill".into());
+        return Err(Error::ShapeGeometry { shape });
     }
+    let colour = |text| colour(text, shape);
     let fill = s.fill.as_deref().map(colour).transpose()?;
     let stroke = s.stroke.as_deref().map(colour).transpose()?;
     if fill.is_none() && stroke.is_none() {
-        return Err("neither fill nor stroke".into());
+        return Err(Error::ShapeUnpainted { shape });
     }
     let mut points = s.points.clone();
     if s.kind == Kind::Rect {
@@ -103,18 +106,19 @@ fn check(s: &Shape) -> Result<Paint, String> {
     })
 }
 
-fn colour(text: &str) -> Result<[u8; 3], String> {
+/// `#rrggbb` of shape number `shape`.
+fn colour(text: &str, shape: usize) -> Result<[u8; 3], Error> {
+    let bad = |source| Error::Colour {
+        shape,
+        colour: text.into(),
+        source,
+    };
     let hex = text
         .strip_prefix('#')
-        .filter(|h| h.len() == 6)
-        .ok_or_else(|| format!("colour {text:?} is not #rrggbb"))?;
-    let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16);
-    let bad = |_| format!("colour {text:?} is not #rrggbb");
-    Ok([
-        byte(0).map_err(bad)?,
-        byte(2).map_err(bad)?,
-        byte(4).map_err(bad)?,
-    ])
+        .filter(|h| h.len() == 6 && h.is_ascii())
+        .ok_or_else(|| bad(None))?;
+    let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|e| bad(Some(e)));
+    Ok([byte(0)?, byte(2)?, byte(4)?])
 }
 
 fn hex([r, g, b]: [u8; 3]) -> String {
@@ -257,14 +261,14 @@ fn segment_distance(a: [f64; 2], b: [f64; 2], q: [f64; 2]) -> f64 {
     distance([a[0] + t * d[0], a[1] + t * d[1]], q)
 }
 
-fn png(rgba: &[u8]) -> Result<Vec<u8>, String> {
+fn png(rgba: &[u8]) -> Result<Vec<u8>, Error> {
     let mut bytes = Vec::new();
     let mut encoder = png::Encoder::new(&mut bytes, PIXELS, PIXELS);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
-    writer.write_image_data(rgba).map_err(|e| e.to_string())?;
-    writer.finish().map_err(|e| e.to_string())?;
+    let mut writer = encoder.write_header().map_err(Error::Png)?;
+    writer.write_image_data(rgba).map_err(Error::Png)?;
+    writer.finish().map_err(Error::Png)?;
     Ok(bytes)
 }
 
@@ -297,7 +301,7 @@ mod tests {
             Some("#ff0000"),
         );
         let circle = shape(Kind::Circle, vec![[0.0, 0.0]], Some("#0000ff"));
-        let shapes = [check(&rect).unwrap(), check(&circle).unwrap()];
+        let shapes = [check(&rect, 1).unwrap(), check(&circle, 2).unwrap()];
         let rgba = raster(&shapes);
         assert_eq!(
             pixel(&rgba, 0.5, 0.5),
@@ -349,7 +353,7 @@ mod tests {
 
     #[test]
     fn a_malformed_shape_is_refused_with_its_number() {
-        let bad = |s: Shape| draw(&IconSpec { shape: vec![s] }).unwrap_err();
+        let bad = |s: Shape| draw(&IconSpec { shape: vec![s] }).unwrap_err().to_string();
         let e = bad(shape(Kind::Rect, vec![[0.0, 0.0]], None));
         assert!(e.starts_with("icon shape 1: a rect has 2 points"), "{e}");
         let e = bad(shape(

@@ -17,11 +17,13 @@
 //! The `author`, `version`, `copyright` and `license` of both descriptions come from the Cargo
 //! package whose build script calls [`generate_dir`] ([`Package`]): one place for each.
 //!
-//! Call [`generate_dir`] from a model crate's `build.rs`.
+//! Call [`generate_dir`] from a model crate's `build.rs`. What fails is an [`Error`], its cause
+//! kept as its source; [`report`] writes the whole chain.
 
 #![warn(missing_docs)]
 
 mod declaration;
+mod error;
 mod html;
 mod icon;
 mod package;
@@ -35,6 +37,7 @@ mod xmlw;
 
 use declaration::Var;
 pub use declaration::{Experiment, Spec, TerminalSpec, VarSpec};
+pub use error::{report, Error};
 pub use html::escape;
 pub use icon::{IconSpec, Kind, Shape};
 pub use package::Package;
@@ -79,7 +82,7 @@ pub const LOG_CATEGORIES: [(&str, &str); 4] = [
 ];
 
 /// Generates everything for one declaration of a model that `package` builds.
-pub fn generate(spec: &Spec, package: &Package) -> Result<Generated, String> {
+pub fn generate(spec: &Spec, package: &Package) -> Result<Generated, Error> {
     let units = Units::of(&spec.units)?;
     let vars = declaration::expand(spec, &units)?;
     terminals::check(spec)?;
@@ -95,14 +98,23 @@ pub fn generate(spec: &Spec, package: &Package) -> Result<Generated, String> {
 }
 
 /// Reads and checks the declaration in `path`.
-pub fn read(path: &Path) -> Result<Spec, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+pub fn read(path: &Path) -> Result<Spec, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.into(),
+        source,
+    })?;
+    toml::from_str(&text).map_err(|source| Error::Parse {
+        path: path.into(),
+        source,
+    })
 }
 
 /// The declarations (`*.toml`) in `dir`, sorted by file name.
-pub fn declarations(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+pub fn declarations(dir: &Path) -> Result<Vec<PathBuf>, Error> {
+    let entries = std::fs::read_dir(dir).map_err(|source| Error::Read {
+        path: dir.into(),
+        source,
+    })?;
     let mut paths: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
@@ -115,14 +127,15 @@ pub fn declarations(dir: &Path) -> Result<Vec<PathBuf>, String> {
 /// `<Model>.terminals.xml` and `<Model>.icon.{svg,png}` (empty where not declared) in cargo's
 /// `OUT_DIR`, with the version, authors and licence of the build script's package;
 /// tells cargo to rerun when `dir` changes. A declaration that does not check, or a package
-/// without authors or licence, fails the build with its message.
+/// without authors or licence, fails the build with its message (the [`report`] of its
+/// [`Error`]).
 pub fn generate_dir(dir: &Path) {
     let out = out_dir();
     println!("cargo:rerun-if-changed={}", dir.display());
-    let package = Package::from_cargo_env().unwrap_or_else(|e| panic!("{e}"));
-    for path in declarations(dir).unwrap_or_else(|e| panic!("{e}")) {
-        let spec = read(&path).unwrap_or_else(|e| panic!("{e}"));
-        let g = generate(&spec, &package).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let package = Package::from_cargo_env().unwrap_or_else(|e| fail(&e));
+    for path in declarations(dir).unwrap_or_else(|e| fail(&e)) {
+        let spec = read(&path).unwrap_or_else(|e| fail(&e));
+        let g = generate(&spec, &package).unwrap_or_else(|e| fail_in(&path, &e));
         let name = &spec.model_name;
         let files = [
             ("xml", &g.xml),
@@ -150,17 +163,27 @@ pub fn generate_dir(dir: &Path) {
 pub fn generate_defaults(dir: &Path) {
     let out = out_dir();
     println!("cargo:rerun-if-changed={}", dir.display());
-    for path in declarations(dir).unwrap_or_else(|e| panic!("{e}")) {
-        let spec = read(&path).unwrap_or_else(|e| panic!("{e}"));
+    for path in declarations(dir).unwrap_or_else(|e| fail(&e)) {
+        let spec = read(&path).unwrap_or_else(|e| fail(&e));
         let vars = Units::of(&spec.units)
             .and_then(|units| declaration::expand(&spec, &units))
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            .unwrap_or_else(|e| fail_in(&path, &e));
         let body = rust::defaults(&spec, &vars);
         write(
             &out.join(format!("defaults_{}.rs", spec.model_name)),
             body.as_bytes(),
         );
     }
+}
+
+/// Fails the build script with `error`'s [`report`].
+fn fail(error: &Error) -> ! {
+    panic!("{}", report(error))
+}
+
+/// Fails the build script with `error`'s [`report`], found in the declaration `path`.
+fn fail_in(path: &Path, error: &Error) -> ! {
+    panic!("{}: {}", path.display(), report(error))
 }
 
 fn out_dir() -> PathBuf {
@@ -175,7 +198,7 @@ fn fmt_real(x: f64) -> String {
     format!("{x:?}")
 }
 
-fn guid(spec: &Spec, vars: &[Var], units: &Units) -> Result<String, String> {
+fn guid(spec: &Spec, vars: &[Var], units: &Units) -> Result<String, Error> {
     let mut canon = format!(
         "{}|dd={}|init={:?}|od={}|ii={}|",
         spec.model_name,

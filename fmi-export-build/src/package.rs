@@ -2,6 +2,8 @@
 //! `license` of the modelDescription, taken from the Cargo package whose build script generates
 //! it, so they are stated once, in its `Cargo.toml` (or its workspace's).
 
+use crate::error::Error;
+
 /// The Cargo package that builds a model, as its `Cargo.toml` states it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Package {
@@ -15,7 +17,7 @@ pub struct Package {
 
 impl Package {
     /// The package of the running build script, from the variables cargo sets for it.
-    pub fn from_cargo_env() -> Result<Self, String> {
+    pub fn from_cargo_env() -> Result<Self, Error> {
         let var = |name: &str| std::env::var(name).unwrap_or_default();
         Self::from_cargo(
             &var("CARGO_PKG_NAME"),
@@ -32,15 +34,16 @@ impl Package {
         version: &str,
         authors: &str,
         license: &str,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let authors: Vec<String> = authors
             .split(':')
             .map(str::trim)
             .filter(|a| !a.is_empty())
             .map(String::from)
             .collect();
-        let missing = |field: &str| {
-            format!("{name}'s Cargo.toml declares no `{field}`: the modelDescription states it")
+        let missing = |field| Error::PackageField {
+            package: name.into(),
+            field,
         };
         if authors.is_empty() {
             return Err(missing("authors"));
@@ -86,14 +89,28 @@ mod tests {
         assert_eq!(p.author(), "Ann Example <ann@example.org>, Bo");
         assert_eq!(p.copyright(), "Copyright (c) Ann Example, Bo");
         let cargo = Package::from_cargo("m", "1.2.0", "Ann Example <ann@example.org>:Bo", "MIT");
-        assert_eq!(cargo, Ok(p));
+        assert_eq!(cargo.unwrap(), p);
     }
 
     #[test]
     fn a_package_without_authors_or_licence_is_refused() {
         let e = Package::from_cargo("m", "1.0.0", "", "MIT").unwrap_err();
-        assert!(e.contains("m's Cargo.toml declares no `authors`"), "{e}");
+        assert!(
+            matches!(
+                e,
+                Error::PackageField {
+                    field: "authors",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(
+            e.to_string()
+                .contains("m's Cargo.toml declares no `authors`"),
+            "{e}"
+        );
         let e = Package::from_cargo("m", "1.0.0", "Ann", "").unwrap_err();
-        assert!(e.contains("`license`"), "{e}");
+        assert!(e.to_string().contains("`license`"), "{e}");
     }
 }

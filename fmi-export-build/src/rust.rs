@@ -1,6 +1,7 @@
 //! The Rust side of a declaration: the variable table, value references and GUID as constants.
 
 use crate::declaration::{arrays, ident, Spec, Var, FMI3_TIME_VR};
+use crate::error::Error;
 use crate::fmt_real;
 use crate::shared::used_units;
 use crate::units::Units;
@@ -23,7 +24,7 @@ fn graphics(spec: &Spec) -> (String, String) {
     (terminals.unwrap_or_else(none), icon.unwrap_or_else(none))
 }
 
-pub(crate) fn rust(spec: &Spec, vars: &[Var], units: &Units, guid: &str) -> Result<String, String> {
+pub(crate) fn rust(spec: &Spec, vars: &[Var], units: &Units, guid: &str) -> Result<String, Error> {
     let name = &spec.model_name;
     let mut r = String::new();
     let _ = writeln!(

@@ -1,6 +1,7 @@
 //! The elements the FMI 2.0 and FMI 3.0 modelDescriptions write alike.
 
 use crate::declaration::{Spec, Var};
+use crate::error::Error;
 use crate::units::Units;
 use crate::xmlw::{some, Attrs, Xml};
 use crate::{fmt_real, Package, LOG_CATEGORIES};
@@ -41,7 +42,7 @@ pub(crate) fn used_units(vars: &[Var]) -> Vec<&str> {
 
 /// `<UnitDefinitions>`: every unit used, with its SI base-unit exponents (those other than 0),
 /// its factor and offset (unless 1 and 0) and its display units.
-pub(crate) fn unit_definitions(x: &mut Xml, vars: &[Var], units: &Units) -> Result<(), String> {
+pub(crate) fn unit_definitions(x: &mut Xml, vars: &[Var], units: &Units) -> Result<(), Error> {
     x.open("UnitDefinitions", vec![]);
     for u in used_units(vars) {
         let unit = units.get(u)?;

@@ -4,13 +4,14 @@
 //! renames its member and a terminal cannot list a variable that is not there.
 
 use crate::declaration::{Spec, TerminalSpec};
+use crate::error::Error;
 use crate::xmlw::{some, Attrs, Xml};
 
 /// The predefined matching rules (FMI 3.0, table 20).
 const RULES: [&str; 4] = ["plug", "bus", "sequence", "none"];
 
 /// The file's text, or `None` for a model with neither icon nor terminals.
-pub(crate) fn xml(spec: &Spec) -> Result<Option<String>, String> {
+pub(crate) fn xml(spec: &Spec) -> Result<Option<String>, Error> {
     if spec.icon.is_none() && spec.terminals.is_empty() {
         return Ok(None);
     }
@@ -42,13 +43,14 @@ pub(crate) fn xml(spec: &Spec) -> Result<Option<String>, String> {
     x.finish().map(Some)
 }
 
-fn terminal(x: &mut Xml, spec: &Spec, t: &TerminalSpec) -> Result<(), String> {
+fn terminal(x: &mut Xml, spec: &Spec, t: &TerminalSpec) -> Result<(), Error> {
     let rule = t.matching_rule.as_deref().unwrap_or("bus");
     if !RULES.contains(&rule) {
-        return Err(format!(
-            "terminal {}: matchingRule {rule:?} is none of {RULES:?}",
-            t.name
-        ));
+        return Err(Error::MatchingRule {
+            terminal: t.name.clone(),
+            rule: rule.into(),
+            known: RULES,
+        });
     }
     let members: Vec<_> = spec
         .variables
@@ -56,10 +58,9 @@ fn terminal(x: &mut Xml, spec: &Spec, t: &TerminalSpec) -> Result<(), String> {
         .filter(|v| v.terminal.as_deref() == Some(&t.name))
         .collect();
     if members.is_empty() {
-        return Err(format!(
-            "terminal {}: no variable names it as its `terminal`",
-            t.name
-        ));
+        return Err(Error::EmptyTerminal {
+            terminal: t.name.clone(),
+        });
     }
     x.open(
         "Terminal",
@@ -72,7 +73,9 @@ fn terminal(x: &mut Xml, spec: &Spec, t: &TerminalSpec) -> Result<(), String> {
     );
     for v in members {
         if v.size.is_some() {
-            return Err(format!("{}: an array cannot be a terminal member", v.name));
+            return Err(Error::ArrayTerminalMember {
+                variable: v.name.clone(),
+            });
         }
         x.empty(
             "TerminalMemberVariable",
@@ -88,11 +91,14 @@ fn terminal(x: &mut Xml, spec: &Spec, t: &TerminalSpec) -> Result<(), String> {
 }
 
 /// A variable's `terminal` must be declared.
-pub(crate) fn check(spec: &Spec) -> Result<(), String> {
+pub(crate) fn check(spec: &Spec) -> Result<(), Error> {
     for v in &spec.variables {
         if let Some(t) = &v.terminal {
             if !spec.terminals.iter().any(|d| &d.name == t) {
-                return Err(format!("{}: terminal {t:?} is not declared", v.name));
+                return Err(Error::UndeclaredTerminal {
+                    variable: v.name.clone(),
+                    terminal: t.clone(),
+                });
             }
         }
     }
@@ -149,11 +155,18 @@ description = "x"
     #[test]
     fn an_undeclared_or_empty_terminal_is_refused() {
         let e = super::check(&spec("", "terminal = \"flange\"")).unwrap_err();
-        assert_eq!(e, "flange.force: terminal \"flange\" is not declared");
+        assert_eq!(
+            e.to_string(),
+            "flange.force: terminal \"flange\" is not declared"
+        );
         let e = super::xml(&spec(FLANGE, "")).unwrap_err();
-        assert_eq!(e, "terminal flange: no variable names it as its `terminal`");
+        assert_eq!(
+            e.to_string(),
+            "terminal flange: no variable names it as its `terminal`"
+        );
         let bad = format!("{FLANGE}\nmatchingRule = \"any\"");
         let e = super::xml(&spec(&bad, "terminal = \"flange\"")).unwrap_err();
+        let e = e.to_string();
         assert!(
             e.starts_with("terminal flange: matchingRule \"any\""),
             "{e}"

@@ -2,6 +2,7 @@
 //! units) and the model's own (its `[[unit]]` tables, in the same format), each with its base-unit
 //! exponents, factor, offset and display units.
 
+use crate::error::Error;
 use serde::Deserialize;
 
 /// FMI's SI base units, as `<BaseUnit>` names its exponent attributes (FMI 2.0 and 3.0), in the
@@ -74,7 +75,7 @@ impl Definition {
         self.display.iter().find(|d| d.name == name)
     }
 
-    fn of(spec: &UnitSpec) -> Result<Self, String> {
+    fn of(spec: &UnitSpec) -> Result<Self, Error> {
         let name = &spec.name;
         let mut unit = Definition {
             name: name.clone(),
@@ -87,45 +88,48 @@ impl Definition {
             let number = || match value {
                 toml::Value::Float(x) if x.is_finite() => Ok(*x),
                 toml::Value::Integer(i) => Ok(*i as f64),
-                _ => Err(format!(
-                    "unit {name:?}: baseUnit {key} = {value} is not a number"
-                )),
+                _ => Err(Error::BaseUnitNotNumber {
+                    unit: name.clone(),
+                    key: key.clone(),
+                    value: value.clone(),
+                }),
             };
             match key.as_str() {
                 "factor" => unit.factor = number()?,
                 "offset" => unit.offset = number()?,
                 _ => {
                     let Some(i) = BASE_UNITS.iter().position(|b| b == key) else {
-                        return Err(format!(
-                            "unit {name:?}: baseUnit has {key:?}, which is no base unit (its keys: \
-                             the exponents of {}, and factor, offset)",
-                            BASE_UNITS.join(", ")
-                        ));
+                        return Err(Error::NoBaseUnit {
+                            unit: name.clone(),
+                            key: key.clone(),
+                            base_units: &BASE_UNITS,
+                        });
                     };
                     let exponent = value.as_integer().and_then(|e| i32::try_from(e).ok());
-                    unit.exponents[i] = exponent.ok_or_else(|| {
-                        format!("unit {name:?}: the exponent {key} = {value} is not an integer")
+                    unit.exponents[i] = exponent.ok_or_else(|| Error::ExponentNotInteger {
+                        unit: name.clone(),
+                        key: key.clone(),
+                        value: value.clone(),
                     })?;
                 }
             }
         }
         if unit.factor == 0.0 {
-            return Err(format!("unit {name:?}: baseUnit factor must not be 0"));
+            return Err(Error::ZeroFactor { unit: name.clone() });
         }
         let mut seen: Vec<&str> = Vec::new();
         for d in &unit.display {
             if d.factor == 0.0 || !d.factor.is_finite() || !d.offset.is_finite() {
-                return Err(format!(
-                    "unit {name:?}: display unit {:?} needs a finite factor other than 0 and a \
-                     finite offset",
-                    d.name
-                ));
+                return Err(Error::DisplayUnitScale {
+                    unit: name.clone(),
+                    display: d.name.clone(),
+                });
             }
             if seen.contains(&d.name.as_str()) {
-                return Err(format!(
-                    "unit {name:?}: display unit {:?} declared twice",
-                    d.name
-                ));
+                return Err(Error::DisplayUnitTwice {
+                    unit: name.clone(),
+                    display: d.name.clone(),
+                });
             }
             seen.push(&d.name);
         }
@@ -142,11 +146,13 @@ pub(crate) struct Units {
 impl Units {
     /// The units of a declaration whose `[[unit]]` tables are `declared`: one that does not
     /// check, or one declared twice, is refused.
-    pub fn of(declared: &[UnitSpec]) -> Result<Self, String> {
+    pub fn of(declared: &[UnitSpec]) -> Result<Self, Error> {
         let mut own: Vec<Definition> = Vec::new();
         for u in declared {
             if own.iter().any(|d| d.name == u.name) {
-                return Err(format!("unit {:?} declared twice", u.name));
+                return Err(Error::UnitTwice {
+                    unit: u.name.clone(),
+                });
             }
             own.push(Definition::of(u)?);
         }
@@ -158,22 +164,15 @@ impl Units {
 
     /// The unit called `name`: the declaration's own, else the built-in one; an unknown unit is
     /// an error that says how to declare it.
-    pub fn get(&self, name: &str) -> Result<&Definition, String> {
+    pub fn get(&self, name: &str) -> Result<&Definition, Error> {
         self.own
             .iter()
             .chain(&self.built_in)
             .find(|d| d.name == name)
-            .ok_or_else(|| {
-                let known: Vec<&str> = self.built_in.iter().map(|d| d.name.as_str()).collect();
-                format!(
-                    "unit {name:?} is neither built in nor declared: declare it in the model's \
-                     declaration, a table `[[unit]]` with `name = {name:?}`, `baseUnit = {{ … }}` \
-                     (its exponents of the SI base units {}, 0 left out; optionally factor and \
-                     offset) and optionally `displayUnit = [{{ name, factor, offset }}, …]`, as \
-                     fmi-export's README shows; built in: {}",
-                    BASE_UNITS.join(", "),
-                    known.join(" ")
-                )
+            .ok_or_else(|| Error::UnknownUnit {
+                unit: name.into(),
+                base_units: &BASE_UNITS,
+                built_in: self.built_in.iter().map(|d| d.name.clone()).collect(),
             })
     }
 
@@ -194,14 +193,13 @@ impl Units {
 }
 
 /// The built-in units, read from [`BUILT_IN`].
-fn built_in() -> Result<Vec<Definition>, String> {
+fn built_in() -> Result<Vec<Definition>, Error> {
     #[derive(Deserialize)]
     #[serde(deny_unknown_fields)]
     struct Table {
         unit: Vec<UnitSpec>,
     }
-    let table: Table =
-        toml::from_str(BUILT_IN).map_err(|e| format!("fmi-export-build's units.toml: {e}"))?;
+    let table: Table = toml::from_str(BUILT_IN).map_err(Error::BuiltInUnits)?;
     table.unit.iter().map(Definition::of).collect()
 }
 
@@ -209,7 +207,7 @@ fn built_in() -> Result<Vec<Definition>, String> {
 mod tests {
     use super::*;
     use crate::declaration::{test_spec, Spec};
-    use crate::{generate, Generated, Package};
+    use crate::{generate, report, Generated, Package};
 
     /// A model `Cell` with the variables `vars` (`[[variable]]` tables) and `units` (`[[unit]]`
     /// tables).
@@ -221,7 +219,7 @@ mod tests {
         )
     }
 
-    fn generated(spec: &Spec) -> Result<Generated, String> {
+    fn generated(spec: &Spec) -> Result<Generated, Error> {
         generate(
             spec,
             &Package::from_cargo("cell", "1.0.0", "Ann", "MIT").unwrap(),
@@ -316,6 +314,12 @@ mod tests {
             .err()
             .unwrap();
         assert!(
+            matches!(&e, Error::VariableUnit { variable, source }
+                if variable == "cell.flow" && matches!(**source, Error::UnknownUnit { .. })),
+            "{e:?}"
+        );
+        let e = report(&e);
+        assert!(
             e.starts_with(r#"cell.flow: unit "mol/s" is neither built in nor declared"#),
             "{e}"
         );
@@ -332,7 +336,7 @@ mod tests {
     #[test]
     fn a_bad_unit_declaration_is_refused() {
         let vars = output("cell.flow", "mol/s", None);
-        let refused = |unit: &str| generated(&cell(&vars, unit)).err().unwrap();
+        let refused = |unit: &str| generated(&cell(&vars, unit)).err().unwrap().to_string();
         let e = refused("[[unit]]\nname = \"mol/s\"\nbaseUnit = { mole = 1, s = -1 }");
         assert!(e.contains(r#""mole", which is no base unit"#), "{e}");
         let e = refused("[[unit]]\nname = \"mol/s\"\nbaseUnit = { mol = 0.5 }");
@@ -346,7 +350,8 @@ mod tests {
             OWN,
         ))
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
         assert!(
             e.contains(r#"displayUnit "degR" is no display unit of "degC" (it has: degF)"#),
             "{e}"

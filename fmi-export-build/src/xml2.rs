@@ -2,6 +2,7 @@
 //! escaped).
 
 use crate::declaration::{Spec, Var};
+use crate::error::Error;
 use crate::shared::{
     default_experiment, enumeration_items, log_categories, root_attributes, unit_definitions,
     value_text,
@@ -16,7 +17,7 @@ pub(crate) fn xml(
     vars: &[Var],
     units: &Units,
     guid: &str,
-) -> Result<String, String> {
+) -> Result<String, Error> {
     let mut x = Xml::document();
     let id = ("guid", guid);
     let attrs = root_attributes(

@@ -7,6 +7,7 @@
 //! 2.0's.
 
 use crate::declaration::{arrays, Array, Spec, Var, FMI3_TIME_VR};
+use crate::error::Error;
 use crate::shared::{
     default_experiment, enumeration_items, log_categories, root_attributes, unit_definitions,
     value_text,
@@ -24,11 +25,9 @@ pub(crate) fn xml(
     vars: &[Var],
     units: &Units,
     token: &str,
-) -> Result<String, String> {
+) -> Result<String, Error> {
     if vars.iter().any(|v| v.name == TIME) {
-        return Err(format!(
-            "{TIME:?} is FMI 3.0's independent variable: rename it"
-        ));
+        return Err(Error::Time { name: TIME });
     }
     let mut x = Xml::document();
     let id = ("instantiationToken", token);

@@ -1,6 +1,7 @@
 //! A small writer over quick-xml for the modelDescriptions: elements with attributes in order,
 //! every attribute value escaped by quick-xml.
 
+use crate::error::Error;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
@@ -47,8 +48,8 @@ impl Xml {
     }
 
     /// The text written, with a final newline.
-    pub(crate) fn finish(self) -> Result<String, String> {
-        let mut text = String::from_utf8(self.0.into_inner()).map_err(|e| e.to_string())?;
+    pub(crate) fn finish(self) -> Result<String, Error> {
+        let mut text = String::from_utf8(self.0.into_inner()).map_err(Error::XmlNotUtf8)?;
         text.push('\n');
         Ok(text)
     }

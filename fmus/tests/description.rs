@@ -284,6 +284,7 @@ fn a_bad_declaration_is_refused() {
     s.variables[0].start = None;
     assert!(generator::generate(&s, &package())
         .unwrap_err()
+        .to_string()
         .contains("needs a start"));
     let mut s = spec("PneumaticActuator");
     s.variables[0].unit = Some("furlong".into());
@@ -297,11 +298,13 @@ fn a_bad_declaration_is_refused() {
     out.depends_on = vec!["rod.force".into()];
     assert!(generator::generate(&s, &package())
         .unwrap_err()
+        .to_string()
         .contains("not an input"));
     let mut s = spec("PneumaticActuator");
     s.initial_inputs = vec!["rod.force".into()];
     assert!(generator::generate(&s, &package())
         .unwrap_err()
+        .to_string()
         .contains("initialInputs"));
 }
 
