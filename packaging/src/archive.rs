@@ -1,9 +1,10 @@
 //! The `.fmu` and `.ssp` zip archives, written deterministically: fixed order, fixed time stamps,
 //! fixed permissions, forward slashes.
 
+use crate::error::Error;
 use fmi_export::ModelInfo;
 pub use fmi_platform::{rust_target, Platform, HOST};
-use std::io::Write;
+use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
@@ -62,10 +63,8 @@ pub struct Documentation {
 
 impl Documentation {
     /// `documentation/…`: `index.html` (`page` with the section) and the files.
-    pub fn entries(&self, page: &str) -> Result<Vec<Entry>, String> {
-        let (head, tail) = page
-            .rsplit_once("</body>")
-            .ok_or("documentation/index.html has no </body>")?;
+    pub fn entries(&self, page: &str) -> Result<Vec<Entry>, Error> {
+        let (head, tail) = page.rsplit_once("</body>").ok_or(Error::PageWithoutBody)?;
         let html = format!("{head}{}</body>{tail}", self.section);
         let files = self.files.iter().map(|f| Entry {
             name: format!("documentation/{}", f.name),
@@ -90,7 +89,7 @@ pub fn write_fmu(
     binaries: &[(String, PathBuf)],
     docs: &Documentation,
     extra: &[Entry],
-) -> Result<(), String> {
+) -> Result<(), Error> {
     let mut entries = vec![Entry::file(
         "modelDescription.xml",
         version.model_description(info),
@@ -99,14 +98,17 @@ pub fn write_fmu(
     entries.extend(graphics(info, version));
     entries.extend(extra.iter().cloned());
     for (target, file) in binaries {
-        let platform = Platform::of(target)?;
+        let platform = Platform::of(target).map_err(Error::Platform)?;
         let name = format!(
             "binaries/{}/{}",
             version.folder(&platform),
             platform.binary(info.name)
         );
         if entries.iter().any(|e| e.name == name) {
-            return Err(format!("{}: two binaries for {name}", path.display()));
+            return Err(Error::TwoBinaries {
+                fmu: path.into(),
+                member: name,
+            });
         }
         entries.push(Entry {
             name,
@@ -138,9 +140,17 @@ fn graphics(info: &ModelInfo, version: Version) -> Vec<Entry> {
 }
 
 /// Writes the zip `path` with `entries`, sorted by name.
-pub fn write_zip(path: &Path, mut entries: Vec<Entry>) -> Result<(), String> {
+pub fn write_zip(path: &Path, mut entries: Vec<Entry>) -> Result<(), Error> {
     entries.sort_by(|a, b| a.name.cmp(&b.name));
-    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let write = |source| Error::Write {
+        path: path.into(),
+        source,
+    };
+    let zip_error = |source| Error::Zip {
+        path: path.into(),
+        source,
+    };
+    let file = std::fs::File::create(path).map_err(write)?;
     let mut zip = ZipWriter::new(file);
     for entry in entries {
         let options = SimpleFileOptions::default()
@@ -148,30 +158,49 @@ pub fn write_zip(path: &Path, mut entries: Vec<Entry>) -> Result<(), String> {
             .last_modified_time(DateTime::default())
             .unix_permissions(if entry.executable { 0o755 } else { 0o644 });
         zip.start_file(entry.name.as_str(), options)
-            .map_err(|e| e.to_string())?;
-        zip.write_all(&entry.bytes).map_err(|e| e.to_string())?;
+            .map_err(zip_error)?;
+        zip.write_all(&entry.bytes).map_err(write)?;
     }
-    zip.finish().map_err(|e| e.to_string())?;
+    zip.finish().map_err(zip_error)?;
     Ok(())
 }
 
+/// The bytes of the member `name` of the zip archive `zip`, read from `archive` (for the
+/// messages).
+pub fn read_member(zip: impl Read + Seek, archive: &Path, name: &str) -> Result<Vec<u8>, Error> {
+    let mut zip = zip::ZipArchive::new(zip).map_err(|source| Error::Zip {
+        path: archive.into(),
+        source,
+    })?;
+    let mut file = zip.by_name(name).map_err(|source| Error::ZipMember {
+        archive: archive.into(),
+        member: name.into(),
+        source,
+    })?;
+    let mut out = Vec::new();
+    file.read_to_end(&mut out)
+        .map_err(|source| Error::ReadMember {
+            archive: archive.into(),
+            member: name.into(),
+            source,
+        })?;
+    Ok(out)
+}
+
 /// The binary's bytes, refused when missing or when it does not carry the model's GUID.
-fn read_binary(file: &Path, info: &ModelInfo) -> Result<Vec<u8>, String> {
-    let bytes = std::fs::read(file).map_err(|e| {
-        format!(
-            "binary of {} missing: {}: {e} (build it, or drop --no-build)",
-            info.name,
-            file.display()
-        )
+fn read_binary(file: &Path, info: &ModelInfo) -> Result<Vec<u8>, Error> {
+    let bytes = std::fs::read(file).map_err(|source| Error::MissingBinary {
+        model: info.name.into(),
+        path: file.into(),
+        source,
     })?;
     let guid = info.guid.as_bytes();
     if !bytes.windows(guid.len()).any(|w| w == guid) {
-        return Err(format!(
-            "{} is stale: it does not carry {}'s GUID {} (rebuild it)",
-            file.display(),
-            info.name,
-            info.guid
-        ));
+        return Err(Error::StaleBinary {
+            path: file.into(),
+            model: info.name.into(),
+            guid: info.guid.into(),
+        });
     }
     Ok(bytes)
 }
@@ -202,7 +231,7 @@ mod tests {
             )?;
             let zip = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
             let all = zip.file_names().map(|n| n.unwrap().into_owned());
-            Ok::<_, String>(
+            Ok::<_, Error>(
                 all.filter(|n| n.starts_with("binaries/"))
                     .collect::<Vec<_>>(),
             )
@@ -227,7 +256,8 @@ mod tests {
             Version::Fmi2,
             &["x86_64-apple-darwin", "aarch64-apple-darwin"],
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(
             e.ends_with(&format!("two binaries for binaries/darwin64/{name}.dylib")),
             "{e}"

@@ -5,6 +5,7 @@
 use cosim::{Results, Scenario};
 use fmi_export::ModelInfo;
 use packaging::references::Case;
+use packaging::Error;
 use std::f64::consts::TAU;
 use std::path::Path;
 
@@ -12,12 +13,12 @@ use std::path::Path;
 const PAPER_SAMPLE: usize = 5;
 
 /// The paper's experiment, run by the master on the two packaged FMUs.
-pub fn paper_run(actuator: &Path, arm: &Path) -> Result<(Scenario, Results), String> {
+pub fn paper_run(actuator: &Path, arm: &Path) -> Result<(Scenario, Results), Error> {
     let scenario = Scenario::paper();
-    let fmus = cosim::Fmus::open(actuator, arm).map_err(|e| e.to_string())?;
-    let results = cosim::run(&scenario, &fmus, scenario.scheme);
-    match &results.error {
-        Some(e) => Err(format!("the paper's experiment for the references: {e}")),
+    let fmus = cosim::Fmus::open(actuator, arm).map_err(Error::PaperRun)?;
+    let mut results = cosim::run(&scenario, &fmus, scenario.scheme);
+    match results.error.take() {
+        Some(e) => Err(Error::PaperRun(e)),
         None => Ok((scenario, results)),
     }
 }
@@ -27,7 +28,7 @@ pub fn of(
     info: &ModelInfo,
     paper: &(Scenario, Results),
     static_force: f64,
-) -> Result<Vec<Case>, String> {
+) -> Result<Vec<Case>, Error> {
     let name = info.name;
     let start = |input: &str| {
         let declared = info.variables.iter().find(|v| v.name == input);
@@ -70,7 +71,7 @@ pub fn of(
             200,
             &[("piston.position", &position)],
         ),
-        other => return Err(format!("no reference case for {other}")),
+        other => return Err(Error::NoCase(other.into())),
     };
     let mut cases = vec![own];
     if let Some(other) = coupled_to(name) {
@@ -94,13 +95,18 @@ fn paper_case(
     name: &str,
     other: &str,
     (scenario, results): &(Scenario, Results),
-) -> Result<Case, String> {
+) -> Result<Case, Error> {
     let (actuator, arm) = cosim::coupling::connected_inputs(scenario.scheme.connected());
     let inputs = if other == "arm" { actuator } else { arm };
     let h = scenario.macro_step * PAPER_SAMPLE as f64;
     let steps = scenario.steps() / PAPER_SAMPLE;
-    let sampled = |column: &str| -> Result<Vec<f64>, String> {
-        let values = results.require(column).map_err(|e| e.to_string())?;
+    let sampled = |column: &str| -> Result<Vec<f64>, Error> {
+        let values = results
+            .require(column)
+            .map_err(|source| Error::PaperColumn {
+                column: column.into(),
+                source,
+            })?;
         let picked: Vec<f64> = values
             .iter()
             .step_by(PAPER_SAMPLE)
@@ -109,20 +115,19 @@ fn paper_case(
             .collect();
         match picked.len() == steps + 1 {
             true => Ok(picked),
-            false => Err(format!(
-                "the coupled run has {} rows of {column}",
-                values.len()
-            )),
+            false => Err(Error::PaperRows {
+                column: column.into(),
+                rows: values.len(),
+            }),
         }
     };
     let times = sampled("time")?;
     if let Some(k) = (0..=steps).find(|&k| (times[k] - k as f64 * h).abs() > 1e-9) {
-        return Err(format!(
-            "the coupled run's row {} is at {} s, not {} s",
-            k * PAPER_SAMPLE,
-            times[k],
-            k as f64 * h
-        ));
+        return Err(Error::PaperTime {
+            row: k * PAPER_SAMPLE,
+            time: times[k],
+            expected: k as f64 * h,
+        });
     }
     let columns = inputs.iter().map(|input| {
         let column = match *input {
@@ -139,6 +144,6 @@ fn paper_case(
         ),
         step: h,
         steps,
-        inputs: columns.collect::<Result<_, String>>()?,
+        inputs: columns.collect::<Result<_, Error>>()?,
     })
 }

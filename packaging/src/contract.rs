@@ -6,9 +6,10 @@
 //! `arm.q[8]`. Optional variables (the rod force law's ports, an extension) may be left out;
 //! declared, they are checked like the others.
 
+use crate::archive::read_member;
+use crate::error::Error;
 use serde::Deserialize;
 use std::collections::BTreeMap;
-use std::io::Read;
 use std::path::Path;
 
 /// The contract as the repository carries it.
@@ -70,30 +71,34 @@ const TYPES3: [(&str, &str); 5] = [
 
 impl Contract {
     /// The repository's contract.
-    pub fn ours() -> Result<Contract, String> {
-        serde_json::from_str(CONTRACT_JSON).map_err(|e| format!("docs/contract.json: {e}"))
+    pub fn ours() -> Result<Contract, Error> {
+        serde_json::from_str(CONTRACT_JSON).map_err(Error::ContractJson)
     }
 
     /// Every breach of the contract by the FMU at `path` (empty: it honours the contract).
-    pub fn check_fmu(&self, path: &Path) -> Result<Vec<String>, String> {
+    pub fn check_fmu(&self, path: &Path) -> Result<Vec<String>, Error> {
         let xml = read_model_description(path)?;
-        self.check_xml(&xml)
-            .map_err(|e| format!("{}: {e}", path.display()))
+        self.check_xml(&xml).map_err(|e| Error::Check {
+            fmu: path.into(),
+            source: Box::new(e),
+        })
     }
 
     /// Every breach by the model described in `xml`; an error if it is no contract model.
-    pub fn check_xml(&self, xml: &str) -> Result<Vec<String>, String> {
-        let doc =
-            roxmltree::Document::parse(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
+    pub fn check_xml(&self, xml: &str) -> Result<Vec<String>, Error> {
+        let doc = roxmltree::Document::parse(xml).map_err(|source| Error::Xml {
+            what: "modelDescription.xml".into(),
+            source,
+        })?;
         let root = doc.root_element();
         let ident = child(root, "CoSimulation")
-            .ok_or("no CoSimulation element")?
+            .ok_or(Error::NoCoSimulation)?
             .attribute("modelIdentifier")
             .unwrap_or_default();
         let model = self
             .models
             .get(ident)
-            .ok_or_else(|| format!("modelIdentifier {ident:?} is not in the contract"))?;
+            .ok_or_else(|| Error::NotInContract(ident.into()))?;
         let (types, vars) = (simple_types(root), variables(root));
         let roles = [
             ("input", &model.inputs, false),
@@ -156,17 +161,17 @@ impl Contract {
     }
 }
 
-fn read_model_description(path: &Path) -> Result<String, String> {
-    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut entry = zip
-        .by_name("modelDescription.xml")
-        .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
-    let mut xml = String::new();
-    entry
-        .read_to_string(&mut xml)
-        .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
-    Ok(xml)
+fn read_model_description(path: &Path) -> Result<String, Error> {
+    const MEMBER: &str = "modelDescription.xml";
+    let file = std::fs::File::open(path).map_err(|source| Error::Read {
+        path: path.into(),
+        source,
+    })?;
+    let bytes = read_member(file, path, MEMBER)?;
+    String::from_utf8(bytes).map_err(|source| Error::NotUtf8 {
+        what: format!("{}: {MEMBER}", path.display()),
+        source,
+    })
 }
 
 fn child<'a>(node: roxmltree::Node<'a, 'a>, tag: &str) -> Option<roxmltree::Node<'a, 'a>> {

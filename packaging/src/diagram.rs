@@ -4,9 +4,11 @@
 //! connection as orthogonal lines. Nothing of the packaging's own layout is used, so the picture
 //! shows the shipped geometry and cannot drift from it.
 
+use crate::archive::read_member;
+use crate::error::Error;
 use roxmltree::{Document, Node};
 use std::fmt::Write;
-use std::io::{Cursor, Read};
+use std::io::Cursor;
 use std::path::Path;
 
 /// Pixels per unit of the system's coordinates.
@@ -31,15 +33,26 @@ impl Element {
 }
 
 /// The SVG of the system file at `path`.
-pub fn svg(path: &Path) -> Result<String, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let ssd = member(&bytes, "SystemStructure.ssd")?;
-    let text = String::from_utf8(ssd).map_err(|e| format!("SystemStructure.ssd: {e}"))?;
-    let doc = Document::parse(&text).map_err(|e| format!("SystemStructure.ssd: {e}"))?;
+pub fn svg(path: &Path) -> Result<String, Error> {
+    const SSD: &str = "SystemStructure.ssd";
+    let bytes = std::fs::read(path).map_err(|source| Error::Read {
+        path: path.into(),
+        source,
+    })?;
+    let ssd = read_member(Cursor::new(&bytes), path, SSD)?;
+    let what = || format!("{}: {SSD}", path.display());
+    let text = String::from_utf8(ssd).map_err(|source| Error::NotUtf8 {
+        what: what(),
+        source,
+    })?;
+    let doc = Document::parse(&text).map_err(|source| Error::Xml {
+        what: what(),
+        source,
+    })?;
     let elements = doc
         .descendants()
         .filter(|n| n.has_tag_name("Component"))
-        .map(|n| element(&bytes, n))
+        .map(|n| element(path, &bytes, n))
         .collect::<Result<Vec<_>, _>>()?;
     let connections: Vec<[Option<&str>; 4]> = doc
         .descendants()
@@ -58,27 +71,23 @@ pub fn svg(path: &Path) -> Result<String, String> {
     Ok(draw(name, &elements, &connections))
 }
 
-/// The bytes of the zip member `name` inside `zip`.
-fn member(zip: &[u8], name: &str) -> Result<Vec<u8>, String> {
-    let mut archive = zip::ZipArchive::new(Cursor::new(zip)).map_err(|e| e.to_string())?;
-    let mut file = archive.by_name(name).map_err(|e| format!("{name}: {e}"))?;
-    let mut out = Vec::new();
-    file.read_to_end(&mut out)
-        .map_err(|e| format!("{name}: {e}"))?;
-    Ok(out)
-}
-
-fn element(ssp: &[u8], n: Node) -> Result<Element, String> {
+/// The component `n` of the system file `path`, whose bytes are `ssp`.
+fn element(path: &Path, ssp: &[u8], n: Node) -> Result<Element, Error> {
     let name = n.attribute("name").unwrap_or_default().to_string();
     let geometry = n
         .children()
         .find(|c| c.has_tag_name("ElementGeometry"))
-        .ok_or_else(|| format!("{name}: no ssd:ElementGeometry"))?;
-    let coordinate = |a: &str| {
+        .ok_or_else(|| Error::NoElementGeometry {
+            element: name.clone(),
+        })?;
+    let coordinate = |attribute: &'static str| {
         geometry
-            .attribute(a)
+            .attribute(attribute)
             .and_then(|v| v.parse::<f64>().ok())
-            .ok_or_else(|| format!("{name}: ElementGeometry {a} missing"))
+            .ok_or_else(|| Error::ElementGeometry {
+                element: name.clone(),
+                attribute,
+            })
     };
     let bounds = [
         coordinate("x1")?,
@@ -101,9 +110,15 @@ fn element(ssp: &[u8], n: Node) -> Result<Element, String> {
             ))
         })
         .collect();
+    // An FMU without an icon is drawn without one.
     let icon = n.attribute("source").and_then(|s| {
-        let fmu = member(ssp, s).ok()?;
-        String::from_utf8(member(&fmu, "terminalsAndIcons/icon.svg").ok()?).ok()
+        let fmu = read_member(Cursor::new(ssp), path, s).ok()?;
+        let icon = read_member(
+            Cursor::new(fmu),
+            &path.join(s),
+            "terminalsAndIcons/icon.svg",
+        );
+        String::from_utf8(icon.ok()?).ok()
     });
     Ok(Element {
         name,

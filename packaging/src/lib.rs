@@ -5,16 +5,19 @@
 //! version); [`contract`], the interface contract check of packaged FMUs, shared by the
 //! packaging run (which checks what it wrote) and the `check-contract` command; [`references`],
 //! the reference results inside each FMU; and [`diagram`], a system file's picture drawn from its
-//! own geometry (the `diagram` command).
+//! own geometry (the `diagram` command). What fails is an [`Error`], its cause kept as its
+//! source; [`report`] writes the whole chain, as the commands print it.
 
 pub mod archive;
 pub mod contract;
 pub mod diagram;
+mod error;
 pub mod licenses;
 pub mod provenance;
 pub mod references;
 pub mod release;
 
+pub use error::{report, Error};
 use fmus::{Fmu, Role};
 
 /// Everything the packaging writes: the project's FMUs and the example of exporting one's own

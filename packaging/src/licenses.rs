@@ -7,6 +7,7 @@
 //! with its name.
 
 use crate::archive::Entry;
+use crate::error::Error;
 use serde::Deserialize;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
@@ -63,7 +64,7 @@ impl Inventory {
         packages: &[&str],
         targets: &[&str],
         supplements: &Path,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let mut trees = BTreeMap::new();
         for target in targets {
             for (package, ids) in cargo_tree(root, packages, target)? {
@@ -81,7 +82,10 @@ impl Inventory {
                 continue;
             }
             if crates.contains_key(&id) {
-                return Err(format!("{} {} comes from two sources", id.name, id.version));
+                return Err(Error::TwoSources {
+                    name: id.name,
+                    version: id.version,
+                });
             }
             let texts = texts(&meta, root, supplements)?;
             let c = Crate {
@@ -94,21 +98,22 @@ impl Inventory {
             crates.insert(id, c);
         }
         match listed.iter().find(|id| !crates.contains_key(*id)) {
-            Some(id) => Err(format!(
-                "cargo metadata lists no {} {}",
-                id.name, id.version
-            )),
+            Some(id) => Err(Error::NotInMetadata {
+                name: id.name.clone(),
+                version: id.version.clone(),
+            }),
             None => Ok(Inventory { trees, crates }),
         }
     }
 
     /// The crates compiled into `package`'s library for any of `targets`, sorted.
-    pub fn crates(&self, package: &str, targets: &[&str]) -> Result<Vec<&Crate>, String> {
+    pub fn crates(&self, package: &str, targets: &[&str]) -> Result<Vec<&Crate>, Error> {
         let mut ids = BTreeSet::new();
         for target in targets {
             let key = (package.to_string(), target.to_string());
-            let tree = self.trees.get(&key).ok_or_else(|| {
-                format!("no crate list of {package} for {target}: not in the inventory")
+            let tree = self.trees.get(&key).ok_or_else(|| Error::NoCrateList {
+                package: package.into(),
+                target: target.to_string(),
             })?;
             ids.extend(tree);
         }
@@ -119,7 +124,7 @@ impl Inventory {
 /// `documentation/licenses/` of a file that holds `crates`: `license.txt`, the entry point
 /// FMI 3.0 names, with `title`, every crate and `own` (the workspace's `LICENSE`), and each other
 /// crate's licence files in `<name>-<version>/`. Entry names are relative to `documentation/`.
-pub fn entries(title: &str, crates: &[&Crate], own: &str) -> Result<Vec<Entry>, String> {
+pub fn entries(title: &str, crates: &[&Crate], own: &str) -> Result<Vec<Entry>, Error> {
     let mut index = format!("{title}\n\n{INTRO}\n\n");
     let mut files = Vec::new();
     for c in crates {
@@ -138,8 +143,10 @@ pub fn entries(title: &str, crates: &[&Crate], own: &str) -> Result<Vec<Entry>, 
                         .and_then(|f| f.to_str())
                         .unwrap_or_default();
                     let name = format!("{}/{file}", c.id.folder());
-                    let bytes =
-                        std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+                    let bytes = std::fs::read(path).map_err(|source| Error::Read {
+                        path: path.clone(),
+                        source,
+                    })?;
                     files.push(Entry::file(format!("licenses/{name}"), bytes));
                     names.push(name);
                 }
@@ -175,7 +182,7 @@ fn cargo_tree(
     root: &Path,
     packages: &[&str],
     target: &str,
-) -> Result<BTreeMap<String, BTreeSet<CrateId>>, String> {
+) -> Result<BTreeMap<String, BTreeSet<CrateId>>, Error> {
     let mut cmd = cargo(root);
     cmd.args(["tree", "--locked", "--edges", "normal", "--target", target]);
     cmd.args(["--prefix", "depth", "--no-dedupe", "--format", "{p}"]);
@@ -197,16 +204,16 @@ fn cargo_tree(
         if &line[..depth_end] == "0" {
             current = Some(name.to_string());
         }
-        let root = current
-            .clone()
-            .ok_or("cargo tree: a crate before its root")?;
+        let root = current.clone().ok_or(Error::TreeWithoutRoot)?;
         trees.entry(root).or_default().insert(CrateId {
             name: name.to_string(),
             version: version.to_string(),
         });
     }
     match packages.iter().find(|p| !trees.contains_key(**p)) {
-        Some(p) => Err(format!("cargo tree printed no tree of {p}")),
+        Some(p) => Err(Error::NoTree {
+            package: p.to_string(),
+        }),
         None => Ok(trees),
     }
 }
@@ -226,7 +233,7 @@ struct Meta {
     manifest_path: PathBuf,
 }
 
-fn cargo_metadata(root: &Path) -> Result<Vec<Meta>, String> {
+fn cargo_metadata(root: &Path) -> Result<Vec<Meta>, Error> {
     #[derive(Deserialize)]
     struct Metadata {
         packages: Vec<Meta>,
@@ -234,14 +241,13 @@ fn cargo_metadata(root: &Path) -> Result<Vec<Meta>, String> {
     let mut cmd = cargo(root);
     cmd.args(["metadata", "--locked", "--format-version", "1"]);
     let out = run(cmd)?;
-    let metadata: Metadata =
-        serde_json::from_str(&out).map_err(|e| format!("cargo metadata: {e}"))?;
+    let metadata: Metadata = serde_json::from_str(&out).map_err(Error::Metadata)?;
     Ok(metadata.packages)
 }
 
 /// The licence texts of a package: the workspace's for its own crates, else the licence files
 /// in the package's folder (and its `license-file`), else the project's supplied copies.
-fn texts(meta: &Meta, root: &Path, supplements: &Path) -> Result<Texts, String> {
+fn texts(meta: &Meta, root: &Path, supplements: &Path) -> Result<Texts, Error> {
     let dir = meta.manifest_path.parent().unwrap_or(root);
     if meta.source.is_none() && dir.starts_with(root) {
         return Ok(Texts::Workspace);
@@ -258,21 +264,19 @@ fn texts(meta: &Meta, root: &Path, supplements: &Path) -> Result<Texts, String> 
         files = regular_files(&supplements.join(&id)).unwrap_or_default();
     }
     if files.is_empty() {
-        return Err(format!(
-            "{} {} ships no licence file (LICENSE*, COPYING*, NOTICE*, … in {}): copy its licence \
-             texts from its repository ({}) into {}, or drop the crate",
-            meta.name,
-            meta.version,
-            dir.display(),
-            meta.repository.as_deref().unwrap_or("not stated"),
-            supplements.join(&id).display()
-        ));
+        return Err(Error::NoLicence {
+            name: meta.name.clone(),
+            version: meta.version.clone(),
+            dir: dir.into(),
+            repository: meta.repository.clone(),
+            supplement: supplements.join(&id),
+        });
     }
     Ok(Texts::Files(files))
 }
 
 /// The files of `dir` whose names say they hold a licence or a notice, sorted.
-pub fn licence_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn licence_files(dir: &Path) -> Result<Vec<PathBuf>, Error> {
     const PREFIXES: [&str; 6] = [
         "license",
         "licence",
@@ -281,7 +285,10 @@ pub fn licence_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
         "copyright",
         "unlicense",
     ];
-    let files = regular_files(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let files = regular_files(dir).map_err(|source| Error::Read {
+        path: dir.into(),
+        source,
+    })?;
     Ok(files
         .into_iter()
         .filter(|f| {
@@ -307,15 +314,18 @@ fn cargo(root: &Path) -> Command {
     cmd
 }
 
-fn run(mut cmd: Command) -> Result<String, String> {
-    let out = cmd.output().map_err(|e| format!("cannot run cargo: {e}"))?;
+fn run(mut cmd: Command) -> Result<String, Error> {
+    let out = cmd.output().map_err(Error::RunCargo)?;
     if !out.status.success() {
-        return Err(format!(
-            "{cmd:?} failed: {}",
-            String::from_utf8_lossy(&out.stderr).trim()
-        ));
+        return Err(Error::Cargo {
+            command: format!("{cmd:?}"),
+            stderr: String::from_utf8_lossy(&out.stderr).trim().into(),
+        });
     }
-    String::from_utf8(out.stdout).map_err(|e| e.to_string())
+    String::from_utf8(out.stdout).map_err(|source| Error::NotUtf8 {
+        what: format!("the output of {cmd:?}"),
+        source,
+    })
 }
 
 #[cfg(test)]

@@ -30,6 +30,7 @@ use packaging::archive;
 use packaging::licenses::{Crate, Inventory};
 use packaging::references;
 use packaging::release::Release;
+use packaging::{report, Error};
 use physics::arm::model::{ArmConfig, FlexibleArm};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -58,13 +59,13 @@ fn main() -> ExitCode {
     match run(Args::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("packaging: error: {e}");
+            eprintln!("packaging: error: {}", report(&e));
             ExitCode::FAILURE
         }
     }
 }
 
-fn run(args: Args) -> Result<(), String> {
+fn run(args: Args) -> Result<(), Error> {
     let root = workspace_root();
     let fmus = packaging::fmus();
     let packages: Vec<&str> = fmus.iter().map(|f| f.package).collect();
@@ -76,7 +77,7 @@ fn run(args: Args) -> Result<(), String> {
         .iter()
         .map(|e| parse_extra(e))
         .collect::<Result<Vec<_>, _>>()?;
-    let host = archive::Platform::host()?;
+    let host = archive::Platform::host().map_err(Error::Platform)?;
     let binaries: Vec<Vec<(String, PathBuf)>> = fmus
         .iter()
         .map(|fmu| binaries_of(&root, &host, fmu, &extra))
@@ -85,7 +86,7 @@ fn run(args: Args) -> Result<(), String> {
     let supplements = root.join("packaging").join("licenses");
     let inventory = Inventory::new(&root, &packages, &all_targets, &supplements)?;
     let release = Release::of(&root)?;
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    create_dir(&args.out)?;
     let mut shipped = Vec::new();
     let mut written = Vec::new();
     for (i, (fmu, binaries)) in fmus.iter().zip(&binaries).enumerate() {
@@ -99,7 +100,8 @@ fn run(args: Args) -> Result<(), String> {
         }
         shipped.push((crates, docs));
     }
-    let static_force = FlexibleArm::new(ArmConfig::default())?.static_force();
+    let arm = FlexibleArm::new(ArmConfig::default()).map_err(|e| Error::StaticForce(e.into()))?;
+    let static_force = arm.static_force();
     let dist = |name: &str| args.out.join(format!("{name}.fmu"));
     let paper = match args.no_references {
         true => None,
@@ -132,7 +134,7 @@ fn references_of(
     path: &Path,
     paper: &(cosim::Scenario, cosim::Results),
     static_force: f64,
-) -> Result<Vec<archive::Entry>, String> {
+) -> Result<Vec<archive::Entry>, Error> {
     let inputs = fmu
         .info
         .variables
@@ -180,17 +182,19 @@ fn targets<'a>(binaries: impl IntoIterator<Item = &'a (String, PathBuf)>) -> Vec
 }
 
 /// A contract FMU that breaches the contract (`docs/contract.json`) is not shipped.
-fn check_contract(path: &Path) -> Result<(), String> {
-    let problems = packaging::contract::Contract::ours()?.check_fmu(path)?;
-    if problems.is_empty() {
+fn check_contract(path: &Path) -> Result<(), Error> {
+    let breaches = packaging::contract::Contract::ours()?.check_fmu(path)?;
+    if breaches.is_empty() {
         return Ok(());
     }
-    std::fs::remove_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    Err(format!(
-        "{} breaches the contract: {}",
-        path.display(),
-        problems.join("; ")
-    ))
+    std::fs::remove_file(path).map_err(|source| Error::Remove {
+        path: path.into(),
+        source,
+    })?;
+    Err(Error::Breaches {
+        fmu: path.into(),
+        breaches,
+    })
 }
 
 /// The FMI versions an FMU is packaged in.
@@ -200,7 +204,7 @@ fn versions(fmu: &Fmu) -> Vec<Version> {
 }
 
 /// Where an FMU of `role` and its system go: FMI 3.0 ones under `fmi3/`, in the same layout.
-fn folder(out: &Path, role: Role, version: Version) -> Result<PathBuf, String> {
+fn folder(out: &Path, role: Role, version: Version) -> Result<PathBuf, Error> {
     let out = match version {
         Version::Fmi2 => out.to_path_buf(),
         Version::Fmi3 => out.join("fmi3"),
@@ -211,8 +215,16 @@ fn folder(out: &Path, role: Role, version: Version) -> Result<PathBuf, String> {
         Role::SwapIn | Role::Source => out.join("extra"),
         Role::Example => out.join("examples"),
     };
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    create_dir(&dir)?;
     Ok(dir)
+}
+
+/// Makes the folder `dir` and its parents, where they are not yet.
+fn create_dir(dir: &Path) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::CreateDir {
+        path: dir.into(),
+        source,
+    })
 }
 
 /// The systems: (name, valve source FMU, actuator FMU, stop time s); the arm is always the
@@ -238,11 +250,11 @@ fn write_systems(
     crates: &[Vec<&Crate>],
     release: &Release,
     static_force: f64,
-) -> Result<(), String> {
+) -> Result<(), Error> {
     let find = |name: &str| {
         fmus.iter()
             .find(|f| f.info.name == name)
-            .ok_or_else(|| format!("no FMU {name}"))
+            .ok_or_else(|| Error::NoFmu(name.into()))
     };
     let crates_of = |members: &[&Fmu]| {
         let mut all: Vec<&Crate> = fmus
@@ -305,7 +317,7 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
-fn build(root: &Path, packages: &[&str]) -> Result<(), String> {
+fn build(root: &Path, packages: &[&str]) -> Result<(), Error> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root)
@@ -313,18 +325,18 @@ fn build(root: &Path, packages: &[&str]) -> Result<(), String> {
     for p in packages {
         cmd.args(["-p", p]);
     }
-    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
-    status
-        .success()
-        .then_some(())
-        .ok_or_else(|| format!("cargo build failed ({status})"))
+    let status = cmd.status().map_err(Error::RunCargo)?;
+    status.success().then_some(()).ok_or(Error::Build(status))
 }
 
 /// `MODEL:PLATFORM=PATH`: the model, the Rust target of the platform, the file.
-fn parse_extra(spec: &str) -> Result<(String, String, PathBuf), String> {
-    let bad = || format!("--binary {spec:?}: expected MODEL:PLATFORM=PATH");
+fn parse_extra(spec: &str) -> Result<(String, String, PathBuf), Error> {
+    let bad = || Error::BinaryArgument(spec.into());
     let (target, path) = spec.split_once('=').ok_or_else(bad)?;
     let (model, platform) = target.split_once(':').ok_or_else(bad)?;
-    let target = archive::rust_target(platform).map_err(|e| format!("--binary {spec:?}: {e}"))?;
+    let target = archive::rust_target(platform).map_err(|platform| Error::BinaryPlatform {
+        argument: spec.into(),
+        platform,
+    })?;
     Ok((model.to_string(), target, PathBuf::from(path)))
 }

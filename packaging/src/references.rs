@@ -9,6 +9,7 @@
 //! tₖ₊₁ − tₖ, as FMPy computes it), and the outputs read at tₖ₊₁.
 
 use crate::archive::Entry;
+use crate::error::Error;
 use cosim::fmu::{Fmu, Instance, VarType};
 use std::path::Path;
 
@@ -54,7 +55,7 @@ impl Case {
     pub fn complete<'a>(
         mut self,
         declared: impl IntoIterator<Item = (&'a str, f64)>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let mut given = std::mem::take(&mut self.inputs);
         for (name, start) in declared {
             let column = match given.iter().position(|(n, _)| n == name) {
@@ -64,7 +65,10 @@ impl Case {
             self.inputs.push((name.to_string(), column));
         }
         match given.first() {
-            Some((name, _)) => Err(format!("case {}: `{name}` is no input", self.name)),
+            Some((name, _)) => Err(Error::NotAnInput {
+                case: self.name.clone(),
+                input: name.clone(),
+            }),
             None => Ok(self),
         }
     }
@@ -116,8 +120,12 @@ impl Table {
 }
 
 /// Runs `case` on the FMU at `path`: every real output at every communication point.
-pub fn run(path: &Path, case: &Case) -> Result<Table, String> {
-    let failed = |e: cosim::Error| format!("{}, case {}: {e}", path.display(), case.name);
+pub fn run(path: &Path, case: &Case) -> Result<Table, Error> {
+    let failed = |source| Error::Reference {
+        fmu: path.into(),
+        case: case.name.clone(),
+        source,
+    };
     let fmu = Fmu::open(path).map_err(failed)?;
     let outputs: Vec<_> = fmu
         .description()
@@ -240,7 +248,7 @@ mod tests {
         assert_eq!(names, ["v", "u"]);
         assert_eq!(done.inputs[0].1, [7.0; 4]);
         assert_eq!(done.inputs[1].1, [0.0, 0.2, 0.4, 2.0 * (3.0 * 0.1)]);
-        let err = case().complete([("v", 7.0)]).unwrap_err();
+        let err = case().complete([("v", 7.0)]).unwrap_err().to_string();
         assert!(err.contains("`u` is no input"), "{err}");
     }
 

@@ -3,6 +3,7 @@
 //! see [`crate::licenses`]). Nothing of a clock: the same commit gives the same words.
 
 use crate::archive::{Documentation, Entry};
+use crate::error::Error;
 use crate::licenses::{self, Crate};
 use crate::provenance::Source;
 use fmi_export::ModelInfo;
@@ -21,10 +22,10 @@ pub struct Release {
 
 impl Release {
     /// The release of the workspace at `root`: its source, the compiler cargo uses, `LICENSE`.
-    pub fn of(root: &std::path::Path) -> Result<Self, String> {
+    pub fn of(root: &std::path::Path) -> Result<Self, Error> {
         let path = root.join("LICENSE");
         let license =
-            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            std::fs::read_to_string(&path).map_err(|source| Error::Read { path, source })?;
         Ok(Release {
             source: Source::of(root),
             rustc: rustc_version(),
@@ -34,7 +35,7 @@ impl Release {
 
     /// The documentation a model's `.fmu` adds to the generated page: `version.txt`, a section
     /// of `index.html` and `licenses/` of `crates`, the crates of its binaries.
-    pub fn fmu(&self, info: &ModelInfo, crates: &[&Crate]) -> Result<Documentation, String> {
+    pub fn fmu(&self, info: &ModelInfo, crates: &[&Crate]) -> Result<Documentation, Error> {
         let name = format!("{} {}", info.name, version(info));
         let lines = [
             format!(
@@ -58,7 +59,7 @@ impl Release {
         name: &str,
         members: &[&ModelInfo],
         crates: &[&Crate],
-    ) -> Result<Vec<Entry>, String> {
+    ) -> Result<Vec<Entry>, Error> {
         let name = format!("{name} {}", workspace_package().version);
         let fmus: Vec<String> = members
             .iter()
@@ -83,7 +84,7 @@ impl Release {
         lines: &[String],
         built: &str,
         crates: &[&Crate],
-    ) -> Result<Documentation, String> {
+    ) -> Result<Documentation, Error> {
         let mut text = format!("{title}\nsource: {}\n", self.source);
         for line in lines {
             text.push_str(line);

@@ -27,6 +27,7 @@
 use fmi_export::{Causality, ModelInfo, VarType, Variable};
 use fmi_export_build::escape;
 use packaging::archive::{self, Entry, Version};
+use packaging::Error;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -89,7 +90,7 @@ pub struct Parts {
 impl System {
     /// The system of `parts`; `static_force` is the arm's `rod.staticForce` at the parameters
     /// bound here (its defaults).
-    pub fn new(parts: Parts, static_force: f64) -> Result<Self, String> {
+    pub fn new(parts: Parts, static_force: f64) -> Result<Self, Error> {
         let source = parts.source.map(|info| Component {
             name: SCHEDULE,
             info,
@@ -138,7 +139,7 @@ impl System {
     }
 
     /// Names go into XML attributes unescaped: structured names only.
-    fn check_names(&self) -> Result<(), String> {
+    fn check_names(&self) -> Result<(), Error> {
         let ok = |s: &str| {
             s.chars()
                 .all(|c| c.is_ascii_alphanumeric() || "._[]".contains(c))
@@ -147,13 +148,13 @@ impl System {
             std::iter::once(c.info.name).chain(c.info.variables.iter().map(|v| v.name))
         });
         match names.chain([self.name]).find(|n| !ok(n)) {
-            Some(bad) => Err(format!("{bad:?} is not a structured name")),
+            Some(bad) => Err(Error::NotStructured(bad.into())),
             None => Ok(()),
         }
     }
 
     /// `SystemStructure.ssd`.
-    pub fn ssd(&self) -> Result<String, String> {
+    pub fn ssd(&self) -> Result<String, Error> {
         let mut x = String::new();
         x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
         let p = packaging::release::workspace_package();
@@ -258,16 +259,16 @@ impl System {
 
     /// `ssd:Units`: every unit a connector uses, with its SI base-unit exponents, factor and
     /// offset.
-    fn units(&self, x: &mut String) -> Result<(), String> {
+    fn units(&self, x: &mut String) -> Result<(), Error> {
         let mut units: Vec<&fmi_export::Unit> = Vec::new();
         for c in &self.components {
             for u in c.info.units {
                 match units.iter().find(|w| w.name == u.name) {
                     Some(w) if *w != u => {
-                        return Err(format!(
-                            "unit {:?}: {} and another FMU define it differently",
-                            u.name, c.info.name
-                        ))
+                        return Err(Error::UnitConflict {
+                            unit: u.name.into(),
+                            fmu: c.info.name.into(),
+                        })
                     }
                     Some(_) => {}
                     None => units.push(u),
@@ -290,7 +291,7 @@ impl System {
         path: &Path,
         fmu_file: impl Fn(&ModelInfo) -> PathBuf,
         docs: &[Entry],
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         let mut entries = vec![Entry::file("SystemStructure.ssd", self.ssd()?)];
         entries.extend(
             docs.iter()
@@ -298,7 +299,8 @@ impl System {
         );
         for c in &self.components {
             let file = fmu_file(c.info);
-            let bytes = std::fs::read(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+            let bytes =
+                std::fs::read(&file).map_err(|source| Error::Read { path: file, source })?;
             entries.push(Entry::file(resource(c.info), bytes));
         }
         archive::write_zip(path, entries)
@@ -409,7 +411,7 @@ fn connectors<'a>(
 
 /// Every output of one component to the input of the same name of another; the inputs left
 /// over come from system inputs. An input two components would feed is refused.
-fn connections(components: &[Component]) -> Result<Vec<Connection>, String> {
+fn connections(components: &[Component]) -> Result<Vec<Connection>, Error> {
     let mut list: Vec<Connection> = Vec::new();
     for to in components {
         let inputs = to.info.variables.iter();
@@ -428,10 +430,12 @@ fn connections(components: &[Component]) -> Result<Vec<Connection>, String> {
             };
             list.push(match (feeds.next(), feeds.next()) {
                 (Some(a), Some(b)) => {
-                    return Err(format!(
-                        "{}.{}: both {a} and {b} output it",
-                        to.name, input.name
-                    ))
+                    return Err(Error::TwoFeeds {
+                        component: to.name.into(),
+                        input: input.name.into(),
+                        first: a.into(),
+                        second: b.into(),
+                    })
                 }
                 (Some(from), None) => connection(Some(from), input.name.into()),
                 (None, _) => connection(None, system_name(input.name)),
@@ -462,7 +466,7 @@ fn bindings(
     actuator: &'static ModelInfo,
     arm: &'static ModelInfo,
     static_force: f64,
-) -> Result<Vec<Binding>, String> {
+) -> Result<Vec<Binding>, Error> {
     let mut list = Vec::new();
     for p in actuator
         .variables
@@ -484,7 +488,10 @@ fn bindings(
     let force = actuator
         .by_name(INITIAL_FORCE)
         .filter(|v| v.causality == Causality::Parameter)
-        .ok_or_else(|| format!("{} declares no parameter {INITIAL_FORCE}", actuator.name))?;
+        .ok_or_else(|| Error::NoParameter {
+            model: actuator.name.into(),
+            parameter: INITIAL_FORCE.into(),
+        })?;
     list.push(Binding {
         component: ACTUATOR,
         parameter: force.name,
@@ -512,12 +519,14 @@ fn ssc_unit(u: &fmi_export::Unit) -> String {
 }
 
 /// The value of a parameter both FMUs declare: their defaults must agree.
-fn shared_value(name: &str, a: Option<f64>, b: Option<f64>) -> Result<f64, String> {
+fn shared_value(name: &str, a: Option<f64>, b: Option<f64>) -> Result<f64, Error> {
     match (a, b) {
         (Some(a), Some(b)) if a == b => Ok(a),
-        _ => Err(format!(
-            "{name}: the two FMUs' defaults differ ({a:?} and {b:?}); the system needs one value"
-        )),
+        _ => Err(Error::DefaultsDiffer {
+            parameter: name.into(),
+            first: a,
+            second: b,
+        }),
     }
 }
 

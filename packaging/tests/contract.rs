@@ -129,7 +129,11 @@ fn a_model_outside_the_contract_is_an_error() {
         "modelIdentifier=\"FlexibleArm\"",
         "modelIdentifier=\"Other\"",
     );
-    let e = Contract::ours().unwrap().check_xml(&xml).unwrap_err();
+    let e = Contract::ours()
+        .unwrap()
+        .check_xml(&xml)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("\"Other\" is not in the contract"), "{e}");
 }
 

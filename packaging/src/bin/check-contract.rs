@@ -3,6 +3,7 @@
 //! causality, type, unit and enumeration items; 1 with one line per breach otherwise.
 
 use packaging::contract::Contract;
+use packaging::{report, Error};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -15,14 +16,14 @@ fn main() -> ExitCode {
         Ok(0) => ExitCode::SUCCESS,
         Ok(_) => ExitCode::FAILURE,
         Err(e) => {
-            eprintln!("check-contract: error: {e}");
+            eprintln!("check-contract: error: {}", report(&e));
             ExitCode::FAILURE
         }
     }
 }
 
 /// Prints every breach and the summary line; returns how many there were.
-fn check(paths: &[String]) -> Result<usize, String> {
+fn check(paths: &[String]) -> Result<usize, Error> {
     let contract = Contract::ours()?;
     let mut problems = 0;
     for path in paths {

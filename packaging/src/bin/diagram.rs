@@ -2,6 +2,7 @@
 //! [`packaging::diagram`]) into `OUT_DIR/<file name>.svg`; `docs/diagrams/` holds those of the
 //! shipped FMI 2.0 systems.
 
+use packaging::{report, Error};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -14,18 +15,26 @@ fn main() -> ExitCode {
     match ssps.iter().try_for_each(|ssp| draw(out, ssp)) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("diagram: error: {e}");
+            eprintln!("diagram: error: {}", report(&e));
             ExitCode::FAILURE
         }
     }
 }
 
-fn draw(out: &Path, ssp: &Path) -> Result<(), String> {
+fn draw(out: &Path, ssp: &Path) -> Result<(), Error> {
     let svg = packaging::diagram::svg(ssp)?;
-    let stem = ssp.file_stem().ok_or("a system file has a name")?;
+    let stem = ssp
+        .file_stem()
+        .ok_or_else(|| Error::NoFileName { path: ssp.into() })?;
     let path = out.join(stem).with_extension("svg");
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    std::fs::write(&path, svg).map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::create_dir_all(out).map_err(|source| Error::CreateDir {
+        path: out.into(),
+        source,
+    })?;
+    std::fs::write(&path, svg).map_err(|source| Error::Write {
+        path: path.clone(),
+        source,
+    })?;
     println!("diagram: wrote {}", path.display());
     Ok(())
 }

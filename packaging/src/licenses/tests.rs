@@ -65,7 +65,7 @@ fn a_crate_without_a_licence_file_is_refused_by_name_unless_supplied() {
     );
     write(&package, &["Cargo.toml", "README.md"]);
     let bare = meta("bare", &package, REGISTRY);
-    let e = texts(&bare, &root, &supplements).unwrap_err();
+    let e = texts(&bare, &root, &supplements).unwrap_err().to_string();
     assert!(e.starts_with("bare 1.2.3 ships no licence file"), "{e}");
     assert!(e.contains("https://example.org/ann/crate"), "{e}");
     assert!(e.contains("bare-1.2.3"), "{e}");
@@ -77,12 +77,15 @@ fn a_crate_without_a_licence_file_is_refused_by_name_unless_supplied() {
         supplements.join("bare-1.2.3/LICENSE-MIT"),
         supplements.join("bare-1.2.3/ORIGIN.txt"),
     ];
-    assert_eq!(texts(&bare, &root, &supplements), Ok(Texts::Files(want)));
+    assert_eq!(
+        texts(&bare, &root, &supplements).unwrap(),
+        Texts::Files(want)
+    );
     write(&package, &["LICENSE"]);
     let own = vec![package.join("LICENSE")];
     assert_eq!(
-        texts(&bare, &root, &supplements),
-        Ok(Texts::Files(own)),
+        texts(&bare, &root, &supplements).unwrap(),
+        Texts::Files(own),
         "the package's own files come first"
     );
 }
@@ -93,7 +96,7 @@ fn the_workspace_crates_are_under_its_licence_and_a_licence_file_is_found() {
     let root = tmp.path().join("ws");
     write(&root.join("model"), &["Cargo.toml"]);
     let ours = meta("model", &root.join("model"), None);
-    assert_eq!(texts(&ours, &root, &root), Ok(Texts::Workspace));
+    assert_eq!(texts(&ours, &root, &root).unwrap(), Texts::Workspace);
     let elsewhere = tmp.path().join("vendored");
     write(&elsewhere, &["Cargo.toml", "docs.txt"]);
     let mut vendored = meta("vendored", &elsewhere, None);
@@ -103,7 +106,7 @@ fn the_workspace_crates_are_under_its_licence_and_a_licence_file_is_found() {
     );
     vendored.license_file = Some("docs.txt".into());
     let named = vec![elsewhere.join("docs.txt")];
-    assert_eq!(texts(&vendored, &root, &root), Ok(Texts::Files(named)));
+    assert_eq!(texts(&vendored, &root, &root).unwrap(), Texts::Files(named));
 }
 
 #[test]

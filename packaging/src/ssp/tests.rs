@@ -141,7 +141,7 @@ fn an_input_fed_by_two_components_is_refused() {
         stop_time: 1.0,
         version: Version::Fmi2,
     };
-    let e = System::new(parts, 0.0).err().unwrap();
+    let e = System::new(parts, 0.0).err().unwrap().to_string();
     assert!(e.contains("arm.rod.force"), "{e}");
 }
 
@@ -175,8 +175,10 @@ fn the_swap_in_shares_the_arm_side_unchanged() {
 
 #[test]
 fn differing_defaults_of_a_shared_parameter_are_refused() {
-    assert_eq!(shared_value("x", Some(1.0), Some(1.0)), Ok(1.0));
-    let e = shared_value("cylinder.stroke", Some(0.1), Some(0.2)).unwrap_err();
+    assert_eq!(shared_value("x", Some(1.0), Some(1.0)).unwrap(), 1.0);
+    let e = shared_value("cylinder.stroke", Some(0.1), Some(0.2))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("cylinder.stroke"), "{e}");
     assert!(shared_value("x", Some(1.0), None).is_err());
 }
