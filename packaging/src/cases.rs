@@ -15,10 +15,10 @@ const PAPER_SAMPLE: usize = 5;
 /// The paper's experiment, run by the master on the two packaged FMUs.
 pub fn paper_run(actuator: &Path, arm: &Path) -> Result<(Scenario, Results), Error> {
     let scenario = Scenario::paper();
-    let fmus = cosim::Fmus::open(actuator, arm).map_err(Error::PaperRun)?;
+    let fmus = cosim::Fmus::open(actuator, arm).map_err(|e| Error::PaperRun(Box::new(e)))?;
     let mut results = cosim::run(&scenario, &fmus, scenario.scheme);
     match results.error.take() {
-        Some(e) => Err(Error::PaperRun(e)),
+        Some(e) => Err(Error::PaperRun(Box::new(e))),
         None => Ok((scenario, results)),
     }
 }
@@ -105,7 +105,7 @@ fn paper_case(
             .require(column)
             .map_err(|source| Error::PaperColumn {
                 column: column.into(),
-                source,
+                source: Box::new(source),
             })?;
         let picked: Vec<f64> = values
             .iter()

@@ -3,7 +3,7 @@
 //! [`source`](std::error::Error::source). A variant's message is its own part only;
 //! [`report`] writes the whole chain, as the commands print it.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitStatus;
 
 pub use fmi_export_build::report;
@@ -231,11 +231,11 @@ pub enum Error {
         /// Its version.
         version: String,
         /// Its package's folder.
-        dir: PathBuf,
+        dir: Box<Path>,
         /// Its repository, as its Cargo.toml states it.
         repository: Option<String>,
         /// Where the project would supply its texts.
-        supplement: PathBuf,
+        supplement: Box<Path>,
     },
     /// A reference case that sets what is no input of its FMU.
     #[error("case {case}: `{input}` is no input")]
@@ -253,21 +253,21 @@ pub enum Error {
         /// The case.
         case: String,
         /// What the importer said.
-        source: cosim::Error,
+        source: Box<cosim::Error>,
     },
     /// A model without reference cases.
     #[error("no reference case for {0}")]
     NoCase(String),
     /// The coupled run of the paper's experiment for the references failed.
     #[error("the paper's experiment for the references")]
-    PaperRun(#[source] cosim::Error),
+    PaperRun(#[source] Box<cosim::Error>),
     /// The coupled run's column does not hold what the references need.
     #[error("the coupled run's column {column}")]
     PaperColumn {
         /// The column.
         column: String,
         /// What the results said.
-        source: cosim::Error,
+        source: Box<cosim::Error>,
     },
     /// The coupled run has fewer rows than the references need.
     #[error("the coupled run has {rows} rows of {column}")]

@@ -269,7 +269,7 @@ fn texts(meta: &Meta, root: &Path, supplements: &Path) -> Result<Texts, Error> {
             version: meta.version.clone(),
             dir: dir.into(),
             repository: meta.repository.clone(),
-            supplement: supplements.join(&id),
+            supplement: supplements.join(&id).into(),
         });
     }
     Ok(Texts::Files(files))

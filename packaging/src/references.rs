@@ -124,7 +124,7 @@ pub fn run(path: &Path, case: &Case) -> Result<Table, Error> {
     let failed = |source| Error::Reference {
         fmu: path.into(),
         case: case.name.clone(),
-        source,
+        source: Box::new(source),
     };
     let fmu = Fmu::open(path).map_err(failed)?;
     let outputs: Vec<_> = fmu
