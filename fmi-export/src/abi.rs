@@ -12,7 +12,7 @@ use crate::fmu_state::{self, Snapshot};
 use crate::instance::Instance;
 use crate::logger::Logger;
 use crate::state::State;
-use crate::{Model, StepError};
+use crate::{Error, Model};
 use std::ffi::{c_char, c_void, CStr};
 use std::fmt::Debug;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -59,14 +59,13 @@ impl From<String> for Failure {
     }
 }
 
-impl From<StepError> for Failure {
-    fn from(e: StepError) -> Self {
-        match e {
-            StepError::Discard { .. } => Failure {
-                status: DISCARD,
-                message: e.to_string(),
-            },
-            StepError::Error(message) => message.into(),
+/// The one place an [`Error`] becomes text: its [`report`](Error::report), the chain of
+/// messages down to the model's, is the importer's log message.
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure {
+            status: if e.is_discard() { DISCARD } else { ERROR },
+            message: e.report(),
         }
     }
 }

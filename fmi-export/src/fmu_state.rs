@@ -141,7 +141,7 @@ fn validate<M: Model>(snapshot: &Snapshot<M>) -> Result<(), String> {
     }
     for v in info.variables {
         if v.settable(SetPhase::BeforeStart) {
-            v.check(values.get(v.vr))?;
+            v.check(values.get(v.vr)).map_err(|e| e.to_string())?;
         }
     }
     let Some(model) = &snapshot.model else {
@@ -158,5 +158,5 @@ fn validate<M: Model>(snapshot: &Snapshot<M>) -> Result<(), String> {
     if shape != probe::check(&fresh, "model")? {
         return Err("the model's dimensions differ from those its parameters give".into());
     }
-    Ok(model.validate(&fresh)?)
+    model.validate(&fresh).map_err(|e| e.to_string())
 }

@@ -8,7 +8,7 @@ use crate::logger::Logger;
 use crate::state::State;
 use crate::values::Values;
 use crate::variables::{Causality, SetPhase, VarType, Variable};
-use crate::{Context, Experiment, Model, StepError};
+use crate::{Context, Error, Experiment, Model, StepError};
 use std::path::PathBuf;
 
 /// One FMU instance: the values, the model built from them, the call-sequence state, the
@@ -78,22 +78,23 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetupExperiment`: the start time, the tolerance and the stop time.
-    pub fn setup_experiment(&mut self, experiment: Experiment) -> Result<(), String> {
+    pub fn setup_experiment(&mut self, experiment: Experiment) -> Result<(), Error> {
         let Experiment {
             tolerance,
             start_time,
             stop_time,
         } = experiment;
         if !start_time.is_finite() {
-            return Err(format!("startTime = {start_time} is not finite"));
+            return Err(Error::StartTime(start_time));
         }
         if let Some(tol) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
-            return Err(format!("tolerance = {tol} is not finite and positive"));
+            return Err(Error::Tolerance(tol));
         }
         if let Some(stop) = stop_time.filter(|s| !(s.is_finite() && *s >= start_time)) {
-            return Err(format!(
-                "stopTime = {stop} is not finite or before startTime = {start_time}"
-            ));
+            return Err(Error::StopTime {
+                stop,
+                start: start_time,
+            });
         }
         self.core.time = start_time;
         self.core.experiment = experiment;
@@ -102,14 +103,14 @@ impl<M: Model> Instance<M> {
 
     /// Enters Initialization Mode and builds the model from the values set so far, so that a bad
     /// parameter is reported at once.
-    pub fn enter_initialization_mode(&mut self) -> Result<(), String> {
+    pub fn enter_initialization_mode(&mut self) -> Result<(), Error> {
         self.core.state = State::InitializationMode;
         self.core.stale = Stale::Everything;
         self.refresh()
     }
 
     /// Leaves Initialization Mode with the model up to date; on error the instance is in `Error`.
-    pub fn exit_initialization_mode(&mut self) -> Result<(), String> {
+    pub fn exit_initialization_mode(&mut self) -> Result<(), Error> {
         self.refresh()
             .inspect_err(|_| self.core.state = State::Error)?;
         self.core.state = State::StepComplete;
@@ -130,7 +131,7 @@ impl<M: Model> Instance<M> {
     /// Brings the model up to date with the values set since it last ran, and checks that every
     /// output is finite. After an error the outputs of the last good point are kept, for the
     /// importer to inspect.
-    fn refresh(&mut self) -> Result<(), String> {
+    fn refresh(&mut self) -> Result<(), Error> {
         if self.core.stale == Stale::Nothing
             || matches!(self.core.state, State::Instantiated | State::Error)
         {
@@ -146,7 +147,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    fn update(&mut self) -> Result<(), String> {
+    fn update(&mut self) -> Result<(), Error> {
         let ctx = Context::new(
             &self.logger,
             self.resources.as_deref(),
@@ -157,23 +158,20 @@ impl<M: Model> Instance<M> {
             self.model = Some(M::initialize(&mut self.core.values, &ctx)?);
             return Ok(());
         }
-        let model = self
-            .model
-            .as_mut()
-            .ok_or("the model was never initialized")?;
+        let model = self.model.as_mut().ok_or(Error::NotInitialized)?;
         Ok(model.update_outputs(&mut self.core.values, &ctx)?)
     }
 
-    fn variable(&self, vr: u32, ty: VarType) -> Result<&'static Variable, String> {
-        let v = M::info()
-            .variable(vr)
-            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+    fn variable(&self, vr: u32, ty: VarType) -> Result<&'static Variable, Error> {
+        let v = M::info().variable(vr).ok_or(Error::UnknownReference(vr))?;
         let same = v.ty == ty || (ty == VarType::Integer && v.ty == VarType::Enumeration);
         if !same {
-            return Err(format!(
-                "{} (value reference {vr}) is {:?}, not {ty:?}",
-                v.name, v.ty
-            ));
+            return Err(Error::WrongType {
+                name: v.name,
+                vr,
+                is: v.ty,
+                not: ty,
+            });
         }
         Ok(v)
     }
@@ -184,7 +182,7 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         ty: VarType,
         out: &mut dyn FnMut(usize, f64),
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         for &vr in vrs {
             self.variable(vr, ty)?;
         }
@@ -202,7 +200,7 @@ impl<M: Model> Instance<M> {
         values: &[T],
         ty: VarType,
         convert: fn(T) -> f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         let phase = match self.core.state {
             State::Instantiated | State::InitializationMode => SetPhase::BeforeStart,
             _ => SetPhase::Running,
@@ -210,10 +208,11 @@ impl<M: Model> Instance<M> {
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = self.variable(vr, ty)?;
             if !v.settable(phase) {
-                return Err(format!(
-                    "{} ({:?}, {:?}) cannot be set now",
-                    v.name, v.causality, v.variability
-                ));
+                return Err(Error::NotSettable {
+                    name: v.name,
+                    causality: v.causality,
+                    variability: v.variability,
+                });
             }
             let value = convert(value);
             v.check(value)?;
@@ -250,19 +249,13 @@ impl<M: Model> Instance<M> {
     /// reached, its outputs there. A step too short to integrate (`instance_core::resolution`)
     /// advances the time and holds the model, which integrates the time held with the next
     /// longer step. A step whose end lies beyond the largest double is discarded at its start.
-    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepError> {
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         let now = self.core.time;
         if !(h.is_finite() && h > 0.0) {
-            return Err(format!(
-                "communicationStepSize = {h:e} s: a step must be finite and positive"
-            )
-            .into());
+            return Err(Error::StepSize(h));
         }
         if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(1.0) {
-            return Err(format!(
-                "currentCommunicationPoint = {t} but the instance is at t = {now}"
-            )
-            .into());
+            return Err(Error::StepStart { t, now });
         }
         if !(t + h).is_finite() {
             // No double holds the step's end, so no time could report it (the instance's time
@@ -270,12 +263,7 @@ impl<M: Model> Instance<M> {
             // call's work, it ends at the time reached, its start, the model untouched.
             self.core.time = t;
             self.core.state = State::StepFailed;
-            return Err(StepError::Discard {
-                reached: t,
-                reason: format!(
-                    "step from t = {t:?} by h = {h:e} s discarded: it ends beyond the largest double"
-                ),
-            });
+            return Err(Error::BeyondDouble { t, h });
         }
         let held = self.core.held;
         if held + h < resolution(t - held) {
@@ -288,7 +276,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// The model's step from the time it is at, `t` less the time held, to `t + h`.
-    fn integrate(&mut self, t: f64, h: f64) -> Result<(), StepError> {
+    fn integrate(&mut self, t: f64, h: f64) -> Result<(), Error> {
         let (start, span, end) = (t - self.core.held, self.core.held + h, t + h);
         let ctx = Context::new(
             &self.logger,
@@ -296,32 +284,46 @@ impl<M: Model> Instance<M> {
             self.core.experiment,
             start,
         );
-        let model = self
-            .model
-            .as_mut()
-            .ok_or("the model was never initialized")?;
+        let model = self.model.as_mut().ok_or(Error::NotInitialized)?;
         self.saved.copy_from(&self.core.values, &self.outputs);
-        let result = model.do_step(&mut self.core.values, start, span, &ctx);
-        let result = result.and_then(|()| self.check_outputs().map_err(StepError::Error));
+        let result = match model.do_step(&mut self.core.values, start, span, &ctx) {
+            Ok(()) => self.check_outputs(),
+            Err(StepError::Error(e)) => Err(Error::Model(e)),
+            Err(discard) => Err(Error::Discarded {
+                t,
+                end,
+                source: discard,
+            }),
+        };
         match result {
             Ok(()) => {
                 self.finish_step(end, 0.0, State::StepComplete);
                 Ok(())
             }
-            Err(StepError::Discard { reached, reason }) => {
+            Err(Error::Discarded {
+                source: StepError::Discard { reached, source },
+                ..
+            }) => {
                 // The communication point does not go back behind the one the step began at;
                 // what the model did not integrate of the time held stays held.
                 let time = reached.max(t);
                 self.finish_step(time, time - reached, State::StepFailed);
-                Err(StepError::Discard {
-                    reached: time,
-                    reason: format!("step from t = {t:?} to {end:?} discarded: {reason}"),
+                Err(Error::Discarded {
+                    t,
+                    end,
+                    source: StepError::Discard {
+                        reached: time,
+                        source,
+                    },
                 })
             }
-            Err(StepError::Error(e)) => {
+            Err(e) => {
                 self.core.values.copy_from(&self.saved, &self.outputs);
                 self.core.state = State::Error;
-                Err(format!("step from t = {t:?} failed: {e}").into())
+                Err(Error::StepFailed {
+                    t,
+                    source: Box::new(e),
+                })
             }
         }
     }
@@ -333,17 +335,16 @@ impl<M: Model> Instance<M> {
         self.core.state = state;
     }
 
-    fn check_outputs(&self) -> Result<(), String> {
+    fn check_outputs(&self) -> Result<(), Error> {
         match self
             .outputs
             .iter()
             .find(|&&vr| !self.core.values.get(vr).is_finite())
         {
-            Some(&vr) => Err(format!(
-                "the model computed {} = {}",
-                M::info().variables[vr as usize].name,
-                self.core.values.get(vr)
-            )),
+            Some(&vr) => Err(Error::NotFinite {
+                name: M::info().variables[vr as usize].name,
+                value: self.core.values.get(vr),
+            }),
             None => Ok(()),
         }
     }
@@ -355,30 +356,25 @@ impl<M: Model> Instance<M> {
         knowns: &[u32],
         dv_known: &[f64],
         dv_unknown: &mut [f64],
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         let info = M::info();
         if !info.provides_directional_derivative {
-            return Err("this model does not provide directional derivatives".into());
+            return Err(Error::NoDirectionalDerivatives);
         }
         for &vr in unknowns.iter().chain(knowns) {
             self.variable(vr, VarType::Real)?;
         }
         self.refresh()?;
-        let model = self
-            .model
-            .as_ref()
-            .ok_or("the model was never initialized")?;
+        let model = self.model.as_ref().ok_or(Error::NotInitialized)?;
         for (i, &u) in unknowns.iter().enumerate() {
             let mut sum = 0.0;
             for (&k, &dk) in knowns.iter().zip(dv_known) {
-                let partial = model
-                    .partial_derivative(&self.core.values, u, k)
-                    .ok_or_else(|| {
-                        format!(
-                            "no derivative of {} with respect to {}",
-                            info.variables[u as usize].name, info.variables[k as usize].name
-                        )
-                    })?;
+                let partial = model.partial_derivative(&self.core.values, u, k).ok_or(
+                    Error::NoPartialDerivative {
+                        unknown: info.variables[u as usize].name,
+                        known: info.variables[k as usize].name,
+                    },
+                )?;
                 sum += partial * dk;
             }
             dv_unknown[i] = sum;
@@ -392,25 +388,24 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         orders: &[i32],
         values: &[f64],
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         if !M::info().can_interpolate_inputs {
-            return Err("this model does not interpolate inputs (canInterpolateInputs)".into());
+            return Err(Error::NoInputInterpolation);
         }
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
             let v = self.variable(vr, VarType::Real)?;
             if v.causality != Causality::Input {
-                return Err(format!("{} is not an input", v.name));
+                return Err(Error::NotAnInput(v.name));
             }
             if order < 1 || !value.is_finite() {
-                return Err(format!(
-                    "derivative {order} of {} = {value} is not valid",
-                    v.name
-                ));
+                return Err(Error::InvalidInputDerivative {
+                    name: v.name,
+                    order,
+                    value,
+                });
             }
         }
-        let model = self.model.as_mut().ok_or(
-            "input derivatives apply to steps: set them after fmi2EnterInitializationMode",
-        )?;
+        let model = self.model.as_mut().ok_or(Error::InputDerivativesTooEarly)?;
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
             model.set_input_derivative(vr, order as u32, value)?;
         }
@@ -423,33 +418,29 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         orders: &[i32],
         out: &mut [f64],
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         let max = M::info().max_output_derivative_order;
         for (&vr, &order) in vrs.iter().zip(orders) {
             let v = self.variable(vr, VarType::Real)?;
             if v.causality != Causality::Output {
-                return Err(format!("{} is not an output", v.name));
+                return Err(Error::NotAnOutput(v.name));
             }
             if order < 1 || order as u32 > max {
-                return Err(format!(
-                    "derivative order {order} of {} is outside 1..={max} (maxOutputDerivativeOrder)",
-                    v.name
-                ));
+                return Err(Error::OutputDerivativeOrder {
+                    name: v.name,
+                    order,
+                    max,
+                });
             }
         }
         self.refresh()?;
-        let model = self
-            .model
-            .as_ref()
-            .ok_or("the model was never initialized")?;
+        let model = self.model.as_ref().ok_or(Error::NotInitialized)?;
         for (i, (&vr, &order)) in vrs.iter().zip(orders).enumerate() {
             out[i] = model
                 .output_derivative(&self.core.values, vr, order as u32)
-                .ok_or_else(|| {
-                    format!(
-                        "{} provides no derivative of order {order}",
-                        M::info().variables[vr as usize].name
-                    )
+                .ok_or(Error::NoOutputDerivative {
+                    name: M::info().variables[vr as usize].name,
+                    order,
                 })?;
         }
         Ok(())
@@ -465,7 +456,7 @@ impl<M: Model> Instance<M> {
 
     /// Goes back to the snapshot behind `state`, one this instance handed out
     /// (`fmi2SetFMUstate`); the snapshot stays as it is, for the next rollback.
-    pub fn restore(&mut self, state: *mut Snapshot<M>) -> Result<(), String> {
+    pub fn restore(&mut self, state: *mut Snapshot<M>) -> Result<(), Error> {
         let snapshot = self.snapshots.get(state)?;
         self.core = snapshot.core.clone();
         self.model = snapshot.model.clone();
@@ -474,7 +465,7 @@ impl<M: Model> Instance<M> {
 }
 
 /// Integer, Boolean and Enumeration values must be what their type allows.
-fn check_kind(v: &Variable, value: f64) -> Result<(), String> {
+fn check_kind(v: &Variable, value: f64) -> Result<(), Error> {
     let ok = match v.ty {
         VarType::Real => true,
         VarType::Integer | VarType::Enumeration => value.fract() == 0.0,
@@ -483,6 +474,10 @@ fn check_kind(v: &Variable, value: f64) -> Result<(), String> {
     if ok {
         Ok(())
     } else {
-        Err(format!("{} = {value} is not a valid {:?}", v.name, v.ty))
+        Err(Error::NotOfType {
+            name: v.name,
+            value,
+            ty: v.ty,
+        })
     }
 }

@@ -18,6 +18,7 @@
 
 pub mod abi;
 mod context;
+mod error;
 mod exports;
 pub mod fmi2;
 pub mod fmi3;
@@ -34,9 +35,10 @@ mod values;
 mod variables;
 
 pub use context::{Context, Experiment, Log, Severity, Silent};
+pub use error::Error;
 pub use instance::Instance;
 pub use logger::Logger;
-pub use model::{Model, ModelError, StepError};
+pub use model::{BoxError, Model, ModelError, StepError};
 pub use state::State;
 pub use values::Values;
 pub use variables::{

@@ -3,8 +3,12 @@
 use crate::{Context, ModelInfo, Values};
 use serde::{de::DeserializeOwned, Serialize};
 
-/// Why `do_step` did not reach the end of the step.
-#[derive(Clone, Debug, PartialEq)]
+/// Any error a model keeps beneath a [`ModelError`] or [`StepError`].
+pub type BoxError = Box<dyn std::error::Error + Send + Sync + 'static>;
+
+/// Why `do_step` did not reach the end of the step: the model's error kept as its
+/// [`source`](std::error::Error::source).
+#[derive(Debug)]
 pub enum StepError {
     /// The model stopped early, at `reached` (from `t` up to `t + h`), in a consistent state it
     /// can be read or restored from: `fmi2Discard`, `fmi2LastSuccessfulTime` = `reached`.
@@ -12,68 +16,81 @@ pub enum StepError {
         /// The time the model reached, where its state and outputs are.
         reached: f64,
         /// Why it stopped, for the log.
-        reason: String,
+        source: ModelError,
     },
     /// The inputs or the model are unusable; nothing changed: `fmi2Error`.
-    Error(String),
+    Error(ModelError),
+}
+
+impl StepError {
+    /// [`StepError::Discard`] at `reached`, because of `source` (any error, or a message).
+    pub fn discard(reached: f64, source: impl Into<BoxError>) -> Self {
+        StepError::Discard {
+            reached,
+            source: ModelError::new(source),
+        }
+    }
 }
 
 /// Why a model refused its parameters or inputs, or could not compute its outputs: an error
-/// status for the call, with this message in the importer's log.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ModelError(pub String);
+/// status for the call. The model's error is kept as its
+/// [`source`](std::error::Error::source); its text, which should be complete (its own sources'
+/// included), is the message in the importer's log.
+#[derive(Debug)]
+pub struct ModelError(pub BoxError);
+
+impl ModelError {
+    /// The model's error `e`: any error, or a message (`String`, `&str`).
+    pub fn new(e: impl Into<BoxError>) -> Self {
+        ModelError(e.into())
+    }
+}
 
 impl From<String> for ModelError {
     fn from(message: String) -> Self {
-        ModelError(message)
+        ModelError::new(message)
     }
 }
 
 impl From<&str> for ModelError {
     fn from(message: &str) -> Self {
-        ModelError(message.into())
-    }
-}
-
-impl From<ModelError> for String {
-    fn from(e: ModelError) -> Self {
-        e.0
+        ModelError::new(message)
     }
 }
 
 impl From<ModelError> for StepError {
     fn from(e: ModelError) -> Self {
-        StepError::Error(e.0)
+        StepError::Error(e)
     }
 }
 
 impl std::fmt::Display for ModelError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        self.0.fmt(f)
     }
 }
 
-impl std::error::Error for ModelError {}
-
-impl From<String> for StepError {
-    fn from(message: String) -> Self {
-        StepError::Error(message)
-    }
-}
-
-impl From<&str> for StepError {
-    fn from(message: &str) -> Self {
-        StepError::Error(message.into())
+impl std::error::Error for ModelError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(self.0.as_ref())
     }
 }
 
 impl std::fmt::Display for StepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            StepError::Discard { reached, reason } => {
-                write!(f, "{reason} (stopped at t = {reached})")
+            StepError::Discard { reached, source } => {
+                write!(f, "{source} (stopped at t = {reached})")
             }
-            StepError::Error(message) => f.write_str(message),
+            StepError::Error(source) => source.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for StepError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            StepError::Discard { source, .. } | StepError::Error(source) => Some(source),
         }
     }
 }

@@ -204,19 +204,16 @@ impl Variable {
     }
 
     /// Checks a value against the type and the declared bounds.
-    pub fn check(&self, value: f64) -> Result<(), String> {
-        if !value.is_finite() {
-            return Err(format!("{} = {value} is not a finite number", self.name));
-        }
+    pub fn check(&self, value: f64) -> Result<(), crate::Error> {
         let below = self.min.is_some_and(|m| value < m);
         let above = self.max.is_some_and(|m| value > m);
-        if below || above {
-            return Err(format!(
-                "{} = {value} is outside its range [{}, {}]",
-                self.name,
-                self.min.map_or("-inf".into(), |m| m.to_string()),
-                self.max.map_or("inf".into(), |m| m.to_string())
-            ));
+        if !value.is_finite() || below || above {
+            return Err(crate::Error::OutOfRange {
+                name: self.name,
+                value,
+                min: self.min,
+                max: self.max,
+            });
         }
         Ok(())
     }

@@ -5,7 +5,6 @@ use interface::vr;
 use physics::actuator::{Actuator, ActuatorParams, FrictionParams, Inputs, Outputs};
 use physics::force_law::ForceLaw;
 
-use crate::refused;
 use serde::{Deserialize, Serialize};
 
 /// Variable table, value references and GUID, generated from `modelDescription/PneumaticActuator.toml`.
@@ -120,24 +119,26 @@ impl Model for PneumaticActuator {
     /// The initial pressures hold `initial.force` at the `piston.position` input's value.
     fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError> {
         let input = inputs(values);
-        let actuator = Actuator::new(params(values), input.position).map_err(refused)?;
-        actuator.check_inputs(&input).map_err(refused)?;
+        let actuator = Actuator::new(params(values), input.position).map_err(ModelError::new)?;
+        actuator.check_inputs(&input).map_err(ModelError::new)?;
         let model = PneumaticActuator(actuator, None);
         model.write(values, &input, ctx.time());
         Ok(model)
     }
 
     fn validate(&self, fresh: &Self) -> Result<(), ModelError> {
-        self.0.check_against(&fresh.0).map_err(refused)
+        self.0.check_against(&fresh.0).map_err(ModelError::new)
     }
 
     fn check_inputs(&self, values: &Values) -> Result<(), ModelError> {
-        self.0.check_inputs(&inputs(values)).map_err(refused)
+        self.0
+            .check_inputs(&inputs(values))
+            .map_err(ModelError::new)
     }
 
     fn update_outputs(&mut self, values: &mut Values, ctx: &Context) -> Result<(), ModelError> {
         let input = inputs(values);
-        self.0.check_inputs(&input).map_err(refused)?;
+        self.0.check_inputs(&input).map_err(ModelError::new)?;
         self.write(values, &input, ctx.time());
         Ok(())
     }
@@ -152,17 +153,14 @@ impl Model for PneumaticActuator {
         _ctx: &Context,
     ) -> Result<(), StepError> {
         let input = inputs(values);
-        self.0.check_inputs(&input).map_err(refused)?;
+        self.0.check_inputs(&input).map_err(ModelError::new)?;
         // Actuator::step leaves the state as it was when it fails. Without a path from the
         // master the piston follows the one its admittance predicts (or moves linearly).
         match self.1.take() {
             Some(acceleration) => self.0.step_accelerating(&input, acceleration, h),
             None => self.0.step(&input, h),
         }
-        .map_err(|reason| StepError::Discard {
-            reached: t,
-            reason: reason.to_string(),
-        })?;
+        .map_err(|reason| StepError::discard(t, reason))?;
         self.write(values, &input, t + h);
         Ok(())
     }

@@ -10,7 +10,6 @@ use physics::defaults::arm as d;
 use physics::force_law::ForceLaw;
 use physics::Error;
 
-use crate::refused;
 use serde::{Deserialize, Serialize};
 
 /// Variable table, value references and GUID, generated from `modelDescription/FlexibleArm.toml`.
@@ -197,7 +196,7 @@ impl Model for FlexibleArmFmu {
             config.tolerance = config.tolerance.min(tol.max(floor.unwrap_or(0.0)));
         }
         let tolerance = config.tolerance;
-        let arm = FlexibleArm::new(config).map_err(refused)?;
+        let arm = FlexibleArm::new(config).map_err(ModelError::new)?;
         ctx.info(&format!(
             "FlexibleArm: natural frequencies {:.2?} Hz (base locked), static rod force {:.1} N, relative tolerance {:e}",
             &arm.natural_frequencies_hz()[..values.get_int(vr::ARM_MODES).max(0) as usize],
@@ -216,7 +215,7 @@ impl Model for FlexibleArmFmu {
     }
 
     fn validate(&self, fresh: &Self) -> Result<(), ModelError> {
-        self.0.check_against(&fresh.0).map_err(refused)
+        self.0.check_against(&fresh.0).map_err(ModelError::new)
     }
 
     /// The outputs with the rod force the inputs' law gives at the arm's piston now.
@@ -272,12 +271,41 @@ impl Model for FlexibleArmFmu {
         let reached = match self.0.step_law(law, h) {
             Ok(()) => Ok(()),
             Err(Error::Stopped { reached, reason }) => Err((reached, reason)),
-            Err(e) => return Err(StepError::Error(e.to_string())),
+            Err(e) => return Err(ModelError::new(e).into()),
         };
         write(values, &self.0.outputs(self.0.held_force()));
-        reached.map_err(|(reached, reason)| StepError::Discard {
-            reached: t + (reached - start),
-            reason: reason.to_string() + &self.2.divergence(h).unwrap_or_default(),
+        reached.map_err(|(reached, reason)| {
+            let reached = t + (reached - start);
+            match self.2.divergence(h) {
+                None => StepError::discard(reached, reason),
+                Some(diagnosis) => StepError::discard(
+                    reached,
+                    Diverging {
+                        source: *reason,
+                        diagnosis,
+                    },
+                ),
+            }
         })
+    }
+}
+
+/// A stopped step of the arm with the diagnosis of a diverging coupling after the physics'
+/// text, the physics' error kept beneath.
+#[derive(Debug)]
+struct Diverging {
+    source: Error,
+    diagnosis: String,
+}
+
+impl std::fmt::Display for Diverging {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}{}", self.source, self.diagnosis)
+    }
+}
+
+impl std::error::Error for Diverging {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.source)
     }
 }

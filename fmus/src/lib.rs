@@ -63,9 +63,3 @@ pub fn all() -> Vec<Fmu> {
         },
     ]
 }
-
-/// A refusal of the physics as the exporter's [`fmi_export::ModelError`], its message the
-/// physics' text (what the importer's log shows).
-pub(crate) fn refused(e: physics::Error) -> fmi_export::ModelError {
-    fmi_export::ModelError(e.to_string())
-}

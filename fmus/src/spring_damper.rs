@@ -133,10 +133,10 @@ impl Model for SpringDamper {
         let force = next.rod_force(values);
         next.rod_work += force * values.get(vr::PISTON_VELOCITY) * h;
         if !next.rod_work.is_finite() {
-            return Err(StepError::Discard {
-                reached: t,
-                reason: format!("rod.work would overflow over a step of {h:?} s"),
-            });
+            return Err(StepError::discard(
+                t,
+                format!("rod.work would overflow over a step of {h:?} s"),
+            ));
         }
         *self = next;
         self.write(values, t + h);

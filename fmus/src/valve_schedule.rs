@@ -170,7 +170,7 @@ mod tests {
             let mut values = Values::from_starts(info());
             values.set(r, value);
             let e = ValveSchedule::initialize(&mut values, &Context::detached(0.0)).unwrap_err();
-            assert!(e.0.contains(name), "{e}");
+            assert!(e.to_string().contains(name), "{e}");
         }
     }
 
