@@ -50,15 +50,6 @@ impl Failure {
     }
 }
 
-impl From<String> for Failure {
-    fn from(message: String) -> Self {
-        Failure {
-            status: ERROR,
-            message,
-        }
-    }
-}
-
 /// The one place an [`Error`] becomes text: its [`report`](Error::report), the chain of
 /// messages down to the model's, is the importer's log message.
 impl From<Error> for Failure {
@@ -67,12 +58,6 @@ impl From<Error> for Failure {
             status: if e.is_discard() { DISCARD } else { ERROR },
             message: e.report(),
         }
-    }
-}
-
-impl From<&str> for Failure {
-    fn from(message: &str) -> Self {
-        message.to_string().into()
     }
 }
 
@@ -165,10 +150,10 @@ fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
 ///
 /// # Safety
 /// When not NULL, `p` points to `n` valid values.
-pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &'static str) -> Result<&'a [T], Error> {
     match (n, p.is_null()) {
         (0, _) => Ok(&[]),
-        (_, true) => Err(format!("{what} is NULL")),
+        (_, true) => Err(Error::Null(what)),
         // SAFETY: the caller guarantees `n` values at `p`.
         (_, false) => Ok(unsafe { std::slice::from_raw_parts(p, n) }),
     }
@@ -178,24 +163,28 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
 ///
 /// # Safety
 /// As [`slice()`], writable.
-pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+pub unsafe fn slice_mut<'a, T>(
+    p: *mut T,
+    n: usize,
+    what: &'static str,
+) -> Result<&'a mut [T], Error> {
     match (n, p.is_null()) {
         (0, _) => Ok(&mut []),
-        (_, true) => Err(format!("{what} is NULL")),
+        (_, true) => Err(Error::Null(what)),
         // SAFETY: the caller guarantees `n` writable values at `p`.
         (_, false) => Ok(unsafe { std::slice::from_raw_parts_mut(p, n) }),
     }
 }
 
 /// A string argument; NULL and invalid UTF-8 are errors naming `what`.
-pub(crate) fn str_arg<'a>(p: *const c_char, what: &str) -> Result<&'a str, String> {
+pub(crate) fn str_arg<'a>(p: *const c_char, what: &'static str) -> Result<&'a str, Error> {
     if p.is_null() {
-        return Err(format!("{what} is NULL"));
+        return Err(Error::Null(what));
     }
     // SAFETY: FMI strings are NUL-terminated.
     unsafe { CStr::from_ptr(p) }
         .to_str()
-        .map_err(|_| format!("{what} is not UTF-8"))
+        .map_err(|_| Error::NotUtf8(what))
 }
 
 /// The common part of `fmi2Instantiate` and `fmi3InstantiateCoSimulation`: `check` looks at the
@@ -205,19 +194,19 @@ pub fn instantiate<M: Model>(
     function: &str,
     logger: impl Fn() -> Logger,
     logging_on: bool,
-    check: impl FnOnce(&Logger) -> Result<Option<PathBuf>, String>,
+    check: impl FnOnce(&Logger) -> Result<Option<PathBuf>, Error>,
 ) -> *mut c_void {
     quiet_panics();
     let mut log = logger();
     let built = catch_unwind(AssertUnwindSafe(|| {
         let resources = check(&log)?;
         log.set_debug_logging(logging_on, &[])?;
-        Ok::<_, String>(resources)
+        Ok::<_, Error>(resources)
     }));
     match built {
         Ok(Ok(resources)) => Box::into_raw(Box::new(Instance::<M>::new(log, resources))).cast(),
-        Ok(Err(message)) => {
-            logger().error(&format!("{function}: {message}"));
+        Ok(Err(error)) => {
+            logger().error(&format!("{function}: {}", error.report()));
             std::ptr::null_mut()
         }
         Err(_) => std::ptr::null_mut(),
@@ -286,22 +275,24 @@ pub unsafe fn no_variables<M: Model, C: ApiCall>(
     c: *mut c_void,
     vr: *const u32,
     n: usize,
-    ty: &str,
+    ty: &'static str,
 ) -> Status {
     guarded::<M, C>(c, call, |_| {
         // SAFETY: the importer passes `n` references.
         match unsafe { slice(vr, n, "vr") }?.first() {
-            Some(vr) => Err(format!("unknown {ty} value reference {vr}").into()),
+            Some(&vr) => Err(Error::UnknownTypedReference { ty, vr }.into()),
             None => Ok(()),
         }
     })
 }
 
 /// A function whose capability flag says it is not there.
-pub unsafe fn unsupported<M: Model, C: ApiCall>(call: C, c: *mut c_void, what: &str) -> Status {
-    guarded::<M, C>(c, call, |_| {
-        Err(format!("{what} is not supported (see the capability flags)").into())
-    })
+pub unsafe fn unsupported<M: Model, C: ApiCall>(
+    call: C,
+    c: *mut c_void,
+    what: &'static str,
+) -> Status {
+    guarded::<M, C>(c, call, |_| Err(Error::Unsupported(what).into()))
 }
 
 /// `fmi2GetFMUstate`, `fmi3GetFMUState`: a new state, or the importer's existing one overwritten.
@@ -312,7 +303,7 @@ pub unsafe fn get_fmu_state<M: Model, C: ApiCall>(
 ) -> Status {
     guarded::<M, C>(c, call, |instance| {
         // SAFETY: the importer passes a place for the state pointer (checked for NULL).
-        let slot = unsafe { state.as_mut() }.ok_or("FMUstate is NULL")?;
+        let slot = unsafe { state.as_mut() }.ok_or(Error::Null("FMUstate"))?;
         let snapshot = instance.snapshot();
         *slot = instance.snapshots.put((*slot).cast(), snapshot).cast();
         Ok(())
@@ -337,7 +328,7 @@ pub unsafe fn free_fmu_state<M: Model, C: ApiCall>(
     guarded::<M, C>(c, call, |instance| {
         // SAFETY: the importer passes a place holding the state pointer (checked for NULL).
         let Some(slot) = (unsafe { state.as_mut() }) else {
-            return Err("FMUstate is NULL".into());
+            return Err(Error::Null("FMUstate").into());
         };
         if slot.is_null() {
             return Ok(()); // freeing NULL does nothing, as free() does
@@ -348,7 +339,7 @@ pub unsafe fn free_fmu_state<M: Model, C: ApiCall>(
     })
 }
 
-fn serialized<M: Model>(instance: &Instance<M>, state: *mut c_void) -> Result<Vec<u8>, String> {
+fn serialized<M: Model>(instance: &Instance<M>, state: *mut c_void) -> Result<Vec<u8>, Error> {
     fmu_state::serialize::<M>(instance.snapshots.get(state.cast())?)
 }
 
@@ -361,7 +352,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model, C: ApiCall>(
 ) -> Status {
     guarded::<M, C>(c, call, |instance| {
         // SAFETY: the importer passes a place for the size (checked for NULL).
-        let size = unsafe { size.as_mut() }.ok_or("size is NULL")?;
+        let size = unsafe { size.as_mut() }.ok_or(Error::Null("size"))?;
         *size = serialized(instance, state)?.len();
         Ok(())
     })
@@ -378,10 +369,10 @@ pub unsafe fn serialize_fmu_state<M: Model, C: ApiCall>(
     guarded::<M, C>(c, call, |instance| {
         let data = serialized(instance, state)?;
         if data.len() > size {
-            return Err(format!(
-                "the buffer holds {size} bytes, the state needs {}",
-                data.len()
-            )
+            return Err(Error::BufferTooSmall {
+                size,
+                needed: data.len(),
+            }
             .into());
         }
         // SAFETY: the importer passes `size` writable bytes.
@@ -403,7 +394,7 @@ pub unsafe fn deserialize_fmu_state<M: Model, C: ApiCall>(
     guarded::<M, C>(c, call, |instance| {
         // SAFETY: the importer passes `size` bytes and a place for the state pointer.
         let data = unsafe { slice(bytes, size, "serializedState") }?;
-        let slot = unsafe { state.as_mut() }.ok_or("FMUstate is NULL")?;
+        let slot = unsafe { state.as_mut() }.ok_or(Error::Null("FMUstate"))?;
         let snapshot: Snapshot<M> = fmu_state::deserialize(data)?;
         *slot = instance.snapshots.put((*slot).cast(), snapshot).cast();
         Ok(())

@@ -147,8 +147,119 @@ pub enum Error {
         /// The order asked for.
         order: i32,
     },
-    /// A refusal of the layer's not (yet) given a variant of its own, as its message.
-    Message(String),
+    /// An FMU state pointer this instance did not hand out, or one already freed.
+    UnknownFmuState,
+    /// The FMU state could not be encoded.
+    FmuStateEncode(postcard::Error),
+    /// Bytes to deserialize that do not begin with this model's header and GUID.
+    NotAnFmuState,
+    /// A serialized FMU state shorter than its digest.
+    FmuStateTruncated,
+    /// A serialized FMU state whose payload does not match its digest.
+    FmuStateDigest,
+    /// A serialized FMU state whose payload does not decode.
+    FmuStateDecode(postcard::Error),
+    /// A serialized FMU state with bytes after its end.
+    FmuStateTrailing(usize),
+    /// A decoded FMU state that is not one an instance may continue from.
+    InvalidFmuState(Box<Error>),
+    /// A decoded state with a value count other than the model's variables'.
+    ValueCount {
+        /// The values in the state.
+        values: usize,
+        /// The model's variables.
+        variables: usize,
+    },
+    /// A decoded state with a number not finite or a matrix inconsistent, at its field's path.
+    Probe(crate::probe::Refusal),
+    /// A decoded state's time held that no step too short to integrate leaves.
+    HeldTime(f64),
+    /// The decoded state's parameters do not build the model.
+    ParametersDoNotBuild(ModelError),
+    /// The decoded model's dimensions are not those its parameters give.
+    ShapeDiffers,
+    /// A pointer argument that is NULL, by the argument's name.
+    Null(&'static str),
+    /// A string argument that is not UTF-8, by the argument's name.
+    NotUtf8(&'static str),
+    /// A value reference of a type no model variable has.
+    UnknownTypedReference {
+        /// The type's name in the standard.
+        ty: &'static str,
+        /// The value reference.
+        vr: u32,
+    },
+    /// A function whose capability flag says it is not there: `what` it does.
+    Unsupported(&'static str),
+    /// The importer's buffer is smaller than the serialized FMU state.
+    BufferTooSmall {
+        /// The buffer's size (bytes).
+        size: usize,
+        /// The state's (bytes).
+        needed: usize,
+    },
+    /// A resource location that is not a `file:` URI.
+    NotFileUri(String),
+    /// A resource location naming a remote host.
+    RemoteHost(String),
+    /// A percent escape cut short, in the path given.
+    TruncatedEscape(String),
+    /// A percent escape whose two characters are not hexadecimal digits, in the path given.
+    BadEscape {
+        /// The two characters after `%`.
+        hex: String,
+        /// The path.
+        path: String,
+    },
+    /// A percent-encoded path that does not decode to UTF-8.
+    PathNotUtf8(String),
+    /// A log category the model does not declare.
+    UnknownLogCategory {
+        /// The category asked for.
+        category: String,
+        /// The model's.
+        known: &'static [&'static str],
+    },
+    /// An FMI 2.0 `fmuType` other than co-simulation.
+    NotCoSimulation {
+        /// The model's name.
+        model: &'static str,
+        /// The `fmuType` given.
+        fmu_type: u32,
+    },
+    /// A GUID (`fmuGUID`, `instantiationToken`) not this binary's.
+    WrongGuid {
+        /// The argument's name.
+        argument: &'static str,
+        /// The GUID given.
+        given: String,
+        /// This binary's.
+        guid: &'static str,
+    },
+    /// FMI 3.0 Event Mode asked for (`eventModeUsed`).
+    NoEventMode,
+    /// FMI 3.0 intermediate variables asked for (`requiredIntermediateVariables`).
+    NoIntermediateUpdate,
+    /// FMI 3.0's `time` set or differentiated.
+    TimeNotSettable,
+    /// An FMI 3.0 value reference of another type than the call's, types by their FMI 3.0 names.
+    WrongFmi3Type {
+        /// The variable's name.
+        name: &'static str,
+        /// Its value reference.
+        vr: u32,
+        /// Its type.
+        is: &'static str,
+        /// The call's type.
+        not: &'static str,
+    },
+    /// An FMI 3.0 `nValues` other than the number of scalars behind the value references.
+    ValueCountMismatch {
+        /// `nValues`.
+        n_values: usize,
+        /// The scalars behind the value references.
+        found: usize,
+    },
 }
 
 impl Error {
@@ -264,7 +375,86 @@ impl std::fmt::Display for Error {
             Error::NoOutputDerivative { name, order } => {
                 write!(f, "{name} provides no derivative of order {order}")
             }
-            Error::Message(m) => f.write_str(m),
+            Error::UnknownFmuState => {
+                f.write_str("the FMU state was not created by this instance or was already freed")
+            }
+            Error::FmuStateEncode(_) => f.write_str("cannot serialize the FMU state"),
+            Error::NotAnFmuState => {
+                f.write_str("these bytes are not a serialized FMU state of this model and version")
+            }
+            Error::FmuStateTruncated => f.write_str("the serialized FMU state is truncated"),
+            Error::FmuStateDigest => f.write_str(
+                "the serialized FMU state is corrupt (its SHA-256 digest does not match: \
+                 changed, truncated or extended bytes)",
+            ),
+            Error::FmuStateDecode(_) => f.write_str("corrupt serialized FMU state"),
+            Error::FmuStateTrailing(n) => {
+                write!(f, "corrupt serialized FMU state: {n} bytes after its end")
+            }
+            Error::InvalidFmuState(_) => f.write_str("invalid serialized FMU state"),
+            Error::ValueCount { values, variables } => {
+                write!(f, "{values} values for {variables} variables")
+            }
+            Error::Probe(refusal) => refusal.fmt(f),
+            Error::HeldTime(held) => write!(
+                f,
+                "the time held, {held} s, is not one a step too short to integrate leaves"
+            ),
+            Error::ParametersDoNotBuild(_) => f.write_str("its parameters do not build the model"),
+            Error::ShapeDiffers => {
+                f.write_str("the model's dimensions differ from those its parameters give")
+            }
+            Error::Null(what) => write!(f, "{what} is NULL"),
+            Error::NotUtf8(what) => write!(f, "{what} is not UTF-8"),
+            Error::UnknownTypedReference { ty, vr } => {
+                write!(f, "unknown {ty} value reference {vr}")
+            }
+            Error::Unsupported(what) => {
+                write!(f, "{what} is not supported (see the capability flags)")
+            }
+            Error::BufferTooSmall { size, needed } => {
+                write!(f, "the buffer holds {size} bytes, the state needs {needed}")
+            }
+            Error::NotFileUri(uri) => write!(f, "resource location {uri:?} is not a file: URI"),
+            Error::RemoteHost(uri) => write!(f, "resource location {uri:?} names a remote host"),
+            Error::TruncatedEscape(path) => write!(f, "truncated escape in {path:?}"),
+            Error::BadEscape { hex, path } => write!(f, "bad escape %{hex} in {path:?}"),
+            Error::PathNotUtf8(path) => write!(f, "{path:?} does not decode to UTF-8"),
+            Error::UnknownLogCategory { category, known } => write!(
+                f,
+                "unknown log category {category:?}; known: {}",
+                known.join(", ")
+            ),
+            Error::NotCoSimulation { model, fmu_type } => write!(
+                f,
+                "{model} supports co-simulation only, not fmuType {fmu_type}"
+            ),
+            Error::WrongGuid {
+                argument,
+                given,
+                guid,
+            } => write!(
+                f,
+                "{argument} {given} does not match this binary's {guid} (is \
+                 modelDescription.xml of another version?)"
+            ),
+            Error::NoEventMode => {
+                f.write_str("eventModeUsed: this FMU has no Event Mode (hasEventMode=\"false\")")
+            }
+            Error::NoIntermediateUpdate => f.write_str(
+                "requiredIntermediateVariables: this FMU provides no intermediate update \
+                 (providesIntermediateUpdate=\"false\")",
+            ),
+            Error::TimeNotSettable => {
+                f.write_str("time is the independent variable: it cannot be set or differentiated")
+            }
+            Error::WrongFmi3Type { name, vr, is, not } => {
+                write!(f, "{name} (value reference {vr}) is {is}, not {not}")
+            }
+            Error::ValueCountMismatch { n_values, found } => write!(
+                f,
+                "nValues = {n_values}, but the value references have {found} values"
+            ),
         }
     }
 }
@@ -274,7 +464,11 @@ impl std::error::Error for Error {
         match self {
             Error::Model(e) => Some(e),
             Error::Discarded { source, .. } => Some(source),
-            Error::StepFailed { source, .. } => Some(source.as_ref()),
+            Error::StepFailed { source, .. } | Error::InvalidFmuState(source) => {
+                Some(source.as_ref())
+            }
+            Error::FmuStateEncode(e) | Error::FmuStateDecode(e) => Some(e),
+            Error::ParametersDoNotBuild(e) => Some(e),
             _ => None,
         }
     }
@@ -283,11 +477,5 @@ impl std::error::Error for Error {
 impl From<ModelError> for Error {
     fn from(e: ModelError) -> Self {
         Error::Model(e)
-    }
-}
-
-impl From<String> for Error {
-    fn from(message: String) -> Self {
-        Error::Message(message)
     }
 }

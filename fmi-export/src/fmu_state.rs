@@ -4,7 +4,7 @@
 use crate::instance_core::{Core, Stale};
 use crate::probe;
 use crate::variables::SetPhase;
-use crate::{Context, Model, Silent};
+use crate::{Context, Error, Model, Silent};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -42,13 +42,19 @@ impl<M: Model> SnapshotRegistry<M> {
         p
     }
 
-    pub fn get(&self, p: *mut Snapshot<M>) -> Result<&Snapshot<M>, String> {
+    pub fn get(&self, p: *mut Snapshot<M>) -> Result<&Snapshot<M>, Error> {
         // SAFETY: only live boxes of this registry are dereferenced.
-        self.find(p).map(|p| unsafe { &*p }).ok_or_else(unknown)
+        self.find(p)
+            .map(|p| unsafe { &*p })
+            .ok_or(Error::UnknownFmuState)
     }
 
-    pub fn free(&mut self, p: *mut Snapshot<M>) -> Result<(), String> {
-        let i = self.live.iter().position(|&q| q == p).ok_or_else(unknown)?;
+    pub fn free(&mut self, p: *mut Snapshot<M>) -> Result<(), Error> {
+        let i = self
+            .live
+            .iter()
+            .position(|&q| q == p)
+            .ok_or(Error::UnknownFmuState)?;
         // SAFETY: the pointer came from Box::into_raw and is removed from the registry here.
         drop(unsafe { Box::from_raw(self.live.swap_remove(i)) });
         Ok(())
@@ -68,10 +74,6 @@ impl<M> Drop for SnapshotRegistry<M> {
     }
 }
 
-fn unknown() -> String {
-    "the FMU state was not created by this instance or was already freed".into()
-}
-
 /// The serialized form: a header naming the model and the format's version, the model's GUID
 /// (bytes of another model or another version are refused), the SHA-256 digest of the payload
 /// (any change to it is refused), the payload (postcard).
@@ -83,9 +85,8 @@ fn digest(payload: &[u8]) -> [u8; 32] {
     Sha256::digest(payload).into()
 }
 
-pub fn serialize<M: Model>(snapshot: &Snapshot<M>) -> Result<Vec<u8>, String> {
-    let payload = postcard::to_allocvec(snapshot)
-        .map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
+pub fn serialize<M: Model>(snapshot: &Snapshot<M>) -> Result<Vec<u8>, Error> {
+    let payload = postcard::to_allocvec(snapshot).map_err(Error::FmuStateEncode)?;
     let mut bytes = header::<M>();
     bytes.extend_from_slice(M::info().guid.as_bytes());
     bytes.extend_from_slice(&digest(&payload));
@@ -95,53 +96,46 @@ pub fn serialize<M: Model>(snapshot: &Snapshot<M>) -> Result<Vec<u8>, String> {
 
 /// Any bytes: a state this model serialized, or an error saying why not. Nothing is used
 /// before the digest matched, the payload decoded to its end and the state passed [`validate`].
-pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, Error> {
     let guid = M::info().guid.as_bytes();
     let body = bytes
         .strip_prefix(header::<M>().as_slice())
         .and_then(|b| b.strip_prefix(guid))
-        .ok_or("these bytes are not a serialized FMU state of this model and version")?;
+        .ok_or(Error::NotAnFmuState)?;
     let (sum, payload) = body
         .split_first_chunk::<32>()
-        .ok_or("the serialized FMU state is truncated")?;
+        .ok_or(Error::FmuStateTruncated)?;
     if *sum != digest(payload) {
-        return Err("the serialized FMU state is corrupt (its SHA-256 digest does not match: changed, truncated or extended bytes)".into());
+        return Err(Error::FmuStateDigest);
     }
-    let (snapshot, rest) = postcard::take_from_bytes::<Snapshot<M>>(payload)
-        .map_err(|e| format!("corrupt serialized FMU state: {e}"))?;
+    let (snapshot, rest) =
+        postcard::take_from_bytes::<Snapshot<M>>(payload).map_err(Error::FmuStateDecode)?;
     if !rest.is_empty() {
-        return Err(format!(
-            "corrupt serialized FMU state: {} bytes after its end",
-            rest.len()
-        ));
+        return Err(Error::FmuStateTrailing(rest.len()));
     }
-    validate(&snapshot).map_err(|e| format!("invalid serialized FMU state: {e}"))?;
+    validate(&snapshot).map_err(|e| Error::InvalidFmuState(Box::new(e)))?;
     Ok(snapshot)
 }
 
 /// What a decoded state must be before an instance may continue from it: every number finite,
 /// every matrix consistent, one value per variable, each parameter and input in its range, and
 /// a model of the shape its parameters build (unless it will be built again before use).
-fn validate<M: Model>(snapshot: &Snapshot<M>) -> Result<(), String> {
+fn validate<M: Model>(snapshot: &Snapshot<M>) -> Result<(), Error> {
     let info = M::info();
     let values = &snapshot.core.values;
     if values.len() != info.variables.len() {
-        return Err(format!(
-            "{} values for {} variables",
-            values.len(),
-            info.variables.len()
-        ));
+        return Err(Error::ValueCount {
+            values: values.len(),
+            variables: info.variables.len(),
+        });
     }
     probe::check(&snapshot.core, "instance")?;
     if !snapshot.core.held_is_valid() {
-        return Err(format!(
-            "the time held, {} s, is not one a step too short to integrate leaves",
-            snapshot.core.held
-        ));
+        return Err(Error::HeldTime(snapshot.core.held));
     }
     for v in info.variables {
         if v.settable(SetPhase::BeforeStart) {
-            v.check(values.get(v.vr)).map_err(|e| e.to_string())?;
+            v.check(values.get(v.vr))?;
         }
     }
     let Some(model) = &snapshot.model else {
@@ -153,10 +147,9 @@ fn validate<M: Model>(snapshot: &Snapshot<M>) -> Result<(), String> {
     }
     // A throwaway build, to compare against: silent, so it logs nothing in the importer's name.
     let ctx = Context::new(&Silent, None, snapshot.core.experiment, snapshot.core.time);
-    let fresh = M::initialize(&mut values.clone(), &ctx)
-        .map_err(|e| format!("its parameters do not build the model: {e}"))?;
+    let fresh = M::initialize(&mut values.clone(), &ctx).map_err(Error::ParametersDoNotBuild)?;
     if shape != probe::check(&fresh, "model")? {
-        return Err("the model's dimensions differ from those its parameters give".into());
+        return Err(Error::ShapeDiffers);
     }
-    model.validate(&fresh).map_err(|e| e.to_string())
+    Ok(model.validate(&fresh)?)
 }

@@ -86,12 +86,12 @@ impl Logger {
     }
 
     /// `fmi2SetDebugLogging`, `fmi3SetDebugLogging`: no categories means all of them.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), crate::Error> {
         if let Some(bad) = categories.iter().find(|c| !self.categories.contains(c)) {
-            return Err(format!(
-                "unknown log category {bad:?}; known: {}",
-                self.categories.join(", ")
-            ));
+            return Err(crate::Error::UnknownLogCategory {
+                category: bad.to_string(),
+                known: self.categories,
+            });
         }
         let asked = |i: usize| categories.is_empty() || categories.contains(&self.categories[i]);
         if asked(CALLS) {

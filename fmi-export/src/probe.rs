@@ -29,12 +29,12 @@ impl ser::Error for Refusal {
 
 /// Checks `value` (see the module documentation); `what` names it in the message. Returns the
 /// length of every sequence in it, in order: its shape, to compare with a model built afresh.
-pub fn check<T: Serialize>(value: &T, what: &'static str) -> Result<Vec<usize>, String> {
+pub fn check<T: Serialize>(value: &T, what: &'static str) -> Result<Vec<usize>, crate::Error> {
     let mut probe = Probe {
         path: vec![what],
         lengths: Vec::new(),
     };
-    value.serialize(&mut probe).map_err(|e| e.0)?;
+    value.serialize(&mut probe).map_err(crate::Error::Probe)?;
     Ok(probe.lengths)
 }
 
@@ -329,11 +329,14 @@ mod tests {
     fn a_non_finite_number_is_refused_with_its_path() {
         let mut s = sample();
         s.v[2] = f64::NAN;
-        let e = check(&s, "s").unwrap_err();
+        let e = check(&s, "s").unwrap_err().to_string();
         assert!(e.starts_with("s.v: NaN"), "{e}");
         let mut s = sample();
         s.x = f64::INFINITY;
-        assert!(check(&s, "s").unwrap_err().starts_with("s.x: inf"));
+        assert!(check(&s, "s")
+            .unwrap_err()
+            .to_string()
+            .starts_with("s.x: inf"));
     }
 
     /// The 2³² × 2³² matrix with no data that nalgebra's own check lets through (in a release
@@ -341,7 +344,7 @@ mod tests {
     #[test]
     fn matrix_dimensions_that_do_not_match_the_data_are_refused() {
         let triple = (Vec::<f64>::new(), 1u64 << 32, 1u64 << 32);
-        let e = check(&triple, "m").unwrap_err();
+        let e = check(&triple, "m").unwrap_err().to_string();
         assert!(
             e.contains("4294967296 x 4294967296 matrix with 0 elements"),
             "{e}"

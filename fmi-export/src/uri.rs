@@ -1,13 +1,14 @@
 //! `fmuResourceLocation` is a URI; FMI 2.0 masters pass `file:///path`, `file:/path` or
 //! `file://host/path`, percent-encoded.
 
+use crate::Error;
 use std::path::PathBuf;
 
 /// The local path of a `file:` URI.
-pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, String> {
+pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, Error> {
     let rest = uri
         .strip_prefix("file:")
-        .ok_or_else(|| format!("resource location {uri:?} is not a file: URI"))?;
+        .ok_or_else(|| Error::NotFileUri(uri.into()))?;
     let path = match rest.strip_prefix("//") {
         Some(authority_and_path) => {
             let slash = authority_and_path
@@ -15,7 +16,7 @@ pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, String> {
                 .unwrap_or(authority_and_path.len());
             let host = &authority_and_path[..slash];
             if !host.is_empty() && host != "localhost" {
-                return Err(format!("resource location {uri:?} names a remote host"));
+                return Err(Error::RemoteHost(uri.into()));
             }
             &authority_and_path[slash..]
         }
@@ -24,7 +25,7 @@ pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, String> {
     Ok(PathBuf::from(percent_decode(path)?))
 }
 
-fn percent_decode(s: &str) -> Result<String, String> {
+fn percent_decode(s: &str) -> Result<String, Error> {
     let bytes = s.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -32,17 +33,18 @@ fn percent_decode(s: &str) -> Result<String, String> {
         if bytes[i] == b'%' {
             let hex = s
                 .get(i + 1..i + 3)
-                .ok_or_else(|| format!("truncated escape in {s:?}"))?;
-            out.push(
-                u8::from_str_radix(hex, 16).map_err(|_| format!("bad escape %{hex} in {s:?}"))?,
-            );
+                .ok_or_else(|| Error::TruncatedEscape(s.into()))?;
+            out.push(u8::from_str_radix(hex, 16).map_err(|_| Error::BadEscape {
+                hex: hex.into(),
+                path: s.into(),
+            })?);
             i += 3;
         } else {
             out.push(bytes[i]);
             i += 1;
         }
     }
-    String::from_utf8(out).map_err(|_| format!("{s:?} does not decode to UTF-8"))
+    String::from_utf8(out).map_err(|_| Error::PathNotUtf8(s.into()))
 }
 
 #[cfg(test)]

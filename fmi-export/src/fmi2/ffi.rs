@@ -15,7 +15,7 @@ use crate::abi::{self, guarded, slice, slice_mut, str_arg, Failure};
 use crate::instance::Instance;
 use crate::logger::Logger;
 use crate::uri::file_uri_to_path;
-use crate::{Experiment, Model, VarType};
+use crate::{Error, Experiment, Model, VarType};
 pub use fmi_sys::fmi2 as sys;
 use std::ffi::c_char;
 
@@ -70,17 +70,21 @@ fn check_instantiate<M: Model>(
     instance_name: sys::fmi2String,
     fmu_type: sys::fmi2Type,
     guid: sys::fmi2String,
-) -> Result<(), String> {
+) -> Result<(), Error> {
     str_arg(instance_name, "instanceName")?;
     if fmu_type != sys::fmi2Type_fmi2CoSimulation {
-        return Err(format!(
-            "{} supports co-simulation only, not fmuType {fmu_type}",
-            M::info().name
-        ));
+        return Err(Error::NotCoSimulation {
+            model: M::info().name,
+            fmu_type,
+        });
     }
     let guid = str_arg(guid, "fmuGUID")?;
     if guid != M::info().guid {
-        return Err(format!("fmuGUID {guid} does not match this binary's {} (is modelDescription.xml of another version?)", M::info().guid));
+        return Err(Error::WrongGuid {
+            argument: "fmuGUID",
+            given: guid.into(),
+            guid: M::info().guid,
+        });
     }
     Ok(())
 }
@@ -214,7 +218,7 @@ pub unsafe fn get_status<M: Model, T>(
 ) -> sys::fmi2Status {
     guarded::<M, Call>(c, Call::GetStatus, |instance| {
         // SAFETY: the importer passes a place for the value (checked for NULL).
-        let out = unsafe { value.as_mut() }.ok_or("value is NULL")?;
+        let out = unsafe { value.as_mut() }.ok_or(Error::Null("value"))?;
         match answer(instance, kind) {
             Some(v) => {
                 *out = v;

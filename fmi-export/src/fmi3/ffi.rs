@@ -16,7 +16,7 @@
 use super::state::Call;
 use crate::abi::{self, guarded, slice, slice_mut, str_arg, Status};
 use crate::logger::Logger;
-use crate::{Experiment, Model, VarType};
+use crate::{Error, Experiment, Model, VarType};
 pub use fmi_sys::fmi3 as sys;
 use std::ffi::c_char;
 use std::path::PathBuf;
@@ -38,30 +38,26 @@ pub fn type_name(ty: VarType) -> &'static str {
 
 /// The scalars behind FMI 3.0 value references of type `ty`, in order: each scalar's FMI 2.0
 /// value reference, `None` for `time` where `with_time` (reading), else `time` is refused.
-fn slots<M: Model>(vrs: &[u32], ty: VarType, with_time: bool) -> Result<Vec<Option<u32>>, String> {
+fn slots<M: Model>(vrs: &[u32], ty: VarType, with_time: bool) -> Result<Vec<Option<u32>>, Error> {
     let info = M::info();
     let mut out = Vec::with_capacity(vrs.len());
     for &vr in vrs {
         if vr == info.fmi3_time_vr && ty == VarType::Real {
             if !with_time {
-                return Err(
-                    "time is the independent variable: it cannot be set or differentiated".into(),
-                );
+                return Err(Error::TimeNotSettable);
             }
             out.push(None);
             continue;
         }
-        let v = info
-            .fmi3_variable(vr)
-            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+        let v = info.fmi3_variable(vr).ok_or(Error::UnknownReference(vr))?;
         let declared = info.variables[v.first as usize].ty;
         if declared != ty {
-            return Err(format!(
-                "{} (value reference {vr}) is {}, not {}",
-                v.name,
-                type_name(declared),
-                type_name(ty)
-            ));
+            return Err(Error::WrongFmi3Type {
+                name: v.name,
+                vr,
+                is: type_name(declared),
+                not: type_name(ty),
+            });
         }
         out.extend(v.scalars().map(Some));
     }
@@ -69,22 +65,20 @@ fn slots<M: Model>(vrs: &[u32], ty: VarType, with_time: bool) -> Result<Vec<Opti
 }
 
 /// The scalars behind FMI 3.0 value references of type `ty` other than `time`, in order.
-fn scalars<M: Model>(vrs: &[u32], ty: VarType) -> Result<Vec<u32>, String> {
+fn scalars<M: Model>(vrs: &[u32], ty: VarType) -> Result<Vec<u32>, Error> {
     Ok(slots::<M>(vrs, ty, false)?.into_iter().flatten().collect())
 }
 
 /// `scalars` of `vrs`, which must be `n_values` in all.
-fn counted<M: Model>(vrs: &[u32], ty: VarType, n_values: usize) -> Result<Vec<u32>, String> {
+fn counted<M: Model>(vrs: &[u32], ty: VarType, n_values: usize) -> Result<Vec<u32>, Error> {
     let out = scalars::<M>(vrs, ty)?;
     check_count(out.len(), n_values)?;
     Ok(out)
 }
 
-fn check_count(found: usize, n_values: usize) -> Result<(), String> {
+fn check_count(found: usize, n_values: usize) -> Result<(), Error> {
     if found != n_values {
-        return Err(format!(
-            "nValues = {n_values}, but the value references have {found} values"
-        ));
+        return Err(Error::ValueCountMismatch { n_values, found });
     }
     Ok(())
 }
@@ -113,15 +107,17 @@ pub unsafe fn instantiate<M: Model>(
             str_arg(instance_name, "instanceName")?;
             let token = str_arg(token, "instantiationToken")?;
             if token != M::info().guid {
-                return Err(format!("instantiationToken {token} does not match this binary's {} (is modelDescription.xml of another version?)", M::info().guid));
+                return Err(Error::WrongGuid {
+                    argument: "instantiationToken",
+                    given: token.into(),
+                    guid: M::info().guid,
+                });
             }
             if event_mode_used {
-                return Err(
-                    "eventModeUsed: this FMU has no Event Mode (hasEventMode=\"false\")".into(),
-                );
+                return Err(Error::NoEventMode);
             }
             if n_required_intermediate > 0 {
-                return Err("requiredIntermediateVariables: this FMU provides no intermediate update (providesIntermediateUpdate=\"false\")".into());
+                return Err(Error::NoIntermediateUpdate);
             }
             if resource_path.is_null() {
                 return Ok(None);
@@ -238,11 +234,12 @@ pub unsafe fn do_step<M: Model>(
     guarded::<M, Call>(c, Call::DoStep, |instance| {
         // SAFETY: the importer passes places for the four results (checked for NULL).
         let event =
-            unsafe { event_handling_needed.as_mut() }.ok_or("eventHandlingNeeded is NULL")?;
+            unsafe { event_handling_needed.as_mut() }.ok_or(Error::Null("eventHandlingNeeded"))?;
         let terminate =
-            unsafe { terminate_simulation.as_mut() }.ok_or("terminateSimulation is NULL")?;
-        let early = unsafe { early_return.as_mut() }.ok_or("earlyReturn is NULL")?;
-        let last = unsafe { last_successful_time.as_mut() }.ok_or("lastSuccessfulTime is NULL")?;
+            unsafe { terminate_simulation.as_mut() }.ok_or(Error::Null("terminateSimulation"))?;
+        let early = unsafe { early_return.as_mut() }.ok_or(Error::Null("earlyReturn"))?;
+        let last =
+            unsafe { last_successful_time.as_mut() }.ok_or(Error::Null("lastSuccessfulTime"))?;
         let result = instance.do_step(t, h);
         (*event, *terminate, *early) = (false, false, false);
         *last = instance.time();
