@@ -55,7 +55,7 @@ impl Fmu {
             .map_err(|e| Error::Load(format!("{label}: modelDescription.xml: {e}")))?;
         let description = ModelDescription::parse(&xml, &label)?;
         // The platform this master was built for, whose binary it can load.
-        let host = Platform::host().map_err(Error::Load)?;
+        let host = Platform::host().map_err(|e| Error::Load(e.to_string()))?;
         let platform = match description.fmi_version {
             FmiVersion::V2 => host.fmi2(),
             FmiVersion::V3 => host.fmi3(),

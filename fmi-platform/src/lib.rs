@@ -13,6 +13,36 @@
 /// here, the host's, which `cargo build` builds the FMUs' libraries for by default.
 pub const HOST: &str = env!("FMI_PLATFORM_TARGET");
 
+/// Why a name is no platform FMI names.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Error {
+    /// A name that is no Rust target (architecture-vendor-system…).
+    NotATarget(String),
+    /// A Rust target FMI names no platform for.
+    Unnamed(String),
+    /// A platform a user named that is neither a Rust target FMI names nor an FMI 2.0 platform
+    /// name of [`FMI2_TARGETS`].
+    UnknownPlatform(String),
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Error::NotATarget(t) => {
+                write!(f, "{t:?} is no Rust target (architecture-vendor-system…)")
+            }
+            Error::Unnamed(t) => write!(f, "Rust target {t:?}: FMI names no platform for it"),
+            Error::UnknownPlatform(p) => write!(
+                f,
+                "platform {p:?} is neither a Rust target FMI names nor one of {:?}",
+                FMI2_TARGETS.map(|t| Platform::of(t).map(|p| p.fmi2()).unwrap_or_default())
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
 /// An operating system FMI names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum System {
@@ -47,12 +77,10 @@ impl Platform {
     /// The platform of the Rust target `target` (`x86_64-unknown-linux-gnu`,
     /// `x86_64-pc-windows-msvc`, `aarch64-apple-darwin`, …); a target FMI has no name for is an
     /// error naming it.
-    pub fn of(target: &str) -> Result<Platform, String> {
-        let unknown = || format!("Rust target {target:?}: FMI names no platform for it");
+    pub fn of(target: &str) -> Result<Platform, Error> {
+        let unknown = || Error::Unnamed(target.into());
         if target.split('-').count() < 3 {
-            return Err(format!(
-                "{target:?} is no Rust target (architecture-vendor-system…)"
-            ));
+            return Err(Error::NotATarget(target.into()));
         }
         let (arch, bits) = match target.split('-').next().unwrap_or_default() {
             "x86_64" => ("x86_64", 64),
@@ -75,7 +103,7 @@ impl Platform {
     }
 
     /// The platform of [`HOST`].
-    pub fn host() -> Result<Platform, String> {
+    pub fn host() -> Result<Platform, Error> {
         Platform::of(HOST)
     }
 
@@ -116,17 +144,14 @@ impl Platform {
 /// (`aarch64-unknown-linux-gnu`) is itself; an FMI 2.0 platform name stands for the first of
 /// [`FMI2_TARGETS`] with that name (`linux64`: `x86_64-unknown-linux-gnu`, `win32`:
 /// `i686-pc-windows-msvc`). Anything else is an error naming what is accepted.
-pub fn rust_target(platform: &str) -> Result<String, String> {
+pub fn rust_target(platform: &str) -> Result<String, Error> {
     if Platform::of(platform).is_ok() {
         return Ok(platform.to_string());
     }
     let fmi2 = |t: &str| Platform::of(t).map(|p| p.fmi2()).unwrap_or_default();
     match FMI2_TARGETS.into_iter().find(|t| fmi2(t) == platform) {
         Some(target) => Ok(target.to_string()),
-        None => Err(format!(
-            "platform {platform:?} is neither a Rust target FMI names nor one of {:?}",
-            FMI2_TARGETS.map(fmi2)
-        )),
+        None => Err(Error::UnknownPlatform(platform.into())),
     }
 }
 
@@ -175,7 +200,7 @@ mod tests {
             "linux64",
         ] {
             let e = Platform::of(target).unwrap_err();
-            assert!(e.contains(target), "{e}");
+            assert!(e.to_string().contains(target), "{e}");
         }
     }
 
@@ -195,7 +220,7 @@ mod tests {
         let arm = "aarch64-apple-darwin";
         assert_eq!(rust_target(arm).unwrap(), arm);
         for unknown in ["x86_64-linux", "win16", "wasm32-unknown-unknown"] {
-            let e = rust_target(unknown).unwrap_err();
+            let e = rust_target(unknown).unwrap_err().to_string();
             assert!(e.contains(unknown), "{e}");
             assert!(
                 e.contains(r#"["linux64", "linux32", "win64", "win32", "darwin64"]"#),

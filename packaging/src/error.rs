@@ -92,8 +92,8 @@ pub enum Error {
     #[error("documentation/index.html has no </body>")]
     PageWithoutBody,
     /// A Rust target or platform FMI has no name for (the message is fmi-platform's).
-    #[error("{0}")]
-    Platform(String),
+    #[error(transparent)]
+    Platform(fmi_platform::Error),
     /// Two binaries for one place in an FMU.
     #[error("{}: two binaries for {member}", fmu.display())]
     TwoBinaries {
@@ -341,11 +341,12 @@ pub enum Error {
     #[error("--binary {0:?}: expected MODEL:PLATFORM=PATH")]
     BinaryArgument(String),
     /// A `--binary` argument whose platform FMI has no name for.
-    #[error("--binary {argument:?}: {platform}")]
+    #[error("--binary {argument:?}")]
     BinaryPlatform {
         /// The argument.
         argument: String,
-        /// fmi-platform's message.
-        platform: String,
+        /// fmi-platform's error.
+        #[source]
+        platform: fmi_platform::Error,
     },
 }
