@@ -46,19 +46,19 @@ fn arm_params(values: &Values) -> ArmParams {
     }
 }
 
-fn mechanism_params(values: &Values) -> Result<MechanismParams, String> {
+fn mechanism_params(values: &Values) -> Result<MechanismParams, Error> {
     let mut m = MechanismParams::default();
     for &name in MechanismParams::NAMES {
         let v = info()
             .by_name(name)
-            .ok_or_else(|| format!("{name} is not declared"))?;
-        m.set(name, values.get(v.vr)).map_err(|e| e.to_string())?;
+            .ok_or_else(|| Error::parameter(name, "is not declared"))?;
+        m.set(name, values.get(v.vr))?;
     }
     Ok(m)
 }
 
 /// Everything that defines the arm, as set in `values`.
-pub fn config(values: &Values) -> Result<ArmConfig, String> {
+pub fn config(values: &Values) -> Result<ArmConfig, Error> {
     Ok(ArmConfig {
         arm: arm_params(values),
         mechanism: mechanism_params(values)?,
@@ -187,7 +187,7 @@ impl Model for FlexibleArmFmu {
     /// A tolerance the master set that is tighter than `solver.relativeTolerance` is used
     /// instead (down to the parameter's declared minimum).
     fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError> {
-        let mut config = config(values)?;
+        let mut config = config(values).map_err(ModelError::new)?;
         if let Some(tol) = ctx.experiment().tolerance {
             // The tightest the arm takes is the declared minimum of solver.relativeTolerance.
             let floor = info()

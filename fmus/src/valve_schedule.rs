@@ -33,13 +33,14 @@ pub struct ValveSchedule {
 
 impl ValveSchedule {
     /// The first `schedule.count` entries, checked.
-    fn new(values: &Values) -> Result<Self, String> {
+    fn new(values: &Values) -> Result<Self, ModelError> {
         let count = values.get_int(vr::SCHEDULE_COUNT);
         if !(1..=vr::SCHEDULE_TIME.len() as i32).contains(&count) {
             return Err(format!(
                 "schedule.count = {count} must be 1 ... {}",
                 vr::SCHEDULE_TIME.len()
-            ));
+            )
+            .into());
         }
         let entries: Vec<(f64, f64)> = vr::SCHEDULE_TIME
             .iter()
@@ -53,13 +54,13 @@ impl ValveSchedule {
                 return Err(format!(
                     "schedule.time[{}] = {t} must be finite, >= 0 and after the entry before",
                     k + 1
-                ));
+                )
+                .into());
             }
             if !(-1.0..=1.0).contains(&c) {
-                return Err(format!(
-                    "schedule.command[{}] = {c} is outside -1 ... 1",
-                    k + 1
-                ));
+                return Err(
+                    format!("schedule.command[{}] = {c} is outside -1 ... 1", k + 1).into(),
+                );
             }
             last = t;
         }
