@@ -479,3 +479,55 @@ impl From<ModelError> for Error {
         Error::Model(e)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::error::Error as _;
+
+    /// A model's error whose text already holds its source's, as `physics::Error`'s does.
+    #[derive(Debug)]
+    struct Stopped(std::num::ParseFloatError);
+
+    impl std::fmt::Display for Stopped {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "the gas cannot follow: {}", self.0)
+        }
+    }
+
+    impl std::error::Error for Stopped {
+        fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+            Some(&self.0)
+        }
+    }
+
+    /// The layer's levels are joined, the model's text is written once, and the model's error
+    /// is still there beneath.
+    #[test]
+    fn a_discarded_step_reports_the_chain_down_to_the_model_and_keeps_its_error() {
+        let parse = "x".parse::<f64>().unwrap_err();
+        let e = Error::Discarded {
+            t: 1.0,
+            end: 1.5,
+            source: StepError::discard(1.25, Stopped(parse.clone())),
+        };
+        assert!(e.is_discard());
+        assert_eq!(
+            e.report(),
+            format!(
+                "step from t = 1.0 to 1.5 discarded: the gas cannot follow: {parse} (stopped at \
+                 t = 1.25)"
+            )
+        );
+        let model = e.source().and_then(|s| s.source()).and_then(|s| s.source());
+        assert!(model.is_some_and(|m| m.is::<Stopped>()));
+        let failed = Error::StepFailed {
+            t: 2.0,
+            source: Box::new(ModelError::from("rod.force = 7 N is too large").into()),
+        };
+        assert_eq!(
+            failed.report(),
+            "step from t = 2.0 failed: rod.force = 7 N is too large"
+        );
+    }
+}

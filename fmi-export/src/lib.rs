@@ -8,6 +8,7 @@
 //! callback and the FMU state (save, restore, serialize).
 //!
 //! - [`Model`], [`StepError`], [`ModelError`]: the contract a model implements.
+//! - [`Error`]: what the layer refuses, the model's error beneath; the importer's log message.
 //! - [`Context`]: what the importer told the instance (logger, resources, tolerance, stop time).
 //! - [`Values`], [`ModelInfo`], [`Variable`]: the variables, by value reference.
 //! - [`fmi2`]: the FMI 2.0 co-simulation API, [`export_fmi2!`].
