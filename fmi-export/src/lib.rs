@@ -8,6 +8,7 @@
 //! callback and the FMU state (save, restore, serialize).
 //!
 //! - [`Model`], [`StepError`], [`ModelError`]: the contract a model implements.
+//! - [`Error`]: what the layer refuses, the model's error beneath; the importer's log message.
 //! - [`Context`]: what the importer told the instance (logger, resources, tolerance, stop time).
 //! - [`Values`], [`ModelInfo`], [`Variable`]: the variables, by value reference.
 //! - [`fmi2`]: the FMI 2.0 co-simulation API, [`export_fmi2!`].
@@ -18,6 +19,7 @@
 
 pub mod abi;
 mod context;
+mod error;
 mod exports;
 pub mod fmi2;
 pub mod fmi3;
@@ -34,9 +36,10 @@ mod values;
 mod variables;
 
 pub use context::{Context, Experiment, Log, Severity, Silent};
+pub use error::Error;
 pub use instance::Instance;
 pub use logger::Logger;
-pub use model::{Model, ModelError, StepError};
+pub use model::{BoxError, Model, ModelError, StepError};
 pub use state::State;
 pub use values::Values;
 pub use variables::{

@@ -10,7 +10,6 @@ use physics::defaults::arm as d;
 use physics::force_law::ForceLaw;
 use physics::Error;
 
-use crate::refused;
 use serde::{Deserialize, Serialize};
 
 /// Variable table, value references and GUID, generated from `modelDescription/FlexibleArm.toml`.
@@ -47,19 +46,19 @@ fn arm_params(values: &Values) -> ArmParams {
     }
 }
 
-fn mechanism_params(values: &Values) -> Result<MechanismParams, String> {
+fn mechanism_params(values: &Values) -> Result<MechanismParams, Error> {
     let mut m = MechanismParams::default();
     for &name in MechanismParams::NAMES {
         let v = info()
             .by_name(name)
-            .ok_or_else(|| format!("{name} is not declared"))?;
-        m.set(name, values.get(v.vr)).map_err(|e| e.to_string())?;
+            .ok_or_else(|| Error::parameter(name, "is not declared"))?;
+        m.set(name, values.get(v.vr))?;
     }
     Ok(m)
 }
 
 /// Everything that defines the arm, as set in `values`.
-pub fn config(values: &Values) -> Result<ArmConfig, String> {
+pub fn config(values: &Values) -> Result<ArmConfig, Error> {
     Ok(ArmConfig {
         arm: arm_params(values),
         mechanism: mechanism_params(values)?,
@@ -188,7 +187,7 @@ impl Model for FlexibleArmFmu {
     /// A tolerance the master set that is tighter than `solver.relativeTolerance` is used
     /// instead (down to the parameter's declared minimum).
     fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError> {
-        let mut config = config(values)?;
+        let mut config = config(values).map_err(ModelError::new)?;
         if let Some(tol) = ctx.experiment().tolerance {
             // The tightest the arm takes is the declared minimum of solver.relativeTolerance.
             let floor = info()
@@ -197,7 +196,7 @@ impl Model for FlexibleArmFmu {
             config.tolerance = config.tolerance.min(tol.max(floor.unwrap_or(0.0)));
         }
         let tolerance = config.tolerance;
-        let arm = FlexibleArm::new(config).map_err(refused)?;
+        let arm = FlexibleArm::new(config).map_err(ModelError::new)?;
         ctx.info(&format!(
             "FlexibleArm: natural frequencies {:.2?} Hz (base locked), static rod force {:.1} N, relative tolerance {:e}",
             &arm.natural_frequencies_hz()[..values.get_int(vr::ARM_MODES).max(0) as usize],
@@ -216,7 +215,7 @@ impl Model for FlexibleArmFmu {
     }
 
     fn validate(&self, fresh: &Self) -> Result<(), ModelError> {
-        self.0.check_against(&fresh.0).map_err(refused)
+        self.0.check_against(&fresh.0).map_err(ModelError::new)
     }
 
     /// The outputs with the rod force the inputs' law gives at the arm's piston now.
@@ -272,12 +271,41 @@ impl Model for FlexibleArmFmu {
         let reached = match self.0.step_law(law, h) {
             Ok(()) => Ok(()),
             Err(Error::Stopped { reached, reason }) => Err((reached, reason)),
-            Err(e) => return Err(StepError::Error(e.to_string())),
+            Err(e) => return Err(ModelError::new(e).into()),
         };
         write(values, &self.0.outputs(self.0.held_force()));
-        reached.map_err(|(reached, reason)| StepError::Discard {
-            reached: t + (reached - start),
-            reason: reason.to_string() + &self.2.divergence(h).unwrap_or_default(),
+        reached.map_err(|(reached, reason)| {
+            let reached = t + (reached - start);
+            match self.2.divergence(h) {
+                None => StepError::discard(reached, reason),
+                Some(diagnosis) => StepError::discard(
+                    reached,
+                    Diverging {
+                        source: *reason,
+                        diagnosis,
+                    },
+                ),
+            }
         })
+    }
+}
+
+/// A stopped step of the arm with the diagnosis of a diverging coupling after the physics'
+/// text, the physics' error kept beneath.
+#[derive(Debug)]
+struct Diverging {
+    source: Error,
+    diagnosis: String,
+}
+
+impl std::fmt::Display for Diverging {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}{}", self.source, self.diagnosis)
+    }
+}
+
+impl std::error::Error for Diverging {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.source)
     }
 }
