@@ -2,8 +2,33 @@
 //! variant per failure with its data and the model's error beneath as its source. The C ABI
 //! writes it as the importer's log message with [`Error::report`].
 
-use crate::variables::{Causality, VarType, Variability};
+use crate::probe::Refusal;
+use crate::variables::{Causality, VarType, Variability, Variable};
 use crate::{ModelError, StepError};
+
+// Here, not in variables.rs, which imports nothing of the errors (no module cycle).
+impl Variable {
+    /// Checks a value against the type and the declared bounds.
+    pub fn check(&self, value: f64) -> Result<(), Error> {
+        let below = self.min.is_some_and(|m| value < m);
+        let above = self.max.is_some_and(|m| value > m);
+        if !value.is_finite() || below || above {
+            return Err(Error::OutOfRange {
+                name: self.name,
+                value,
+                min: self.min,
+                max: self.max,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl From<Refusal> for Error {
+    fn from(r: Refusal) -> Self {
+        Error::Probe(r)
+    }
+}
 
 /// Why the instance refused or failed a call.
 #[derive(Debug)]
@@ -171,7 +196,7 @@ pub enum Error {
         variables: usize,
     },
     /// A decoded state with a number not finite or a matrix inconsistent, at its field's path.
-    Probe(crate::probe::Refusal),
+    Probe(Refusal),
     /// A decoded state's time held that no step too short to integrate leaves.
     HeldTime(f64),
     /// The decoded state's parameters do not build the model.

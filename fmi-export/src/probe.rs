@@ -29,12 +29,12 @@ impl ser::Error for Refusal {
 
 /// Checks `value` (see the module documentation); `what` names it in the message. Returns the
 /// length of every sequence in it, in order: its shape, to compare with a model built afresh.
-pub fn check<T: Serialize>(value: &T, what: &'static str) -> Result<Vec<usize>, crate::Error> {
+pub fn check<T: Serialize>(value: &T, what: &'static str) -> Result<Vec<usize>, Refusal> {
     let mut probe = Probe {
         path: vec![what],
         lengths: Vec::new(),
     };
-    value.serialize(&mut probe).map_err(crate::Error::Probe)?;
+    value.serialize(&mut probe)?;
     Ok(probe.lengths)
 }
 

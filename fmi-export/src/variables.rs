@@ -202,21 +202,6 @@ impl Variable {
             _ => false,
         }
     }
-
-    /// Checks a value against the type and the declared bounds.
-    pub fn check(&self, value: f64) -> Result<(), crate::Error> {
-        let below = self.min.is_some_and(|m| value < m);
-        let above = self.max.is_some_and(|m| value > m);
-        if !value.is_finite() || below || above {
-            return Err(crate::Error::OutOfRange {
-                name: self.name,
-                value,
-                min: self.min,
-                max: self.max,
-            });
-        }
-        Ok(())
-    }
 }
 
 /// Whether the instance is before the end of Initialization Mode or running.
