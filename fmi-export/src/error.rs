@@ -6,30 +6,6 @@ use crate::probe::Refusal;
 use crate::variables::{Causality, VarType, Variability, Variable};
 use crate::{ModelError, StepError};
 
-// Here, not in variables.rs, which imports nothing of the errors (no module cycle).
-impl Variable {
-    /// Checks a value against the type and the declared bounds.
-    pub fn check(&self, value: f64) -> Result<(), Error> {
-        let below = self.min.is_some_and(|m| value < m);
-        let above = self.max.is_some_and(|m| value > m);
-        if !value.is_finite() || below || above {
-            return Err(Error::OutOfRange {
-                name: self.name,
-                value,
-                min: self.min,
-                max: self.max,
-            });
-        }
-        Ok(())
-    }
-}
-
-impl From<Refusal> for Error {
-    fn from(r: Refusal) -> Self {
-        Error::Probe(r)
-    }
-}
-
 /// Why the instance refused or failed a call.
 #[derive(Debug)]
 #[non_exhaustive]
@@ -502,6 +478,30 @@ impl std::error::Error for Error {
 impl From<ModelError> for Error {
     fn from(e: ModelError) -> Self {
         Error::Model(e)
+    }
+}
+
+// Here, not in variables.rs, which imports nothing of the errors (no module cycle).
+impl Variable {
+    /// Checks a value against the type and the declared bounds.
+    pub fn check(&self, value: f64) -> Result<(), Error> {
+        let below = self.min.is_some_and(|m| value < m);
+        let above = self.max.is_some_and(|m| value > m);
+        if !value.is_finite() || below || above {
+            return Err(Error::OutOfRange {
+                name: self.name,
+                value,
+                min: self.min,
+                max: self.max,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl From<Refusal> for Error {
+    fn from(r: Refusal) -> Self {
+        Error::Probe(r)
     }
 }
 

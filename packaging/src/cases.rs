@@ -74,30 +74,26 @@ pub fn of(
         other => return Err(Error::NoCase(other.into())),
     };
     let mut cases = vec![own];
-    if let Some(other) = coupled_to(name) {
-        cases.push(paper_case(name, other, paper)?);
+    let (actuator, arm) = cosim::coupling::connected_inputs(paper.0.scheme.connected());
+    let coupled = match name {
+        "PneumaticActuator" => Some(("arm", actuator)),
+        "FlexibleArm" => Some(("actuator", arm)),
+        _ => None,
+    };
+    if let Some((other, inputs)) = coupled {
+        cases.push(paper_case(name, other, &inputs, paper)?);
     }
     Ok(cases)
 }
 
-/// The prefix of the other FMU's columns in the coupled run, for the contract's two.
-fn coupled_to(name: &str) -> Option<&'static str> {
-    match name {
-        "PneumaticActuator" => Some("arm"),
-        "FlexibleArm" => Some("actuator"),
-        _ => None,
-    }
-}
-
-/// `paper` for `name`: each input the master connected, from the coupled run's column of the
-/// `other` FMU's output (`valve.command`: the master's own column), sampled at 5 ms.
+/// `paper` for `name`: each of the `inputs` the master connected, from the coupled run's column
+/// of the `other` FMU's output (`valve.command`: the master's own column), sampled at 5 ms.
 fn paper_case(
     name: &str,
     other: &str,
+    inputs: &[&str],
     (scenario, results): &(Scenario, Results),
 ) -> Result<Case, Error> {
-    let (actuator, arm) = cosim::coupling::connected_inputs(scenario.scheme.connected());
-    let inputs = if other == "arm" { actuator } else { arm };
     let h = scenario.macro_step * PAPER_SAMPLE as f64;
     let steps = scenario.steps() / PAPER_SAMPLE;
     let sampled = |column: &str| -> Result<Vec<f64>, Error> {

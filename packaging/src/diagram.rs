@@ -130,26 +130,12 @@ fn element(path: &Path, ssp: &[u8], n: Node) -> Result<Element, Error> {
 
 /// The picture: boxes, icons, names, the connected connectors and the connections.
 fn draw(name: &str, elements: &[Element], connections: &[[Option<&str>; 4]]) -> String {
-    let x_min = elements
-        .iter()
-        .map(|e| e.bounds[0])
-        .fold(f64::INFINITY, f64::min)
-        - MARGIN;
-    let x_max = elements
-        .iter()
-        .map(|e| e.bounds[2])
-        .fold(f64::NEG_INFINITY, f64::max)
-        + MARGIN;
-    let y_min = elements
-        .iter()
-        .map(|e| e.bounds[1])
-        .fold(f64::INFINITY, f64::min)
-        - 2.0;
-    let y_max = elements
-        .iter()
-        .map(|e| e.bounds[3])
-        .fold(f64::NEG_INFINITY, f64::max)
-        + MARGIN;
+    let extent = |corner: usize, pick: fn(f64, f64) -> f64| {
+        let values = elements.iter().map(|e| e.bounds[corner]);
+        values.reduce(pick).unwrap_or(0.0)
+    };
+    let (x_min, y_min) = (extent(0, f64::min) - MARGIN, extent(1, f64::min) - 2.0);
+    let (x_max, y_max) = (extent(2, f64::max) + MARGIN, extent(3, f64::max) + MARGIN);
     let px = |x: f64| (x - x_min) * SCALE;
     let py = |y: f64| (y_max - y) * SCALE;
     let (w, h) = (px(x_max), py(y_min));

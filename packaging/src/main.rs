@@ -110,14 +110,14 @@ fn run(args: Args) -> Result<(), Error> {
             &dist("FlexibleArm"),
         )?),
     };
-    // Each FMU again, with the references of a run of itself.
+    // Each FMU again, with the references of a run of itself (unless left out).
     for (i, version, path) in &written {
-        let (fmu, docs) = (&fmus[*i], &shipped[*i].1);
-        let extra = match &paper {
-            Some(paper) => references_of(fmu, path, paper, static_force)?,
-            None => Vec::new(),
-        };
-        archive::write_fmu(path, fmu.info, *version, &binaries[*i], docs, &extra)?;
+        let fmu = &fmus[*i];
+        if let Some(paper) = &paper {
+            let extra = references_of(fmu, path, paper, static_force)?;
+            let docs = &shipped[*i].1;
+            archive::write_fmu(path, fmu.info, *version, &binaries[*i], docs, &extra)?;
+        }
         println!("packaging: wrote {}", path.display());
         if fmu.role == Role::Contract {
             check_contract(path)?;

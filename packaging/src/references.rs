@@ -11,6 +11,7 @@
 use crate::archive::Entry;
 use crate::error::Error;
 use cosim::fmu::{Fmu, Instance, VarType};
+use fmi_export_build::escape;
 use std::path::Path;
 
 /// Where the files live inside the FMU.
@@ -155,8 +156,11 @@ fn steps(
     inputs: &[u32],
     outputs: &[u32],
 ) -> cosim::Result<Vec<Vec<f64>>> {
-    let set = |k: usize| {
-        let values: Vec<f64> = case.inputs.iter().map(|(_, c)| c[k]).collect();
+    let mut values = vec![0.0; inputs.len()];
+    let mut set = |k: usize| {
+        for (v, (_, column)) in values.iter_mut().zip(&case.inputs) {
+            *v = column[k];
+        }
         i.set_reals(inputs, &values)
     };
     let sample = |t: f64| -> cosim::Result<Vec<f64>> {
@@ -227,12 +231,6 @@ fn experiments(runs: &[(Case, Table)]) -> String {
     xml
 }
 
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('"', "&quot;")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -267,7 +265,7 @@ mod tests {
         };
         assert!(text("fmi-ls-manifest.xml").contains(r#"source="experiments.xml""#));
         let xml = text("experiments.xml");
-        assert!(xml.contains(r#"description="a &lt;case>""#), "{xml}");
+        assert!(xml.contains(r#"description="a &lt;case&gt;""#), "{xml}");
         assert!(xml.contains(r#"source="c_in.csv""#) && xml.contains(r#"source="c_out.csv""#));
         let out = text("c_out.csv");
         let last: Vec<f64> = out
