@@ -1,6 +1,9 @@
-//! The models' defaults are the start values of the FMUs' declarations
-//! (`modelDescription/<Model>.toml`): one place for every documented default.
+//! The models' types and defaults come from the FMUs' declarations
+//! (`modelDescription/<Model>.toml`): one place for every variable's name, unit, default and
+//! meaning.
 
 fn main() {
-    fmi_export_build::generate_defaults(std::path::Path::new("../modelDescription"));
+    let dir = std::path::Path::new("../modelDescription");
+    fmi_export_build::generate_types(dir);
+    fmi_export_build::generate_defaults(dir);
 }

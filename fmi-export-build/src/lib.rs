@@ -30,6 +30,7 @@ mod package;
 mod rust;
 mod shared;
 mod terminals;
+mod types;
 mod units;
 mod xml2;
 mod xml3;
@@ -59,6 +60,8 @@ pub struct Generated {
     pub html: String,
     /// The Rust table (`include!`d by the model's crate).
     pub rust: String,
+    /// The FMU adapter's conversions between the FMI values and the model's types.
+    pub convert: String,
     /// terminalsAndIcons/terminalsAndIcons.xml, for a model with an icon or terminals.
     pub terminals: Option<String>,
     /// The icon as SVG and as PNG, for a model that declares one.
@@ -92,6 +95,7 @@ pub fn generate(spec: &Spec, package: &Package) -> Result<Generated, Error> {
         xml3: xml3::xml(spec, package, &vars, &units, &guid)?,
         html: html::html(spec, package, &vars, &guid),
         rust: rust::rust(spec, &vars, &units, &guid)?,
+        convert: types::convert(spec, &vars),
         terminals: terminals::xml(spec)?,
         icon: spec.icon.as_ref().map(icon::draw).transpose()?,
     })
@@ -142,6 +146,7 @@ pub fn generate_dir(dir: &Path) {
             ("fmi3.xml", &g.xml3),
             ("html", &g.html),
             ("rs", &g.rust),
+            ("convert.rs", &g.convert),
         ];
         for (ext, body) in files {
             write(&out.join(format!("{name}.{ext}")), body.as_bytes());
@@ -154,6 +159,26 @@ pub fn generate_dir(dir: &Path) {
         let (svg, png) = g.icon.unwrap_or_default();
         write(&out.join(format!("{name}.icon.svg")), svg.as_bytes());
         write(&out.join(format!("{name}.icon.png")), &png);
+    }
+}
+
+/// For `build.rs` of a model crate that knows no FMI: each declaration's types,
+/// `types_<Model>.rs` in `OUT_DIR`: the structs `Parameters`, `Inputs` (with `Default`, the start
+/// values) and `Outputs`, a field per variable with its unit, meaning and default's source as
+/// its doc, `get` and `set` by name; one enum per enumeration; each variable's name as a
+/// constant (`name::FRICTION_KV`). The crate needs `serde` (FMU states serialize the model).
+pub fn generate_types(dir: &Path) {
+    let out = out_dir();
+    println!("cargo:rerun-if-changed={}", dir.display());
+    for path in declarations(dir).unwrap_or_else(|e| fail(&e)) {
+        let spec = read(&path).unwrap_or_else(|e| fail(&e));
+        Units::of(&spec.units)
+            .and_then(|units| declaration::expand(&spec, &units))
+            .unwrap_or_else(|e| fail_in(&path, &e));
+        write(
+            &out.join(format!("types_{}.rs", spec.model_name)),
+            types::types(&spec).as_bytes(),
+        );
     }
 }
 

@@ -26,6 +26,7 @@ mod robustness;
 pub mod smooth;
 #[cfg(test)]
 mod tests;
+pub mod types;
 pub mod valve;
 
 use crate::error::Error;

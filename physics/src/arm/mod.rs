@@ -25,6 +25,7 @@ pub mod outputs;
 pub mod params;
 pub mod statics;
 pub mod system;
+pub mod types;
 
 use crate::error::Error;
 use constraint::RootConstraint;
