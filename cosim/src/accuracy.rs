@@ -7,7 +7,7 @@ pub mod timing;
 
 use crate::reference::{run_reference, run_reference_at, ReferenceResults, ReferenceSample};
 use crate::{run, Error, ErrorEstimate, Fmus, Results, Scenario, Scheme, Stats};
-use physics::actuator::ActuatorParams;
+use physics::actuator::types::{Parameters as ActuatorParams, Value};
 use physics::arm::model::ArmConfig;
 
 /// Where `flexarm-cosim coupling-error` writes its page by default (relative to the
@@ -89,20 +89,29 @@ pub fn reference_at(scenario: &Scenario, times: &[f64]) -> Result<ReferenceResul
     .map_err(|e| Error::Scenario(format!("reference run: {e}")))
 }
 
+/// A scenario's value for the actuator parameter `name` (an integer also where a real is
+/// declared), `None` for a kind no parameter has.
+fn value_of(p: &ActuatorParams, name: &str, value: &toml::Value) -> Option<Value> {
+    Some(match value {
+        toml::Value::Integer(i) if matches!(p.get(name), Some(Value::Real(_))) => {
+            Value::Real(*i as f64)
+        }
+        toml::Value::Integer(i) => Value::Integer(i32::try_from(*i).ok()?),
+        toml::Value::Float(x) => Value::Real(*x),
+        toml::Value::Boolean(b) => Value::Boolean(*b),
+        _ => return None,
+    })
+}
+
 /// The valve schedule and actuator parameters of the reference for `scenario`.
 fn reference_inputs(scenario: &Scenario) -> Result<(Vec<(f64, f64)>, ActuatorParams), Error> {
     let mut actuator = ActuatorParams::default();
     for (name, value) in &scenario.actuator.parameters {
-        match (name.as_str(), value.as_float()) {
-            ("supply.pressure", Some(p)) => actuator.supply_pressure = p,
-            ("needle1.effectiveArea", Some(a)) => actuator.needle1_effective_area = a,
-            ("needle2.effectiveArea", Some(a)) => actuator.needle2_effective_area = a,
-            _ => {
-                return Err(Error::Scenario(format!(
-                    "[actuator.parameters] `{name}`: the reference comparison supports only float supply.pressure, needle1.effectiveArea and needle2.effectiveArea"
-                )))
-            }
-        }
+        let parameter = |e: &dyn std::fmt::Display| {
+            Error::Scenario(format!("[actuator.parameters] `{name}` = {value}: {e}"))
+        };
+        let v = value_of(&actuator, name, value).ok_or_else(|| parameter(&"not a number"))?;
+        actuator.set(name, v).map_err(|e| parameter(&e))?;
     }
     // The arm's solver tolerance is numerics, not physics: the reference keeps its own.
     let physics = |name: &&String| name.as_str() != "solver.relativeTolerance";

@@ -4,7 +4,7 @@
 use cosim::accuracy::REFERENCE_TOLERANCE;
 use cosim::reference::{run_reference, run_reference_at, ReferenceResults, ReferenceSample};
 use physics::actuator::chambers::{Geometry, STATES};
-use physics::actuator::ActuatorParams;
+use physics::actuator::types::Parameters as ActuatorParams;
 use physics::arm::model::{ArmConfig, FlexibleArm};
 
 /// Extend, hold, retract, hold: a short version of the paper's motion (Figs. 6-9).
@@ -75,13 +75,11 @@ fn with_the_valve_open_the_arm_rises() {
 /// which the integrated masses match to the solver's tolerance.
 #[test]
 fn gas_mass_balances() {
-    let params = ActuatorParams {
-        polytropic_exponent: 1.0,
-        ..ActuatorParams::default()
-    };
+    let mut params = ActuatorParams::default();
+    params.gas.polytropic_exponent = 1.0;
     let r = run_with(&CYCLE, 0.4, 1e-7, params);
     let geom = Geometry::new(&params);
-    let rt = params.gas_r * params.gas_temperature;
+    let rt = params.gas.r * params.gas.temperature;
     let m0 = r.samples[0].gas_mass;
     let (mut worst_balance, mut worst_state) = (0.0f64, 0.0f64);
     for s in &r.samples {
@@ -185,7 +183,8 @@ fn bad_input_is_named() {
     assert!(err(run_reference(&[], -1.0, 0.1, a, c.clone(), 1e-6)).contains("stop"));
     assert!(err(run_reference(&[], 1.0, 0.0, a, c.clone(), 1e-6)).contains("output interval"));
     assert!(err(run_reference(&[], 1.0, 0.1, a, c.clone(), 0.0)).contains("tolerance"));
-    let bad_bore = ActuatorParams { bore: -1.0, ..a };
+    let mut bad_bore = a;
+    bad_bore.cylinder.bore = -1.0;
     assert!(err(run_reference(&[], 1.0, 0.1, bad_bore, c, 1e-6)).contains("cylinder.bore"));
 }
 

@@ -4,7 +4,8 @@
 //! inprocess`; compare with `fmu_steps` (the same through the C API) in the same run.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use physics::actuator::{Actuator, ActuatorParams, Inputs};
+use physics::actuator::types::{Inputs, Parameters as ActuatorParams};
+use physics::actuator::Actuator;
 use physics::arm::model::{ArmConfig, FlexibleArm};
 use std::f64::consts::PI;
 
@@ -55,12 +56,10 @@ fn arm(c: &mut Criterion) {
 /// piston follows a sinusoid over most of the stroke.
 fn actuator_inputs(t: f64) -> Inputs {
     let w = PI;
-    Inputs {
-        command: [1.0, 0.0, -1.0, 0.0][(t / 0.5) as usize % 4],
-        position: 0.051 + 0.035 * (w * t).sin(),
-        velocity: 0.035 * w * (w * t).cos(),
-        ..Inputs::default()
-    }
+    let mut inputs = Inputs::at_rest(0.051 + 0.035 * (w * t).sin());
+    inputs.valve.command = [1.0, 0.0, -1.0, 0.0][(t / 0.5) as usize % 4];
+    inputs.piston.velocity = 0.035 * w * (w * t).cos();
+    inputs
 }
 
 fn actuator(c: &mut Criterion) {

@@ -1,63 +1,22 @@
 //! The PneumaticActuator FMU: the exporter's view of [`Actuator`].
 
 use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
-use interface::vr;
-use physics::actuator::{Actuator, ActuatorParams, FrictionParams, Inputs, Outputs};
-use physics::force_law::ForceLaw;
+use interface::{inputs, parameters, types, vr, write_outputs};
+use physics::actuator::Actuator;
 
 use serde::{Deserialize, Serialize};
 
-/// Variable table, value references and GUID, generated from `modelDescription/PneumaticActuator.toml`.
+/// Variable table, value references and GUID, generated from `modelDescription/PneumaticActuator.toml`,
+/// with the conversion of the FMI values to and from the physics' types.
 #[allow(clippy::approx_constant)] // the start values are the declared decimals, not constants
 pub mod interface {
+    pub use physics::actuator::types;
     include!(concat!(env!("OUT_DIR"), "/PneumaticActuator.rs"));
+    include!(concat!(env!("OUT_DIR"), "/PneumaticActuator.convert.rs"));
 }
 
 pub fn info() -> &'static ModelInfo {
     &interface::INFO
-}
-
-/// The parameters as set in `values` (the declaration's start values are the defaults).
-pub fn params(values: &Values) -> ActuatorParams {
-    let p = |r| values.get(r);
-    ActuatorParams {
-        bore: p(vr::CYLINDER_BORE),
-        rod_diameter: p(vr::CYLINDER_ROD_DIAMETER),
-        stroke: p(vr::CYLINDER_STROKE),
-        dead_length: p(vr::CYLINDER_DEAD_LENGTH),
-        cushion_length: p(vr::CUSHION_LENGTH),
-        cushion_diameter: p(vr::CUSHION_DIAMETER),
-        cushion_effective_area: p(vr::CUSHION_EFFECTIVE_AREA),
-        valve_effective_area: p(vr::VALVE_EFFECTIVE_AREA),
-        needle1_effective_area: p(vr::NEEDLE1_EFFECTIVE_AREA),
-        needle2_effective_area: p(vr::NEEDLE2_EFFECTIVE_AREA),
-        supply_pressure: p(vr::SUPPLY_PRESSURE),
-        ambient_pressure: p(vr::AMBIENT_PRESSURE),
-        gas_temperature: p(vr::GAS_TEMPERATURE),
-        gas_r: p(vr::GAS_R),
-        gas_kappa: p(vr::GAS_KAPPA),
-        polytropic_exponent: p(vr::GAS_POLYTROPIC_EXPONENT),
-        friction: FrictionParams {
-            kv: p(vr::FRICTION_KV),
-            kc: p(vr::FRICTION_KC),
-            ks: p(vr::FRICTION_KS),
-            alpha: p(vr::FRICTION_ALPHA),
-            beta: p(vr::FRICTION_BETA),
-            delta: p(vr::FRICTION_DELTA),
-        },
-        initial_force: p(vr::INITIAL_FORCE),
-        initial_pressure2: p(vr::INITIAL_PRESSURE2),
-    }
-}
-
-fn inputs(values: &Values) -> Inputs {
-    Inputs {
-        command: values.get(vr::VALVE_COMMAND),
-        position: values.get(vr::PISTON_POSITION),
-        velocity: values.get(vr::PISTON_VELOCITY),
-        effective_mass: values.get(vr::PISTON_EFFECTIVE_MASS),
-        free_acceleration: values.get(vr::PISTON_FREE_ACCELERATION),
-    }
 }
 
 /// The known inputs of `fmi2GetDirectionalDerivative`, in the order of
@@ -70,44 +29,17 @@ const KNOWNS: [u32; 5] = [
     vr::PISTON_FREE_ACCELERATION,
 ];
 
-/// The outputs and the rod force law at `time`.
-fn write(values: &mut Values, o: &Outputs, law: &ForceLaw, time: f64) {
-    for (r, x) in [
-        (vr::FORCE_LAW_STIFFNESS, law.stiffness),
-        (vr::FORCE_LAW_DAMPING, law.damping),
-        (vr::FORCE_LAW_RATE, law.rate),
-        (vr::FORCE_LAW_TIME, time),
-        (vr::FORCE_LAW_POSITION, law.position),
-        (vr::FORCE_LAW_VELOCITY, law.velocity),
-        (vr::ROD_FORCE, o.rod_force),
-        (vr::FORCE_LAW_DAMPING_BAND, law.damping_band),
-        (vr::FORCE_LAW_FAR_DAMPING, law.far_damping),
-        (vr::CHAMBER1_PRESSURE, o.chamber1_pressure),
-        (vr::CHAMBER2_PRESSURE, o.chamber2_pressure),
-        (vr::CUSHION1_PRESSURE, o.cushion1_pressure),
-        (vr::CUSHION2_PRESSURE, o.cushion2_pressure),
-        (vr::FRICTION_FORCE, o.friction_force),
-        (vr::CHAMBER1_MASS_FLOW, o.chamber1_mass_flow),
-        (vr::CHAMBER2_MASS_FLOW, o.chamber2_mass_flow),
-        (vr::GAS_MASS, o.gas_mass),
-        (vr::SUPPLY_MASS, o.supply_mass),
-        (vr::EXHAUST_MASS, o.exhaust_mass),
-        (vr::ROD_WORK, o.rod_work),
-    ] {
-        values.set(r, x);
-    }
-}
-
 /// The actuator as an FMU model, with the piston's acceleration over the next step when the
 /// master set it (`fmi2SetRealInputDerivatives`, for that step only).
 #[derive(Clone, Serialize, Deserialize)]
 pub struct PneumaticActuator(Actuator, Option<f64>);
 
 impl PneumaticActuator {
-    /// Every output for `input`, the force law's time `time`.
-    fn write(&self, values: &mut Values, input: &Inputs, time: f64) {
-        let (outputs, law) = self.0.outputs_and_law(input);
-        write(values, &outputs, &law, time);
+    /// Every output for `input`, the force law's time `time` (the physics' is 0: now).
+    fn write(&self, values: &mut Values, input: &types::Inputs, time: f64) {
+        let mut outputs = self.0.outputs(input);
+        outputs.force_law.time = time;
+        write_outputs(values, &outputs);
     }
 }
 
@@ -119,7 +51,8 @@ impl Model for PneumaticActuator {
     /// The initial pressures hold `initial.force` at the `piston.position` input's value.
     fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError> {
         let input = inputs(values);
-        let actuator = Actuator::new(params(values), input.position).map_err(ModelError::new)?;
+        let actuator =
+            Actuator::new(parameters(values), input.piston.position).map_err(ModelError::new)?;
         actuator.check_inputs(&input).map_err(ModelError::new)?;
         let model = PneumaticActuator(actuator, None);
         model.write(values, &input, ctx.time());

@@ -24,7 +24,7 @@ use nalgebra::{DMatrix, DVector, SVector};
 use physics::actuator::chambers::{ChamberOde, Geometry, QUADRATURES, STATES};
 use physics::actuator::flow::FlowFunction;
 use physics::actuator::force::pressure_force;
-use physics::actuator::ActuatorParams;
+use physics::actuator::types::Parameters as ActuatorParams;
 use physics::arm::equations::BASE;
 use physics::arm::system::{ArmSystem, Linkage};
 use physics::force_law::ForceLaw;
@@ -59,7 +59,7 @@ impl Pneumatics {
     pub fn new(params: ActuatorParams) -> Self {
         Self {
             geom: Geometry::new(&params),
-            flow: FlowFunction::new(params.gas_kappa, params.gas_r, params.gas_temperature),
+            flow: FlowFunction::new(params.gas.kappa, params.gas.r, params.gas.temperature),
             params,
         }
     }
@@ -68,7 +68,7 @@ impl Pneumatics {
     /// inflow temperature, as the actuator starts), kg.
     pub fn masses(&self, x: f64, p: &[f64; STATES]) -> [f64; STATES] {
         let (vol, _) = self.geom.volumes(x, 0.0);
-        let rt = self.params.gas_r * self.params.gas_temperature;
+        let rt = self.params.gas.r * self.params.gas.temperature;
         std::array::from_fn(|i| p[i] * vol[i] / rt)
     }
 }
@@ -164,8 +164,10 @@ impl CoupledSystem {
         let velocity = linkage.dx * z[BASE];
         let pressures: [f64; STATES] = std::array::from_fn(|i| z[n + i] * PRESSURE_UNIT);
         let p = &self.gas.params;
-        let friction = super::friction::friction_force(&p.friction, velocity);
-        let rod_force = pressure_force(&self.gas.geom, &pressures, p.ambient_pressure) - friction;
+        let friction = p
+            .friction
+            .force_regularised(velocity, super::friction::SIGN_BAND);
+        let rod_force = pressure_force(&self.gas.geom, &pressures, p.ambient.pressure) - friction;
         Point {
             linkage,
             velocity,

@@ -19,7 +19,8 @@ pub mod series;
 use coupled::{CoupledSystem, Pneumatics, QUADRATURE_COUNT, Q_DISSIPATED, Q_FRICTION_WORK};
 use coupled::{Q_MASSES, Q_ROD_WORK};
 use physics::actuator::chambers::{EXHAUST, P1A, P1C, P2A, P2C, STATES, SUPPLY};
-use physics::actuator::{Actuator, ActuatorParams, Inputs};
+use physics::actuator::types::{Inputs, Parameters as ActuatorParams};
+use physics::actuator::Actuator;
 use physics::arm::equations::{BASE, FIRST_MODE};
 use physics::arm::initial::start;
 use physics::arm::model::{ArmConfig, FlexibleArm};
@@ -175,7 +176,7 @@ impl Run {
         let mut arm = arm;
         let initial = start(&mut arm, theta6_0, config.initial_state)?;
         let x0 = arm.linkage(theta6_0)?.x;
-        actuator.initial_force = static_force;
+        actuator.initial.force = static_force;
         let p0 = initial_pressures(actuator, x0)?;
         let probes = Probes::new(&arm.bar, &config.gauges);
         let gas = Pneumatics::new(actuator);
@@ -256,14 +257,11 @@ impl Run {
 /// The actuator's own initial pressures at rest at `x0` (its validation included), Pa.
 fn initial_pressures(params: ActuatorParams, x0: f64) -> Result<[f64; STATES], physics::Error> {
     let actuator = Actuator::new(params, x0)?;
-    let o = actuator.outputs(&Inputs {
-        position: x0,
-        ..Inputs::default()
-    });
+    let o = actuator.outputs(&Inputs::at_rest(x0));
     let mut p = [0.0; STATES];
-    p[P1A] = o.chamber1_pressure;
-    p[P1C] = o.cushion1_pressure;
-    p[P2A] = o.chamber2_pressure;
-    p[P2C] = o.cushion2_pressure;
+    p[P1A] = o.chamber1.pressure;
+    p[P1C] = o.cushion1.pressure;
+    p[P2A] = o.chamber2.pressure;
+    p[P2C] = o.cushion2.pressure;
     Ok(p)
 }

@@ -24,8 +24,8 @@
 //! `cp T0` (exact for n = 1, the isothermal case of assumption A4).
 
 use super::flow::FlowFunction;
-use super::params::ActuatorParams;
 use super::smooth::smoothstep;
+use super::types::Parameters;
 use super::valve::{check_valve_area, port_flows};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -68,17 +68,17 @@ pub struct Geometry {
 }
 
 impl Geometry {
-    pub fn new(p: &ActuatorParams) -> Self {
-        let a_p = FRAC_PI_4 * p.bore * p.bore;
-        let a_c = FRAC_PI_4 * p.cushion_diameter * p.cushion_diameter;
+    pub fn new(p: &Parameters) -> Self {
+        let a_p = FRAC_PI_4 * p.cylinder.bore * p.cylinder.bore;
+        let a_c = FRAC_PI_4 * p.cushion.diameter * p.cushion.diameter;
         Self {
             a_p,
-            a_r: FRAC_PI_4 * p.rod_diameter * p.rod_diameter,
+            a_r: FRAC_PI_4 * p.cylinder.rod_diameter * p.cylinder.rod_diameter,
             a_c,
             a_gap: a_p - a_c,
-            stroke: p.stroke,
-            dead_length: p.dead_length,
-            cushion_length: p.cushion_length,
+            stroke: p.cylinder.stroke,
+            dead_length: p.cylinder.dead_length,
+            cushion_length: p.cushion.length,
         }
     }
 
@@ -132,15 +132,15 @@ impl Geometry {
 /// needle and open gap both ways, plus the cushion check valve (area `valve_effective_area`)
 /// into the trapped side.
 fn cushion_flow(
-    params: &ActuatorParams,
+    params: &Parameters,
     geom: &Geometry,
     flow: &FlowFunction,
     pa: f64,
     pc: f64,
     opening: f64,
 ) -> f64 {
-    let always = params.cushion_effective_area + opening * geom.a_gap;
-    let area = check_valve_area(always + params.valve_effective_area, always, pa, pc);
+    let always = params.cushion.effective_area + opening * geom.a_gap;
+    let area = check_valve_area(always + params.valve.effective_area, always, pa, pc);
     flow.mass_flow(area, pa, pc)
 }
 
@@ -149,7 +149,7 @@ fn cushion_flow(
 /// master interpolates the piston's inputs). The quadratures are the four masses (net
 /// inflow) and the supply and exhaust masses, whose sums balance exactly.
 pub struct ChamberOde<'a> {
-    pub params: &'a ActuatorParams,
+    pub params: &'a Parameters,
     pub geom: &'a Geometry,
     pub flow: &'a FlowFunction,
     pub command: f64,
@@ -188,8 +188,8 @@ impl StiffOde<STATES, QUADRATURES> for ChamberOde<'_> {
         let (vol, rate) = self.geom.volumes(x, self.v + self.a * t);
         let p: [f64; STATES] = (*y).into();
         let flows = self.mass_flows(x, &p);
-        let n = self.params.polytropic_exponent;
-        let rt = self.params.gas_r * self.params.gas_temperature;
+        let n = self.params.gas.polytropic_exponent;
+        let rt = self.params.gas.r * self.params.gas.temperature;
         for i in 0..STATES {
             dy[i] = n / vol[i] * (rt * flows[i] - p[i] * rate[i]);
         }
@@ -208,22 +208,22 @@ mod tests {
 
     #[test]
     fn split_volumes_sum_to_eqs_33_34() {
-        let p = ActuatorParams::default();
+        let p = Parameters::default();
         let g = Geometry::new(&p);
         let (a_p, a_r) = (
-            FRAC_PI_4 * p.bore.powi(2),
-            FRAC_PI_4 * p.rod_diameter.powi(2),
+            FRAC_PI_4 * p.cylinder.bore.powi(2),
+            FRAC_PI_4 * p.cylinder.rod_diameter.powi(2),
         );
         for x in [0.0, 0.01, 0.05, 0.1] {
             let (v, r) = g.volumes(x, 0.3);
             assert_relative_eq!(
                 v[P1A] + v[P1C],
-                a_p * (x + p.dead_length),
+                a_p * (x + p.cylinder.dead_length),
                 max_relative = 1e-14
             );
             assert_relative_eq!(
                 v[P2A] + v[P2C],
-                (a_p - a_r) * (p.stroke - x + p.dead_length),
+                (a_p - a_r) * (p.cylinder.stroke - x + p.cylinder.dead_length),
                 max_relative = 1e-14
             );
             assert_relative_eq!(r[P1A] + r[P1C], a_p * 0.3, max_relative = 1e-14);
@@ -233,22 +233,22 @@ mod tests {
 
     #[test]
     fn gaps_close_inside_the_cushions() {
-        let p = ActuatorParams::default();
+        let p = Parameters::default();
         let g = Geometry::new(&p);
-        assert_eq!(g.gap_openings(0.5 * p.stroke), [1.0, 1.0]);
-        assert_eq!(g.gap_openings(p.cushion_length)[0], 0.0);
-        assert_eq!(g.gap_openings(p.stroke - p.cushion_length)[1], 0.0);
+        assert_eq!(g.gap_openings(0.5 * p.cylinder.stroke), [1.0, 1.0]);
+        assert_eq!(g.gap_openings(p.cushion.length)[0], 0.0);
+        assert_eq!(g.gap_openings(p.cylinder.stroke - p.cushion.length)[1], 0.0);
         assert_eq!(
-            g.gap_openings(p.cushion_length + CUSHION_TRANSITION)[0],
+            g.gap_openings(p.cushion.length + CUSHION_TRANSITION)[0],
             1.0
         );
     }
 
     #[test]
     fn mass_flows_balance() {
-        let p = ActuatorParams::default();
+        let p = Parameters::default();
         let g = Geometry::new(&p);
-        let f = FlowFunction::new(p.gas_kappa, p.gas_r, p.gas_temperature);
+        let f = FlowFunction::new(p.gas.kappa, p.gas.r, p.gas.temperature);
         for u in [-1.0, -0.3, 0.0, 0.6] {
             let ode = ChamberOde {
                 params: &p,

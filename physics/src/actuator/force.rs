@@ -24,12 +24,12 @@ pub fn holding_pressure1(geom: &Geometry, force: f64, p2: f64, ambient: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::actuator::params::ActuatorParams;
+    use crate::actuator::types::Parameters;
     use approx::assert_relative_eq;
 
     #[test]
     fn equal_pressures_give_eq_46_with_ambient_term() {
-        let g = Geometry::new(&ActuatorParams::default());
+        let g = Geometry::new(&Parameters::default());
         let (p1, p2, pa) = (2.5e5, 1.7e5, 1.0e5);
         let eq46 = p1 * g.a_p - p2 * (g.a_p - g.a_r) - pa * g.a_r;
         assert_relative_eq!(

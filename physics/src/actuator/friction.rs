@@ -1,7 +1,7 @@
 //! Seal friction, paper eq. 45, and its implicit solution against the load's admittance.
 
+use super::types::{name, parameters::Friction};
 use crate::error::Error;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_2_PI;
 
 /// Relative bracket width at which the scalar root search stops.
@@ -11,39 +11,7 @@ const ROOT_ABS_TOL: f64 = 1e-16;
 /// Iteration cap of the safeguarded Newton/bisection search (bisection alone needs < 110).
 const ROOT_MAX_ITER: usize = 200;
 
-/// Constants of eq. 45. Defaults: the paper's Fig. 3 (section II-D.3).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FrictionParams {
-    /// Viscous coefficient K_v, N s/m (paper: 250).
-    pub kv: f64,
-    /// Coulomb force K_c, N (paper: 2).
-    pub kc: f64,
-    /// Static (Stribeck) force K_s, N (paper: 30).
-    pub ks: f64,
-    /// Form coefficient alpha, N (paper: 1).
-    pub alpha: f64,
-    /// Form coefficient beta, s/m (paper: 1000).
-    pub beta: f64,
-    /// Form coefficient delta, s/m (paper: 10).
-    pub delta: f64,
-}
-
-impl Default for FrictionParams {
-    /// Paper II-D.3, Fig. 3 (the declaration's start values).
-    fn default() -> Self {
-        use crate::defaults::actuator as d;
-        FrictionParams {
-            kv: d::FRICTION_KV,
-            kc: d::FRICTION_KC,
-            ks: d::FRICTION_KS,
-            alpha: d::FRICTION_ALPHA,
-            beta: d::FRICTION_BETA,
-            delta: d::FRICTION_DELTA,
-        }
-    }
-}
-
-/// The friction force and the velocity it goes with, from [`FrictionParams::solve_implicit`].
+/// The friction force and the velocity it goes with, from [`Friction::solve_implicit`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FrictionSolution {
     /// F_dv, N.
@@ -54,16 +22,16 @@ pub struct FrictionSolution {
     pub stuck: bool,
 }
 
-impl FrictionParams {
+impl Friction {
     /// Checks that every constant is finite and non-negative.
     pub fn validate(&self) -> Result<(), Error> {
         let named = [
-            ("friction.Kv", self.kv),
-            ("friction.Kc", self.kc),
-            ("friction.Ks", self.ks),
-            ("friction.alpha", self.alpha),
-            ("friction.beta", self.beta),
-            ("friction.delta", self.delta),
+            (name::FRICTION_KV, self.kv),
+            (name::FRICTION_KC, self.kc),
+            (name::FRICTION_KS, self.ks),
+            (name::FRICTION_ALPHA, self.alpha),
+            (name::FRICTION_BETA, self.beta),
+            (name::FRICTION_DELTA, self.delta),
         ];
         for (name, v) in named {
             if !(v.is_finite() && v >= 0.0) {
@@ -85,10 +53,23 @@ impl FrictionParams {
         } else {
             0.0
         };
+        self.law(v, sgn, v.abs())
+    }
+
+    /// Eq. 45 with sgn regularised over the velocity `band`: `sgn v -> v / sqrt(v^2 + band^2)`
+    /// and `|v| -> v sgn v`. Smooth and odd, it equals eq. 45 to a relative `band / |v|`, for an
+    /// integrator that cannot locate the jump at rest (the monolithic reference of `cosim`).
+    pub fn force_regularised(&self, v: f64, band: f64) -> f64 {
+        let sgn = v / v.hypot(band);
+        self.law(v, sgn, v * sgn)
+    }
+
+    /// Eq. 45 for a sign `sgn` and a speed `speed` of `v`.
+    fn law(&self, v: f64, sgn: f64, speed: f64) -> f64 {
         self.kv * v
             + self.kc * sgn
             + (self.alpha * sgn + self.ks * FRAC_2_PI * (self.beta * v).atan())
-                / (1.0 + self.delta * v.abs())
+                / (1.0 + self.delta * speed)
     }
 
     /// d F_dv / d v away from v = 0 (the jump of the sgn terms excluded); at v = 0 the limit
@@ -203,7 +184,7 @@ mod tests {
 
     #[test]
     fn fig3_curve_from_the_formula() {
-        let f = FrictionParams::default();
+        let f = Friction::default();
         // Eq. 45 by hand with the Fig. 3 constants.
         for v in [1e-4f64, 1e-3, 0.01, 0.1, 0.5] {
             let by_hand = 250.0 * v
@@ -220,7 +201,7 @@ mod tests {
 
     #[test]
     fn slope_at_rest() {
-        let f = FrictionParams::default();
+        let f = Friction::default();
         let h = 1e-9;
         let fd = (f.force(2.0 * h) - f.force(h)) / h;
         assert!((fd - 19_350.0).abs() < 0.001 * 19_350.0, "slope {fd}");
@@ -238,7 +219,7 @@ mod tests {
 
     #[test]
     fn implicit_solution_satisfies_its_equations() {
-        let f = FrictionParams::default();
+        let f = Friction::default();
         let (m, h) = (3.0, 1e-3);
         for (f_p, v0, a) in [
             (200.0, 0.01, 0.0),
@@ -261,7 +242,7 @@ mod tests {
 
     #[test]
     fn implicit_partials_match_finite_differences() {
-        let f = FrictionParams::default();
+        let f = Friction::default();
         let h = 1e-3;
         for (f_p, v0, m, a) in [
             (200.0, 0.01, 3.0, 1.0),
@@ -285,7 +266,7 @@ mod tests {
 
     #[test]
     fn negative_constant_is_rejected_by_name() {
-        let f = FrictionParams {
+        let f = Friction {
             kv: -1.0,
             ..Default::default()
         };

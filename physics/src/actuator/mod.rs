@@ -33,12 +33,11 @@ use crate::error::Error;
 use crate::force_law::ForceLaw;
 use chambers::{ChamberOde, Geometry, EXHAUST, P1A, P1C, P2A, P2C, QUADRATURES, STATES, SUPPLY};
 use flow::FlowFunction;
-pub use friction::FrictionParams;
 use friction::FrictionSolution;
 use nalgebra::SVector;
-pub use params::ActuatorParams;
 use serde::{Deserialize, Serialize};
 use solvers::{integrate, StepReport, Tolerances};
+use types::{inputs, name, outputs, Inputs, Outputs, Parameters};
 
 /// Interval assumed by the implicit friction before the first step, s (a typical 1 ms
 /// co-simulation step).
@@ -48,51 +47,31 @@ pub const PRESSURE_RTOL: f64 = 1e-6;
 /// Absolute tolerance of the pressures' local error per substep, Pa.
 pub const PRESSURE_ATOL: f64 = 0.1;
 
-/// Inputs of one step (contract: `valve.command`, `piston.*`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Inputs {
-    /// Spool command, -1..1.
-    pub command: f64,
-    /// Piston position X, m.
-    pub position: f64,
-    /// dX/dt, m/s.
-    pub velocity: f64,
-    /// Load inertia at the piston, kg (0: not connected).
-    pub effective_mass: f64,
-    /// Load acceleration at zero rod force, m/s^2 (used only when `effective_mass > 0`).
-    pub free_acceleration: f64,
-}
-
 impl Inputs {
     /// The inputs with non-finite values replaced by 0, the command clamped to -1..1 and a
     /// negative mass taken as 0, so that outputs stay finite even for rejected inputs.
     fn sanitized(&self) -> Self {
         let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+        let p = &self.piston;
         Self {
-            command: finite(self.command).clamp(-1.0, 1.0),
-            position: finite(self.position),
-            velocity: finite(self.velocity),
-            effective_mass: finite(self.effective_mass).max(0.0),
-            free_acceleration: finite(self.free_acceleration),
+            valve: inputs::Valve {
+                command: finite(self.valve.command).clamp(-1.0, 1.0),
+            },
+            piston: inputs::Piston {
+                position: finite(p.position),
+                velocity: finite(p.velocity),
+                effective_mass: finite(p.effective_mass).max(0.0),
+                free_acceleration: finite(p.free_acceleration),
+            },
         }
     }
-}
 
-/// Outputs (contract names: `rod.force`, `chamber1.pressure`, ...), SI units.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Outputs {
-    pub rod_force: f64,
-    pub chamber1_pressure: f64,
-    pub chamber2_pressure: f64,
-    pub cushion1_pressure: f64,
-    pub cushion2_pressure: f64,
-    pub friction_force: f64,
-    pub chamber1_mass_flow: f64,
-    pub chamber2_mass_flow: f64,
-    pub gas_mass: f64,
-    pub supply_mass: f64,
-    pub exhaust_mass: f64,
-    pub rod_work: f64,
+    /// The inputs at rest at `position`, the valve closed and no load connected.
+    pub fn at_rest(position: f64) -> Self {
+        let mut inputs = Self::default();
+        inputs.piston.position = position;
+        inputs
+    }
 }
 
 /// How many times its own length a step's path may miss the next given position and the
@@ -129,7 +108,7 @@ struct Path {
 /// whole (FMU state snapshots); stepping allocates nothing.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Actuator {
-    params: ActuatorParams,
+    params: Parameters,
     geom: Geometry,
     flow: FlowFunction,
     /// p1a, p1c, p2a, p2c, Pa.
@@ -198,22 +177,22 @@ impl Actuator {
     /// Initial state at rest at `position`: p2 = initial_pressure2, p1 from initial_force
     /// (eq. 46 with ambient term, no friction), cushion volumes at their chamber's pressure,
     /// masses `p V / (R T0)`.
-    pub fn new(params: ActuatorParams, position: f64) -> Result<Self, Error> {
+    pub fn new(params: Parameters, position: f64) -> Result<Self, Error> {
         params.validate()?;
         let geom = Geometry::new(&params);
-        let p2 = params.initial_pressure2;
-        let p1 = force::holding_pressure1(&geom, params.initial_force, p2, params.ambient_pressure);
+        let p2 = params.initial.pressure2;
+        let p1 = force::holding_pressure1(&geom, params.initial.force, p2, params.ambient.pressure);
         if p1.is_nan() || p1 <= 0.0 {
             return Err(Error::parameter(
-                "initial.force",
+                name::INITIAL_FORCE,
                 format!(
                     "= {} N needs a chamber 1 pressure of {p1} Pa (must be > 0)",
-                    params.initial_force
+                    params.initial.force
                 ),
             ));
         }
         let mut actuator = Self {
-            flow: FlowFunction::new(params.gas_kappa, params.gas_r, params.gas_temperature),
+            flow: FlowFunction::new(params.gas.kappa, params.gas.r, params.gas.temperature),
             params,
             geom,
             pressures: [p1, p1, p2, p2],
@@ -226,12 +205,9 @@ impl Actuator {
             synced: false,
             last_report: StepReport::default(),
         };
-        actuator.check_inputs(&Inputs {
-            position,
-            ..Inputs::default()
-        })?;
+        actuator.check_inputs(&Inputs::at_rest(position))?;
         let (vol, _) = actuator.geom.volumes(position, 0.0);
-        let rt = params.gas_r * params.gas_temperature;
+        let rt = params.gas.r * params.gas.temperature;
         for (m, (p, v)) in actuator
             .masses
             .iter_mut()
@@ -243,7 +219,7 @@ impl Actuator {
     }
 
     /// The parameters this actuator was built with.
-    pub fn params(&self) -> &ActuatorParams {
+    pub fn params(&self) -> &Parameters {
         &self.params
     }
 
@@ -252,38 +228,41 @@ impl Actuator {
     /// [`MIN_EFFECTIVE_MASS`] -> [`Error::InvalidInput`].
     pub fn check_inputs(&self, inputs: &Inputs) -> Result<(), Error> {
         let named = [
-            ("valve.command", inputs.command),
-            ("piston.position", inputs.position),
-            ("piston.velocity", inputs.velocity),
-            ("piston.effectiveMass", inputs.effective_mass),
-            ("piston.freeAcceleration", inputs.free_acceleration),
+            (name::VALVE_COMMAND, inputs.valve.command),
+            (name::PISTON_POSITION, inputs.piston.position),
+            (name::PISTON_VELOCITY, inputs.piston.velocity),
+            (name::PISTON_EFFECTIVE_MASS, inputs.piston.effective_mass),
+            (
+                name::PISTON_FREE_ACCELERATION,
+                inputs.piston.free_acceleration,
+            ),
         ];
         if let Some((name, v)) = named.iter().find(|(_, v)| !v.is_finite()) {
             return Err(Error::input(name, format!("is not finite ({v})")));
         }
-        if inputs.command.abs() > 1.0 {
+        if inputs.valve.command.abs() > 1.0 {
             return Err(Error::input(
-                "valve.command",
-                format!("= {} is outside -1..1", inputs.command),
+                name::VALVE_COMMAND,
+                format!("= {} is outside -1..1", inputs.valve.command),
             ));
         }
         let (lo, hi) = (
-            -self.params.dead_length,
-            self.params.stroke + self.params.dead_length,
+            -self.params.cylinder.dead_length,
+            self.params.cylinder.stroke + self.params.cylinder.dead_length,
         );
-        if inputs.position < lo || inputs.position > hi {
+        if inputs.piston.position < lo || inputs.piston.position > hi {
             return Err(Error::input(
-                "piston.position",
+                name::PISTON_POSITION,
                 format!(
                     "= {} m is outside [{lo}, {hi}] (stroke +- deadLength)",
-                    inputs.position
+                    inputs.piston.position
                 ),
             ));
         }
-        let m = inputs.effective_mass;
+        let m = inputs.piston.effective_mass;
         if m < 0.0 || (m > 0.0 && m < MIN_EFFECTIVE_MASS) {
             return Err(Error::input(
-                "piston.effectiveMass",
+                name::PISTON_EFFECTIVE_MASS,
                 format!("= {m} kg must be 0 (not connected) or at least {MIN_EFFECTIVE_MASS} kg"),
             ));
         }
@@ -292,65 +271,83 @@ impl Actuator {
 
     /// Pressure force of the current state (eq. 46 with ambient term, no friction), N.
     fn pressure_force(&self) -> f64 {
-        force::pressure_force(&self.geom, &self.pressures, self.params.ambient_pressure)
+        force::pressure_force(&self.geom, &self.pressures, self.params.ambient.pressure)
     }
 
     /// Friction for these inputs: implicit against the admittance when a mass is given
     /// (over the last step size), else eq. 45 at the input velocity.
     fn friction(&self, inputs: &Inputs) -> FrictionSolution {
         let f = &self.params.friction;
-        if inputs.effective_mass > 0.0 {
+        if inputs.piston.effective_mass > 0.0 {
             f.solve_implicit(
                 self.pressure_force(),
-                inputs.velocity,
-                inputs.effective_mass,
-                inputs.free_acceleration,
+                inputs.piston.velocity,
+                inputs.piston.effective_mass,
+                inputs.piston.free_acceleration,
                 self.last_step,
             )
         } else {
             FrictionSolution {
-                force: f.force(inputs.velocity),
-                velocity: inputs.velocity,
+                force: f.force(inputs.piston.velocity),
+                velocity: inputs.piston.velocity,
                 stuck: false,
             }
         }
     }
 
-    /// Outputs now, for these inputs (non-finite inputs read as 0, so never NaN).
+    /// Every output now, for these inputs (non-finite inputs read as 0, so never NaN), the
+    /// friction solved once; the force law's time is 0: now ([`Self::force_law`]).
     pub fn outputs(&self, inputs: &Inputs) -> Outputs {
         let inputs = inputs.sanitized();
-        self.outputs_with(&inputs, &self.friction(&inputs))
-    }
-
-    /// [`Self::outputs`] and [`Self::force_law`] together, the friction solved once.
-    pub fn outputs_and_law(&self, inputs: &Inputs) -> (Outputs, ForceLaw) {
-        let inputs = inputs.sanitized();
         let friction = self.friction(&inputs);
-        (
-            self.outputs_with(&inputs, &friction),
-            self.law_with(&inputs, &friction),
-        )
-    }
-
-    /// The outputs for sanitized `inputs` with the friction solved for them.
-    fn outputs_with(&self, inputs: &Inputs, friction: &FrictionSolution) -> Outputs {
-        let ode = self.ode(inputs);
-        let flows = ode.mass_flows(inputs.position, &self.pressures);
+        let law = self.law_with(&inputs, &friction);
+        let ode = self.ode(&inputs);
+        let flows = ode.mass_flows(inputs.piston.position, &self.pressures);
         let p = &self.pressures;
         Outputs {
-            rod_force: self.pressure_force() - friction.force,
-            chamber1_pressure: p[P1A],
-            chamber2_pressure: p[P2A],
-            cushion1_pressure: p[P1C],
-            cushion2_pressure: p[P2C],
-            friction_force: friction.force,
-            chamber1_mass_flow: flows[P1A] + flows[P1C],
-            chamber2_mass_flow: flows[P2A] + flows[P2C],
-            gas_mass: self.masses[..STATES].iter().sum(),
-            supply_mass: self.masses[SUPPLY],
-            exhaust_mass: self.masses[EXHAUST],
-            rod_work: self.rod_work,
+            rod: outputs::Rod {
+                force: law.force,
+                work: self.rod_work,
+            },
+            chamber1: outputs::Chamber1 {
+                pressure: p[P1A],
+                mass_flow: flows[P1A] + flows[P1C],
+            },
+            chamber2: outputs::Chamber2 {
+                pressure: p[P2A],
+                mass_flow: flows[P2A] + flows[P2C],
+            },
+            cushion1: outputs::Cushion1 { pressure: p[P1C] },
+            cushion2: outputs::Cushion2 { pressure: p[P2C] },
+            friction: outputs::Friction {
+                force: friction.force,
+            },
+            gas: outputs::Gas {
+                mass: self.masses[..STATES].iter().sum(),
+            },
+            supply: outputs::Supply {
+                mass: self.masses[SUPPLY],
+            },
+            exhaust: outputs::Exhaust {
+                mass: self.masses[EXHAUST],
+            },
+            force_law: outputs::ForceLaw {
+                stiffness: law.stiffness,
+                damping: law.damping,
+                rate: law.rate,
+                time: law.time,
+                position: law.position,
+                velocity: law.velocity,
+                damping_band: law.damping_band,
+                far_damping: law.far_damping,
+            },
         }
+    }
+
+    /// `rod.force` now, for these inputs (as [`Self::outputs`] gives it).
+    pub fn rod_force(&self, inputs: &Inputs) -> f64 {
+        let inputs = inputs.sanitized();
+        self.pressure_force() - self.friction(&inputs).force
     }
 
     fn ode(&self, inputs: &Inputs) -> ChamberOde<'_> {
@@ -358,9 +355,9 @@ impl Actuator {
             params: &self.params,
             geom: &self.geom,
             flow: &self.flow,
-            command: inputs.command,
-            x0: inputs.position,
-            v: inputs.velocity,
+            command: inputs.valve.command,
+            x0: inputs.piston.position,
+            v: inputs.piston.velocity,
             a: 0.0,
         }
     }
@@ -371,10 +368,10 @@ impl Actuator {
     /// ([`predicted`]). On error the state is unchanged.
     pub fn step(&mut self, inputs: &Inputs, h: f64) -> Result<(), Error> {
         self.checked_step(inputs, h, |a| {
-            if inputs.effective_mass > 0.0 {
+            if inputs.piston.effective_mass > 0.0 {
                 a.step_predicted(inputs, h)
             } else {
-                let force = a.outputs(inputs).rod_force;
+                let force = a.rod_force(inputs);
                 a.advance(inputs, 0.0, force, h)
             }
         })
@@ -394,7 +391,7 @@ impl Actuator {
             )));
         }
         self.checked_step(inputs, h, |a| {
-            let force = a.outputs(inputs).rod_force;
+            let force = a.rod_force(inputs);
             a.advance(inputs, acceleration, force, h)
         })
     }
@@ -424,7 +421,7 @@ impl Actuator {
     }
 
     /// Moves the volumes from where the last step's path ended towards the piston at
-    /// `inputs.position`, each at its gas mass along the polytrope `p V^n = const`: where
+    /// `inputs.piston.position`, each at its gas mass along the polytrope `p V^n = const`: where
     /// the piston is, not where a step assumed it would be, decides the pressures (without
     /// this the gap between the two accumulates as gas compressed or expanded that never was).
     /// A path errs by about the length the piston may have gone, its own or the mean of the
@@ -439,9 +436,9 @@ impl Actuator {
                 velocity,
                 ..
             }) => {
-                let travel = 0.5 * (velocity.abs() + inputs.velocity.abs()) * self.last_step;
+                let travel = 0.5 * (velocity.abs() + inputs.piston.velocity.abs()) * self.last_step;
                 let bound = PATH_GAP * (end - start).abs().max(travel);
-                let to = end + (inputs.position - end).clamp(-bound, bound);
+                let to = end + (inputs.piston.position - end).clamp(-bound, bound);
                 if to != end {
                     self.move_volumes(end, to);
                 }
@@ -449,7 +446,7 @@ impl Actuator {
             }
             None => self.built_at,
         };
-        self.synced = (inputs.position - to).abs() <= SYNC_TOLERANCE;
+        self.synced = (inputs.piston.position - to).abs() <= SYNC_TOLERANCE;
     }
 
     /// The piston position the volumes are at (m): where the last step's path ended, or where
@@ -462,7 +459,7 @@ impl Actuator {
     fn move_volumes(&mut self, from: f64, to: f64) {
         let (assumed, _) = self.geom.volumes(from, 0.0);
         let (actual, _) = self.geom.volumes(to, 0.0);
-        let n = self.params.polytropic_exponent;
+        let n = self.params.gas.polytropic_exponent;
         for (p, (va, v)) in self.pressures.iter_mut().zip(assumed.iter().zip(actual)) {
             *p *= (va / v).powf(n);
         }
@@ -501,18 +498,18 @@ impl Actuator {
         // overdraws the chambers.
         if !gas_is_sound(&y.into(), &q.into()) {
             return Err(Error::GasOverdrawn {
-                velocity: inputs.velocity,
+                velocity: inputs.piston.velocity,
                 h,
             });
         }
         self.pressures = y.into();
         self.masses = q.into();
-        let displacement = (inputs.velocity + 0.5 * acceleration * h) * h;
+        let displacement = (inputs.piston.velocity + 0.5 * acceleration * h) * h;
         self.rod_work += rod_force * displacement;
         self.path = Some(Path {
-            start: inputs.position,
-            end: inputs.position + displacement,
-            velocity: inputs.velocity,
+            start: inputs.piston.position,
+            end: inputs.piston.position + displacement,
+            velocity: inputs.piston.velocity,
             model_acceleration: None,
         });
         self.last_step = h;
@@ -550,11 +547,8 @@ impl Actuator {
     /// The force law for sanitized `inputs` with the friction solved for them.
     fn law_with(&self, inputs: &Inputs, friction: &FrictionSolution) -> ForceLaw {
         let position = self.position();
-        let held = Inputs {
-            position,
-            velocity: 0.0,
-            ..*inputs
-        };
+        let mut held = *inputs;
+        (held.piston.position, held.piston.velocity) = (position, 0.0);
         let (damping, damping_band, far_damping) = self.damping_band(friction.velocity);
         ForceLaw {
             force: self.pressure_force() - friction.force,
@@ -593,7 +587,7 @@ impl Actuator {
     pub fn rod_force_rate(&self, inputs: &Inputs) -> f64 {
         let inputs = inputs.sanitized();
         let rate = self.pressure_force_rate(&inputs);
-        if inputs.effective_mass <= 0.0 {
+        if inputs.piston.effective_mass <= 0.0 {
             return rate;
         }
         let sol = self.friction(&inputs);
@@ -601,7 +595,7 @@ impl Actuator {
             return 0.0;
         }
         let fprime = self.params.friction.slope(sol.velocity);
-        let stiffness = inputs.effective_mass / self.last_step;
+        let stiffness = inputs.piston.effective_mass / self.last_step;
         rate * stiffness / (stiffness + fprime)
     }
 
@@ -613,18 +607,18 @@ impl Actuator {
     pub fn rod_force_partials(&self, inputs: &Inputs) -> [f64; 5] {
         let inputs = inputs.sanitized();
         let f = &self.params.friction;
-        if inputs.effective_mass > 0.0 {
+        if inputs.piston.effective_mass > 0.0 {
             let sol = self.friction(&inputs);
             let [dv, dm, da] = f.implicit_partials(
                 &sol,
-                inputs.velocity,
-                inputs.effective_mass,
-                inputs.free_acceleration,
+                inputs.piston.velocity,
+                inputs.piston.effective_mass,
+                inputs.piston.free_acceleration,
                 self.last_step,
             );
             [0.0, 0.0, -dv, -dm, -da]
         } else {
-            [0.0, 0.0, -f.slope(inputs.velocity), 0.0, 0.0]
+            [0.0, 0.0, -f.slope(inputs.piston.velocity), 0.0, 0.0]
         }
     }
 }

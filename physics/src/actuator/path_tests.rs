@@ -11,22 +11,28 @@ use approx::assert_relative_eq;
 /// the integration's tolerance; the 1 mm left out would be 2 %).
 #[test]
 fn the_pressures_follow_the_piston_where_the_master_says_it_is() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     let g = Geometry::new(&p);
-    let n = p.polytropic_exponent;
-    let x0 = 0.5 * p.stroke;
+    let n = p.gas.polytropic_exponent;
+    let x0 = 0.5 * p.cylinder.stroke;
     let mut act = Actuator::new(p, x0).unwrap();
     let p0 = act.outputs(&Inputs::default());
     let moving = Inputs {
-        position: x0,
-        velocity: 2.0,
-        ..Inputs::default()
+        piston: inputs::Piston {
+            position: x0,
+            velocity: 2.0,
+            ..Default::default()
+        },
+        ..Default::default()
     };
     act.step(&moving, 1e-3).unwrap();
     let x1 = x0 + 3e-3;
     let held = Inputs {
-        position: x1,
-        ..Inputs::default()
+        piston: inputs::Piston {
+            position: x1,
+            ..Default::default()
+        },
+        ..Default::default()
     };
     act.step(&held, 1e-3).unwrap();
     let after = act.outputs(&held);
@@ -36,13 +42,13 @@ fn the_pressures_follow_the_piston_where_the_master_says_it_is() {
     };
     let polytrope = |p0: f64, k: usize| p0 * (chamber(x0, k) / chamber(x1, k)).powf(n);
     assert_relative_eq!(
-        after.chamber1_pressure,
-        polytrope(p0.chamber1_pressure, 0),
+        after.chamber1.pressure,
+        polytrope(p0.chamber1.pressure, 0),
         max_relative = 1e-5
     );
     assert_relative_eq!(
-        after.chamber2_pressure,
-        polytrope(p0.chamber2_pressure, 1),
+        after.chamber2.pressure,
+        polytrope(p0.chamber2.pressure, 1),
         max_relative = 1e-5
     );
 }
@@ -52,43 +58,39 @@ fn the_pressures_follow_the_piston_where_the_master_says_it_is() {
 /// they were.
 #[test]
 fn a_piston_put_elsewhere_by_the_master_moves_no_gas() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     let mut act = Actuator::new(p, 0.0).unwrap();
     let at_zero = Inputs::default();
     act.step(&at_zero, 1e-3).unwrap();
     let before = act.outputs(&at_zero);
     let placed = Inputs {
-        position: 0.5 * p.stroke,
-        ..Inputs::default()
+        piston: inputs::Piston {
+            position: 0.5 * p.cylinder.stroke,
+            ..Default::default()
+        },
+        ..Default::default()
     };
     act.step(&placed, 1e-3).unwrap();
     let after = act.outputs(&placed);
     assert_relative_eq!(
-        after.chamber1_pressure,
-        before.chamber1_pressure,
+        after.chamber1.pressure,
+        before.chamber1.pressure,
         max_relative = 1e-9
     );
     assert_relative_eq!(
-        after.chamber2_pressure,
-        before.chamber2_pressure,
+        after.chamber2.pressure,
+        before.chamber2.pressure,
         max_relative = 1e-9
     );
 }
 
 /// The closed cylinder without friction (a conservative pneumatic spring), 50 N off
 /// equilibrium, and the 1 kg point mass it drives.
-fn spring_on_mass() -> (ActuatorParams, f64) {
-    let p = ActuatorParams {
-        friction: FrictionParams {
-            kv: 0.0,
-            kc: 0.0,
-            ks: 0.0,
-            alpha: 0.0,
-            ..FrictionParams::default()
-        },
-        initial_force: 50.0,
-        ..ActuatorParams::default()
-    };
+fn spring_on_mass() -> (Parameters, f64) {
+    let mut p = Parameters::default();
+    let f = &mut p.friction;
+    (f.kv, f.kc, f.ks, f.alpha) = (0.0, 0.0, 0.0, 0.0);
+    p.initial.force = 50.0;
     (p, 1.0)
 }
 
@@ -97,20 +99,23 @@ fn spring_on_mass() -> (ActuatorParams, f64) {
 /// over the last half second, or `None` if the loop broke down.
 fn spring_loop(connected: bool, jacobi: bool, h: f64) -> Option<f64> {
     let (p, m) = spring_on_mass();
-    let (mut x, mut v) = (0.5 * p.stroke, 0.0);
+    let (mut x, mut v) = (0.5 * p.cylinder.stroke, 0.0);
     let mut act = Actuator::new(p, x).unwrap();
-    let mut reported = act.outputs(&Inputs::default()).rod_force;
+    let mut reported = act.outputs(&Inputs::default()).rod.force;
     let mut late: f64 = 0.0;
     let steps = (1.0 / h).round() as usize;
     for k in 0..steps {
         let inputs = Inputs {
-            position: x,
-            velocity: v,
-            effective_mass: if connected { m } else { 0.0 },
-            ..Inputs::default()
+            piston: inputs::Piston {
+                position: x,
+                velocity: v,
+                effective_mass: if connected { m } else { 0.0 },
+                ..Default::default()
+            },
+            ..Default::default()
         };
         act.step(&inputs, h).ok()?;
-        let before = std::mem::replace(&mut reported, act.outputs(&inputs).rod_force);
+        let before = std::mem::replace(&mut reported, act.outputs(&inputs).rod.force);
         let f = if jacobi { before } else { reported };
         x += v * h + 0.5 * h * h * f / m;
         v += h * f / m;
@@ -143,9 +148,9 @@ fn the_predicted_path_keeps_a_mass_on_the_pneumatic_spring_stable_at_any_step() 
 #[test]
 fn unconnected_the_loop_is_stable_up_to_the_explicit_bound_and_not_beyond() {
     let (p, m) = spring_on_mass();
-    let omega = (Actuator::new(p, 0.5 * p.stroke)
+    let omega = (Actuator::new(p, 0.5 * p.cylinder.stroke)
         .unwrap()
-        .pneumatic_stiffness(0.5 * p.stroke)
+        .pneumatic_stiffness(0.5 * p.cylinder.stroke)
         / m)
         .sqrt();
     let bound = 2f64.sqrt() / omega;

@@ -51,25 +51,26 @@ impl Actuator {
         // The point mass's acceleration under the force taken, for the next step's correction.
         let model = |s: &mut Actuator, f: f64| {
             if let Some(p) = &mut s.path {
-                p.model_acceleration = Some(inputs.free_acceleration + f / inputs.effective_mass);
+                p.model_acceleration =
+                    Some(inputs.piston.free_acceleration + f / inputs.piston.effective_mass);
             }
         };
         if weight == 0.0 {
-            let force = self.outputs(inputs).rod_force;
+            let force = self.rod_force(inputs);
             self.advance(inputs, 0.0, force, h)?;
             model(self, force);
             return Ok(());
         }
         let trial = |force: f64| -> Result<(Actuator, f64), Error> {
             let mut next = self.clone();
-            let load = force + inputs.effective_mass * correction;
+            let load = force + inputs.piston.effective_mass * correction;
             let acceleration = self.path_acceleration(inputs, weight, load, h);
             next.advance(inputs, acceleration, force, h)?;
-            let reported = next.outputs(inputs).rod_force;
+            let reported = next.rod_force(inputs);
             model(&mut next, force);
             Ok((next, reported))
         };
-        let f0 = self.outputs(inputs).rod_force;
+        let f0 = self.rod_force(inputs);
         *self = fixed_point(f0, trial)?;
         Ok(())
     }
@@ -83,14 +84,15 @@ impl Actuator {
                 velocity,
                 model_acceleration: Some(a),
                 ..
-            }) => MODEL_CORRECTION * ((inputs.velocity - velocity) / self.last_step - a),
+            }) => MODEL_CORRECTION * ((inputs.piston.velocity - velocity) / self.last_step - a),
             _ => 0.0,
         }
     }
 
     /// `w = 1 - W/(ω h)²`, at least 0, with ω² the pneumatic stiffness over the load's mass.
     fn path_weight(&self, inputs: &Inputs, h: f64) -> f64 {
-        let wh2 = self.pneumatic_stiffness(inputs.position) / inputs.effective_mass * h * h;
+        let wh2 =
+            self.pneumatic_stiffness(inputs.piston.position) / inputs.piston.effective_mass * h * h;
         (1.0 - PATH_WEIGHT / wh2).max(0.0)
     }
 
@@ -98,7 +100,7 @@ impl Actuator {
     /// (N/m): the rod force's fall per metre of extension at the gas masses held.
     pub(super) fn pneumatic_stiffness(&self, position: f64) -> f64 {
         let (volumes, _) = self.geom.volumes(position, 0.0);
-        let n = self.params.polytropic_exponent;
+        let n = self.params.gas.polytropic_exponent;
         (self.geom.face_areas().iter().zip(volumes))
             .zip(self.pressures)
             .map(|((a, v), p)| n * p * a * a / v)
@@ -108,10 +110,10 @@ impl Actuator {
     /// The path's constant acceleration under `force` with `weight`, limited so that the step
     /// ends within the stroke (or no farther out than it starts).
     fn path_acceleration(&self, inputs: &Inputs, weight: f64, force: f64, h: f64) -> f64 {
-        let a = weight * (inputs.free_acceleration + force / inputs.effective_mass);
-        let (x0, v0) = (inputs.position, inputs.velocity);
+        let a = weight * (inputs.piston.free_acceleration + force / inputs.piston.effective_mass);
+        let (x0, v0) = (inputs.piston.position, inputs.piston.velocity);
         let end = x0 + v0 * h + 0.5 * a * h * h;
-        let (lo, hi) = (x0.min(0.0), x0.max(self.params.stroke));
+        let (lo, hi) = (x0.min(0.0), x0.max(self.params.cylinder.stroke));
         let bounded = end.clamp(lo, hi);
         if bounded == end {
             a

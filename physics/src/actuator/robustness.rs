@@ -23,24 +23,20 @@ proptest! {
 
     #[test]
     fn any_motion_within_the_stroke_and_any_step_completes(steps in steps()) {
-        let p = ActuatorParams::default();
-        let mut act = Actuator::new(p, 0.5 * p.stroke).expect("default actuator");
-        let m0 = act.outputs(&Inputs::default()).gas_mass;
+        let p = Parameters::default();
+        let mut act = Actuator::new(p, 0.5 * p.cylinder.stroke).expect("default actuator");
+        let m0 = act.outputs(&Inputs::default()).gas.mass;
         for (command, at, velocity, mass, exponent) in steps {
-            let inputs = Inputs {
-                command,
-                position: at * p.stroke,
-                velocity,
-                effective_mass: mass,
-                free_acceleration: 0.0,
-            };
+            let mut inputs = Inputs::at_rest(at * p.cylinder.stroke);
+            inputs.valve.command = command;
+            (inputs.piston.velocity, inputs.piston.effective_mass) = (velocity, mass);
             let h = 10f64.powf(exponent);
             prop_assert!(act.step(&inputs, h).is_ok(), "{inputs:?}, h = {h}");
             let o = act.outputs(&inputs);
-            let pressures = [o.chamber1_pressure, o.chamber2_pressure, o.cushion1_pressure, o.cushion2_pressure];
+            let pressures = [o.chamber1.pressure, o.chamber2.pressure, o.cushion1.pressure, o.cushion2.pressure];
             prop_assert!(pressures.iter().all(|p| p.is_finite() && *p > 0.0), "{o:?}");
-            let balance = o.gas_mass - m0 - (o.supply_mass - o.exhaust_mass);
-            let scale = m0 + o.supply_mass.abs() + o.exhaust_mass.abs();
+            let balance = o.gas.mass - m0 - (o.supply.mass - o.exhaust.mass);
+            let scale = m0 + o.supply.mass.abs() + o.exhaust.mass.abs();
             prop_assert!(balance.abs() <= 1e-12 * scale, "{balance:e} of {scale:e}");
         }
     }

@@ -8,8 +8,8 @@ use approx::assert_relative_eq;
 
 const H: f64 = 1e-3;
 
-fn rt(p: &ActuatorParams) -> f64 {
-    p.gas_r * p.gas_temperature
+fn rt(p: &Parameters) -> f64 {
+    p.gas.r * p.gas.temperature
 }
 
 /// Steps `act` along the prescribed motion `x(t)` (linear between 1 ms samples) with the
@@ -24,15 +24,20 @@ fn run(
     for k in 0..steps {
         let t = k as f64 * H;
         let inputs = Inputs {
-            command: u(t),
-            position: x(t),
-            velocity: (x(t + H) - x(t)) / H,
-            ..Inputs::default()
+            valve: inputs::Valve { command: u(t) },
+            piston: inputs::Piston {
+                position: x(t),
+                velocity: (x(t + H) - x(t)) / H,
+                ..Default::default()
+            },
         };
         act.step(&inputs, H).unwrap();
         let next = Inputs {
-            position: x(t + H),
-            ..inputs
+            valve: inputs.valve,
+            piston: inputs::Piston {
+                position: x(t + H),
+                ..inputs.piston
+            },
         };
         observe(t + H, &act.outputs(&next));
     }
@@ -41,32 +46,33 @@ fn run(
 #[test]
 fn force_at_rest_is_the_initial_force_at_any_position() {
     for force in [0.0, 250.0, -400.0] {
-        let p = ActuatorParams {
-            initial_force: force,
-            ..Default::default()
-        };
+        let mut p = Parameters::default();
+        p.initial.force = force;
         for x in [
-            -p.dead_length,
+            -p.cylinder.dead_length,
             0.0,
             0.005,
             0.0205,
             0.051,
             0.09,
-            p.stroke,
-            p.stroke + p.dead_length,
+            p.cylinder.stroke,
+            p.cylinder.stroke + p.cylinder.dead_length,
         ] {
             let act = Actuator::new(p, x).unwrap();
             let out = act.outputs(&Inputs {
-                position: x,
+                piston: inputs::Piston {
+                    position: x,
+                    ..Default::default()
+                },
                 ..Default::default()
             });
             assert!(
-                (out.rod_force - force).abs() < 1e-9,
+                (out.rod.force - force).abs() < 1e-9,
                 "x = {x}: {}",
-                out.rod_force
+                out.rod.force
             );
-            assert_eq!(out.friction_force, 0.0);
-            assert_eq!(out.cushion1_pressure, out.chamber1_pressure);
+            assert_eq!(out.friction.force, 0.0);
+            assert_eq!(out.cushion1.pressure, out.chamber1.pressure);
         }
     }
 }
@@ -76,22 +82,20 @@ fn force_at_rest_is_the_initial_force_at_any_position() {
 #[test]
 fn closed_valve_gas_is_polytropic() {
     for n in [1.0, 1.4] {
-        let p = ActuatorParams {
-            polytropic_exponent: n,
-            ..Default::default()
-        };
+        let mut p = Parameters::default();
+        p.gas.polytropic_exponent = n;
         let g = Geometry::new(&p);
         let (mid, amp) = (
-            0.5 * p.stroke,
-            0.5 * p.stroke - p.cushion_length - 2.0 * CUSHION_TRANSITION,
+            0.5 * p.cylinder.stroke,
+            0.5 * p.cylinder.stroke - p.cushion.length - 2.0 * CUSHION_TRANSITION,
         );
         let x = |t: f64| mid + amp * (2.0 * std::f64::consts::PI * 2.0 * t).sin();
         let mut act = Actuator::new(p, x(0.0)).unwrap();
         let invariant = |x: f64, o: &Outputs| {
             let (v, _) = g.volumes(x, 0.0);
             [
-                o.chamber1_pressure * (v[0] + v[1]).powf(n),
-                o.chamber2_pressure * (v[2] + v[3]).powf(n),
+                o.chamber1.pressure * (v[0] + v[1]).powf(n),
+                o.chamber2.pressure * (v[2] + v[3]).powf(n),
             ]
         };
         let c0 = invariant(x(0.0), &act.outputs(&Inputs::default()));
@@ -117,43 +121,47 @@ fn closed_valve_gas_is_polytropic() {
 /// choked: supply into chamber 1 at ambient pressure, chamber 2 at 0.2 MPa to ambient).
 #[test]
 fn open_valve_initial_flow_by_hand() {
-    let mut p = ActuatorParams::default();
+    let mut p = Parameters::default();
     let g = Geometry::new(&p);
     // Chamber 1 at ambient: F0 = (p_amb - p2)(A_p - A_r).
-    p.initial_force = (p.ambient_pressure - p.initial_pressure2) * (g.a_p - g.a_r);
+    p.initial.force = (p.ambient.pressure - p.initial.pressure2) * (g.a_p - g.a_r);
     let act = Actuator::new(p, 0.05).unwrap();
     let o0 = act.outputs(&Inputs::default());
     assert_relative_eq!(
-        o0.chamber1_pressure,
-        p.ambient_pressure,
+        o0.chamber1.pressure,
+        p.ambient.pressure,
         max_relative = 1e-12
     );
     let choked = 0.578_704 * (1.4 / rt(&p)).sqrt();
     let o = act.outputs(&Inputs {
-        command: 1.0,
-        position: 0.05,
-        ..Default::default()
+        valve: inputs::Valve { command: 1.0 },
+        piston: inputs::Piston {
+            position: 0.05,
+            ..Default::default()
+        },
     });
     assert_relative_eq!(
-        o.chamber1_mass_flow,
+        o.chamber1.mass_flow,
         1e-5 * choked * 310_000.0,
         max_relative = 1e-5
     );
     let out_area = series_area(1e-5, 3e-6);
     assert_relative_eq!(
-        o.chamber2_mass_flow,
+        o.chamber2.mass_flow,
         -out_area * choked * 200_000.0,
         max_relative = 1e-5
     );
     // Half open: half the inflow (still choked).
     let half = act.outputs(&Inputs {
-        command: 0.5,
-        position: 0.05,
-        ..Default::default()
+        valve: inputs::Valve { command: 0.5 },
+        piston: inputs::Piston {
+            position: 0.05,
+            ..Default::default()
+        },
     });
     assert_relative_eq!(
-        half.chamber1_mass_flow,
-        0.5 * o.chamber1_mass_flow,
+        half.chamber1.mass_flow,
+        0.5 * o.chamber1.mass_flow,
         max_relative = 1e-12
     );
 }
@@ -161,7 +169,7 @@ fn open_valve_initial_flow_by_hand() {
 /// Mass balance over a run with valve switching and piston motion through both cushions.
 #[test]
 fn mass_balance_is_exact() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     let x = |t: f64| 0.051 + 0.05 * (2.0 * std::f64::consts::PI * 0.7 * t).sin();
     let u = |t: f64| match (t / 0.25) as usize % 4 {
         0 => 1.0,
@@ -169,19 +177,19 @@ fn mass_balance_is_exact() {
         _ => 0.0,
     };
     let mut act = Actuator::new(p, x(0.0)).unwrap();
-    let m0 = act.outputs(&Inputs::default()).gas_mass;
+    let m0 = act.outputs(&Inputs::default()).gas.mass;
     let mut worst: f64 = 0.0;
-    let mut last = Outputs::default();
+    let mut last = act.outputs(&Inputs::default());
     run(&mut act, 2000, x, u, |_, o| {
-        let imbalance = (o.gas_mass - m0) - (o.supply_mass - o.exhaust_mass);
-        worst = worst.max(imbalance.abs() / o.gas_mass);
+        let imbalance = (o.gas.mass - m0) - (o.supply.mass - o.exhaust.mass);
+        worst = worst.max(imbalance.abs() / o.gas.mass);
         last = *o;
     });
     println!(
         "mass balance: worst relative {worst:.3e}, supply {:.4e} kg, exhaust {:.4e} kg",
-        last.supply_mass, last.exhaust_mass
+        last.supply.mass, last.exhaust.mass
     );
-    assert!(last.supply_mass > 1e-4 && last.exhaust_mass > 1e-4);
+    assert!(last.supply.mass > 1e-4 && last.exhaust.mass > 1e-4);
     assert!(worst < 1e-12, "{worst}");
 }
 
@@ -193,10 +201,8 @@ fn mass_balance_is_exact() {
 /// measured over this violent 1.5 s run).
 #[test]
 fn isothermal_volumes_keep_pv_equal_mrt() {
-    let p = ActuatorParams {
-        polytropic_exponent: 1.0,
-        ..Default::default()
-    };
+    let mut p = Parameters::default();
+    p.gas.polytropic_exponent = 1.0;
     let g = Geometry::new(&p);
     let x = |t: f64| 0.051 + 0.05 * (2.0 * std::f64::consts::PI * 0.7 * t).sin();
     let u = |t: f64| {
@@ -211,17 +217,19 @@ fn isothermal_volumes_keep_pv_equal_mrt() {
     for k in 0..1500 {
         let t = k as f64 * H;
         let inputs = Inputs {
-            command: u(t),
-            position: x(t),
-            velocity: (x(t + H) - x(t)) / H,
-            ..Inputs::default()
+            valve: inputs::Valve { command: u(t) },
+            piston: inputs::Piston {
+                position: x(t),
+                velocity: (x(t + H) - x(t)) / H,
+                ..Default::default()
+            },
         };
         act.step(&inputs, H).unwrap();
         let (vol, _) = g.volumes(x(t + H), 0.0);
         for ((pi, vi), mi) in act.pressures.iter().zip(vol).zip(act.masses) {
             worst = worst.max((pi * vi / (mi * rt(&p)) - 1.0).abs());
         }
-        if x(t + H) > p.cushion_length + CUSHION_TRANSITION {
+        if x(t + H) > p.cushion.length + CUSHION_TRANSITION {
             gap_drop = gap_drop.max((act.pressures[0] - act.pressures[1]).abs());
         }
     }
@@ -234,58 +242,64 @@ fn isothermal_volumes_keep_pv_equal_mrt() {
 
 #[test]
 fn rod_force_partials_match_central_differences() {
-    let p = ActuatorParams {
-        initial_force: 150.0,
-        ..Default::default()
-    };
+    let mut p = Parameters::default();
+    p.initial.force = 150.0;
     let act = Actuator::new(p, 0.05).unwrap();
     let cases = [
         Inputs {
-            command: 0.3,
-            position: 0.05,
-            velocity: 0.02,
-            effective_mass: 3.0,
-            free_acceleration: 1.0,
+            valve: inputs::Valve { command: 0.3 },
+            piston: inputs::Piston {
+                position: 0.05,
+                velocity: 0.02,
+                effective_mass: 3.0,
+                free_acceleration: 1.0,
+            },
         },
         Inputs {
-            command: 0.0,
-            position: 0.05,
-            velocity: 0.0,
-            effective_mass: 3.0,
-            free_acceleration: -49.5,
+            valve: inputs::Valve { command: 0.0 },
+            piston: inputs::Piston {
+                position: 0.05,
+                velocity: 0.0,
+                effective_mass: 3.0,
+                free_acceleration: -49.5,
+            },
         },
         Inputs {
-            command: -0.2,
-            position: 0.05,
-            velocity: -0.1,
-            effective_mass: 0.0,
-            free_acceleration: 0.0,
+            valve: inputs::Valve { command: -0.2 },
+            piston: inputs::Piston {
+                position: 0.05,
+                velocity: -0.1,
+                effective_mass: 0.0,
+                free_acceleration: 0.0,
+            },
         },
     ];
     let steps = [1e-6, 1e-7, 1e-7, 1e-6, 1e-4];
     for inputs in cases {
         let partials = act.rod_force_partials(&inputs);
         for (i, d) in steps.iter().enumerate() {
-            if i == 3 && inputs.effective_mass == 0.0 {
+            if i == 3 && inputs.piston.effective_mass == 0.0 {
                 continue; // the model switches at mass 0: no derivative there (reported as 0)
             }
             let shifted = |s: f64| {
                 let mut v = [
-                    inputs.command,
-                    inputs.position,
-                    inputs.velocity,
-                    inputs.effective_mass,
-                    inputs.free_acceleration,
+                    inputs.valve.command,
+                    inputs.piston.position,
+                    inputs.piston.velocity,
+                    inputs.piston.effective_mass,
+                    inputs.piston.free_acceleration,
                 ];
                 v[i] += s;
                 let inp = Inputs {
-                    command: v[0],
-                    position: v[1],
-                    velocity: v[2],
-                    effective_mass: v[3],
-                    free_acceleration: v[4],
+                    valve: inputs::Valve { command: v[0] },
+                    piston: inputs::Piston {
+                        position: v[1],
+                        velocity: v[2],
+                        effective_mass: v[3],
+                        free_acceleration: v[4],
+                    },
                 };
-                act.outputs(&inp).rod_force
+                act.outputs(&inp).rod.force
             };
             let fd = (shifted(*d) - shifted(-*d)) / (2.0 * d);
             assert!(
@@ -301,7 +315,7 @@ fn rod_force_partials_match_central_differences() {
 /// Returns the number of friction sign changes and the final |velocity|.
 fn point_mass_loop(connected: bool) -> (usize, f64) {
     let m = 3.0;
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     let mut x = 0.05;
     let mut v = 0.01;
     let mut act = Actuator::new(p, x).unwrap();
@@ -309,22 +323,25 @@ fn point_mass_loop(connected: bool) -> (usize, f64) {
     let mut last_sign = 0.0;
     for _ in 0..2000 {
         let inputs = Inputs {
-            position: x,
-            velocity: v,
-            effective_mass: if connected { m } else { 0.0 },
+            piston: inputs::Piston {
+                position: x,
+                velocity: v,
+                effective_mass: if connected { m } else { 0.0 },
+                ..Default::default()
+            },
             ..Default::default()
         };
         let out = act.outputs(&inputs);
         act.step(&inputs, H).unwrap();
-        let sign = out.friction_force.signum();
-        if out.friction_force != 0.0 && sign != last_sign && last_sign != 0.0 {
+        let sign = out.friction.force.signum();
+        if out.friction.force != 0.0 && sign != last_sign && last_sign != 0.0 {
             changes += 1;
         }
-        if out.friction_force != 0.0 {
+        if out.friction.force != 0.0 {
             last_sign = sign;
         }
         x += v * H;
-        v += H * out.rod_force / m;
+        v += H * out.rod.force / m;
     }
     (changes, v.abs())
 }
@@ -343,7 +360,7 @@ fn explicit_coupling_chatters_implicit_comes_to_rest() {
 /// the cushion pressure tracks the chamber's while the cushion is open.
 #[test]
 fn pressures_continuous_through_cushion() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     // Down from 0.04 m to 0.008 m and back at 0.05 m/s, valve closed.
     let x = |t: f64| 0.024 + (0.016 - 0.05 * t).abs();
     let mut act = Actuator::new(p, x(0.0)).unwrap();
@@ -355,9 +372,9 @@ fn pressures_continuous_through_cushion() {
         x,
         |_| 0.0,
         |t, o| {
-            series.push((o.chamber1_pressure, o.cushion1_pressure));
-            if x(t) > p.cushion_length + CUSHION_TRANSITION {
-                open_gap = open_gap.max((o.chamber1_pressure - o.cushion1_pressure).abs());
+            series.push((o.chamber1.pressure, o.cushion1.pressure));
+            if x(t) > p.cushion.length + CUSHION_TRANSITION {
+                open_gap = open_gap.max((o.chamber1.pressure - o.cushion1.pressure).abs());
             }
         },
     );
@@ -392,32 +409,50 @@ fn pressures_continuous_through_cushion() {
 
 #[test]
 fn bad_inputs_are_rejected_by_name() {
-    let act = Actuator::new(ActuatorParams::default(), 0.05).unwrap();
+    let act = Actuator::new(Parameters::default(), 0.05).unwrap();
     let ok = Inputs {
-        position: 0.05,
+        piston: inputs::Piston {
+            position: 0.05,
+            ..Default::default()
+        },
         ..Default::default()
     };
     assert!(act.check_inputs(&ok).is_ok());
     let bad = [
-        (Inputs { command: 1.5, ..ok }, "valve.command"),
         (
             Inputs {
-                velocity: f64::NAN,
-                ..ok
+                valve: inputs::Valve { command: 1.5 },
+                piston: ok.piston,
+            },
+            "valve.command",
+        ),
+        (
+            Inputs {
+                valve: ok.valve,
+                piston: inputs::Piston {
+                    velocity: f64::NAN,
+                    ..ok.piston
+                },
             },
             "piston.velocity",
         ),
         (
             Inputs {
-                position: 0.2,
-                ..ok
+                valve: ok.valve,
+                piston: inputs::Piston {
+                    position: 0.2,
+                    ..ok.piston
+                },
             },
             "piston.position",
         ),
         (
             Inputs {
-                effective_mass: -1.0,
-                ..ok
+                valve: ok.valve,
+                piston: inputs::Piston {
+                    effective_mass: -1.0,
+                    ..ok.piston
+                },
             },
             "piston.effectiveMass",
         ),
@@ -427,15 +462,13 @@ fn bad_inputs_are_rejected_by_name() {
         assert!(matches!(err, Error::InvalidInput { name: n, .. } if n == name));
         assert!(err.to_string().starts_with(name), "{err}");
         let o = act.outputs(&inputs);
-        assert!([o.rod_force, o.friction_force, o.chamber1_mass_flow]
+        assert!([o.rod.force, o.friction.force, o.chamber1.mass_flow]
             .iter()
             .all(|v| v.is_finite()));
     }
-    assert!(Actuator::new(ActuatorParams::default(), 0.5).is_err());
-    let p = ActuatorParams {
-        initial_force: -1e4,
-        ..Default::default()
-    };
+    assert!(Actuator::new(Parameters::default(), 0.5).is_err());
+    let mut p = Parameters::default();
+    p.initial.force = -1e4;
     assert!(Actuator::new(p, 0.05)
         .unwrap_err()
         .to_string()
@@ -444,19 +477,24 @@ fn bad_inputs_are_rejected_by_name() {
 
 #[test]
 fn snapshot_restores_identical_continuation() {
-    let mut a = Actuator::new(ActuatorParams::default(), 0.05).unwrap();
+    let mut a = Actuator::new(Parameters::default(), 0.05).unwrap();
     let inputs = Inputs {
-        command: 0.8,
-        position: 0.05,
-        velocity: 0.05,
-        ..Default::default()
+        valve: inputs::Valve { command: 0.8 },
+        piston: inputs::Piston {
+            position: 0.05,
+            velocity: 0.05,
+            ..Default::default()
+        },
     };
     a.step(&inputs, H).unwrap();
     let bytes = postcard::to_stdvec(&a).unwrap();
     let mut b: Actuator = postcard::from_bytes(&bytes).unwrap();
     let next = Inputs {
-        position: 0.05 + 0.05 * H,
-        ..inputs
+        valve: inputs.valve,
+        piston: inputs::Piston {
+            position: 0.05 + 0.05 * H,
+            ..inputs.piston
+        },
     };
     a.step(&next, H).unwrap();
     b.step(&next, H).unwrap();
@@ -466,26 +504,30 @@ fn snapshot_restores_identical_continuation() {
 /// Rod work: at constant pressures and velocity it is the force times the distance.
 #[test]
 fn rod_work_accumulates_force_times_velocity() {
-    let p = ActuatorParams {
-        initial_force: 200.0,
-        ..Default::default()
-    };
+    let mut p = Parameters::default();
+    p.initial.force = 200.0;
     let mut act = Actuator::new(p, 0.05).unwrap();
     let inputs = Inputs {
-        position: 0.05,
-        velocity: 0.0,
+        piston: inputs::Piston {
+            position: 0.05,
+            velocity: 0.0,
+            ..Default::default()
+        },
         ..Default::default()
     };
     act.step(&inputs, H).unwrap();
-    assert_eq!(act.outputs(&inputs).rod_work, 0.0);
+    assert_eq!(act.outputs(&inputs).rod.work, 0.0);
     let moving = Inputs {
-        velocity: 0.1,
-        ..inputs
+        valve: inputs.valve,
+        piston: inputs::Piston {
+            velocity: 0.1,
+            ..inputs.piston
+        },
     };
-    let f = act.outputs(&moving).rod_force;
+    let f = act.outputs(&moving).rod.force;
     act.step(&moving, H).unwrap();
     assert_relative_eq!(
-        act.outputs(&moving).rod_work,
+        act.outputs(&moving).rod.work,
         f * 0.1 * H,
         max_relative = 1e-14
     );
@@ -497,20 +539,22 @@ fn rod_work_accumulates_force_times_velocity() {
 /// leaves the actuator as it was, or reaches a state the actuator restores.
 #[test]
 fn a_step_the_gas_cannot_follow_fails_and_leaves_the_state_as_it_was() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     for command in [-1.0, 1.0] {
         for velocity in [-100.0, 100.0] {
-            let mut act = Actuator::new(p, 0.5 * p.stroke).unwrap();
+            let mut act = Actuator::new(p, 0.5 * p.cylinder.stroke).unwrap();
             let inputs = Inputs {
-                command,
-                position: 0.5 * p.stroke,
-                velocity,
-                ..Inputs::default()
+                valve: inputs::Valve { command },
+                piston: inputs::Piston {
+                    position: 0.5 * p.cylinder.stroke,
+                    velocity,
+                    ..Default::default()
+                },
             };
             let before = act.clone();
             match act.step(&inputs, 1e-3) {
                 Ok(()) => {
-                    let fresh = Actuator::new(p, 0.5 * p.stroke).unwrap();
+                    let fresh = Actuator::new(p, 0.5 * p.cylinder.stroke).unwrap();
                     act.check_against(&fresh)
                         .expect("a state it reached is sound");
                 }
@@ -531,18 +575,20 @@ fn a_step_the_gas_cannot_follow_fails_and_leaves_the_state_as_it_was() {
 /// position the volumes are at.
 #[test]
 fn the_force_law_is_the_actuators_own_linearization() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     for (x, command) in [(0.05, 1.0), (0.0205, -1.0), (0.09, 0.4)] {
         let mut act = Actuator::new(p, x).unwrap();
         let inputs = Inputs {
-            command,
-            position: x,
-            ..Inputs::default()
+            valve: inputs::Valve { command },
+            piston: inputs::Piston {
+                position: x,
+                ..Default::default()
+            },
         };
         act.step(&inputs, 2e-3).unwrap();
         let law = act.force_law(&inputs);
         assert_eq!(law.position, x);
-        assert_eq!(law.force, act.outputs(&inputs).rod_force);
+        assert_eq!(law.force, act.outputs(&inputs).rod.force);
         let moved = |dx: f64| {
             let mut a = act.clone();
             a.move_volumes(x, x + dx);
@@ -563,12 +609,15 @@ fn the_force_law_is_the_actuators_own_linearization() {
 /// friction change within a few percent of eq. 45's, where a linear law would be many times off.
 #[test]
 fn the_banded_damping_follows_eq_45_over_the_span() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     let f = p.friction;
     let act = Actuator::new(p, 0.05).unwrap();
     let law = act.force_law(&Inputs {
-        position: 0.05,
-        ..Inputs::default()
+        piston: inputs::Piston {
+            position: 0.05,
+            ..Default::default()
+        },
+        ..Default::default()
     });
     assert_relative_eq!(law.damping, f.slope(0.0), max_relative = 1e-12);
     assert!(law.damping_band > 0.0 && law.far_damping < 0.1 * law.damping);
@@ -587,11 +636,14 @@ fn the_banded_damping_follows_eq_45_over_the_span() {
 /// once the path starts where the master says.
 #[test]
 fn the_law_leaves_the_spring_out_where_the_volumes_are_not_at_the_masters_piston() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     let mut act = Actuator::new(p, 0.05).unwrap();
     let at = |position: f64| Inputs {
-        position,
-        ..Inputs::default()
+        piston: inputs::Piston {
+            position,
+            ..Default::default()
+        },
+        ..Default::default()
     };
     assert_eq!(
         act.force_law(&at(0.05)).stiffness,
@@ -613,19 +665,21 @@ fn the_law_leaves_the_spring_out_where_the_volumes_are_not_at_the_masters_piston
 /// piston at rest (unconnected: the friction at rest is 0, the rod force the pressure force).
 #[test]
 fn rod_force_rate_matches_a_finite_difference() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     for command in [0.6, -0.4] {
         let mut act = Actuator::new(p, 0.05).unwrap();
         let inputs = Inputs {
-            command,
-            position: 0.05,
-            ..Inputs::default()
+            valve: inputs::Valve { command },
+            piston: inputs::Piston {
+                position: 0.05,
+                ..Default::default()
+            },
         };
         let rate = act.rod_force_rate(&inputs);
-        let f0 = act.outputs(&inputs).rod_force;
+        let f0 = act.outputs(&inputs).rod.force;
         let dt = 1e-7;
         act.step(&inputs, dt).unwrap();
-        let fd = (act.outputs(&inputs).rod_force - f0) / dt;
+        let fd = (act.outputs(&inputs).rod.force - f0) / dt;
         assert!(rate.abs() > 1e3, "the valve moves the force: {rate} N/s");
         assert_relative_eq!(rate, fd, max_relative = 1e-3);
     }
@@ -635,13 +689,15 @@ fn rod_force_rate_matches_a_finite_difference() {
 /// steps at constant velocity (each at the parabola's position and mean velocity there).
 #[test]
 fn an_accelerating_piston_is_the_limit_of_short_linear_steps() {
-    let p = ActuatorParams::default();
+    let p = Parameters::default();
     let (x0, v0, a, h, pieces) = (0.03, 0.2, 30.0, 0.01, 400);
     let inputs = Inputs {
-        command: 0.5,
-        position: x0,
-        velocity: v0,
-        ..Inputs::default()
+        valve: inputs::Valve { command: 0.5 },
+        piston: inputs::Piston {
+            position: x0,
+            velocity: v0,
+            ..Default::default()
+        },
     };
     let mut curved = Actuator::new(p, x0).unwrap();
     let mut pieced = curved.clone();
@@ -652,13 +708,16 @@ fn an_accelerating_piston_is_the_limit_of_short_linear_steps() {
     for k in 0..pieces {
         let s = k as f64 * dt;
         let piece = Inputs {
-            position: x0 + v0 * s + 0.5 * a * s * s,
-            velocity: v0 + a * (s + 0.5 * dt),
-            ..inputs
+            valve: inputs.valve,
+            piston: inputs::Piston {
+                position: x0 + v0 * s + 0.5 * a * s * s,
+                velocity: v0 + a * (s + 0.5 * dt),
+                ..inputs.piston
+            },
         };
         pieced.step(&piece, dt).unwrap();
     }
-    let p2 = |act: &Actuator| act.outputs(&inputs).chamber2_pressure;
+    let p2 = |act: &Actuator| act.outputs(&inputs).chamber2.pressure;
     let (off, effect) = (
         (p2(&curved) - p2(&pieced)).abs(),
         (p2(&straight) - p2(&pieced)).abs(),

@@ -2,8 +2,8 @@
 //! valves between it and the ports (paper III-A).
 
 use super::flow::FlowFunction;
-use super::params::ActuatorParams;
 use super::smooth::smoothstep;
+use super::types::Parameters;
 
 /// Pressure difference over which a check valve goes from closed to free, Pa. An ideal
 /// check valve switches the area at zero difference, which leaves a kink (slope jump by
@@ -64,16 +64,10 @@ pub struct PortFlows {
 ///
 /// `u > 0`: port 1 to supply, port 2 to exhaust, open areas `|u| valve_effective_area`;
 /// `u < 0`: the reverse; `u = 0`: both blocked (closed centre).
-pub fn port_flows(
-    params: &ActuatorParams,
-    flow: &FlowFunction,
-    u: f64,
-    p1: f64,
-    p2: f64,
-) -> PortFlows {
-    let open = u.abs() * params.valve_effective_area;
-    let (ps, pa) = (params.supply_pressure, params.ambient_pressure);
-    let (n1, n2) = (params.needle1_effective_area, params.needle2_effective_area);
+pub fn port_flows(params: &Parameters, flow: &FlowFunction, u: f64, p1: f64, p2: f64) -> PortFlows {
+    let open = u.abs() * params.valve.effective_area;
+    let (ps, pa) = (params.supply.pressure, params.ambient.pressure);
+    let (n1, n2) = (params.needle1.effective_area, params.needle2.effective_area);
     if u > 0.0 {
         let port1 = meter_out_flow(flow, open, n1, ps, p1);
         let port2 = meter_out_flow(flow, open, n2, pa, p2);
@@ -102,9 +96,9 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    fn setup() -> (ActuatorParams, FlowFunction) {
-        let p = ActuatorParams::default();
-        let f = FlowFunction::new(p.gas_kappa, p.gas_r, p.gas_temperature);
+    fn setup() -> (Parameters, FlowFunction) {
+        let p = Parameters::default();
+        let f = FlowFunction::new(p.gas.kappa, p.gas.r, p.gas.temperature);
         (p, f)
     }
 
@@ -118,7 +112,7 @@ mod tests {
     #[test]
     fn meter_out_flow_is_c1_through_zero() {
         let (p, f) = setup();
-        let (open, needle, pc) = (p.valve_effective_area, p.needle1_effective_area, 2e5);
+        let (open, needle, pc) = (p.valve.effective_area, p.needle1.effective_area, 2e5);
         let q = |dp: f64| meter_out_flow(&f, open, needle, pc + dp, pc);
         // One-sided slopes agree (a kink would differ by the area ratio, ~3.5).
         let d = 1e-3;
@@ -146,16 +140,16 @@ mod tests {
         let (p, f) = setup();
         let (p1, p2) = (1.5e5, 2.5e5);
         let q = port_flows(&p, &f, 0.5, p1, p2);
-        let open = 0.5 * p.valve_effective_area;
+        let open = 0.5 * p.valve.effective_area;
         assert_relative_eq!(
             q.port1,
-            f.mass_flow(open, p.supply_pressure, p1),
+            f.mass_flow(open, p.supply.pressure, p1),
             epsilon = 0.0
         );
-        let out = series_area(open, p.needle2_effective_area);
+        let out = series_area(open, p.needle2.effective_area);
         assert_relative_eq!(
             q.port2,
-            -f.mass_flow(out, p2, p.ambient_pressure),
+            -f.mass_flow(out, p2, p.ambient.pressure),
             epsilon = 0.0
         );
         assert!(q.port1 > 0.0 && q.port2 < 0.0);
@@ -165,7 +159,7 @@ mod tests {
     #[test]
     fn retract_mirrors_extend() {
         let (mut p, f) = setup();
-        p.needle2_effective_area = p.needle1_effective_area;
+        p.needle2.effective_area = p.needle1.effective_area;
         let a = port_flows(&p, &f, 0.7, 1.2e5, 2.2e5);
         let b = port_flows(&p, &f, -0.7, 2.2e5, 1.2e5);
         assert_eq!(
@@ -179,10 +173,10 @@ mod tests {
         let (p, f) = setup();
         let q = port_flows(&p, &f, 1.0, 3.5e5, 1e5);
         assert!(q.supply < 0.0 && q.port1 == q.supply);
-        let out = series_area(p.valve_effective_area, p.needle1_effective_area);
+        let out = series_area(p.valve.effective_area, p.needle1.effective_area);
         assert_relative_eq!(
             q.port1,
-            -f.mass_flow(out, 3.5e5, p.supply_pressure),
+            -f.mass_flow(out, 3.5e5, p.supply.pressure),
             epsilon = 0.0
         );
     }
@@ -190,7 +184,7 @@ mod tests {
     #[test]
     fn continuous_in_pressure_and_command() {
         let (p, f) = setup();
-        let ps = p.supply_pressure;
+        let ps = p.supply.pressure;
         let below = port_flows(&p, &f, 1.0, ps * (1.0 - 1e-12), 1e5).port1;
         let above = port_flows(&p, &f, 1.0, ps * (1.0 + 1e-12), 1e5).port1;
         let near = port_flows(&p, &f, 1.0, ps * (1.0 - 1e-8), 1e5).port1;
