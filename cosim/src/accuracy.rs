@@ -354,3 +354,25 @@ that wrote this page; the outcome. A failed run shows no errors (it diverged bef
         timing::table(floor, reference)
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scenario's actuator parameter lands in the field its declared name gives, an integer
+    /// also where a real is declared; a name that is none is refused.
+    #[test]
+    fn scenario_parameters_are_set_by_their_declared_names() {
+        let mut p = ActuatorParams::default();
+        for (name, value) in [
+            ("supply.pressure", toml::Value::Integer(500_000)),
+            ("friction.Kv", toml::Value::Float(120.0)),
+        ] {
+            let v = value_of(&p, name, &value).unwrap();
+            p.set(name, v).unwrap();
+        }
+        assert_eq!((p.supply.pressure, p.friction.kv), (5e5, 120.0));
+        assert!(value_of(&p, "gas.R", &toml::Value::String("air".into())).is_none());
+        assert!(p.set("supply.presure", Value::Real(1.0)).is_err());
+    }
+}
