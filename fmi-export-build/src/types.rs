@@ -340,6 +340,10 @@ fn access(r: &mut String, kind: &Kind, vars: &[&VarSpec]) {
         .flat_map(|v| scalars(v).into_iter().map(move |(n, p)| (*v, n, p)))
         .collect();
     let names: Vec<String> = all.iter().map(|(_, n, _)| format!("{n:?}")).collect();
+    if all.is_empty() {
+        let _ = writeln!(r, "impl {} {{\n    /// Every scalar variable's name: none.\n    pub const NAMES: [&'static str; 0] = [];\n    /// None: there is no variable here.\n    pub fn get(&self, _name: &str) -> Option<Value> {{\n        None\n    }}\n    /// Refuses every name: there is no variable here.\n    pub fn set(&mut self, name: &str, _value: Value) -> Result<(), SetError> {{\n        Err(SetError::Unknown(name.to_string()))\n    }}\n}}", kind.name);
+        return;
+    }
     let _ = writeln!(r, "#[allow(dead_code)]\nimpl {} {{\n    /// Every scalar variable's name, in declaration order.\n    pub const NAMES: [&'static str; {}] = [{}];", kind.name, names.len(), names.join(", "));
     r.push_str("    /// The value of the scalar variable `name`.\n    pub fn get(&self, name: &str) -> Option<Value> {\n        Some(match name {\n");
     for (v, n, p) in &all {
@@ -387,7 +391,7 @@ pub(crate) fn convert(spec: &Spec, vars: &[Var]) -> String {
     let vr = |scalar: &str| vars.iter().find(|v| v.name == scalar).map_or(0, |v| v.vr);
     for kind in KINDS.iter().filter(|k| k.default) {
         let fields = fields(&kind.vars(spec));
-        let _ = writeln!(r, "/// {} as set in `values`.\n#[allow(dead_code)]\npub fn {}(values: &::fmi_export::Values) -> types::{} {{\n    types::{} {{", kind.what, kind.module, kind.name, kind.name);
+        let _ = writeln!(r, "/// {} as set in `values`.\n#[allow(dead_code, unused_variables)]\npub fn {}(values: &::fmi_export::Values) -> types::{} {{\n    types::{} {{", kind.what, kind.module, kind.name, kind.name);
         for f in &fields {
             match f {
                 Field::Var(v) => {

@@ -9,14 +9,19 @@
 //! for F in closed form; with m = 0 it is the velocity given (the contract's fallback).
 
 use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
-use interface::vr;
+use interface::{inputs, parameters, types, write_outputs};
 use physics::actuator::DEFAULT_FRICTION_STEP;
 use serde::{Deserialize, Serialize};
 
 /// Variable table, value references and GUID, generated from
-/// `modelDescription/SpringDamperActuator.toml`.
+/// `modelDescription/SpringDamperActuator.toml`, with its types and their conversion.
 pub mod interface {
+    /// The model's parameters, inputs and outputs, generated from its declaration.
+    pub mod types {
+        include!(concat!(env!("OUT_DIR"), "/types_SpringDamperActuator.rs"));
+    }
     include!(concat!(env!("OUT_DIR"), "/SpringDamperActuator.rs"));
+    include!(concat!(env!("OUT_DIR"), "/SpringDamperActuator.convert.rs"));
 }
 
 pub fn info() -> &'static ModelInfo {
@@ -26,16 +31,9 @@ pub fn info() -> &'static ModelInfo {
 /// The spring-damper: its parameters, the work done and the last step size.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SpringDamper {
-    /// `initial.force` F0 (N).
-    preload: f64,
-    /// `command.gain` g (N).
-    gain: f64,
-    /// `spring.stiffness` k (N/m).
-    stiffness: f64,
-    /// `spring.restPosition` X_r (m).
-    rest_position: f64,
-    /// `damper.damping` c (N·s/m).
-    damping: f64,
+    /// F0 `initial.force`, g `command.gain`, k `spring.stiffness`, X_r `spring.restPosition`,
+    /// c `damper.damping`.
+    p: types::Parameters,
     /// ∫ rod.force · v dt (J).
     rod_work: f64,
     /// Length of the interval the next force acts on (s): the last step's.
@@ -45,62 +43,64 @@ pub struct SpringDamper {
 impl SpringDamper {
     fn new(values: &Values) -> Self {
         SpringDamper {
-            preload: values.get(vr::INITIAL_FORCE),
-            gain: values.get(vr::COMMAND_GAIN),
-            stiffness: values.get(vr::SPRING_STIFFNESS),
-            rest_position: values.get(vr::SPRING_REST_POSITION),
-            damping: values.get(vr::DAMPER_DAMPING),
+            p: parameters(values),
             rod_work: 0.0,
             last_step: DEFAULT_FRICTION_STEP,
         }
     }
 
-    /// The spring's part of the force at the command and position in `values` (N).
-    fn spring(&self, values: &Values) -> f64 {
-        let x = values.get(vr::PISTON_POSITION);
-        self.preload + self.gain * values.get(vr::VALVE_COMMAND)
-            - self.stiffness * (x - self.rest_position)
+    /// The spring's part of the force at the command and position of `i` (N).
+    fn spring(&self, i: &types::Inputs) -> f64 {
+        let p = &self.p;
+        p.initial.force + p.command.gain * i.valve.command
+            - p.spring.stiffness * (i.piston.position - p.spring.rest_position)
     }
 
-    /// The rod force for the inputs in `values`, the damper implicit against the admittance.
-    pub fn rod_force(&self, values: &Values) -> f64 {
-        let v = values.get(vr::PISTON_VELOCITY);
-        let spring = self.spring(values);
-        let mass = values.get(vr::PISTON_EFFECTIVE_MASS);
+    /// The rod force for the inputs `i`, the damper implicit against the admittance.
+    pub fn rod_force(&self, i: &types::Inputs) -> f64 {
+        let (v, c) = (i.piston.velocity, self.p.damper.damping);
+        let spring = self.spring(i);
+        let mass = i.piston.effective_mass;
         if mass > 0.0 {
             // (spring - d (v + h a0)) / (1 + k), k = d h / m, written with w = k / (1 + k) so
             // that it stays finite for any step (w = 1 at k = inf, 0 at k = 0).
-            let a0 = values.get(vr::PISTON_FREE_ACCELERATION);
-            let w = 1.0 / (1.0 + mass / (self.damping * self.last_step));
-            (spring - self.damping * v) * (1.0 - w) - mass * a0 * w
+            let a0 = i.piston.free_acceleration;
+            let w = 1.0 / (1.0 + mass / (c * self.last_step));
+            (spring - c * v) * (1.0 - w) - mass * a0 * w
         } else {
-            spring - self.damping * v
+            spring - c * v
         }
     }
 
     /// rod.force, its law at `time` (this model's law exactly: the spring and the damper about
     /// the piston given, the velocity the force belongs to) and rod.work.
-    fn write(&self, values: &mut Values, time: f64) {
-        let force = self.rod_force(values);
-        let spring = self.spring(values);
-        let velocity = match self.damping > 0.0 {
-            true => (spring - force) / self.damping,
-            false => values.get(vr::PISTON_VELOCITY),
+    fn outputs(&self, i: &types::Inputs, time: f64) -> types::Outputs {
+        let force = self.rod_force(i);
+        let damping = self.p.damper.damping;
+        let velocity = match damping > 0.0 {
+            true => (self.spring(i) - force) / damping,
+            false => i.piston.velocity,
         };
-        for (r, x) in [
-            (vr::ROD_FORCE, force),
-            (vr::FORCE_LAW_STIFFNESS, self.stiffness),
-            (vr::FORCE_LAW_DAMPING, self.damping),
-            (vr::FORCE_LAW_RATE, 0.0),
-            (vr::FORCE_LAW_TIME, time),
-            (vr::FORCE_LAW_POSITION, values.get(vr::PISTON_POSITION)),
-            (vr::FORCE_LAW_VELOCITY, velocity),
-            (vr::FORCE_LAW_DAMPING_BAND, 0.0),
-            (vr::FORCE_LAW_FAR_DAMPING, 0.0),
-            (vr::ROD_WORK, self.rod_work),
-        ] {
-            values.set(r, x);
+        types::Outputs {
+            rod: types::outputs::Rod {
+                force,
+                work: self.rod_work,
+            },
+            force_law: types::outputs::ForceLaw {
+                stiffness: self.p.spring.stiffness,
+                damping,
+                damping_band: 0.0,
+                far_damping: 0.0,
+                rate: 0.0,
+                time,
+                position: i.piston.position,
+                velocity,
+            },
         }
+    }
+
+    fn write(&self, values: &mut Values, time: f64) {
+        write_outputs(values, &self.outputs(&inputs(values), time));
     }
 }
 
@@ -130,8 +130,8 @@ impl Model for SpringDamper {
     ) -> Result<(), StepError> {
         let mut next = self.clone();
         next.last_step = h;
-        let force = next.rod_force(values);
-        next.rod_work += force * values.get(vr::PISTON_VELOCITY) * h;
+        let i = inputs(values);
+        next.rod_work += next.rod_force(&i) * i.piston.velocity * h;
         if !next.rod_work.is_finite() {
             return Err(StepError::discard(
                 t,
@@ -147,6 +147,7 @@ impl Model for SpringDamper {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use interface::vr;
 
     fn values(command: f64, x: f64, v: f64, mass: f64, a0: f64) -> Values {
         let mut values = Values::from_starts(info());
@@ -166,11 +167,12 @@ mod tests {
     fn without_admittance_the_force_is_the_spring_damper_law() {
         let mut vals = values(0.5, 0.06, 0.2, 0.0, 3.0);
         let model = SpringDamper::initialize(&mut vals, &Context::detached(0.0)).unwrap();
+        let p = &model.p;
         let (k, c, g, xr) = (
-            model.stiffness,
-            model.damping,
-            model.gain,
-            model.rest_position,
+            p.spring.stiffness,
+            p.damper.damping,
+            p.command.gain,
+            p.spring.rest_position,
         );
         let expected = 0.5 * g - k * (0.06 - xr) - c * 0.2;
         assert!((vals.get(vr::ROD_FORCE) - expected).abs() < 1e-12);
@@ -185,8 +187,9 @@ mod tests {
         let model = SpringDamper::initialize(&mut vals, &Context::detached(0.0)).unwrap();
         let force = vals.get(vr::ROD_FORCE);
         let v_end = v + model.last_step * (a0 + force / mass);
-        let spring = -0.3 * model.gain - model.stiffness * (0.04 - model.rest_position);
-        assert!((force - (spring - model.damping * v_end)).abs() < 1e-9);
+        let p = &model.p;
+        let spring = -0.3 * p.command.gain - p.spring.stiffness * (0.04 - p.spring.rest_position);
+        assert!((force - (spring - p.damper.damping * v_end)).abs() < 1e-9);
     }
 
     #[test]

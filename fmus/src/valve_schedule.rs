@@ -10,12 +10,18 @@
 //! [t, t + h], as the project's master does.
 
 use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
-use interface::vr;
+use interface::{parameters, types, write_outputs};
 use serde::{Deserialize, Serialize};
 
-/// Variable table, value references and GUID, generated from `modelDescription/ValveSchedule.toml`.
+/// Variable table, value references and GUID, generated from `modelDescription/ValveSchedule.toml`,
+/// with its types and their conversion.
 pub mod interface {
+    /// The model's parameters and output, generated from its declaration.
+    pub mod types {
+        include!(concat!(env!("OUT_DIR"), "/types_ValveSchedule.rs"));
+    }
     include!(concat!(env!("OUT_DIR"), "/ValveSchedule.rs"));
+    include!(concat!(env!("OUT_DIR"), "/ValveSchedule.convert.rs"));
 }
 
 pub fn info() -> &'static ModelInfo {
@@ -34,33 +40,38 @@ pub struct ValveSchedule {
 impl ValveSchedule {
     /// The first `schedule.count` entries, checked.
     fn new(values: &Values) -> Result<Self, ModelError> {
-        let count = values.get_int(vr::SCHEDULE_COUNT);
-        if !(1..=vr::SCHEDULE_TIME.len() as i32).contains(&count) {
+        let schedule = parameters(values).schedule;
+        let (count, capacity) = (schedule.count, schedule.time.len());
+        if !(1..=capacity as i32).contains(&count) {
             return Err(format!(
-                "schedule.count = {count} must be 1 ... {}",
-                vr::SCHEDULE_TIME.len()
+                "{} = {count} must be 1 ... {capacity}",
+                types::name::SCHEDULE_COUNT
             )
             .into());
         }
-        let entries: Vec<(f64, f64)> = vr::SCHEDULE_TIME
-            .iter()
-            .zip(vr::SCHEDULE_COMMAND)
+        let entries: Vec<(f64, f64)> = schedule
+            .time
+            .into_iter()
+            .zip(schedule.command)
             .take(count as usize)
-            .map(|(&t, c)| (values.get(t), values.get(c)))
             .collect();
         let mut last = f64::NEG_INFINITY;
         for (k, &(t, c)) in entries.iter().enumerate() {
             if !(t.is_finite() && t >= 0.0 && t > last) {
                 return Err(format!(
-                    "schedule.time[{}] = {t} must be finite, >= 0 and after the entry before",
+                    "{}[{}] = {t} must be finite, >= 0 and after the entry before",
+                    types::name::SCHEDULE_TIME,
                     k + 1
                 )
                 .into());
             }
             if !(-1.0..=1.0).contains(&c) {
-                return Err(
-                    format!("schedule.command[{}] = {c} is outside -1 ... 1", k + 1).into(),
-                );
+                return Err(format!(
+                    "{}[{}] = {c} is outside -1 ... 1",
+                    types::name::SCHEDULE_COMMAND,
+                    k + 1
+                )
+                .into());
             }
             last = t;
         }
@@ -75,6 +86,14 @@ impl ValveSchedule {
             .last()
             .map_or(0.0, |&(_, c)| c)
     }
+
+    /// The output: the command in force at `t` (see [`Self::command`]).
+    fn write(&self, values: &mut Values, t: f64, slack: f64) {
+        let valve = types::outputs::Valve {
+            command: self.command(t, slack),
+        };
+        write_outputs(values, &types::Outputs { valve });
+    }
 }
 
 impl Model for ValveSchedule {
@@ -85,7 +104,7 @@ impl Model for ValveSchedule {
     /// The start time is the schedule's origin: the output is the command at t = 0.
     fn initialize(values: &mut Values, _ctx: &Context) -> Result<Self, ModelError> {
         let model = ValveSchedule::new(values)?;
-        values.set(vr::VALVE_COMMAND, model.command(0.0, 0.0));
+        model.write(values, 0.0, 0.0);
         Ok(model)
     }
 
@@ -100,7 +119,7 @@ impl Model for ValveSchedule {
         h: f64,
         _ctx: &Context,
     ) -> Result<(), StepError> {
-        values.set(vr::VALVE_COMMAND, self.command(t + h, TIME_SLACK * h));
+        self.write(values, t + h, TIME_SLACK * h);
         Ok(())
     }
 }
@@ -108,6 +127,7 @@ impl Model for ValveSchedule {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use interface::vr;
 
     fn defaults() -> (Values, ValveSchedule) {
         let mut values = Values::from_starts(info());
