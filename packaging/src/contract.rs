@@ -6,8 +6,8 @@
 //! `arm.q[8]`. Optional variables (the rod force law's ports, an extension) may be left out;
 //! declared, they are checked like the others.
 
-use crate::archive::read_member;
 use crate::error::Error;
+use fmi_package::archive::read_member;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -86,7 +86,7 @@ impl Contract {
 
     /// Every breach by the model described in `xml`; an error if it is no contract model.
     pub fn check_xml(&self, xml: &str) -> Result<Vec<String>, Error> {
-        let doc = roxmltree::Document::parse(xml).map_err(|source| Error::Xml {
+        let doc = roxmltree::Document::parse(xml).map_err(|source| fmi_package::Error::Xml {
             what: "modelDescription.xml".into(),
             source,
         })?;
@@ -163,15 +163,16 @@ impl Contract {
 
 fn read_model_description(path: &Path) -> Result<String, Error> {
     const MEMBER: &str = "modelDescription.xml";
-    let file = std::fs::File::open(path).map_err(|source| Error::Read {
+    let file = std::fs::File::open(path).map_err(|source| fmi_package::Error::Read {
         path: path.into(),
         source,
     })?;
     let bytes = read_member(file, path, MEMBER)?;
-    String::from_utf8(bytes).map_err(|source| Error::NotUtf8 {
+    let text = String::from_utf8(bytes).map_err(|source| fmi_package::Error::NotUtf8 {
         what: format!("{}: {MEMBER}", path.display()),
         source,
-    })
+    })?;
+    Ok(text)
 }
 
 fn child<'a>(node: roxmltree::Node<'a, 'a>, tag: &str) -> Option<roxmltree::Node<'a, 'a>> {

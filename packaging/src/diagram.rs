@@ -4,8 +4,8 @@
 //! connection as orthogonal lines. Nothing of the packaging's own layout is used, so the picture
 //! shows the shipped geometry and cannot drift from it.
 
-use crate::archive::read_member;
 use crate::error::Error;
+use fmi_package::archive::read_member;
 use roxmltree::{Document, Node};
 use std::fmt::Write;
 use std::io::Cursor;
@@ -35,17 +35,17 @@ impl Element {
 /// The SVG of the system file at `path`.
 pub fn svg(path: &Path) -> Result<String, Error> {
     const SSD: &str = "SystemStructure.ssd";
-    let bytes = std::fs::read(path).map_err(|source| Error::Read {
+    let bytes = std::fs::read(path).map_err(|source| fmi_package::Error::Read {
         path: path.into(),
         source,
     })?;
     let ssd = read_member(Cursor::new(&bytes), path, SSD)?;
     let what = || format!("{}: {SSD}", path.display());
-    let text = String::from_utf8(ssd).map_err(|source| Error::NotUtf8 {
+    let text = String::from_utf8(ssd).map_err(|source| fmi_package::Error::NotUtf8 {
         what: what(),
         source,
     })?;
-    let doc = Document::parse(&text).map_err(|source| Error::Xml {
+    let doc = Document::parse(&text).map_err(|source| fmi_package::Error::Xml {
         what: what(),
         source,
     })?;

@@ -1,21 +1,16 @@
-//! The packaging tool's library side: [`archive`], which zips a model's generated interface and
-//! its binaries into a `.fmu` (for the FMUs of this project and for anyone's exported with
-//! `fmi-export`); [`licenses`], [`provenance`] and [`release`], what each shipped file says of
-//! itself (the licences of every crate in its binaries, the commit it was built from, its
-//! version); [`contract`], the interface contract check of packaged FMUs, shared by the
-//! packaging run (which checks what it wrote) and the `check-contract` command; [`references`],
-//! the reference results inside each FMU; and [`diagram`], a system file's picture drawn from its
-//! own geometry (the `diagram` command). What fails is an [`Error`], its cause kept as its
-//! source; [`report`] writes the whole chain, as the commands print it.
+//! The project's `dist/` writer's library side, on top of the model-agnostic packager
+//! `fmi-package` (which zips each FMU with its licences and source commit): [`contract`], the
+//! interface contract check of packaged FMUs, shared by the packaging run (which checks what it
+//! wrote) and the `check-contract` command; [`references`], the reference results inside each
+//! FMU; [`system`], what a system file says of itself; and [`diagram`], a system file's picture
+//! drawn from its own geometry (the `diagram` command). What fails is an [`Error`], its cause
+//! kept as its source; [`report`] writes the whole chain, as the commands print it.
 
-pub mod archive;
 pub mod contract;
 pub mod diagram;
 mod error;
-pub mod licenses;
-pub mod provenance;
 pub mod references;
-pub mod release;
+pub mod system;
 
 pub use error::{report, Error};
 use fmus::{Fmu, Role};

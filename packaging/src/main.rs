@@ -10,30 +10,32 @@
 //! layout (`binaries/x86_64-linux/` on an x86-64 Linux host), with the systems made of them
 //! (`dist/fmi3/FlexibleArmSystem.ssp`, `dist/fmi3/extra/SpringDamperSystem.ssp`).
 //!
-//! Each `.fmu` holds `modelDescription.xml` and `documentation/index.html` as generated from the
-//! model's declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, for the
-//! host (folder and file names derived from the host's Rust target, [`archive::Platform`]), plus
-//! any built elsewhere and given with `--binary`. A binary that does not carry the model's GUID
-//! is stale (built from another interface) and refused. Each `.fmu` and `.ssp` also says which
-//! commit it was built from (`documentation/version.txt`, and a section of `index.html`) and
-//! carries the licences of every crate in its binaries (`documentation/licenses/`, see
-//! [`packaging::licenses`]). The same sources give a byte-identical `.fmu`.
+//! Each `.fmu` is written by the model-agnostic packager (`fmi_package::archive::write_fmu`):
+//! `modelDescription.xml` and `documentation/index.html` as generated from the model's
+//! declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, for the host
+//! (folder and file names derived from the host's Rust target), plus any built elsewhere and
+//! given with `--binary`. A binary that does not carry the model's GUID is stale (built from
+//! another interface) and refused. Each `.fmu` and `.ssp` also says which commit it was built
+//! from (`documentation/version.txt`, and a section of `index.html`) and carries the licences of
+//! every crate in its binaries (`documentation/licenses/`, `fmi_package::licenses`). This
+//! project adds the reference results of each FMU, the contract check and the system files. The
+//! same sources give a byte-identical `.fmu`.
 
 mod cases;
 mod ssp;
 
-use archive::Version;
 use clap::Parser;
 use fmi_export::Causality;
+use fmi_package::binary::{self, Binary, Platform};
+use fmi_package::licenses::{self, Crate, Inventory};
+use fmi_package::release::Release;
+use fmi_package::{archive, cargo, Interface, Version};
 use fmus::{Fmu, Role};
-use packaging::archive;
-use packaging::licenses::{Crate, Inventory};
 use packaging::references;
-use packaging::release::Release;
 use packaging::{report, Error};
 use physics::arm::model::{ArmConfig, FlexibleArm};
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::ExitCode;
 
 #[derive(Parser)]
 #[command(about = "Builds the FMU binaries and zips them into .fmu files")]
@@ -68,34 +70,30 @@ fn main() -> ExitCode {
 fn run(args: Args) -> Result<(), Error> {
     let root = workspace_root();
     let fmus = packaging::fmus();
+    let models: Vec<Interface> = fmus.iter().map(|f| f.info.into()).collect();
     let packages: Vec<&str> = fmus.iter().map(|f| f.package).collect();
-    if !args.no_build {
-        build(&root, &packages)?;
-    }
-    let extra = args
-        .extra
+    let built = libraries(&root, &packages, args.no_build)?;
+    let extra = args.extra.iter().map(|e| Binary::given(e));
+    let extra = extra.collect::<Result<Vec<_>, _>>()?;
+    let binaries: Vec<Vec<Binary>> = fmus
         .iter()
-        .map(|e| parse_extra(e))
-        .collect::<Result<Vec<_>, _>>()?;
-    let host = archive::Platform::host().map_err(Error::Platform)?;
-    let binaries: Vec<Vec<(String, PathBuf)>> = fmus
-        .iter()
-        .map(|fmu| binaries_of(&root, &host, fmu, &extra))
+        .zip(built)
+        .map(|(fmu, built)| binaries_of(built, fmu, &extra))
         .collect();
-    let all_targets = targets(binaries.iter().flatten());
-    let supplements = root.join("packaging").join("licenses");
+    let all_targets = binary::targets(binaries.iter().flatten());
+    let supplements = [Path::new(licenses::TEXTS)];
     let inventory = Inventory::new(&root, &packages, &all_targets, &supplements)?;
     let release = Release::of(&root)?;
     create_dir(&args.out)?;
     let mut shipped = Vec::new();
     let mut written = Vec::new();
     for (i, (fmu, binaries)) in fmus.iter().zip(&binaries).enumerate() {
-        let crates = inventory.crates(fmu.package, &targets(binaries))?;
-        let docs = release.fmu(fmu.info, &crates)?;
+        let crates = inventory.crates(fmu.package, &binary::targets(binaries))?;
+        let docs = release.fmu(&models[i], &crates)?;
         for version in versions(fmu) {
             let dir = folder(&args.out, fmu.role, version)?;
             let path = dir.join(format!("{}.fmu", fmu.info.name));
-            archive::write_fmu(&path, fmu.info, version, binaries, &docs, &[])?;
+            archive::write_fmu(&path, &models[i], version, binaries, &docs, &[])?;
             written.push((i, version, path));
         }
         shipped.push((crates, docs));
@@ -116,7 +114,7 @@ fn run(args: Args) -> Result<(), Error> {
         if let Some(paper) = &paper {
             let extra = references_of(fmu, path, paper, static_force)?;
             let docs = &shipped[*i].1;
-            archive::write_fmu(path, fmu.info, *version, &binaries[*i], docs, &extra)?;
+            archive::write_fmu(path, &models[*i], *version, &binaries[*i], docs, &extra)?;
         }
         println!("packaging: wrote {}", path.display());
         if fmu.role == Role::Contract {
@@ -150,35 +148,24 @@ fn references_of(
     Ok(references::entries(&runs))
 }
 
-/// An FMU's binaries (Rust target, file): the library built here, for the `host`, and those
-/// given for it.
-fn binaries_of(
-    root: &Path,
-    host: &archive::Platform,
-    fmu: &Fmu,
-    extra: &[(String, String, PathBuf)],
-) -> Vec<(String, PathBuf)> {
-    let built = target_dir(root)
-        .join("release")
-        .join(host.cdylib(fmu.package));
-    let given = extra
-        .iter()
-        .filter(|(m, _, _)| m == fmu.info.name)
-        .map(|(_, target, path)| (target.clone(), path.clone()));
-    std::iter::once((archive::HOST.to_string(), built))
-        .chain(given)
+/// An FMU's binaries: its library `built` here, for the host, and those given for it.
+fn binaries_of(built: PathBuf, fmu: &Fmu, extra: &[(String, Binary)]) -> Vec<Binary> {
+    let given = extra.iter().filter(|(m, _)| m == fmu.info.name);
+    std::iter::once(Binary::host(built))
+        .chain(given.map(|(_, b)| b.clone()))
         .collect()
 }
 
-/// The Rust targets of binaries, each once.
-fn targets<'a>(binaries: impl IntoIterator<Item = &'a (String, PathBuf)>) -> Vec<&'a str> {
-    let mut targets = Vec::new();
-    for (target, _) in binaries {
-        if !targets.contains(&target.as_str()) {
-            targets.push(target.as_str());
-        }
+/// The host library of each of `packages`: built by `cargo build --release` (in one build, as
+/// [`Inventory`] lists their crates), or where that build puts them (`--no-build`).
+fn libraries(root: &Path, packages: &[&str], no_build: bool) -> Result<Vec<PathBuf>, Error> {
+    if no_build {
+        let host = Platform::host().map_err(fmi_package::Error::Platform)?;
+        let dir = target_dir(root).join("release");
+        return Ok(packages.iter().map(|p| dir.join(host.cdylib(p))).collect());
     }
-    targets
+    let build = cargo::build(&cargo::metadata(root)?, packages)?;
+    Ok(build.libraries.into_iter().map(|l| l.path).collect())
 }
 
 /// A contract FMU that breaches the contract (`docs/contract.json`) is not shipped.
@@ -221,10 +208,11 @@ fn folder(out: &Path, role: Role, version: Version) -> Result<PathBuf, Error> {
 
 /// Makes the folder `dir` and its parents, where they are not yet.
 fn create_dir(dir: &Path) -> Result<(), Error> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::CreateDir {
+    std::fs::create_dir_all(dir).map_err(|source| fmi_package::Error::CreateDir {
         path: dir.into(),
         source,
-    })
+    })?;
+    Ok(())
 }
 
 /// The systems: (name, valve source FMU, actuator FMU, stop time s); the arm is always the
@@ -273,7 +261,7 @@ fn write_systems(
         let source = source.map(find).transpose()?;
         let members: Vec<&Fmu> = source.into_iter().chain([actuator, arm]).collect();
         let infos: Vec<_> = members.iter().map(|f| f.info).collect();
-        let docs = release.system(name, &infos, &crates_of(&members))?;
+        let docs = packaging::system::documentation(release, name, &infos, &crates_of(&members))?;
         for version in versions(actuator) {
             if version == Version::Fmi3 && !members.iter().all(|f| f.fmi3) {
                 continue;
@@ -315,28 +303,4 @@ fn target_dir(root: &Path) -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"))
-}
-
-fn build(root: &Path, packages: &[&str]) -> Result<(), Error> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(root)
-        .args(["build", "--release", "--locked"]);
-    for p in packages {
-        cmd.args(["-p", p]);
-    }
-    let status = cmd.status().map_err(Error::RunCargo)?;
-    status.success().then_some(()).ok_or(Error::Build(status))
-}
-
-/// `MODEL:PLATFORM=PATH`: the model, the Rust target of the platform, the file.
-fn parse_extra(spec: &str) -> Result<(String, String, PathBuf), Error> {
-    let bad = || Error::BinaryArgument(spec.into());
-    let (target, path) = spec.split_once('=').ok_or_else(bad)?;
-    let (model, platform) = target.split_once(':').ok_or_else(bad)?;
-    let target = archive::rust_target(platform).map_err(|platform| Error::BinaryPlatform {
-        argument: spec.into(),
-        platform,
-    })?;
-    Ok((model.to_string(), target, PathBuf::from(path)))
 }

@@ -8,10 +8,10 @@
 //! Mode, then for each k the inputs of row k set, the step from tₖ = k·h to tₖ₊₁ taken (its size
 //! tₖ₊₁ − tₖ, as FMPy computes it), and the outputs read at tₖ₊₁.
 
-use crate::archive::Entry;
 use crate::error::Error;
 use cosim::fmu::{Fmu, Instance, VarType};
 use fmi_export_build::escape;
+use fmi_package::archive::Entry;
 use std::path::Path;
 
 /// Where the files live inside the FMU.

@@ -26,7 +26,8 @@
 
 use fmi_export::{Causality, ModelInfo, VarType, Variable};
 use fmi_export_build::escape;
-use packaging::archive::{self, Entry, Version};
+use fmi_package::archive::{self, Entry};
+use fmi_package::Version;
 use packaging::Error;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -157,7 +158,7 @@ impl System {
     pub fn ssd(&self) -> Result<String, Error> {
         let mut x = String::new();
         x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-        let p = packaging::release::workspace_package();
+        let p = packaging::system::workspace_package();
         let _ = writeln!(
             x,
             r#"<ssd:SystemStructureDescription xmlns:ssc="{SSC}" xmlns:ssd="{SSD}" xmlns:ssv="{SSV}" xmlns:osp="{OSP}" version="1.0" name="{0}" author="{1}" fileversion="{2}" copyright="{3}" license="{4}" generationTool="flexarm packaging">"#,
@@ -299,11 +300,11 @@ impl System {
         );
         for c in &self.components {
             let file = fmu_file(c.info);
-            let bytes =
-                std::fs::read(&file).map_err(|source| Error::Read { path: file, source })?;
+            let bytes = std::fs::read(&file)
+                .map_err(|source| fmi_package::Error::Read { path: file, source })?;
             entries.push(Entry::file(resource(c.info), bytes));
         }
-        archive::write_zip(path, entries)
+        Ok(archive::write_zip(path, entries)?)
     }
 }
 

@@ -3,7 +3,7 @@
 //! a missing or stale binary. It packages stand-in binaries in a private target folder
 //! (`--no-build`, `--no-references`: they cannot run), so these tests build nothing.
 
-use packaging::archive::{Platform, HOST};
+use fmi_package::binary::{Platform, HOST};
 use std::collections::BTreeSet;
 use std::io::Read;
 use std::path::Path;
@@ -24,14 +24,17 @@ fn host() -> Platform {
     Platform::host().unwrap()
 }
 
-/// A stand-in shared library that carries each model's GUID, as a real build does.
+/// The names a library that exports both FMI versions' APIs holds.
+const ENTRY_POINTS: &str = "fmi2DoStep fmi3DoStep";
+
+/// A stand-in shared library that carries each model's GUID and exports, as a real build does.
 fn fake_binaries(target: &Path, with_guid: bool) {
     std::fs::create_dir_all(target.join("release")).unwrap();
     for fmu in packaging::fmus() {
         let body = if with_guid {
-            format!("ELF...{}...", fmu.info.guid)
+            format!("ELF...{}...{ENTRY_POINTS}", fmu.info.guid)
         } else {
-            "ELF, another interface".into()
+            format!("ELF, another interface {ENTRY_POINTS}")
         };
         std::fs::write(
             target.join("release").join(host().cdylib(fmu.package)),
@@ -118,7 +121,7 @@ fn says_its_version_and_source<R: Read + std::io::Seek>(
 ) {
     let text = read(zip, "documentation/version.txt");
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
-    let source = packaging::provenance::Source::of(root);
+    let source = fmi_package::provenance::Source::of(root);
     let want = format!("{name} {}\nsource: {source}\n", env!("CARGO_PKG_VERSION"));
     assert!(text.starts_with(&want), "{file}: {text}");
     let page = read(zip, "documentation/index.html");
@@ -290,7 +293,7 @@ fn binaries_of_other_platforms_are_added_and_checked() {
     fake_binaries(dir.path(), true);
     let fmu = &fmus::all()[0];
     let dll = dir.path().join(format!("{}.dll", fmu.info.name));
-    std::fs::write(&dll, format!("MZ...{}", fmu.info.guid)).unwrap();
+    std::fs::write(&dll, format!("MZ...{}{ENTRY_POINTS}", fmu.info.guid)).unwrap();
     let spec = format!("{}:win64={}", fmu.info.name, dll.display());
     let out = dir.path().join("out");
     assert!(package(dir.path(), &out, &["--binary", &spec])

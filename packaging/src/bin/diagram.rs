@@ -27,11 +27,11 @@ fn draw(out: &Path, ssp: &Path) -> Result<(), Error> {
         .file_stem()
         .ok_or_else(|| Error::NoFileName { path: ssp.into() })?;
     let path = out.join(stem).with_extension("svg");
-    std::fs::create_dir_all(out).map_err(|source| Error::CreateDir {
+    std::fs::create_dir_all(out).map_err(|source| fmi_package::Error::CreateDir {
         path: out.into(),
         source,
     })?;
-    std::fs::write(&path, svg).map_err(|source| Error::Write {
+    std::fs::write(&path, svg).map_err(|source| fmi_package::Error::Write {
         path: path.clone(),
         source,
     })?;

@@ -4,10 +4,10 @@
 
 use crate::archive::{Documentation, Entry};
 use crate::error::Error;
+use crate::interface::Interface;
 use crate::licenses::{self, Crate};
 use crate::provenance::Source;
-use fmi_export::ModelInfo;
-use fmi_export_build::{escape, Package};
+use fmi_export_build::escape;
 use std::process::Command;
 
 /// What every file of one packaging run shares: the source, the compiler, the workspace's
@@ -35,12 +35,12 @@ impl Release {
 
     /// The documentation a model's `.fmu` adds to the generated page: `version.txt`, a section
     /// of `index.html` and `licenses/` of `crates`, the crates of its binaries.
-    pub fn fmu(&self, info: &ModelInfo, crates: &[&Crate]) -> Result<Documentation, Error> {
-        let name = format!("{} {}", info.name, version(info));
+    pub fn fmu(&self, model: &Interface, crates: &[&Crate]) -> Result<Documentation, Error> {
+        let name = format!("{} {}", model.name, version(&model.model_description));
         let lines = [
             format!(
                 "interface: GUID {} (FMI 3.0: the instantiationToken)",
-                info.guid
+                model.guid
             ),
             format!("compiler: {}", self.rustc),
         ];
@@ -52,33 +52,10 @@ impl Release {
         self.documentation(&name, &lines, &built, crates)
     }
 
-    /// The documentation of a system file of `members`: `index.html`, `version.txt` and
-    /// `licenses/` of `crates`, every crate of its FMUs.
-    pub fn system(
-        &self,
-        name: &str,
-        members: &[&ModelInfo],
-        crates: &[&Crate],
-    ) -> Result<Vec<Entry>, Error> {
-        let name = format!("{name} {}", workspace_package().version);
-        let fmus: Vec<String> = members
-            .iter()
-            .map(|m| format!("resources/{0}.fmu ({0} {1})", m.name, version(m)))
-            .collect();
-        let lines = [format!("FMUs: {}", fmus.join(", "))];
-        let built = format!("{name}, packaged from {}", self.html_source());
-        let docs = self.documentation(&name, &lines, &built, crates)?;
-        let page = format!(
-            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{0}</title></head><body>\n<h1>{0}</h1>\n<p>An SSP 1.0 system of {1}; each FMU's documentation is inside it.</p>\n</body></html>\n",
-            escape(&name),
-            escape(&fmus.join(", "))
-        );
-        docs.entries(&page)
-    }
-
     /// `version.txt` (`title`, the source, `lines`), `licenses/` and the section of
-    /// `index.html` that says `built` and points to both.
-    fn documentation(
+    /// `index.html` that says `built` and points to both: the documentation of any file that
+    /// holds `crates`.
+    pub fn documentation(
         &self,
         title: &str,
         lines: &[String],
@@ -100,7 +77,8 @@ impl Release {
         Ok(Documentation { section, files })
     }
 
-    fn html_source(&self) -> String {
+    /// The source, as a page says it.
+    pub fn html_source(&self) -> String {
         match &self.source {
             Source::Commit { id, modified } => {
                 let changes = if *modified {
@@ -115,21 +93,9 @@ impl Release {
     }
 }
 
-/// The workspace's package, as the packaging was built with it: the version, authors and
-/// licence that the system files state (the FMUs' descriptions state their own).
-pub fn workspace_package() -> Package {
-    Package::from_cargo(
-        env!("CARGO_PKG_NAME"),
-        env!("CARGO_PKG_VERSION"),
-        env!("CARGO_PKG_AUTHORS"),
-        env!("CARGO_PKG_LICENSE"),
-    )
-    .expect("the workspace's Cargo.toml states authors and licence")
-}
-
 /// The `version` attribute of a model's FMI 2.0 description.
-fn version(info: &ModelInfo) -> String {
-    let doc = roxmltree::Document::parse(info.model_description).ok();
+pub fn version(model_description: &str) -> String {
+    let doc = roxmltree::Document::parse(model_description).ok();
     let version = doc
         .as_ref()
         .and_then(|d| d.root_element().attribute("version"));

@@ -2,9 +2,10 @@
 
 use super::*;
 
-fn meta(name: &str, dir: &Path, source: Option<&str>) -> Meta {
-    Meta {
+fn meta(name: &str, dir: &Path, source: Option<&str>) -> Package {
+    Package {
         name: name.into(),
+        id: name.into(),
         version: "1.2.3".into(),
         license: Some("MIT OR Apache-2.0".into()),
         license_file: None,
@@ -12,6 +13,7 @@ fn meta(name: &str, dir: &Path, source: Option<&str>) -> Meta {
         repository: Some("https://example.org/ann/crate".into()),
         source: source.map(String::from),
         manifest_path: dir.join("Cargo.toml"),
+        targets: Vec::new(),
     }
 }
 
@@ -61,11 +63,13 @@ fn a_crate_without_a_licence_file_is_refused_by_name_unless_supplied() {
     let (root, package, supplements) = (
         tmp.path().join("ws"),
         tmp.path().join("registry/bare-1.2.3"),
-        tmp.path().join("ws/packaging/licenses"),
+        tmp.path().join("ws/licenses"),
     );
     write(&package, &["Cargo.toml", "README.md"]);
     let bare = meta("bare", &package, REGISTRY);
-    let e = texts(&bare, &root, &supplements).unwrap_err().to_string();
+    let e = texts(&bare, &root, &[&supplements])
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("bare 1.2.3 ships no licence file"), "{e}");
     assert!(e.contains("https://example.org/ann/crate"), "{e}");
     assert!(e.contains("bare-1.2.3"), "{e}");
@@ -78,13 +82,13 @@ fn a_crate_without_a_licence_file_is_refused_by_name_unless_supplied() {
         supplements.join("bare-1.2.3/ORIGIN.txt"),
     ];
     assert_eq!(
-        texts(&bare, &root, &supplements).unwrap(),
+        texts(&bare, &root, &[&supplements]).unwrap(),
         Texts::Files(want)
     );
     write(&package, &["LICENSE"]);
     let own = vec![package.join("LICENSE")];
     assert_eq!(
-        texts(&bare, &root, &supplements).unwrap(),
+        texts(&bare, &root, &[&supplements]).unwrap(),
         Texts::Files(own),
         "the package's own files come first"
     );
@@ -96,17 +100,20 @@ fn the_workspace_crates_are_under_its_licence_and_a_licence_file_is_found() {
     let root = tmp.path().join("ws");
     write(&root.join("model"), &["Cargo.toml"]);
     let ours = meta("model", &root.join("model"), None);
-    assert_eq!(texts(&ours, &root, &root).unwrap(), Texts::Workspace);
+    assert_eq!(texts(&ours, &root, &[&root]).unwrap(), Texts::Workspace);
     let elsewhere = tmp.path().join("vendored");
     write(&elsewhere, &["Cargo.toml", "docs.txt"]);
     let mut vendored = meta("vendored", &elsewhere, None);
     assert!(
-        texts(&vendored, &root, &root).is_err(),
+        texts(&vendored, &root, &[&root]).is_err(),
         "a path crate outside the workspace is not ours"
     );
     vendored.license_file = Some("docs.txt".into());
     let named = vec![elsewhere.join("docs.txt")];
-    assert_eq!(texts(&vendored, &root, &root).unwrap(), Texts::Files(named));
+    assert_eq!(
+        texts(&vendored, &root, &[&root]).unwrap(),
+        Texts::Files(named)
+    );
 }
 
 #[test]

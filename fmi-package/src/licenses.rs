@@ -3,16 +3,19 @@
 //! the binary's target, with the features one `cargo build` of all the packaged libraries gives
 //! them), each with the licence files of its own package. So a new dependency cannot be
 //! forgotten, and a crate that ships no licence file, and whose texts the project has not
-//! supplied from its repository (`packaging/licenses/<name>-<version>/`), fails the packaging
-//! with its name.
+//! supplied from its repository (a folder `<name>-<version>/` of the supplements' folder), fails
+//! the packaging with its name.
 
 use crate::archive::Entry;
+use crate::cargo::{self, Package};
 use crate::error::Error;
-use serde::Deserialize;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+/// The licence texts this packager supplies (`fmi-package/licenses/<name>-<version>/`): those of
+/// crates under every model exported with `fmi-export` that ship none.
+pub const TEXTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/licenses");
 
 /// A crate as Cargo names it.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -58,12 +61,13 @@ impl Inventory {
     /// The crates of every package of `packages` for every target of `targets`: one `cargo tree`
     /// per target over all the packages together (as `cargo build -p …` builds them) and one
     /// `cargo metadata`, both in the workspace at `root`. A crate of another origin than the
-    /// workspace needs licence files in its package or in `supplements/<name>-<version>/`.
+    /// workspace needs licence files in its package or in `<name>-<version>/` of the first of
+    /// `supplements` that has it (such as [`TEXTS`]).
     pub fn new(
         root: &Path,
         packages: &[&str],
         targets: &[&str],
-        supplements: &Path,
+        supplements: &[&Path],
     ) -> Result<Self, Error> {
         let mut trees = BTreeMap::new();
         for target in targets {
@@ -73,7 +77,7 @@ impl Inventory {
         }
         let listed: BTreeSet<CrateId> = trees.values().flatten().cloned().collect();
         let mut crates = BTreeMap::new();
-        for meta in cargo_metadata(root)? {
+        for meta in cargo::metadata(root)?.packages {
             let id = CrateId {
                 name: meta.name.clone(),
                 version: meta.version.clone(),
@@ -183,13 +187,13 @@ fn cargo_tree(
     packages: &[&str],
     target: &str,
 ) -> Result<BTreeMap<String, BTreeSet<CrateId>>, Error> {
-    let mut cmd = cargo(root);
+    let mut cmd = cargo::command(root);
     cmd.args(["tree", "--locked", "--edges", "normal", "--target", target]);
     cmd.args(["--prefix", "depth", "--no-dedupe", "--format", "{p}"]);
     for p in packages {
         cmd.args(["--package", p]);
     }
-    let out = run(cmd)?;
+    let out = cargo::run(cmd)?;
     let mut trees: BTreeMap<String, BTreeSet<CrateId>> = BTreeMap::new();
     let mut current = None;
     for line in out.lines() {
@@ -218,36 +222,9 @@ fn cargo_tree(
     }
 }
 
-/// What `cargo metadata` says of one package.
-#[derive(Deserialize)]
-struct Meta {
-    name: String,
-    version: String,
-    license: Option<String>,
-    license_file: Option<PathBuf>,
-    #[serde(default)]
-    authors: Vec<String>,
-    repository: Option<String>,
-    /// `None` for a path dependency.
-    source: Option<String>,
-    manifest_path: PathBuf,
-}
-
-fn cargo_metadata(root: &Path) -> Result<Vec<Meta>, Error> {
-    #[derive(Deserialize)]
-    struct Metadata {
-        packages: Vec<Meta>,
-    }
-    let mut cmd = cargo(root);
-    cmd.args(["metadata", "--locked", "--format-version", "1"]);
-    let out = run(cmd)?;
-    let metadata: Metadata = serde_json::from_str(&out).map_err(Error::Metadata)?;
-    Ok(metadata.packages)
-}
-
 /// The licence texts of a package: the workspace's for its own crates, else the licence files
-/// in the package's folder (and its `license-file`), else the project's supplied copies.
-fn texts(meta: &Meta, root: &Path, supplements: &Path) -> Result<Texts, Error> {
+/// in the package's folder (and its `license-file`), else the first supplied copies.
+fn texts(meta: &Package, root: &Path, supplements: &[&Path]) -> Result<Texts, Error> {
     let dir = meta.manifest_path.parent().unwrap_or(root);
     if meta.source.is_none() && dir.starts_with(root) {
         return Ok(Texts::Workspace);
@@ -261,15 +238,20 @@ fn texts(meta: &Meta, root: &Path, supplements: &Path) -> Result<Texts, Error> {
     }
     let id = format!("{}-{}", meta.name, meta.version);
     if files.is_empty() {
-        files = regular_files(&supplements.join(&id)).unwrap_or_default();
+        let supplied = supplements.iter().map(|s| regular_files(&s.join(&id)));
+        files = supplied
+            .flatten()
+            .find(|f| !f.is_empty())
+            .unwrap_or_default();
     }
     if files.is_empty() {
+        let supplement = supplements.first().map_or(root, |s| s).join(&id);
         return Err(Error::NoLicence {
             name: meta.name.clone(),
             version: meta.version.clone(),
             dir: dir.into(),
             repository: meta.repository.clone(),
-            supplement: supplements.join(&id).into(),
+            supplement: supplement.into(),
         });
     }
     Ok(Texts::Files(files))
@@ -306,26 +288,6 @@ fn regular_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
         .collect();
     files.sort();
     Ok(files)
-}
-
-fn cargo(root: &Path) -> Command {
-    let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-    cmd.current_dir(root);
-    cmd
-}
-
-fn run(mut cmd: Command) -> Result<String, Error> {
-    let out = cmd.output().map_err(Error::RunCargo)?;
-    if !out.status.success() {
-        return Err(Error::Cargo {
-            command: format!("{cmd:?}"),
-            stderr: String::from_utf8_lossy(&out.stderr).trim().into(),
-        });
-    }
-    String::from_utf8(out.stdout).map_err(|source| Error::NotUtf8 {
-        what: format!("the output of {cmd:?}"),
-        source,
-    })
 }
 
 #[cfg(test)]
