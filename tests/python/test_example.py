@@ -1,13 +1,18 @@
 """The example of exporting your own model (examples/pneumatic-spring, fmi-export/README.md):
 the packaged dist/examples/PneumaticSpring.fmu (FMI 2.0) and dist/fmi3/examples/PneumaticSpring.fmu
 (FMI 3.0, the same library) validate, and FMPy's own co-simulation master reproduces the analytic
-solution of its leak and of its isothermal compression through both."""
+solution of its leak and of its isothermal compression through both; the packager
+`fmi-package`, run as fmi-export/README.md says, writes the same two FMUs."""
+import os
+import subprocess
+import zipfile
+
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import DIST
+from conftest import DIST, ROOT
 
 FMUS = [str(DIST / "examples" / "PneumaticSpring.fmu"), str(DIST / "fmi3" / "examples" / "PneumaticSpring.fmu")]
 P0, P_AMB, TAU = 3.0e5, 1.01325e5, 0.5
@@ -49,3 +54,18 @@ def test_a_piston_beyond_the_head_is_refused(FMU, capfd):
     with pytest.raises(Exception, match="fmi[23]EnterInitializationMode"):
         simulate_fmu(FMU, stop_time=0.1, step_size=0.01, start_values={"piston.position": 0.2})
     assert "beyond cylinder.length" in capfd.readouterr().out
+
+
+def test_the_packager_writes_the_example_as_the_readme_says(tmp_path):
+    """`fmi-package PneumaticSpring` (step 3) writes both FMUs, each member as in dist/ but the
+    reference results, which this project's packaging adds from a run of each."""
+    cargo = os.environ.get("CARGO", "cargo")
+    command = [cargo, "run", "--release", "--locked", "-q", "-p", "fmi-package", "--"]
+    subprocess.run([*command, "--out", str(tmp_path), "PneumaticSpring"], cwd=ROOT, check=True)
+    written = [tmp_path / "PneumaticSpring.fmu", tmp_path / "fmi3" / "PneumaticSpring.fmu"]
+    for mine, shipped in zip(written, FMUS):
+        with zipfile.ZipFile(mine) as a, zipfile.ZipFile(shipped) as b:
+            theirs = [n for n in b.namelist() if not n.startswith("extra/org.fmi-standard.fmi-ls-ref/")]
+            assert a.namelist() == theirs
+            for name in theirs:
+                assert a.read(name) == b.read(name), name
