@@ -7,8 +7,13 @@ all it declares; an inline `mod x { … }` is read as part of its file). A path 
 from `crate::`, `self::`, `super::` or a child module's name; a name a module imports (`use`,
 `pub` or not: its descendants see both) leads on to the module that defines it, so a module that
 names a re-export depends on the re-exported module too. Edges to a module's own ancestors are
-left out (a parent declares and re-exports its children), but not those through them."""
+left out (a parent declares and re-exports its children), but not those through them.
+
+And the crates' dependencies point down: the exporter's layer (the platform names, the exporter,
+its build half, its packager) and the solvers depend on no crate of the workspace above them, so
+that a third party's model needs only them."""
 import re
+import tomllib
 
 import pytest
 
@@ -171,6 +176,30 @@ def crates():
     block = re.search(r"members\s*=\s*\[(.*?)\]", (ROOT / "Cargo.toml").read_text(), re.S)
     members = re.findall(r'"([^"]+)"', block.group(1))
     return [m for m in members if (ROOT / m / "src").is_dir()]
+
+
+# Each crate that knows no model, and the workspace crates it may depend on (any kind).
+MODEL_FREE = {
+    "fmi-platform": set(),
+    "fmi-export-build": set(),
+    "fmi-export": set(),
+    "fmi-package": {"fmi-platform", "fmi-export", "fmi-export-build"},
+    "solvers": set(),
+}
+
+
+def workspace_dependencies(crate):
+    """The workspace crates `crate`'s Cargo.toml names, in any dependency table."""
+    manifest = tomllib.loads((ROOT / crate / "Cargo.toml").read_text())
+    tables = ("dependencies", "build-dependencies", "dev-dependencies")
+    return {name for t in tables for name, spec in manifest.get(t, {}).items()
+            if isinstance(spec, dict) and "path" in spec}
+
+
+@pytest.mark.parametrize("crate", sorted(MODEL_FREE))
+def test_the_model_free_crates_depend_on_no_crate_above_them(crate):
+    above = workspace_dependencies(crate) - MODEL_FREE[crate]
+    assert not above, f"{crate} depends on {sorted(above)}"
 
 
 @pytest.mark.parametrize("crate", crates())
