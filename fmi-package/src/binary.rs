@@ -70,6 +70,15 @@ impl Binary {
     }
 }
 
+/// The binaries of `model`: its library `built` here, for the host, and those `given` for it
+/// (each with the model it is of, as [`Binary::given`] reads them).
+pub fn of(model: &str, built: PathBuf, given: &[(String, Binary)]) -> Vec<Binary> {
+    let given = given.iter().filter(|(m, _)| m == model);
+    std::iter::once(Binary::host(built))
+        .chain(given.map(|(_, b)| b.clone()))
+        .collect()
+}
+
 /// The Rust targets of `binaries`, each once, in their order.
 pub fn targets<'a>(binaries: impl IntoIterator<Item = &'a Binary>) -> Vec<&'a str> {
     let mut targets = Vec::new();

@@ -9,7 +9,7 @@
 
 use clap::Parser;
 use fmi_package::binary::{self, Binary};
-use fmi_package::cargo::{self, Library};
+use fmi_package::cargo;
 use fmi_package::licenses::{self, Inventory};
 use fmi_package::release::Release;
 use fmi_package::{archive, report, Error, Version};
@@ -59,7 +59,7 @@ fn run(args: Args) -> Result<(), Error> {
     let binaries: Vec<Vec<Binary>> = build
         .libraries
         .iter()
-        .map(|lib| binaries_of(lib, &given))
+        .map(|lib| binary::of(&lib.model, lib.path.clone(), &given))
         .collect();
     let theirs = args.licence_texts.unwrap_or_else(|| root.join("licenses"));
     let supplements = [theirs.as_path(), Path::new(licenses::TEXTS)];
@@ -80,14 +80,6 @@ fn run(args: Args) -> Result<(), Error> {
         }
     }
     Ok(())
-}
-
-/// A model's binaries: its library built here, for the host, and those `given` for it.
-fn binaries_of(lib: &Library, given: &[(String, Binary)]) -> Vec<Binary> {
-    let given = given.iter().filter(|(m, _)| *m == lib.model);
-    std::iter::once(Binary::host(lib.path.clone()))
-        .chain(given.map(|(_, b)| b.clone()))
-        .collect()
 }
 
 /// `out` for FMI 2.0, `out/fmi3` for FMI 3.0, made where it is not yet.

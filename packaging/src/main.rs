@@ -78,7 +78,7 @@ fn run(args: Args) -> Result<(), Error> {
     let binaries: Vec<Vec<Binary>> = fmus
         .iter()
         .zip(built)
-        .map(|(fmu, built)| binaries_of(built, fmu, &extra))
+        .map(|(fmu, built)| binary::of(fmu.info.name, built, &extra))
         .collect();
     let all_targets = binary::targets(binaries.iter().flatten());
     let supplements = [Path::new(licenses::TEXTS)];
@@ -146,14 +146,6 @@ fn references_of(
         runs.push((case, result));
     }
     Ok(references::entries(&runs))
-}
-
-/// An FMU's binaries: its library `built` here, for the host, and those given for it.
-fn binaries_of(built: PathBuf, fmu: &Fmu, extra: &[(String, Binary)]) -> Vec<Binary> {
-    let given = extra.iter().filter(|(m, _)| m == fmu.info.name);
-    std::iter::once(Binary::host(built))
-        .chain(given.map(|(_, b)| b.clone()))
-        .collect()
 }
 
 /// The host library of each of `packages`: built by `cargo build --release` (in one build, as
