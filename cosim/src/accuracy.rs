@@ -214,7 +214,7 @@ pub fn compare(
         scheme,
         macro_step: h,
         deviation: deviation(&results, matched)?,
-        failure: results.error.map(|e| (e.to_string(), reached)),
+        failure: results.error.map(|e| (crate::report(&e), reached)),
         stats: results.stats,
         estimate: results.estimate,
     })

@@ -2,7 +2,7 @@
 //! Checked before anything is instantiated, so a breach is named, not crashed into.
 
 use crate::error::{Error, Result};
-use crate::fmu::{Fmu, VarType};
+use fmi_import::{Fmu, VarType};
 
 /// (name, causality, unit) the master reads or writes on the actuator.
 pub const ACTUATOR: &[(&str, &str, &str)] = &[

@@ -7,9 +7,9 @@ mod setup;
 
 use crate::contract;
 use crate::error::{Error, Result};
-use crate::fmu::{Fmu, Instance, State};
 use crate::results::{ErrorEstimate, Results, Stats};
 use crate::scenario::{Scenario, Scheme};
+use fmi_import::{Fmu, Instance, State};
 use setup::{initialize, Ports};
 use std::path::Path;
 
@@ -215,7 +215,7 @@ impl Master {
             Scheme::GaussSeidel(_) => {
                 self.act_step(t, h)?;
                 self.force_to_arm()?;
-                self.arm.do_step(t, h)
+                Ok(self.arm.do_step(t, h)?)
             }
             Scheme::ArmFirst(_) => {
                 self.arm.do_step(t, h)?;
@@ -310,8 +310,9 @@ impl Master {
         self.arm
             .output_rates(&self.ports.arm_piston[1..2], &mut rate)?;
         self.piston_rate = rate[0];
-        self.act
-            .set_input_rates(&self.ports.act_piston[1..2], &rate)
+        Ok(self
+            .act
+            .set_input_rates(&self.ports.act_piston[1..2], &rate)?)
     }
 
     /// The actuator's rod.force (and its law, where connected), as it reads now, to the arm's
@@ -328,7 +329,7 @@ impl Master {
     /// The arm's piston outputs and the valve command to the actuator's inputs.
     fn piston_to_actuator(&mut self, command: f64) -> Result<()> {
         self.piston_inputs()?;
-        self.act.set_reals(&[self.ports.act_command], &[command])
+        Ok(self.act.set_reals(&[self.ports.act_command], &[command])?)
     }
 
     /// The arm's piston outputs, as they read now, to the actuator's inputs.
@@ -339,7 +340,7 @@ impl Master {
             self.piston[2] = 0.0;
             self.piston[3] = 0.0;
         }
-        self.act.set_reals(&self.ports.act_piston, &self.piston)
+        Ok(self.act.set_reals(&self.ports.act_piston, &self.piston)?)
     }
 
     fn save(&mut self) -> Result<()> {

@@ -2,9 +2,9 @@
 //! monolithic reference, and the strain-gauge identification of paper III-B.
 
 pub mod error;
-pub mod fmu;
 
 pub use error::{Error, Result};
+pub use fmi_export_build::report;
 pub mod accuracy;
 pub mod contract;
 pub mod coupling;

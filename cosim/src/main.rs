@@ -119,7 +119,7 @@ fn main() -> ExitCode {
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("flexarm-cosim: error: {e}");
+            eprintln!("flexarm-cosim: error: {}", cosim::report(&e));
             ExitCode::FAILURE
         }
     }

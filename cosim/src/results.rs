@@ -54,7 +54,7 @@ impl ErrorEstimate {
 /// What a run produced: `time`, `valve.command`, then `actuator.<output>` and `arm.<output>`
 /// for every Real output of each FMU, then the master's columns (`coupling::MASTER_COLUMNS`),
 /// sampled at every communication point.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub struct Results {
     pub columns: Vec<String>,
     pub data: Vec<Vec<f64>>,

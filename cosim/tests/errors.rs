@@ -4,6 +4,7 @@
 mod common;
 
 use cosim::{run, Error, Fmus};
+use fmi_import::Error::Call;
 use std::process::Command;
 
 /// `xml` with the `<Real unit=...>` of variable `name` changed to `unit`.
@@ -63,7 +64,7 @@ fn a_failed_initialization_reports_the_fmu_log_message() {
         &Fmus::open(&common::actuator(), &common::arm()).unwrap(),
         s.scheme,
     );
-    let Some(Error::Fmu { instance, log, .. }) = &r.error else {
+    let Some(Error::Import(Call { instance, log, .. })) = &r.error else {
         panic!("{:?}", r.error)
     };
     println!("{}", r.error.as_ref().unwrap());
@@ -86,7 +87,7 @@ fn an_fmu_error_mid_run_keeps_the_results_so_far() {
         &Fmus::open(&common::actuator(), &common::arm()).unwrap(),
         s.scheme,
     );
-    let Some(Error::Fmu { instance, log, .. }) = &r.error else {
+    let Some(Error::Import(Call { instance, log, .. })) = &r.error else {
         panic!("{:?}", r.error)
     };
     println!("{} after {} samples", r.error.as_ref().unwrap(), r.len());

@@ -253,7 +253,7 @@ pub enum Error {
         /// The case.
         case: String,
         /// What the importer said.
-        source: Box<cosim::Error>,
+        source: Box<fmi_import::Error>,
     },
     /// A model without reference cases.
     #[error("no reference case for {0}")]

@@ -3,15 +3,15 @@
 //! [`FOLDER`] holds the manifest, `experiments.xml` and, per [`Case`], `<case>_in.csv` (every input
 //! of the FMU, one row per communication point) and `<case>_out.csv` (every real output there).
 //!
-//! [`run`] drives the packaged FMU through `cosim`'s importer exactly as FMPy's `simulate_fmu` does,
+//! [`run`] drives the packaged FMU through the importer `fmi-import` exactly as FMPy's `simulate_fmu` does,
 //! so that FMPy reproduces the results bit for bit: the inputs of row 0 set in Initialization
 //! Mode, then for each k the inputs of row k set, the step from tₖ = k·h to tₖ₊₁ taken (its size
 //! tₖ₊₁ − tₖ, as FMPy computes it), and the outputs read at tₖ₊₁.
 
 use crate::archive::Entry;
 use crate::error::Error;
-use cosim::fmu::{Fmu, Instance, VarType};
 use fmi_export_build::escape;
+use fmi_import::{Fmu, Instance, VarType};
 use std::path::Path;
 
 /// Where the files live inside the FMU.
@@ -140,7 +140,7 @@ pub fn run(path: &Path, case: &Case) -> Result<Table, Error> {
         .inputs
         .iter()
         .map(|(n, _)| instance.vr(n))
-        .collect::<cosim::Result<Vec<_>>>()
+        .collect::<fmi_import::Result<Vec<_>>>()
         .map_err(failed)?;
     let mut columns = vec!["time".to_string()];
     columns.extend(outputs.iter().map(|(n, _)| n.clone()));
@@ -155,7 +155,7 @@ fn steps(
     case: &Case,
     inputs: &[u32],
     outputs: &[u32],
-) -> cosim::Result<Vec<Vec<f64>>> {
+) -> fmi_import::Result<Vec<Vec<f64>>> {
     let mut values = vec![0.0; inputs.len()];
     let mut set = |k: usize| {
         for (v, (_, column)) in values.iter_mut().zip(&case.inputs) {
@@ -163,7 +163,7 @@ fn steps(
         }
         i.set_reals(inputs, &values)
     };
-    let sample = |t: f64| -> cosim::Result<Vec<f64>> {
+    let sample = |t: f64| -> fmi_import::Result<Vec<f64>> {
         let mut row = vec![t; outputs.len() + 1];
         i.get_reals(outputs, &mut row[1..])?;
         Ok(row)

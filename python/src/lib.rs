@@ -130,21 +130,22 @@ fn overrides(d: Option<&Bound<'_, PyDict>>) -> PyResult<BTreeMap<String, toml::V
         .collect()
 }
 
-/// The master's error as a `SimulationError`; an FMU call's also as attributes.
+/// The master's error as a `SimulationError` with its whole chain of messages; an FMU call's
+/// also as attributes.
 fn simulation_error(py: Python<'_>, e: Error) -> PyErr {
-    let err = SimulationError::new_err(e.to_string());
-    if let Error::Fmu {
+    let err = SimulationError::new_err(cosim::report(&e));
+    if let Error::Import(fmi_import::Error::Call {
         instance,
         call,
         status,
         log,
-    } = e
+    }) = e
     {
         let value = err.value(py);
         for (name, text) in [
             ("fmu", instance),
             ("call", call),
-            ("status", status),
+            ("status", status.to_string()),
             ("log", log),
         ] {
             // Setting an attribute on a fresh exception instance cannot fail.

@@ -57,6 +57,7 @@ def test_the_studies_page_shows_the_whole_script_that_made_its_numbers(script):
 # longer exists, and the history of the work rather than the thing (CHANGELOG.md may tell it).
 STALE = {
     r"\bgenerator\.rs\b": "the generator is the crate fmi-export-build",
+    r"\bcosim::fmu\b|\bcosim/src/fmu\b": "the importer is the crate fmi-import",
     r"\bfmi2::StepError\b": "StepError is fmi_export::StepError",
     r"\bstep_linear\b": "the arm steps by FlexibleArm::step_law",
     r"\b[Ii]ssue\s+\d+|\b[Tt]he issue(?:'s)?\b": "what the thing is, not which issue asked for it",
@@ -91,7 +92,7 @@ def test_no_page_or_declaration_names_what_is_gone_or_how_it_came_about():
 
 
 @pytest.mark.parametrize("said", [
-    "(see generator.rs)", "returns `fmi2::StepError`", "`FlexibleArm::step_linear`",
+    "(see generator.rs)", "`cosim::fmu::Fmu`", "returns `fmi2::StepError`", "`FlexibleArm::step_linear`",
     "issue 24's targets", "The issue's point", "the issue", "other sessions' builds",
     "this round", "point 3 of",
 ])

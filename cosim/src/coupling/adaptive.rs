@@ -188,7 +188,7 @@ impl Master {
         let rate = (force - self.arm_force) / h;
         self.arm
             .set_input_rates(&[self.ports.arm_force()], &[rate])?;
-        if discarded(self.arm.do_step(t, h))? {
+        if discarded(self.arm.do_step(t, h).map_err(Error::from))? {
             return Ok(Attempt::Discarded);
         }
         let mut end = [0.0; 2];
@@ -314,11 +314,13 @@ fn step_end(scenario: &Scenario, t: f64, h: f64, min_step: f64) -> f64 {
     }
 }
 
-/// `Ok(true)` for `fmi2Discard`, the error for anything else that failed.
+/// `Ok(true)` for a discarded step, the error for anything else that failed.
 fn discarded(step: Result<()>) -> Result<bool> {
     match step {
         Ok(()) => Ok(false),
-        Err(Error::Fmu { status, .. }) if status == "fmi2Discard" => Ok(true),
+        Err(Error::Import(fmi_import::Error::Call { status, .. })) if status.is_discard() => {
+            Ok(true)
+        }
         Err(e) => Err(e),
     }
 }

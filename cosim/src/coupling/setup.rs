@@ -2,8 +2,8 @@
 //! the system starts at rest, the actuator's pressures holding the arm's static rod force.
 
 use crate::error::{Error, Result};
-use crate::fmu::{Fmu, Instance, VarType, Variable};
 use crate::scenario::Connected;
+use fmi_import::{Fmu, Instance, VarType, Variable};
 use std::collections::BTreeMap;
 
 /// The arm's outputs that the actuator takes, in this order, under the same names.
@@ -55,7 +55,7 @@ impl Ports {
         let forces = |i: &Instance| -> Result<Vec<u32>> {
             FORCE[..if law { FORCE.len() } else { 1 }]
                 .iter()
-                .map(|name| i.vr(name))
+                .map(|name| Ok(i.vr(name)?))
                 .collect()
         };
         let four = |i: &Instance| -> Result<[u32; 4]> {
@@ -124,11 +124,13 @@ pub fn apply_parameters(i: &Instance, parameters: &BTreeMap<String, toml::Value>
                 i.set_integer(name, *n)
             }
             (VarType::Boolean, toml::Value::Boolean(b)) => i.set_boolean(name, *b),
-            (kind, value) => Err(bad(format!(
-                "a {} cannot be set to the {} {value}",
-                kind.name(),
-                value.type_str()
-            ))),
+            (kind, value) => {
+                return Err(bad(format!(
+                    "a {} cannot be set to the {} {value}",
+                    kind.name(),
+                    value.type_str()
+                )))
+            }
         }?;
     }
     Ok(())

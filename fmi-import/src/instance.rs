@@ -1,6 +1,6 @@
 //! A safe wrapper of one FMI 2.0 or 3.0 co-simulation instance: every call goes through the C
-//! API ([`calls::Calls`], one implementation per version) and every non-OK status becomes an
-//! `Error` carrying the FMU's last log message.
+//! API ([`calls::Calls`], one implementation per version) and every status but OK and Warning
+//! becomes an [`Error::Call`] carrying the FMU's last log message.
 
 mod calls;
 mod v2;
@@ -9,7 +9,7 @@ mod v3;
 use super::description::FmiVersion;
 use super::logger::Log;
 use super::Fmu;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Status};
 use calls::{Call, Calls};
 use std::ffi::{c_void, CString};
 
@@ -25,24 +25,13 @@ pub struct Instance {
 /// A saved FMU state (`fmi2GetFMUstate`, `fmi3GetFMUState`), freed with `Instance::free_state`.
 pub struct State(*mut c_void);
 
-fn status_name(status: u32) -> &'static str {
-    match status {
-        0 => "OK",
-        1 => "Warning",
-        2 => "Discard",
-        3 => "Error",
-        4 => "Fatal",
-        5 => "Pending",
-        _ => " with an unknown status",
-    }
-}
-
 impl Instance {
     /// `fmi2Instantiate` or `fmi3InstantiateCoSimulation`, by the FMU's version, named `name`.
     pub fn new(fmu: &Fmu, name: &str) -> Result<Self> {
         let log = Box::new(Log::default());
-        let cname =
-            CString::new(name).map_err(|_| Error::Load(format!("{name}: NUL in {name:?}")))?;
+        let cname = CString::new(name).map_err(|_| Error::InstanceName {
+            name: name.to_string(),
+        })?;
         let (calls, function): (Option<Box<dyn Calls>>, _) = match fmu.description().fmi_version {
             FmiVersion::V2 => (
                 v2::V2::new(fmu, &cname, &log).map(|c| Box::new(c) as _),
@@ -54,10 +43,10 @@ impl Instance {
             ),
         };
         let Some(calls) = calls else {
-            return Err(Error::Fmu {
+            return Err(Error::Call {
                 instance: name.to_string(),
                 call: function.into(),
-                status: "NULL".into(),
+                status: Status::Null,
                 log: log.last(),
             });
         };
@@ -88,10 +77,13 @@ impl Instance {
     fn check(&self, call: Call, args: impl FnOnce() -> String) -> Result<()> {
         match call.status {
             0 | 1 => Ok(()),
-            s => Err(Error::Fmu {
+            code => Err(Error::Call {
                 instance: self.name.clone(),
                 call: format!("{}{}", call.function, args()),
-                status: format!("{}{}", self.calls.prefix(), status_name(s)),
+                status: Status::Code {
+                    prefix: self.calls.prefix(),
+                    code,
+                },
                 log: self.log.last(),
             }),
         }
@@ -117,8 +109,9 @@ impl Instance {
             .description()
             .variable(name)
             .map(|v| v.vr)
-            .ok_or_else(|| {
-                Error::Contract(format!("{} has no variable `{name}`", self.fmu.label()))
+            .ok_or_else(|| Error::NoVariable {
+                fmu: self.fmu.label().to_string(),
+                name: name.to_string(),
             })
     }
 

@@ -2,7 +2,7 @@
 //! FMI 3.0 array is seen as its scalars `name[1]`, `name[2]`, … (the FMI 2.0 naming), each with
 //! a value reference of its own in the master (see [`Element`]).
 
-use super::variable::{child, required, VarType, Variable};
+use super::variable::{child, of_variable, required, VarType, Variable};
 use crate::error::{Error, Result};
 use std::collections::HashMap;
 
@@ -29,31 +29,35 @@ pub struct ModelDescription {
 impl ModelDescription {
     /// Parses the XML text; `origin` names the file in errors.
     pub fn parse(xml: &str, origin: &str) -> Result<Self> {
-        let bad = |m: String| Error::Load(format!("{origin}: {m}"));
-        let doc = roxmltree::Document::parse(xml).map_err(|e| bad(e.to_string()))?;
+        Self::read(xml).map_err(|e| Error::Load {
+            fmu: origin.to_string(),
+            source: Box::new(e),
+        })
+    }
+
+    /// [`ModelDescription::parse`], the errors without the file.
+    pub(crate) fn read(xml: &str) -> Result<Self> {
+        let doc = roxmltree::Document::parse(xml).map_err(Error::Xml)?;
         let root = doc.root_element();
         let version = match root.attribute("fmiVersion") {
             Some("2.0") => FmiVersion::V2,
             Some(v) if v.starts_with("3.") => FmiVersion::V3,
             other => {
-                return Err(bad(format!(
-                    "fmiVersion {:?}, expected \"2.0\" or \"3.0\"",
-                    other.unwrap_or("none")
-                )))
+                return Err(Error::FmiVersion {
+                    found: other.unwrap_or("none").to_string(),
+                })
             }
         };
-        let cs = child(root, "CoSimulation")
-            .ok_or_else(|| bad("no <CoSimulation> element: not a co-simulation FMU".into()))?;
+        let cs = child(root, "CoSimulation").ok_or(Error::NoCoSimulation)?;
         let enums = enumerations(root);
-        let list =
-            child(root, "ModelVariables").ok_or_else(|| bad("no <ModelVariables>".into()))?;
+        let list = child(root, "ModelVariables").ok_or(Error::NoModelVariables)?;
         let variables = match version {
             FmiVersion::V2 => list
                 .children()
                 .filter(|n| n.has_tag_name("ScalarVariable"))
-                .map(|n| variable(n, &enums).map_err(&bad))
+                .map(|n| variable(n, &enums))
                 .collect::<Result<Vec<_>>>()?,
-            FmiVersion::V3 => super::description3::variables(root, list, &enums).map_err(&bad)?,
+            FmiVersion::V3 => super::description3::variables(root, list, &enums)?,
         };
         let (token, state) = match version {
             FmiVersion::V2 => ("guid", "canGetAndSetFMUstate"),
@@ -67,8 +71,8 @@ impl ModelDescription {
         Ok(ModelDescription {
             fmi_version: version,
             model_name: root.attribute("modelName").unwrap_or_default().to_string(),
-            guid: required(root, token).map_err(&bad)?,
-            model_identifier: required(cs, "modelIdentifier").map_err(&bad)?,
+            guid: required(root, token)?,
+            model_identifier: required(cs, "modelIdentifier")?,
             can_get_and_set_state: cs.attribute(state) == Some("true"),
             variables,
             by_name,
@@ -114,26 +118,30 @@ fn enumerations(root: roxmltree::Node) -> HashMap<String, Vec<(String, i32)>> {
 fn variable(
     node: roxmltree::Node,
     enums: &HashMap<String, Vec<(String, i32)>>,
-) -> std::result::Result<Variable, String> {
+) -> Result<Variable> {
     let name = required(node, "name")?;
-    let vr = required(node, "valueReference")?
-        .parse()
-        .map_err(|e| format!("{name}: valueReference: {e}"))?;
-    let ty = node
-        .children()
-        .find(|n| n.is_element())
-        .ok_or_else(|| format!("{name}: no type element"))?;
-    let kind = match ty.tag_name().name() {
-        "Real" => VarType::Real,
-        "Integer" => VarType::Integer,
-        "Boolean" => VarType::Boolean,
-        "String" => VarType::String,
-        "Enumeration" => {
-            let declared = ty.attribute("declaredType").unwrap_or_default();
-            VarType::Enumeration(enums.get(declared).cloned().unwrap_or_default())
-        }
-        other => return Err(format!("{name}: unknown type <{other}>")),
+    let typed = || {
+        let vr = required(node, "valueReference")?
+            .parse()
+            .map_err(Error::ValueReference)?;
+        let ty = node
+            .children()
+            .find(|n| n.is_element())
+            .ok_or(Error::NoTypeElement)?;
+        let kind = match ty.tag_name().name() {
+            "Real" => VarType::Real,
+            "Integer" => VarType::Integer,
+            "Boolean" => VarType::Boolean,
+            "String" => VarType::String,
+            "Enumeration" => {
+                let declared = ty.attribute("declaredType").unwrap_or_default();
+                VarType::Enumeration(enums.get(declared).cloned().unwrap_or_default())
+            }
+            other => return Err(Error::UnknownType(other.to_string())),
+        };
+        Ok((vr, ty, kind))
     };
+    let (vr, ty, kind) = typed().map_err(|e| of_variable(&name, e))?;
     Ok(Variable {
         causality: node.attribute("causality").unwrap_or("local").to_string(),
         unit: ty.attribute("unit").map(str::to_string),
@@ -186,12 +194,14 @@ mod tests {
             "<CoSimulation modelIdentifier=\"Mid\" canGetAndSetFMUstate=\"true\"/>",
             "",
         );
-        assert!(
-            matches!(ModelDescription::parse(&me, "t"), Err(Error::Load(m)) if m.contains("CoSimulation"))
-        );
+        let Err(Error::Load { fmu, source }) = ModelDescription::parse(&me, "t") else {
+            panic!("a model-exchange FMU is refused")
+        };
+        assert!(fmu == "t" && matches!(*source, Error::NoCoSimulation));
         let v1 = XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"");
-        assert!(
-            matches!(ModelDescription::parse(&v1, "t"), Err(Error::Load(m)) if m.contains("1.0"))
-        );
+        assert!(matches!(
+            ModelDescription::read(&v1),
+            Err(Error::FmiVersion { found }) if found == "1.0"
+        ));
     }
 }

@@ -2,7 +2,8 @@
 //! arrays with `<Dimension start="n"/>` expanded into scalars named `name[1]` … `name[n]`; a
 //! unit given directly or through the variable's declared type (`Float64Type`).
 
-use super::variable::{child, required, Element, VarType, Variable};
+use super::variable::{child, of_variable, required, Element, VarType, Variable};
+use crate::error::{Error, Result};
 use std::collections::HashMap;
 
 type Enums = HashMap<String, Vec<(String, i32)>>;
@@ -12,16 +13,18 @@ pub(super) fn variables(
     root: roxmltree::Node,
     list: roxmltree::Node,
     enums: &Enums,
-) -> Result<Vec<Variable>, String> {
+) -> Result<Vec<Variable>> {
     let units = type_units(root);
     let mut out = Vec::new();
     for node in list.children().filter(|n| n.is_element()) {
         let name = required(node, "name")?;
-        let vr: u32 = required(node, "valueReference")?
-            .parse()
-            .map_err(|e| format!("{name}: valueReference: {e}"))?;
-        let kind = kind(node, enums).map_err(|e| format!("{name}: {e}"))?;
-        let len = length(node).map_err(|e| format!("{name}: {e}"))?;
+        let typed = || {
+            let vr: u32 = required(node, "valueReference")?
+                .parse()
+                .map_err(Error::ValueReference)?;
+            Ok((vr, kind(node, enums)?, length(node)?))
+        };
+        let (vr, kind, len) = typed().map_err(|e| of_variable(&name, e))?;
         for index in 0..len {
             out.push(Variable {
                 name: if node.children().any(|c| c.has_tag_name("Dimension")) {
@@ -54,7 +57,7 @@ fn type_units<'a>(root: roxmltree::Node<'a, 'a>) -> HashMap<&'a str, &'a str> {
         .collect()
 }
 
-fn kind(node: roxmltree::Node, enums: &Enums) -> Result<VarType, String> {
+fn kind(node: roxmltree::Node, enums: &Enums) -> Result<VarType> {
     Ok(match node.tag_name().name() {
         "Float64" | "Float32" => VarType::Real,
         "Int8" | "UInt8" | "Int16" | "UInt16" | "Int32" | "UInt32" | "Int64" | "UInt64" => {
@@ -66,28 +69,28 @@ fn kind(node: roxmltree::Node, enums: &Enums) -> Result<VarType, String> {
             let declared = node.attribute("declaredType").unwrap_or_default();
             VarType::Enumeration(enums.get(declared).cloned().unwrap_or_default())
         }
-        other => return Err(format!("unsupported type <{other}>")),
+        other => return Err(Error::UnknownType(other.to_string())),
     })
 }
 
 /// The number of values: the product of the fixed `Dimension`s (1 for a scalar).
-fn length(node: roxmltree::Node) -> Result<usize, String> {
+fn length(node: roxmltree::Node) -> Result<usize> {
     node.children()
         .filter(|c| c.has_tag_name("Dimension"))
         .try_fold(1usize, |n, d| {
             let size: usize = d
                 .attribute("start")
-                .ok_or("a Dimension without start (sized by a structural parameter)")?
+                .ok_or(Error::DimensionWithoutStart)?
                 .parse()
-                .map_err(|e| format!("Dimension start: {e}"))?;
+                .map_err(Error::DimensionStart)?;
             Ok(n * size)
         })
 }
 
 #[cfg(test)]
 mod tests {
-    use crate::fmu::description::{FmiVersion, ModelDescription};
-    use crate::fmu::variable::{Element, VarType};
+    use crate::description::{FmiVersion, ModelDescription};
+    use crate::variable::{Element, VarType};
 
     const XML: &str = r#"<?xml version="1.0"?>
 <fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}">

@@ -1,8 +1,8 @@
 //! The FMI 2.0 co-simulation calls.
 
 use super::calls::{Call, Calls};
-use crate::fmu::logger::{callbacks, Log};
-use crate::fmu::Fmu;
+use crate::logger::{callbacks, Log};
+use crate::Fmu;
 use fmi_sys::fmi2::{self as sys, Fmi2Binding};
 use std::ffi::{c_void, CString};
 

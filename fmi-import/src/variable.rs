@@ -1,6 +1,8 @@
 //! A master's view of one scalar variable, for FMI 2.0 and 3.0 alike, and the two XML helpers
 //! both descriptions' readers use.
 
+use crate::error::{Error, Result};
+
 /// Base type of a scalar variable; enumerations keep their items (name, value).
 #[derive(Debug, Clone, PartialEq)]
 pub enum VarType {
@@ -56,11 +58,20 @@ pub(super) fn child<'a>(
     node.children().find(|n| n.has_tag_name(tag))
 }
 
-pub(super) fn required(
-    node: roxmltree::Node,
-    attribute: &str,
-) -> std::result::Result<String, String> {
+/// The attribute's value, an error naming the element when it is missing.
+pub(super) fn required(node: roxmltree::Node, attribute: &'static str) -> Result<String> {
     node.attribute(attribute)
         .map(str::to_string)
-        .ok_or_else(|| format!("<{}> has no {attribute}", node.tag_name().name()))
+        .ok_or_else(|| Error::MissingAttribute {
+            element: node.tag_name().name().to_string(),
+            attribute,
+        })
+}
+
+/// `error` as the reason variable `name` cannot be read.
+pub(super) fn of_variable(name: &str, error: Error) -> Error {
+    Error::Variable {
+        name: name.to_string(),
+        source: Box::new(error),
+    }
 }

@@ -2,9 +2,8 @@
 //! (`description::Element`): an array is read and written whole and the element picked out.
 
 use super::calls::{Call, Calls};
-use crate::fmu::logger::{record3, Log};
-use crate::fmu::Element;
-use crate::fmu::Fmu;
+use crate::logger::{record3, Log};
+use crate::{Element, Fmu};
 use fmi_sys::fmi3::{self as sys, Fmi3Binding};
 use std::cell::{Cell, RefCell};
 use std::ffi::{c_void, CString};
@@ -231,7 +230,7 @@ impl Calls for V3 {
             return call(ERROR, "fmi3SetInt32");
         };
         let var = &self.fmu.description().variables[vr as usize];
-        if matches!(var.kind, crate::fmu::VarType::Enumeration(_)) {
+        if matches!(var.kind, crate::VarType::Enumeration(_)) {
             let v = i64::from(value);
             let s = unsafe { self.b().fmi3SetInt64(self.c, &e.vr, 1, &v, 1) };
             return call(s, "fmi3SetInt64");

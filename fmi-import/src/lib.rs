@@ -1,18 +1,22 @@
-//! Loading a `.fmu`: unzip it into a temporary folder, parse its modelDescription.xml, open its
-//! shared library for this platform through fmi-sys' `Fmi2Binding` or `Fmi3Binding`
-//! (libloading), by the FMU's FMI version.
+//! An importer of FMI 2.0 and 3.0 co-simulation FMUs, for any model: it unzips a `.fmu` into a
+//! temporary folder, reads its modelDescription.xml ([`ModelDescription`]), opens its shared
+//! library for this platform through fmi-sys' `Fmi2Binding` or `Fmi3Binding` (libloading), by
+//! the FMU's FMI version, and calls it ([`Instance`]: one set of calls for both versions),
+//! every status checked: what fails is an [`Error`] naming the file, the variable or the call,
+//! with the FMU's log message.
 
 mod description;
 mod description3;
+mod error;
 mod instance;
 mod logger;
 mod variable;
 
 pub use description::{FmiVersion, ModelDescription};
+pub use error::{Error, Result, Status};
 pub use instance::{Instance, State};
 pub use variable::{Element, VarType, Variable};
 
-use crate::error::{Error, Result};
 use fmi_platform::Platform;
 use fmi_sys::fmi2::Fmi2Binding;
 use fmi_sys::fmi3::Fmi3Binding;
@@ -44,35 +48,34 @@ impl Fmu {
     /// Unzips `path` and loads its binary for this platform.
     pub fn open(path: &Path) -> Result<Self> {
         let label = path.display().to_string();
-        let file = std::fs::File::open(path).map_err(|e| Error::Io(format!("{label}: {e}")))?;
-        let folder =
-            tempfile::tempdir().map_err(|e| Error::Io(format!("temporary folder: {e}")))?;
+        Self::load(path, &label).map_err(|e| Error::Load {
+            fmu: label,
+            source: Box::new(e),
+        })
+    }
+
+    /// [`Fmu::open`] but for the file's name in its errors.
+    fn load(path: &Path, label: &str) -> Result<Self> {
+        let file = std::fs::File::open(path).map_err(Error::Open)?;
+        let folder = tempfile::tempdir().map_err(Error::TempDir)?;
         zip::ZipArchive::new(file)
             .and_then(|mut z| z.extract(folder.path()))
-            .map_err(|e| Error::Load(format!("{label}: not a readable zip archive: {e}")))?;
-        let xml_path = folder.path().join("modelDescription.xml");
-        let xml = std::fs::read_to_string(&xml_path)
-            .map_err(|e| Error::Load(format!("{label}: modelDescription.xml: {e}")))?;
-        let description = ModelDescription::parse(&xml, &label)?;
+            .map_err(Error::Zip)?;
+        let xml = std::fs::read_to_string(folder.path().join("modelDescription.xml"))
+            .map_err(Error::ReadDescription)?;
+        let description = ModelDescription::read(&xml)?;
         // The platform this master was built for, whose binary it can load.
-        let host = Platform::host().map_err(|e| Error::Load(e.to_string()))?;
+        let host = Platform::host().map_err(Error::Platform)?;
         let platform = match description.fmi_version {
             FmiVersion::V2 => host.fmi2(),
             FmiVersion::V3 => host.fmi3(),
         };
-        let library = folder
-            .path()
-            .join("binaries")
+        let binary = Path::new("binaries")
             .join(&platform)
             .join(host.binary(&description.model_identifier));
+        let library = folder.path().join(&binary);
         if !library.is_file() {
-            return Err(Error::Load(format!(
-                "{label} has no binary for {platform}: {} missing",
-                library
-                    .strip_prefix(folder.path())
-                    .unwrap_or(&library)
-                    .display()
-            )));
+            return Err(Error::NoBinary { platform, binary });
         }
         // SAFETY: loading a shared library runs its initializers; an FMU is trusted code by the
         // nature of FMI. Missing FMI functions are reported when called.
@@ -80,10 +83,9 @@ impl Fmu {
             FmiVersion::V2 => unsafe { Fmi2Binding::new(&library) }.map(Binding::V2),
             FmiVersion::V3 => unsafe { Fmi3Binding::new(&library) }.map(Binding::V3),
         };
-        let binding =
-            opened.map_err(|e| Error::Load(format!("{label}: {}: {e}", library.display())))?;
+        let binding = opened.map_err(|source| Error::Library { library, source })?;
         Ok(Fmu(Arc::new(Loaded {
-            label,
+            label: label.to_string(),
             description,
             binding,
             folder,
