@@ -73,7 +73,7 @@ pub fn reference_for(scenario: &Scenario) -> Result<ReferenceResults, Error> {
         ArmConfig::default(),
         REFERENCE_TOLERANCE,
     )
-    .map_err(|e| Error::Scenario(format!("reference run: {e}")))
+    .map_err(|e| Error::ReferenceRun(Box::new(e)))
 }
 
 /// [`reference_for`] sampled at `times` (after 0, increasing) instead of its grid.
@@ -86,7 +86,7 @@ pub fn reference_at(scenario: &Scenario, times: &[f64]) -> Result<ReferenceResul
         ArmConfig::default(),
         REFERENCE_TOLERANCE,
     )
-    .map_err(|e| Error::Scenario(format!("reference run: {e}")))
+    .map_err(|e| Error::ReferenceRun(Box::new(e)))
 }
 
 /// The valve schedule and actuator parameters of the reference for `scenario`.
@@ -98,18 +98,22 @@ fn reference_inputs(scenario: &Scenario) -> Result<(Vec<(f64, f64)>, ActuatorPar
             ("needle1.effectiveArea", Some(a)) => actuator.needle1_effective_area = a,
             ("needle2.effectiveArea", Some(a)) => actuator.needle2_effective_area = a,
             _ => {
-                return Err(Error::Scenario(format!(
-                    "[actuator.parameters] `{name}`: the reference comparison supports only float supply.pressure, needle1.effectiveArea and needle2.effectiveArea"
-                )))
+                return Err(Error::Parameter {
+                    fmu: "actuator".into(),
+                    name: name.clone(),
+                    source: Box::new(Error::ReferenceActuator),
+                })
             }
         }
     }
     // The arm's solver tolerance is numerics, not physics: the reference keeps its own.
     let physics = |name: &&String| name.as_str() != "solver.relativeTolerance";
     if let Some(name) = scenario.arm.parameters.keys().find(physics) {
-        return Err(Error::Scenario(format!(
-            "[arm.parameters] `{name}`: the reference comparison runs the default arm only"
-        )));
+        return Err(Error::Parameter {
+            fmu: "arm".into(),
+            name: name.clone(),
+            source: Box::new(Error::ReferenceArm),
+        });
     }
     let schedule = scenario
         .valve
@@ -139,10 +143,9 @@ fn sample_at(
         .samples
         .get(k)
         .filter(|s| (s.time - t).abs() <= TIME_MATCH * REFERENCE_INTERVAL)
-        .ok_or_else(|| {
-            Error::Scenario(format!(
-                "no reference sample at t = {t} s (macro steps must be multiples of {REFERENCE_INTERVAL} s)"
-            ))
+        .ok_or(Error::NoReferenceSample {
+            t,
+            interval: REFERENCE_INTERVAL,
         })
 }
 

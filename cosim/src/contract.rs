@@ -31,7 +31,7 @@ pub const ARM: &[(&str, &str, &str)] = &[
 ];
 
 /// Every breach of `needs` by `fmu` (playing `role`), as one error listing them all.
-pub fn check(fmu: &Fmu, role: &str, needs: &[(&str, &str, &str)]) -> Result<()> {
+pub fn check(fmu: &Fmu, role: &'static str, needs: &[(&str, &str, &str)]) -> Result<()> {
     let d = fmu.description();
     let breaches: Vec<String> = needs
         .iter()
@@ -56,11 +56,11 @@ pub fn check(fmu: &Fmu, role: &str, needs: &[(&str, &str, &str)]) -> Result<()> 
     if breaches.is_empty() {
         Ok(())
     } else {
-        Err(Error::Contract(format!(
-            "{role} FMU {} ({}): {}",
-            fmu.label(),
-            d.model_name,
-            breaches.join("; ")
-        )))
+        Err(Error::Contract {
+            role,
+            fmu: fmu.label().to_string(),
+            model: d.model_name.clone(),
+            breaches,
+        })
     }
 }

@@ -105,12 +105,10 @@ fn simulate(
 fn require_rollback(fmus: &Fmus, scheme: Scheme) -> Result<()> {
     for fmu in [&fmus.actuator, &fmus.arm] {
         if !fmu.description().can_get_and_set_state {
-            return Err(Error::Contract(format!(
-                "{}: the {} scheme rolls back with fmi2GetFMUstate/SetFMUstate, \
-                 but canGetAndSetFMUstate is not true",
-                fmu.label(),
-                scheme.name()
-            )));
+            return Err(Error::NoRollback {
+                fmu: fmu.label().to_string(),
+                scheme: scheme.name(),
+            });
         }
     }
     Ok(())

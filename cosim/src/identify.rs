@@ -9,6 +9,7 @@
 //! FlexibleArm's own ([`physics::arm::FlexibleBar`]), so the q_r are directly comparable to
 //! its `arm.q[r]`.
 
+use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector, SVector};
 use physics::arm::model::ArmConfig;
 use physics::arm::modes::ModeShapes;
@@ -47,18 +48,19 @@ pub struct Identified {
 
 impl StrainIdentification {
     /// G from the arm's modes (`arm.modes` of them) at the gauge positions (m from the root).
-    pub fn new(arm: &ArmParams, gauges: &[f64; GAUGES]) -> Result<Self, String> {
-        let bar = FlexibleBar::new(arm).map_err(|e| e.to_string())?;
+    pub fn new(arm: &ArmParams, gauges: &[f64; GAUGES]) -> Result<Self> {
+        let bar = FlexibleBar::new(arm)?;
         let l = arm.length;
-        if let Some((i, x)) = gauges
+        if let Some((i, &position)) = gauges
             .iter()
             .enumerate()
             .find(|(_, x)| !(x.is_finite() && (0.0..=l).contains(*x)))
         {
-            return Err(format!(
-                "gauge.position[{}] = {x} m is not on the arm (0…{l} m)",
-                i + 1
-            ));
+            return Err(Error::GaugeOffArm {
+                gauge: i + 1,
+                position,
+                length: l,
+            });
         }
         let n = bar.modes.count();
         let half_d = arm.outer_diameter / 2.0;
@@ -69,11 +71,11 @@ impl StrainIdentification {
         let (max, min) = (svd.singular_values.max(), svd.singular_values.min());
         // NaN singular values fail this test too.
         if min.is_nan() || min <= MIN_SINGULAR_RATIO * max {
-            return Err(format!(
-                "the gauge positions cannot separate {n} modes (singular values of G from {max:e} down to {min:e})"
-            ));
+            return Err(Error::GaugesInseparable { modes: n, max, min });
         }
-        let pseudo_inverse = svd.pseudo_inverse(0.0)?;
+        let pseudo_inverse = svd
+            .pseudo_inverse(0.0)
+            .expect("U and V were computed and the threshold is not negative");
         let tip = DVector::from_fn(n, |r, _| bar.modes.eval(r, l).value);
         Ok(Self {
             pseudo_inverse,
@@ -83,7 +85,7 @@ impl StrainIdentification {
     }
 
     /// With the FlexibleArm declaration's start values, `modes` modes.
-    pub fn with_defaults(modes: usize) -> Result<Self, String> {
+    pub fn with_defaults(modes: usize) -> Result<Self> {
         let config = ArmConfig::default();
         let arm = ArmParams {
             modes,
@@ -135,12 +137,12 @@ fn strain_column(i: usize) -> String {
 
 /// Parses CSV text with a header naming `time` and `strain[1]` … `strain[8]` (any order,
 /// other columns ignored, names optionally in double quotes). Empty lines are skipped.
-pub fn parse_strain_csv(text: &str) -> Result<StrainSeries, String> {
+pub fn parse_strain_csv(text: &str) -> Result<StrainSeries> {
     let mut lines = text
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines.next().ok_or("strain CSV is empty")?;
+    let (_, header) = lines.next().ok_or(Error::EmptyStrainCsv)?;
     let names: Vec<&str> = header
         .split(',')
         .map(|c| c.trim().trim_matches('"'))
@@ -149,28 +151,28 @@ pub fn parse_strain_csv(text: &str) -> Result<StrainSeries, String> {
         names
             .iter()
             .position(|c| *c == name)
-            .ok_or_else(|| format!("strain CSV has no column `{name}`"))
+            .ok_or_else(|| Error::NoStrainColumn(name.to_string()))
     };
     let time_col = find(TIME_COLUMN)?;
     let strain_cols: Vec<usize> = (0..GAUGES)
         .map(|i| find(&strain_column(i)))
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_>>()?;
     let mut series = StrainSeries::default();
     for (index, line) in lines {
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        let value = |col: usize| -> Result<f64, String> {
-            let cell = cells.get(col).ok_or_else(|| {
-                format!(
-                    "line {}: {} cells, column {} missing",
-                    index + 1,
-                    cells.len(),
-                    col + 1
-                )
+        let value = |col: usize| -> Result<f64> {
+            let cell = cells.get(col).ok_or(Error::MissingCell {
+                line: index + 1,
+                cells: cells.len(),
+                column: col + 1,
             })?;
             cell.parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("line {}: `{cell}` is not a finite number", index + 1))
+                .ok_or_else(|| Error::NotANumber {
+                    line: index + 1,
+                    cell: cell.to_string(),
+                })
         };
         series.time.push(value(time_col)?);
         let mut s = [0.0; GAUGES];
@@ -203,11 +205,18 @@ pub fn identified_csv(ident: &StrainIdentification, series: &StrainSeries) -> St
 /// The CLI's `identify`: reads `input` (columns `time`, `strain[1]` … `strain[8]`), identifies
 /// `modes` modal coordinates with the FlexibleArm's default parameters and gauge positions,
 /// and writes `output` (`time,q[1],…,q[n],tip.deflection`).
-pub fn identify_csv(input: &Path, output: &Path, modes: usize) -> Result<(), String> {
+pub fn identify_csv(input: &Path, output: &Path, modes: usize) -> Result<()> {
     let ident = StrainIdentification::with_defaults(modes)?;
-    let text = std::fs::read_to_string(input)
-        .map_err(|e| format!("cannot read {}: {e}", input.display()))?;
-    let series = parse_strain_csv(&text).map_err(|e| format!("{}: {e}", input.display()))?;
-    std::fs::write(output, identified_csv(&ident, &series))
-        .map_err(|e| format!("cannot write {}: {e}", output.display()))
+    let text = std::fs::read_to_string(input).map_err(|source| Error::Read {
+        path: input.to_path_buf(),
+        source,
+    })?;
+    let series = parse_strain_csv(&text).map_err(|e| Error::StrainFile {
+        path: input.to_path_buf(),
+        source: Box::new(e),
+    })?;
+    std::fs::write(output, identified_csv(&ident, &series)).map_err(|source| Error::Write {
+        path: output.to_path_buf(),
+        source,
+    })
 }

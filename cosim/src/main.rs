@@ -95,9 +95,7 @@ fn main() -> ExitCode {
             step,
             no_plots,
         } => run(scenario.as_deref(), &fmus, &out, scheme, step, !no_plots),
-        Command::Identify { input, out, modes } => {
-            identify::identify_csv(&input, &out, modes).map_err(Error::Io)
-        }
+        Command::Identify { input, out, modes } => identify::identify_csv(&input, &out, modes),
         Command::CouplingError {
             scenario,
             fmus,
@@ -132,12 +130,12 @@ fn load_scenario(path: Option<&Path>) -> Result<Scenario, Error> {
 
 /// Both FMUs, with a hint to build them when one is missing.
 fn open_fmus(paths: &FmuPaths) -> Result<Fmus, Error> {
-    for (what, path) in [("actuator", &paths.actuator), ("arm", &paths.arm)] {
+    for (role, path) in [("actuator", &paths.actuator), ("arm", &paths.arm)] {
         if !path.is_file() {
-            return Err(Error::Io(format!(
-                "{what} FMU {} not found (build it with `bash scripts/build.sh`)",
-                path.display()
-            )));
+            return Err(Error::FmuNotFound {
+                role,
+                path: path.clone(),
+            });
         }
     }
     Fmus::open(&paths.actuator, &paths.arm)
@@ -158,7 +156,10 @@ fn run(
     }
     let scheme = scheme.unwrap_or(scenario.scheme);
     let fmus = open_fmus(paths)?;
-    std::fs::create_dir_all(out).map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|source| Error::CreateDir {
+        path: out.to_path_buf(),
+        source,
+    })?;
     let results = simulate(&scenario, &fmus, scheme);
     save(&results, &scenario, out, figures)?;
     results.error.map_or(Ok(()), Err)
@@ -196,11 +197,16 @@ fn coupling_error(
         print!("{page}");
         return Ok(());
     }
-    let written = out
-        .parent()
-        .map_or(Ok(()), std::fs::create_dir_all)
-        .and_then(|()| std::fs::write(out, page));
-    written.map_err(|e| Error::Io(format!("cannot write {}: {e}", out.display())))?;
+    if let Some(folder) = out.parent() {
+        std::fs::create_dir_all(folder).map_err(|source| Error::CreateDir {
+            path: folder.to_path_buf(),
+            source,
+        })?;
+    }
+    std::fs::write(out, page).map_err(|source| Error::Write {
+        path: out.to_path_buf(),
+        source,
+    })?;
     eprintln!("flexarm-cosim: wrote {}", out.display());
     Ok(())
 }

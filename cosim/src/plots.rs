@@ -101,7 +101,7 @@ pub fn paper_figures(results: &Results, out: &Path, prefix: &str) -> Result<Vec<
         .iter()
         .map(|f| {
             let path = out.join(format!("{prefix}_{}.png", f.file));
-            draw(results, f, &path).map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+            draw(results, f, &path)?;
             Ok(path)
         })
         .collect()
@@ -119,8 +119,12 @@ fn range(series: &[Vec<f64>]) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
-fn draw(results: &Results, fig: &Figure, path: &Path) -> std::result::Result<(), String> {
-    let time = results.require("time").map_err(|e| e.to_string())?;
+fn draw(results: &Results, fig: &Figure, path: &Path) -> Result<()> {
+    let plot = |e: DrawingAreaErrorKind<_>| Error::Plot {
+        path: path.to_path_buf(),
+        source: Box::new(e),
+    };
+    let time = results.require("time")?;
     let series: Vec<Vec<f64>> = fig
         .curves
         .iter()
@@ -131,19 +135,18 @@ fn draw(results: &Results, fig: &Figure, path: &Path) -> std::result::Result<(),
                 .map(|v| v * c.scale)
                 .collect())
         })
-        .collect::<Result<_>>()
-        .map_err(|e| e.to_string())?;
+        .collect::<Result<_>>()?;
     let (y0, y1) = range(&series);
     let t1 = time.last().copied().unwrap_or(1.0).max(1e-9);
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    root.fill(&WHITE).map_err(plot)?;
     let mut chart = ChartBuilder::on(&root)
         .caption(fig.caption, (FONT, 24))
         .margin(16)
         .x_label_area_size(50)
         .y_label_area_size(80)
         .build_cartesian_2d(0.0..t1, y0..y1)
-        .map_err(|e| e.to_string())?;
+        .map_err(plot)?;
     chart
         .configure_mesh()
         .x_desc("time [s]")
@@ -151,7 +154,7 @@ fn draw(results: &Results, fig: &Figure, path: &Path) -> std::result::Result<(),
         .label_style((FONT, 16))
         .axis_desc_style((FONT, 18))
         .draw()
-        .map_err(|e| e.to_string())?;
+        .map_err(plot)?;
     for (curve, ys) in fig.curves.iter().zip(&series) {
         let color = curve.color;
         chart
@@ -159,7 +162,7 @@ fn draw(results: &Results, fig: &Figure, path: &Path) -> std::result::Result<(),
                 time.iter().copied().zip(ys.iter().copied()),
                 color.stroke_width(2),
             ))
-            .map_err(|e| e.to_string())?
+            .map_err(plot)?
             .label(curve.label)
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
@@ -172,6 +175,6 @@ fn draw(results: &Results, fig: &Figure, path: &Path) -> std::result::Result<(),
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
-        .map_err(|e| e.to_string())?;
-    root.present().map_err(|e| e.to_string())
+        .map_err(plot)?;
+    root.present().map_err(plot)
 }

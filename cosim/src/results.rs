@@ -100,12 +100,15 @@ impl Results {
     /// Like `column`, an error naming the column when it is missing.
     pub fn require(&self, name: &str) -> Result<&[f64]> {
         self.column(name)
-            .ok_or_else(|| Error::Contract(format!("results have no column `{name}`")))
+            .ok_or_else(|| Error::NoColumn(name.to_string()))
     }
 
     /// Writes CSV: a header of column names, one row per sample, full precision.
     pub fn write_csv(&self, path: &Path) -> Result<()> {
-        let io = |e: std::io::Error| Error::Io(format!("{}: {e}", path.display()));
+        let io = |source| Error::Write {
+            path: path.to_path_buf(),
+            source,
+        };
         let file = std::fs::File::create(path).map_err(io)?;
         let mut w = std::io::BufWriter::new(file);
         writeln!(w, "{}", self.columns.join(",")).map_err(io)?;

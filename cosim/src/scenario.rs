@@ -116,14 +116,14 @@ impl Scheme {
 }
 
 impl FromStr for Scheme {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, String> {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
         Scheme::all()
             .into_iter()
             .find(|k| k.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<_> = Scheme::all().iter().map(|k| k.name()).collect();
-                format!("unknown coupling scheme {s:?}; known: {}", names.join(", "))
+            .ok_or_else(|| Error::UnknownScheme {
+                name: s.to_string(),
+                known: Scheme::all().iter().map(|k| k.name()).collect(),
             })
     }
 }
@@ -184,6 +184,21 @@ impl Valve {
             .last()
             .map_or(0.0, |[_, c]| *c)
     }
+
+    /// The first schedule entry out of order or out of range, if any.
+    fn refused(&self) -> Option<Error> {
+        let mut last = f64::NEG_INFINITY;
+        for (entry, &[time, command]) in self.schedule.iter().enumerate() {
+            if !(time.is_finite() && time >= 0.0 && time > last) {
+                return Some(Error::ScheduleTime { entry, time });
+            }
+            if !(-1.0..=1.0).contains(&command) {
+                return Some(Error::ScheduleCommand { entry, command });
+            }
+            last = time;
+        }
+        None
+    }
 }
 
 /// Settings of one FMU.
@@ -239,17 +254,20 @@ pub struct Scenario {
 impl Scenario {
     /// Parses and validates TOML text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
-        let s: Scenario =
-            toml::from_str(text).map_err(|e| Error::Scenario(format!("{origin}: {e}")))?;
-        s.validate()
-            .map_err(|m| Error::Scenario(format!("{origin}: {m}")))?;
+        let s: Scenario = toml::from_str(text).map_err(|source| Error::ParseScenario {
+            origin: origin.to_string(),
+            source,
+        })?;
+        s.validate(|| origin.to_string())?;
         Ok(s)
     }
 
     /// Reads and parses a scenario file.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Io(format!("scenario {}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
         Self::parse(&text, &path.display().to_string())
     }
 
@@ -261,16 +279,14 @@ impl Scenario {
     /// The same scenario with another macro step (validated).
     pub fn with_macro_step(mut self, h: f64) -> Result<Self> {
         self.macro_step = h;
-        self.validate()
-            .map_err(|m| Error::Scenario(format!("macro step {h}: {m}")))?;
+        self.validate(|| format!("macro step {h}"))?;
         Ok(self)
     }
 
     /// The same scenario with another stop time (validated).
     pub fn with_stop_time(mut self, t: f64) -> Result<Self> {
         self.stop_time = t;
-        self.validate()
-            .map_err(|m| Error::Scenario(format!("stop time {t}: {m}")))?;
+        self.validate(|| format!("stop time {t}"))?;
         Ok(self)
     }
 
@@ -279,48 +295,46 @@ impl Scenario {
         (self.stop_time / self.macro_step - 1e-9).ceil() as usize
     }
 
-    fn validate(&self) -> std::result::Result<(), String> {
-        let positive = |v: f64, what: &str| {
-            (v.is_finite() && v > 0.0)
-                .then_some(())
-                .ok_or(format!("{what} = {v} must be finite and > 0"))
-        };
-        positive(self.stop_time, "stop_time")?;
-        positive(self.macro_step, "macro_step")?;
+    /// Checks the settings; `context` names what was read or changed in the error.
+    fn validate(&self, context: impl FnOnce() -> String) -> Result<()> {
+        self.settings_refused().map_or(Ok(()), |refused| {
+            Err(Error::Scenario {
+                context: context(),
+                source: Box::new(refused),
+            })
+        })
+    }
+
+    /// The first setting that does not hold, if any.
+    fn settings_refused(&self) -> Option<Error> {
+        let positive = [
+            ("stop_time", self.stop_time),
+            ("macro_step", self.macro_step),
+            ("adaptive.min_step", self.adaptive.min_step),
+            ("adaptive.tolerance", self.adaptive.tolerance),
+            ("adaptive.force_tolerance", self.adaptive.force_tolerance),
+        ];
+        if let Some(&(setting, value)) = positive.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0))
+        {
+            return Some(Error::NotPositive { setting, value });
+        }
         if self.macro_step > self.stop_time {
-            return Err(format!(
-                "macro_step = {} exceeds stop_time = {}",
-                self.macro_step, self.stop_time
-            ));
+            return Some(Error::StepExceedsStop {
+                macro_step: self.macro_step,
+                stop_time: self.stop_time,
+            });
         }
-        positive(self.adaptive.min_step, "adaptive.min_step")?;
-        positive(self.adaptive.tolerance, "adaptive.tolerance")?;
-        positive(self.adaptive.force_tolerance, "adaptive.force_tolerance")?;
-        if !(self.adaptive.relative_tolerance.is_finite()
-            && self.adaptive.relative_tolerance >= 0.0)
-        {
-            return Err("adaptive.relative_tolerance must be finite and >= 0".into());
+        let adaptive = &self.adaptive;
+        if !(adaptive.relative_tolerance.is_finite() && adaptive.relative_tolerance >= 0.0) {
+            return Some(Error::RelativeTolerance);
         }
-        if !(self.adaptive.max_step.is_finite() && self.adaptive.max_step >= self.adaptive.min_step)
-        {
-            return Err(format!(
-                "adaptive.max_step = {} must be finite and >= adaptive.min_step = {}",
-                self.adaptive.max_step, self.adaptive.min_step
-            ));
+        if !(adaptive.max_step.is_finite() && adaptive.max_step >= adaptive.min_step) {
+            return Some(Error::MaxStep {
+                max: adaptive.max_step,
+                min: adaptive.min_step,
+            });
         }
-        let mut last = f64::NEG_INFINITY;
-        for (i, &[t, c]) in self.valve.schedule.iter().enumerate() {
-            if !(t.is_finite() && t >= 0.0 && t > last) {
-                return Err(format!(
-                    "valve.schedule[{i}]: time {t} must be >= 0 and after the previous step"
-                ));
-            }
-            if !(-1.0..=1.0).contains(&c) {
-                return Err(format!("valve.schedule[{i}]: command {c} is outside -1..1"));
-            }
-            last = t;
-        }
-        Ok(())
+        self.valve.refused()
     }
 }
 
@@ -345,27 +359,20 @@ mod tests {
     fn a_shorter_stop_time_takes_fewer_steps_and_a_bad_one_is_named() {
         let s = Scenario::paper().with_stop_time(2.0).unwrap();
         assert_eq!(s.steps() as f64 * s.macro_step, 2.0);
-        let e = Scenario::paper()
-            .with_stop_time(1e-4)
-            .unwrap_err()
-            .to_string();
+        let e = crate::report(&Scenario::paper().with_stop_time(1e-4).unwrap_err());
         assert!(e.contains("stop time") && e.contains("exceeds"), "{e}");
     }
 
     #[test]
     fn bad_settings_are_named() {
         let bad = PAPER.replace("macro_step = 0.001", "macro_step = -1.0");
-        let e = Scenario::parse(&bad, "x.toml").unwrap_err().to_string();
+        let refused =
+            |text: &str, origin| crate::report(&Scenario::parse(text, origin).unwrap_err());
+        let e = refused(&bad, "x.toml");
         assert!(e.contains("x.toml") && e.contains("macro_step"), "{e}");
         let bad = PAPER.replace("[1.5, 0.0]", "[1.5, 2.0]");
-        assert!(Scenario::parse(&bad, "x")
-            .unwrap_err()
-            .to_string()
-            .contains("outside -1..1"));
+        assert!(refused(&bad, "x").contains("outside -1..1"));
         let bad = PAPER.replace("\"gauss-seidel-admittance\"", "\"newton\"");
-        assert!(Scenario::parse(&bad, "x")
-            .unwrap_err()
-            .to_string()
-            .contains("unknown coupling scheme"));
+        assert!(refused(&bad, "x").contains("unknown coupling scheme"));
     }
 }

@@ -24,7 +24,7 @@ fn a_missing_variable_is_named_with_what_was_expected() {
     let e = Fmus::open(&common::actuator(), &arm).err().unwrap();
     let m = e.to_string();
     println!("{m}");
-    assert!(matches!(e, Error::Contract(_)));
+    assert!(matches!(e, Error::Contract { .. }));
     assert!(
         m.contains("arm FMU") && m.contains(&arm.display().to_string()),
         "{m}"

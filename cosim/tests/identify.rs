@@ -149,7 +149,8 @@ fn csv_round_trip() {
         assert!((row[1] - o.q[0]).abs() < 1e-10 * o.q[0].abs().max(1e-6));
         assert!((row[5] - o.tip_deflection).abs() < 1e-12);
     }
-    let err = identify_csv(&dir.path().join("missing.csv"), &output, 4).unwrap_err();
+    let err =
+        cosim::report(&identify_csv(&dir.path().join("missing.csv"), &output, 4).unwrap_err());
     assert!(err.contains("missing.csv"), "{err}");
 }
 
@@ -157,14 +158,23 @@ fn csv_round_trip() {
 #[test]
 fn bad_input_is_named() {
     let header = "time,strain[1],strain[2],strain[3],strain[4],strain[5],strain[6],strain[7]";
-    assert!(parse_strain_csv(header).unwrap_err().contains("strain[8]"));
+    assert!(parse_strain_csv(header)
+        .unwrap_err()
+        .to_string()
+        .contains("strain[8]"));
     let bad = format!("{header},strain[8]\n0,1,2,3,x,5,6,7,8\n");
-    assert!(parse_strain_csv(&bad).unwrap_err().contains("line 2"));
+    assert!(parse_strain_csv(&bad)
+        .unwrap_err()
+        .to_string()
+        .contains("line 2"));
     assert!(StrainIdentification::with_defaults(9)
         .unwrap_err()
+        .to_string()
         .contains("arm.modes"));
     let config = ArmConfig::default();
     let same = [config.gauges[0]; GAUGES];
-    let err = StrainIdentification::new(&config.arm, &same).unwrap_err();
+    let err = StrainIdentification::new(&config.arm, &same)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("cannot separate"), "{err}");
 }

@@ -169,7 +169,7 @@ fn base_angle_converges_with_the_tolerance() {
 fn bad_input_is_named() {
     let a = ActuatorParams::default();
     let c = ArmConfig::default();
-    let err = |r: Result<ReferenceResults, String>| r.expect_err("must fail");
+    let err = |r: Result<ReferenceResults, cosim::Error>| cosim::report(&r.expect_err("must fail"));
     assert!(
         err(run_reference(&[(0.0, 2.0)], 1.0, 0.1, a, c.clone(), 1e-6)).contains("valve.command")
     );

@@ -80,9 +80,7 @@ fn run(
         s = s.with_stop_time(t).map_err(fail)?;
     }
     let scheme = match scheme {
-        Some(name) => name
-            .parse::<Scheme>()
-            .map_err(|m| fail(Error::Scenario(m)))?,
+        Some(name) => name.parse::<Scheme>().map_err(fail)?,
         None => s.scheme,
     };
     let results = py.detach(|| cosim::run(&s, &fmus.fmus, scheme));

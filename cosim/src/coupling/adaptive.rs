@@ -135,7 +135,7 @@ impl Master {
                 Attempt::Discarded => {
                     self.roll_back()?;
                     if h_try <= bounds.min_step {
-                        return Err(discard_at_min_step(t, h_try));
+                        return Err(Error::DiscardAtMinStep { t, h: h_try });
                     }
                     h = (h_try * DISCARD_SHRINK).max(bounds.min_step);
                 }
@@ -323,12 +323,6 @@ fn discarded(step: Result<()>) -> Result<bool> {
         }
         Err(e) => Err(e),
     }
-}
-
-fn discard_at_min_step(t: f64, h: f64) -> Error {
-    Error::Scenario(format!(
-        "adaptive: a step of {h} s from t = {t} s was discarded at adaptive.min_step"
-    ))
 }
 
 #[cfg(test)]

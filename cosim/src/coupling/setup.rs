@@ -100,40 +100,66 @@ pub fn real_outputs(fmu: &Fmu) -> Vec<&Variable> {
 /// Sets the scenario's parameter overrides, each by its declared type.
 pub fn apply_parameters(i: &Instance, parameters: &BTreeMap<String, toml::Value>) -> Result<()> {
     for (name, value) in parameters {
-        let bad = |m: String| Error::Scenario(format!("[{}.parameters] `{name}`: {m}", i.name()));
-        let v = i
-            .fmu()
-            .description()
-            .variable(name)
-            .ok_or_else(|| bad(format!("{} has no such variable", i.fmu().label())))?;
-        if v.causality != "parameter" {
-            return Err(bad(format!("is a {}, not a parameter", v.causality)));
-        }
-        match (&v.kind, value) {
-            (VarType::Real, toml::Value::Float(x)) => i.set_real(name, *x),
-            (VarType::Real, toml::Value::Integer(n)) => i.set_real(name, *n as f64),
-            (VarType::Integer | VarType::Enumeration(_), toml::Value::Integer(n)) => {
-                let n = i32::try_from(*n).map_err(|_| bad(format!("{n} is out of range")))?;
-                i.set_integer(name, n)
-            }
-            (VarType::Enumeration(items), toml::Value::String(s)) => {
-                let Some((_, n)) = items.iter().find(|(item, _)| item == s) else {
-                    let known: Vec<&str> = items.iter().map(|(k, _)| k.as_str()).collect();
-                    return Err(bad(format!("no item {s:?}; known: {}", known.join(", "))));
-                };
-                i.set_integer(name, *n)
-            }
-            (VarType::Boolean, toml::Value::Boolean(b)) => i.set_boolean(name, *b),
-            (kind, value) => {
-                return Err(bad(format!(
-                    "a {} cannot be set to the {} {value}",
-                    kind.name(),
-                    value.type_str()
-                )))
-            }
+        let setting = setting(i, name, value).map_err(|e| Error::Parameter {
+            fmu: i.name().to_string(),
+            name: name.clone(),
+            source: Box::new(e),
+        })?;
+        match setting {
+            Setting::Real(x) => i.set_real(name, x),
+            Setting::Integer(n) => i.set_integer(name, n),
+            Setting::Boolean(b) => i.set_boolean(name, b),
         }?;
     }
     Ok(())
+}
+
+/// An override as the FMI call that sets it takes it.
+enum Setting {
+    Real(f64),
+    /// Also an enumeration's item.
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// The override of `name`, an error saying why when the FMU has no such parameter or the value
+/// does not fit it (what the FMU itself refuses comes from its call, with its log message).
+fn setting(i: &Instance, name: &str, value: &toml::Value) -> Result<Setting> {
+    let v = i
+        .fmu()
+        .description()
+        .variable(name)
+        .ok_or_else(|| Error::NoSuchVariable {
+            fmu: i.fmu().label().to_string(),
+        })?;
+    if v.causality != "parameter" {
+        return Err(Error::NotAParameter {
+            causality: v.causality.clone(),
+        });
+    }
+    Ok(match (&v.kind, value) {
+        (VarType::Real, toml::Value::Float(x)) => Setting::Real(*x),
+        (VarType::Real, toml::Value::Integer(n)) => Setting::Real(*n as f64),
+        (VarType::Integer | VarType::Enumeration(_), toml::Value::Integer(n)) => {
+            Setting::Integer(i32::try_from(*n).map_err(|_| Error::OutOfRange(*n))?)
+        }
+        (VarType::Enumeration(items), toml::Value::String(s)) => {
+            let Some((_, n)) = items.iter().find(|(item, _)| item == s) else {
+                return Err(Error::NoItem {
+                    item: s.clone(),
+                    known: items.iter().map(|(k, _)| k.clone()).collect(),
+                });
+            };
+            Setting::Integer(*n)
+        }
+        (VarType::Boolean, toml::Value::Boolean(b)) => Setting::Boolean(*b),
+        (kind, value) => {
+            return Err(Error::WrongType {
+                kind: kind.name(),
+                value: value.clone(),
+            })
+        }
+    })
 }
 
 /// Initialization Mode as the paper starts: the arm reports its static rod force and piston

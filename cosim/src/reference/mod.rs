@@ -16,6 +16,7 @@ pub mod coupled;
 pub mod friction;
 pub mod series;
 
+use crate::error::{Error, Result};
 use coupled::{CoupledSystem, Pneumatics, QUADRATURE_COUNT, Q_DISSIPATED, Q_FRICTION_WORK};
 use coupled::{Q_MASSES, Q_ROD_WORK};
 use physics::actuator::chambers::{EXHAUST, P1A, P1C, P2A, P2C, STATES, SUPPLY};
@@ -57,7 +58,7 @@ pub fn run_reference(
     actuator: ActuatorParams,
     arm: ArmConfig,
     tolerance: f64,
-) -> Result<ReferenceResults, String> {
+) -> Result<ReferenceResults> {
     validate_run(schedule, stop, output_interval, tolerance)?;
     let outputs = (stop / output_interval - TIME_SLACK).ceil() as usize;
     let times: Vec<f64> = (1..=outputs)
@@ -66,8 +67,7 @@ pub fn run_reference(
     sample_run(
         schedule,
         &times,
-        Run::new(actuator, arm, tolerance, TIME_SLACK * output_interval)
-            .map_err(|e| e.to_string())?,
+        Run::new(actuator, arm, tolerance, TIME_SLACK * output_interval)?,
     )
 }
 
@@ -79,27 +79,23 @@ pub fn run_reference_at(
     actuator: ActuatorParams,
     arm: ArmConfig,
     tolerance: f64,
-) -> Result<ReferenceResults, String> {
+) -> Result<ReferenceResults> {
     let stop = times.last().copied().unwrap_or(0.0);
     validate_run(schedule, stop, stop, tolerance)?;
     if times.windows(2).any(|w| w[1] <= w[0]) || times[0] <= 0.0 {
-        return Err("sample times must increase from after t = 0".into());
+        return Err(Error::SampleTimes);
     }
     sample_run(
         schedule,
         times,
-        Run::new(actuator, arm, tolerance, TIME_SLACK * MIN_SPACING).map_err(|e| e.to_string())?,
+        Run::new(actuator, arm, tolerance, TIME_SLACK * MIN_SPACING)?,
     )
 }
 
 /// The spacing of sample times below which [`run_reference_at`] may merge two of them (s).
 const MIN_SPACING: f64 = 1e-6;
 
-fn sample_run(
-    schedule: &[(f64, f64)],
-    times: &[f64],
-    mut run: Run,
-) -> Result<ReferenceResults, String> {
+fn sample_run(schedule: &[(f64, f64)], times: &[f64], mut run: Run) -> Result<ReferenceResults> {
     let mut results = ReferenceResults::default();
     results.samples.push(run.sample());
     let mut changes = schedule.iter().peekable();
@@ -121,31 +117,25 @@ fn validate_run(
     stop: f64,
     output_interval: f64,
     tolerance: f64,
-) -> Result<(), String> {
+) -> Result<()> {
     if !(stop.is_finite() && stop > 0.0) {
-        return Err(format!("stop time must be finite and > 0, got {stop}"));
+        return Err(Error::StopTime(stop));
     }
     if !(output_interval.is_finite() && output_interval > 0.0) {
-        return Err(format!(
-            "output interval must be finite and > 0, got {output_interval}"
-        ));
+        return Err(Error::OutputInterval(output_interval));
     }
     if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0) {
-        return Err(format!("tolerance must be in (0, 1), got {tolerance}"));
+        return Err(Error::Tolerance(tolerance));
     }
     let mut previous = f64::NEG_INFINITY;
-    for (i, &(t, u)) in schedule.iter().enumerate() {
-        if !(t.is_finite() && t >= previous) {
-            return Err(format!(
-                "schedule entry {i}: time {t} is not finite or goes back in time"
-            ));
+    for (entry, &(time, command)) in schedule.iter().enumerate() {
+        if !(time.is_finite() && time >= previous) {
+            return Err(Error::EntryTime { entry, time });
         }
-        if !(u.is_finite() && (-1.0..=1.0).contains(&u)) {
-            return Err(format!(
-                "schedule entry {i}: valve.command = {u} is outside -1..1"
-            ));
+        if !(command.is_finite() && (-1.0..=1.0).contains(&command)) {
+            return Err(Error::EntryCommand { entry, command });
         }
-        previous = t;
+        previous = time;
     }
     Ok(())
 }
@@ -167,7 +157,7 @@ impl Run {
         config: ArmConfig,
         tolerance: f64,
         min_advance: f64,
-    ) -> Result<Self, physics::Error> {
+    ) -> std::result::Result<Self, physics::Error> {
         // The FlexibleArm validates the configuration exactly as the FMU does.
         let static_force = FlexibleArm::new(config.clone())?.static_force();
         let arm = physics::arm::model::assemble(&config)?;
@@ -197,11 +187,11 @@ impl Run {
         })
     }
 
-    fn advance(&mut self, t: f64) -> Result<(), String> {
+    fn advance(&mut self, t: f64) -> Result<()> {
         if t > self.solver.t() + self.min_advance {
             self.solver
                 .advance_to(&mut self.sys, t)
-                .map_err(|e| format!("reference: {e}"))?;
+                .map_err(Error::Solver)?;
         }
         Ok(())
     }
@@ -254,7 +244,10 @@ impl Run {
 }
 
 /// The actuator's own initial pressures at rest at `x0` (its validation included), Pa.
-fn initial_pressures(params: ActuatorParams, x0: f64) -> Result<[f64; STATES], physics::Error> {
+fn initial_pressures(
+    params: ActuatorParams,
+    x0: f64,
+) -> std::result::Result<[f64; STATES], physics::Error> {
     let actuator = Actuator::new(params, x0)?;
     let o = actuator.outputs(&Inputs {
         position: x0,
