@@ -115,6 +115,7 @@ fn enumerations(root: roxmltree::Node) -> HashMap<String, Vec<(String, i32)>> {
         .collect()
 }
 
+/// One FMI 2.0 `<ScalarVariable>`; what is wrong in it comes with the variable's name.
 fn variable(
     node: roxmltree::Node,
     enums: &HashMap<String, Vec<(String, i32)>>,
@@ -203,5 +204,14 @@ mod tests {
             ModelDescription::read(&v1),
             Err(Error::FmiVersion { found }) if found == "1.0"
         ));
+    }
+
+    #[test]
+    fn a_variable_that_does_not_read_is_named() {
+        let bad = XML.replace("valueReference=\"3\"", "valueReference=\"three\"");
+        let Err(Error::Variable { name, source }) = ModelDescription::read(&bad) else {
+            panic!("a valueReference that is no number is refused")
+        };
+        assert!(name == "x" && matches!(*source, Error::ValueReference(_)));
     }
 }
