@@ -73,7 +73,7 @@ pub fn reference_for(scenario: &Scenario) -> Result<ReferenceResults, Error> {
         ArmConfig::default(),
         REFERENCE_TOLERANCE,
     )
-    .map_err(|e| Error::Scenario(format!("reference run: {e}")))
+    .map_err(|e| Error::ReferenceRun(Box::new(e)))
 }
 
 /// [`reference_for`] sampled at `times` (after 0, increasing) instead of its grid.
@@ -86,7 +86,7 @@ pub fn reference_at(scenario: &Scenario, times: &[f64]) -> Result<ReferenceResul
         ArmConfig::default(),
         REFERENCE_TOLERANCE,
     )
-    .map_err(|e| Error::Scenario(format!("reference run: {e}")))
+    .map_err(|e| Error::ReferenceRun(Box::new(e)))
 }
 
 /// A scenario's value for the actuator parameter `name` (an integer also where a real is
@@ -107,18 +107,29 @@ fn value_of(p: &ActuatorParams, name: &str, value: &toml::Value) -> Option<Value
 fn reference_inputs(scenario: &Scenario) -> Result<(Vec<(f64, f64)>, ActuatorParams), Error> {
     let mut actuator = ActuatorParams::default();
     for (name, value) in &scenario.actuator.parameters {
-        let parameter = |e: &dyn std::fmt::Display| {
-            Error::Scenario(format!("[actuator.parameters] `{name}` = {value}: {e}"))
+        let parameter = |source: Error| Error::Parameter {
+            fmu: "actuator".into(),
+            name: name.clone(),
+            source: Box::new(source),
         };
-        let v = value_of(&actuator, name, value).ok_or_else(|| parameter(&"not a number"))?;
-        actuator.set(name, v).map_err(|e| parameter(&e))?;
+        let v = value_of(&actuator, name, value).ok_or_else(|| {
+            parameter(Error::WrongType {
+                kind: "parameter",
+                value: value.clone(),
+            })
+        })?;
+        actuator
+            .set(name, v)
+            .map_err(|e| parameter(Error::ReferenceActuator(e)))?;
     }
     // The arm's solver tolerance is numerics, not physics: the reference keeps its own.
     let physics = |name: &&String| name.as_str() != "solver.relativeTolerance";
     if let Some(name) = scenario.arm.parameters.keys().find(physics) {
-        return Err(Error::Scenario(format!(
-            "[arm.parameters] `{name}`: the reference comparison runs the default arm only"
-        )));
+        return Err(Error::Parameter {
+            fmu: "arm".into(),
+            name: name.clone(),
+            source: Box::new(Error::ReferenceArm),
+        });
     }
     let schedule = scenario
         .valve
@@ -148,10 +159,9 @@ fn sample_at(
         .samples
         .get(k)
         .filter(|s| (s.time - t).abs() <= TIME_MATCH * REFERENCE_INTERVAL)
-        .ok_or_else(|| {
-            Error::Scenario(format!(
-                "no reference sample at t = {t} s (macro steps must be multiples of {REFERENCE_INTERVAL} s)"
-            ))
+        .ok_or(Error::NoReferenceSample {
+            t,
+            interval: REFERENCE_INTERVAL,
         })
 }
 
@@ -223,7 +233,7 @@ pub fn compare(
         scheme,
         macro_step: h,
         deviation: deviation(&results, matched)?,
-        failure: results.error.map(|e| (e.to_string(), reached)),
+        failure: results.error.map(|e| (crate::report(&e), reached)),
         stats: results.stats,
         estimate: results.estimate,
     })

@@ -4,6 +4,7 @@
 mod common;
 
 use cosim::{run, Error, Fmus};
+use fmi_import::Error::Call;
 use std::process::Command;
 
 /// `xml` with the `<Real unit=...>` of variable `name` changed to `unit`.
@@ -23,7 +24,7 @@ fn a_missing_variable_is_named_with_what_was_expected() {
     let e = Fmus::open(&common::actuator(), &arm).err().unwrap();
     let m = e.to_string();
     println!("{m}");
-    assert!(matches!(e, Error::Contract(_)));
+    assert!(matches!(e, Error::Contract { .. }));
     assert!(
         m.contains("arm FMU") && m.contains(&arm.display().to_string()),
         "{m}"
@@ -63,7 +64,7 @@ fn a_failed_initialization_reports_the_fmu_log_message() {
         &Fmus::open(&common::actuator(), &common::arm()).unwrap(),
         s.scheme,
     );
-    let Some(Error::Fmu { instance, log, .. }) = &r.error else {
+    let Some(Error::Import(Call { instance, log, .. })) = &r.error else {
         panic!("{:?}", r.error)
     };
     println!("{}", r.error.as_ref().unwrap());
@@ -86,7 +87,7 @@ fn an_fmu_error_mid_run_keeps_the_results_so_far() {
         &Fmus::open(&common::actuator(), &common::arm()).unwrap(),
         s.scheme,
     );
-    let Some(Error::Fmu { instance, log, .. }) = &r.error else {
+    let Some(Error::Import(Call { instance, log, .. })) = &r.error else {
         panic!("{:?}", r.error)
     };
     println!("{} after {} samples", r.error.as_ref().unwrap(), r.len());

@@ -80,9 +80,7 @@ fn run(
         s = s.with_stop_time(t).map_err(fail)?;
     }
     let scheme = match scheme {
-        Some(name) => name
-            .parse::<Scheme>()
-            .map_err(|m| fail(Error::Scenario(m)))?,
+        Some(name) => name.parse::<Scheme>().map_err(fail)?,
         None => s.scheme,
     };
     let results = py.detach(|| cosim::run(&s, &fmus.fmus, scheme));
@@ -130,21 +128,22 @@ fn overrides(d: Option<&Bound<'_, PyDict>>) -> PyResult<BTreeMap<String, toml::V
         .collect()
 }
 
-/// The master's error as a `SimulationError`; an FMU call's also as attributes.
+/// The master's error as a `SimulationError` with its whole chain of messages; an FMU call's
+/// also as attributes.
 fn simulation_error(py: Python<'_>, e: Error) -> PyErr {
-    let err = SimulationError::new_err(e.to_string());
-    if let Error::Fmu {
+    let err = SimulationError::new_err(cosim::report(&e));
+    if let Error::Import(fmi_import::Error::Call {
         instance,
         call,
         status,
         log,
-    } = e
+    }) = e
     {
         let value = err.value(py);
         for (name, text) in [
             ("fmu", instance),
             ("call", call),
-            ("status", status),
+            ("status", status.to_string()),
             ("log", log),
         ] {
             // Setting an attribute on a fresh exception instance cannot fail.

@@ -135,7 +135,7 @@ impl Master {
                 Attempt::Discarded => {
                     self.roll_back()?;
                     if h_try <= bounds.min_step {
-                        return Err(discard_at_min_step(t, h_try));
+                        return Err(Error::DiscardAtMinStep { t, h: h_try });
                     }
                     h = (h_try * DISCARD_SHRINK).max(bounds.min_step);
                 }
@@ -188,7 +188,7 @@ impl Master {
         let rate = (force - self.arm_force) / h;
         self.arm
             .set_input_rates(&[self.ports.arm_force()], &[rate])?;
-        if discarded(self.arm.do_step(t, h))? {
+        if discarded(self.arm.do_step(t, h).map_err(Error::from))? {
             return Ok(Attempt::Discarded);
         }
         let mut end = [0.0; 2];
@@ -314,19 +314,15 @@ fn step_end(scenario: &Scenario, t: f64, h: f64, min_step: f64) -> f64 {
     }
 }
 
-/// `Ok(true)` for `fmi2Discard`, the error for anything else that failed.
+/// `Ok(true)` for a discarded step, the error for anything else that failed.
 fn discarded(step: Result<()>) -> Result<bool> {
     match step {
         Ok(()) => Ok(false),
-        Err(Error::Fmu { status, .. }) if status == "fmi2Discard" => Ok(true),
+        Err(Error::Import(fmi_import::Error::Call { status, .. })) if status.is_discard() => {
+            Ok(true)
+        }
         Err(e) => Err(e),
     }
-}
-
-fn discard_at_min_step(t: f64, h: f64) -> Error {
-    Error::Scenario(format!(
-        "adaptive: a step of {h} s from t = {t} s was discarded at adaptive.min_step"
-    ))
 }
 
 #[cfg(test)]
