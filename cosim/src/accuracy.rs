@@ -8,7 +8,7 @@ pub mod timing;
 use crate::reference::{run_reference, run_reference_at, ReferenceResults, ReferenceSample};
 use crate::{run, Error, ErrorEstimate, Fmus, Results, Scenario, Scheme, Stats};
 use physics::actuator::ActuatorParams;
-use physics::arm::model::ArmConfig;
+use physics::arm::types::Parameters;
 
 /// Where `flexarm-cosim coupling-error` writes its page by default (relative to the
 /// repository's root, where the build and test commands run).
@@ -70,7 +70,7 @@ pub fn reference_for(scenario: &Scenario) -> Result<ReferenceResults, Error> {
         scenario.stop_time,
         REFERENCE_INTERVAL,
         actuator,
-        ArmConfig::default(),
+        Parameters::default(),
         REFERENCE_TOLERANCE,
     )
     .map_err(|e| Error::Scenario(format!("reference run: {e}")))
@@ -83,7 +83,7 @@ pub fn reference_at(scenario: &Scenario, times: &[f64]) -> Result<ReferenceResul
         &schedule,
         times,
         actuator,
-        ArmConfig::default(),
+        Parameters::default(),
         REFERENCE_TOLERANCE,
     )
     .map_err(|e| Error::Scenario(format!("reference run: {e}")))

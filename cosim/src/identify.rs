@@ -10,10 +10,9 @@
 //! its `arm.q[r]`.
 
 use nalgebra::{DMatrix, DVector, SVector};
-use physics::arm::model::ArmConfig;
 use physics::arm::modes::ModeShapes;
 use physics::arm::outputs::GAUGES;
-use physics::arm::params::ArmParams;
+use physics::arm::types::Parameters;
 use physics::arm::FlexibleBar;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -46,10 +45,10 @@ pub struct Identified {
 }
 
 impl StrainIdentification {
-    /// G from the arm's modes (`arm.modes` of them) at the gauge positions (m from the root).
-    pub fn new(arm: &ArmParams, gauges: &[f64; GAUGES]) -> Result<Self, String> {
-        let bar = FlexibleBar::new(arm).map_err(|e| e.to_string())?;
-        let l = arm.length;
+    /// G from the arm's modes (`arm.modes` of them) at its gauge positions (m from the root).
+    pub fn new(params: &Parameters) -> Result<Self, String> {
+        let bar = FlexibleBar::new(params).map_err(|e| e.to_string())?;
+        let (l, gauges) = (params.arm.length, &params.gauge.position);
         if let Some((i, x)) = gauges
             .iter()
             .enumerate()
@@ -61,7 +60,7 @@ impl StrainIdentification {
             ));
         }
         let n = bar.modes.count();
-        let half_d = arm.outer_diameter / 2.0;
+        let half_d = params.arm.outer_diameter / 2.0;
         let g = DMatrix::from_fn(GAUGES, n, |i, r| {
             -half_d * bar.modes.eval(r, gauges[i]).curvature
         });
@@ -84,12 +83,9 @@ impl StrainIdentification {
 
     /// With the FlexibleArm declaration's start values, `modes` modes.
     pub fn with_defaults(modes: usize) -> Result<Self, String> {
-        let config = ArmConfig::default();
-        let arm = ArmParams {
-            modes,
-            ..config.arm
-        };
-        Self::new(&arm, &config.gauges)
+        let mut params = Parameters::default();
+        params.arm.modes = i32::try_from(modes).map_err(|e| format!("{modes} modes: {e}"))?;
+        Self::new(&params)
     }
 
     /// Number of modes n.

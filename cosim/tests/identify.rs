@@ -3,9 +3,9 @@
 //! come out.
 
 use cosim::identify::{identify_csv, parse_strain_csv, StrainIdentification};
-use physics::arm::initial::InitialState;
-use physics::arm::model::{ArmConfig, FlexibleArm};
-use physics::arm::outputs::{ArmOutputs, GAUGES};
+use physics::arm::model::FlexibleArm;
+use physics::arm::outputs::GAUGES;
+use physics::arm::types::{InitialState, Outputs, Parameters};
 use rand::{RngExt, SeedableRng};
 use rand_xorshift::XorShiftRng;
 use std::f64::consts::TAU;
@@ -18,11 +18,9 @@ const DURATION: f64 = 1.0;
 
 /// The released arm (`initial.state = undeformed`) held by its static rod force: it rings
 /// about the static equilibrium in all its modes.
-fn released_arm_vibration() -> Vec<ArmOutputs> {
-    let config = ArmConfig {
-        initial_state: InitialState::Undeformed,
-        ..ArmConfig::default()
-    };
+fn released_arm_vibration() -> Vec<Outputs> {
+    let mut config = Parameters::default();
+    config.initial.state = InitialState::Undeformed;
     let mut arm = FlexibleArm::new(config).expect("arm");
     let force = arm.static_force();
     let steps = (DURATION / STEP).round() as usize;
@@ -46,7 +44,7 @@ fn rms(v: impl Iterator<Item = f64>) -> f64 {
     (sum / n as f64).sqrt()
 }
 
-fn noisy(o: &ArmOutputs, rng: &mut XorShiftRng) -> [f64; GAUGES] {
+fn noisy(o: &Outputs, rng: &mut XorShiftRng) -> [f64; GAUGES] {
     std::array::from_fn(|i| o.strain[i] + NOISE * gaussian(rng))
 }
 
@@ -56,7 +54,9 @@ fn noisy(o: &ArmOutputs, rng: &mut XorShiftRng) -> [f64; GAUGES] {
 #[test]
 fn identified_modes_and_tip_match_the_arm() {
     let series = released_arm_vibration();
-    let ident = StrainIdentification::with_defaults(ArmConfig::default().arm.modes).expect("G");
+    let ident =
+        StrainIdentification::with_defaults(Parameters::default().arm.mode_count().expect("modes"))
+            .expect("G");
     let predicted = ident.noise_gain(NOISE);
     let mut rng = XorShiftRng::seed_from_u64(48);
     let identified: Vec<_> = series
@@ -68,8 +68,8 @@ fn identified_modes_and_tip_match_the_arm() {
         let err = rms(series
             .iter()
             .zip(&identified)
-            .map(|(o, id)| id.q[r] - o.q[r]));
-        let size = rms(series.iter().map(|o| o.q[r]));
+            .map(|(o, id)| id.q[r] - o.arm.q[r]));
+        let size = rms(series.iter().map(|o| o.arm.q[r]));
         println!(
             "q[{}]: RMS {size:.3e} m, error {err:.3e} m (relative {:.2e}), predicted {:.3e} m",
             r + 1,
@@ -83,19 +83,19 @@ fn identified_modes_and_tip_match_the_arm() {
         let err = rms(series
             .iter()
             .zip(&identified)
-            .map(|(o, id)| id.q[r] - o.q[r]));
+            .map(|(o, id)| id.q[r] - o.arm.q[r]));
         assert!(
-            err < 1e-3 * rms(series.iter().map(|o| o.q[r])),
+            err < 1e-3 * rms(series.iter().map(|o| o.arm.q[r])),
             "mode {}",
             r + 1
         );
     }
-    let mean_tip = series.iter().map(|o| o.tip_deflection).sum::<f64>() / series.len() as f64;
-    let vibration = rms(series.iter().map(|o| o.tip_deflection - mean_tip));
+    let mean_tip = series.iter().map(|o| o.tip.deflection).sum::<f64>() / series.len() as f64;
+    let vibration = rms(series.iter().map(|o| o.tip.deflection - mean_tip));
     let tip_err = rms(series
         .iter()
         .zip(&identified)
-        .map(|(o, id)| id.tip_deflection - o.tip_deflection));
+        .map(|(o, id)| id.tip_deflection - o.tip.deflection));
     println!("tip.deflection: vibration RMS {vibration:.3e} m, error {tip_err:.3e} m");
     assert!(vibration > 1e-3, "the arm rings");
     assert!(tip_err < 1e-3 * vibration);
@@ -109,9 +109,9 @@ fn noise_free_strains_give_q_to_round_off() {
     for o in series.iter().step_by(50) {
         let id = ident.identify(&o.strain);
         for r in 0..4 {
-            assert!((id.q[r] - o.q[r]).abs() < 1e-10 * o.q[0].abs().max(1e-6));
+            assert!((id.q[r] - o.arm.q[r]).abs() < 1e-10 * o.arm.q[0].abs().max(1e-6));
         }
-        assert!((id.tip_deflection - o.tip_deflection).abs() < 1e-12);
+        assert!((id.tip_deflection - o.tip.deflection).abs() < 1e-12);
     }
 }
 
@@ -127,7 +127,7 @@ fn csv_round_trip() {
     }
     text.push('\n');
     for (k, o) in series.iter().enumerate() {
-        text.push_str(&format!("{},{}", o.base_angle, k as f64 * STEP));
+        text.push_str(&format!("{},{}", o.base.angle, k as f64 * STEP));
         for i in (0..GAUGES).rev() {
             text.push_str(&format!(",{}", o.strain[i]));
         }
@@ -146,8 +146,8 @@ fn csv_round_trip() {
         .collect();
     assert_eq!(rows.len(), series.len());
     for (row, o) in rows.iter().zip(&series) {
-        assert!((row[1] - o.q[0]).abs() < 1e-10 * o.q[0].abs().max(1e-6));
-        assert!((row[5] - o.tip_deflection).abs() < 1e-12);
+        assert!((row[1] - o.arm.q[0]).abs() < 1e-10 * o.arm.q[0].abs().max(1e-6));
+        assert!((row[5] - o.tip.deflection).abs() < 1e-12);
     }
     let err = identify_csv(&dir.path().join("missing.csv"), &output, 4).unwrap_err();
     assert!(err.contains("missing.csv"), "{err}");
@@ -163,8 +163,8 @@ fn bad_input_is_named() {
     assert!(StrainIdentification::with_defaults(9)
         .unwrap_err()
         .contains("arm.modes"));
-    let config = ArmConfig::default();
-    let same = [config.gauges[0]; GAUGES];
-    let err = StrainIdentification::new(&config.arm, &same).unwrap_err();
+    let mut config = Parameters::default();
+    config.gauge.position = [config.gauge.position[0]; GAUGES];
+    let err = StrainIdentification::new(&config).unwrap_err();
     assert!(err.contains("cannot separate"), "{err}");
 }

@@ -1,9 +1,9 @@
 //! `flexarm-cosim identify` run as a process: strains of the FlexibleArm's own ringing in, its
 //! `arm.q[*]` and `tip.deflection` out; a missing file is named and exits non-zero.
 
-use physics::arm::initial::InitialState;
-use physics::arm::model::{ArmConfig, FlexibleArm};
-use physics::arm::outputs::{ArmOutputs, GAUGES};
+use physics::arm::model::FlexibleArm;
+use physics::arm::outputs::GAUGES;
+use physics::arm::types::{InitialState, Outputs, Parameters};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -14,12 +14,10 @@ const DURATION: f64 = 0.2;
 const MODES: usize = 4;
 
 /// The released arm held by its static rod force rings about its equilibrium in all modes.
-fn released_arm_vibration() -> Vec<ArmOutputs> {
-    let config = ArmConfig {
-        initial_state: InitialState::Undeformed,
-        ..ArmConfig::default()
-    };
-    assert_eq!(config.arm.modes, MODES);
+fn released_arm_vibration() -> Vec<Outputs> {
+    let mut config = Parameters::default();
+    config.initial.state = InitialState::Undeformed;
+    assert_eq!(config.arm.mode_count(), Ok(MODES));
     let mut arm = FlexibleArm::new(config).expect("arm");
     let force = arm.static_force();
     let mut out = vec![arm.outputs(force)];
@@ -30,7 +28,7 @@ fn released_arm_vibration() -> Vec<ArmOutputs> {
     out
 }
 
-fn write_strain_csv(path: &Path, series: &[ArmOutputs]) {
+fn write_strain_csv(path: &Path, series: &[Outputs]) {
     let mut text = String::from("time");
     for i in 1..=GAUGES {
         text.push_str(&format!(",strain[{i}]"));
@@ -81,7 +79,7 @@ fn the_cli_recovers_q_and_the_tip_from_the_arms_strains() {
     assert_eq!(rows.len(), series.len());
     let vibration = series
         .iter()
-        .map(|o| (o.tip_deflection - series[0].tip_deflection).abs())
+        .map(|o| (o.tip.deflection - series[0].tip.deflection).abs())
         .fold(0.0, f64::max);
     assert!(vibration > 1e-3, "the arm rings: {vibration} m");
     for (k, (row, o)) in rows.iter().zip(&series).enumerate() {
@@ -89,14 +87,14 @@ fn the_cli_recovers_q_and_the_tip_from_the_arms_strains() {
         for r in 0..MODES {
             // Exact inversion: the only error is the CSV's rounding of the strains.
             assert!(
-                (row[1 + r] - o.q[r]).abs() < 1e-9 * o.q[0].abs().max(1e-6),
+                (row[1 + r] - o.arm.q[r]).abs() < 1e-9 * o.arm.q[0].abs().max(1e-6),
                 "q[{}] at row {k}: {} vs {}",
                 r + 1,
                 row[1 + r],
-                o.q[r]
+                o.arm.q[r]
             );
         }
-        assert!((row[1 + MODES] - o.tip_deflection).abs() < 1e-9);
+        assert!((row[1 + MODES] - o.tip.deflection).abs() < 1e-9);
     }
 }
 

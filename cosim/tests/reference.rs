@@ -5,7 +5,8 @@ use cosim::accuracy::REFERENCE_TOLERANCE;
 use cosim::reference::{run_reference, run_reference_at, ReferenceResults, ReferenceSample};
 use physics::actuator::chambers::{Geometry, STATES};
 use physics::actuator::ActuatorParams;
-use physics::arm::model::{ArmConfig, FlexibleArm};
+use physics::arm::model::FlexibleArm;
+use physics::arm::types::Parameters;
 
 /// Extend, hold, retract, hold: a short version of the paper's motion (Figs. 6-9).
 const CYCLE: [(f64, f64); 4] = [(0.0, 1.0), (0.1, 0.0), (0.2, -1.0), (0.3, 0.0)];
@@ -16,7 +17,7 @@ fn run_with(
     tol: f64,
     actuator: ActuatorParams,
 ) -> ReferenceResults {
-    let r = run_reference(schedule, stop, 0.01, actuator, ArmConfig::default(), tol)
+    let r = run_reference(schedule, stop, 0.01, actuator, Parameters::default(), tol)
         .expect("reference run");
     println!("{:?}", r.stats);
     r
@@ -35,7 +36,7 @@ fn rms(a: &[f64]) -> f64 {
 fn at_rest_with_the_valve_closed_nothing_moves() {
     let r = run(&[], 1.0, 1e-6);
     let s0 = r.samples[0];
-    let static_force = FlexibleArm::new(ArmConfig::default())
+    let static_force = FlexibleArm::new(Parameters::default())
         .expect("arm")
         .static_force();
     assert!((s0.rod_force - static_force).abs() < 1e-9 * static_force.abs());
@@ -168,23 +169,21 @@ fn base_angle_converges_with_the_tolerance() {
 #[test]
 fn bad_input_is_named() {
     let a = ActuatorParams::default();
-    let c = ArmConfig::default();
+    let c = Parameters::default();
     let err = |r: Result<ReferenceResults, String>| r.expect_err("must fail");
-    assert!(
-        err(run_reference(&[(0.0, 2.0)], 1.0, 0.1, a, c.clone(), 1e-6)).contains("valve.command")
-    );
+    assert!(err(run_reference(&[(0.0, 2.0)], 1.0, 0.1, a, c, 1e-6)).contains("valve.command"));
     assert!(err(run_reference(
         &[(0.5, 1.0), (0.2, 0.0)],
         1.0,
         0.1,
         a,
-        c.clone(),
+        c,
         1e-6
     ))
     .contains("schedule entry 1"));
-    assert!(err(run_reference(&[], -1.0, 0.1, a, c.clone(), 1e-6)).contains("stop"));
-    assert!(err(run_reference(&[], 1.0, 0.0, a, c.clone(), 1e-6)).contains("output interval"));
-    assert!(err(run_reference(&[], 1.0, 0.1, a, c.clone(), 0.0)).contains("tolerance"));
+    assert!(err(run_reference(&[], -1.0, 0.1, a, c, 1e-6)).contains("stop"));
+    assert!(err(run_reference(&[], 1.0, 0.0, a, c, 1e-6)).contains("output interval"));
+    assert!(err(run_reference(&[], 1.0, 0.1, a, c, 0.0)).contains("tolerance"));
     let bad_bore = ActuatorParams { bore: -1.0, ..a };
     assert!(err(run_reference(&[], 1.0, 0.1, bad_bore, c, 1e-6)).contains("cylinder.bore"));
 }
@@ -202,14 +201,14 @@ fn the_reference_does_not_depend_on_where_it_is_sampled() {
         let times: Vec<f64> = (1..=(stop / dt).floor() as usize)
             .map(|k| k as f64 * dt)
             .collect();
-        let (a, c) = (ActuatorParams::default(), ArmConfig::default());
+        let (a, c) = (ActuatorParams::default(), Parameters::default());
         run_reference_at(&schedule, &times, a, c, REFERENCE_TOLERANCE).expect("reference run")
     };
     let fine = sampled(1e-4);
     let stroke = fine.samples.iter().map(|s| s.piston_position);
     let (lo, hi) = stroke.fold((f64::MAX, f64::MIN), |(l, h), x| (l.min(x), h.max(x)));
     assert!(
-        lo < 1e-4 && hi > ArmConfig::default().stroke - 1e-4,
+        lo < 1e-4 && hi > Parameters::default().cylinder.stroke - 1e-4,
         "both stops: {lo} {hi}"
     );
     for dt in [1e-3, 7.3e-3] {

@@ -5,7 +5,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use physics::actuator::{Actuator, ActuatorParams, Inputs};
-use physics::arm::model::{ArmConfig, FlexibleArm};
+use physics::arm::model::FlexibleArm;
+use physics::arm::types::Parameters;
 use std::f64::consts::PI;
 
 const H: f64 = 1e-3;
@@ -14,8 +15,8 @@ const COUNTED: usize = 10_000;
 
 /// The arm driven by its static force + 10 N · sin(2π · 1 Hz · t), as in `fmu_steps`: X swings
 /// over most of the stroke without touching the end stops.
-fn arm_run(modes: usize) -> (FlexibleArm, impl FnMut(&mut FlexibleArm)) {
-    let mut c = ArmConfig::default();
+fn arm_run(modes: i32) -> (FlexibleArm, impl FnMut(&mut FlexibleArm)) {
+    let mut c = Parameters::default();
     c.arm.modes = modes;
     let arm = FlexibleArm::new(c).expect("default configuration");
     let f0 = arm.static_force();

@@ -2,124 +2,30 @@
 
 use fmi_export::{Context, Model, ModelError, ModelInfo, StepError, Values};
 use interface::vr;
-use physics::arm::mechanism::MechanismParams;
-use physics::arm::model::{ArmConfig, FlexibleArm};
-use physics::arm::outputs::ArmOutputs;
-use physics::arm::params::ArmParams;
-use physics::defaults::arm as d;
+use physics::arm::model::FlexibleArm;
 use physics::force_law::ForceLaw;
 use physics::Error;
 
 use serde::{Deserialize, Serialize};
 
-/// Variable table, value references and GUID, generated from `modelDescription/FlexibleArm.toml`.
+/// Variable table, value references and GUID, and the conversions between the FMI values and
+/// the arm's types, generated from `modelDescription/FlexibleArm.toml`.
 #[allow(clippy::approx_constant)] // the start values are the declared decimals, not constants
 pub mod interface {
+    pub use physics::arm::types;
     include!(concat!(env!("OUT_DIR"), "/FlexibleArm.rs"));
+    include!(concat!(env!("OUT_DIR"), "/FlexibleArm.convert.rs"));
 }
 
 pub fn info() -> &'static ModelInfo {
     &interface::INFO
 }
 
-/// The bar and base parameters as set in `values`.
-fn arm_params(values: &Values) -> ArmParams {
-    let p = |r| values.get(r);
-    ArmParams {
-        length: p(vr::ARM_LENGTH),
-        outer_diameter: p(vr::ARM_OUTER_DIAMETER),
-        inner_diameter: p(vr::ARM_INNER_DIAMETER),
-        youngs_modulus: p(vr::ARM_YOUNGS_MODULUS),
-        density: p(vr::ARM_DENSITY),
-        damping_ratio: p(vr::ARM_DAMPING_RATIO),
-        modes: values.get_int(vr::ARM_MODES).max(0) as usize,
-        // The declared ranges admit only items; the default stands for anything else.
-        mode_family: d::ModeFamily::from_value(values.get_int(vr::ARM_MODE_FAMILY))
-            .unwrap_or(d::ARM_MODE_FAMILY)
-            .into(),
-        gravity: p(vr::GRAVITY),
-        base_mass: p(vr::BASE_MASS),
-        base_inertia: p(vr::BASE_INERTIA),
-        base_radius: p(vr::BASE_RADIUS),
-        base_center_of_mass: p(vr::BASE_CENTER_OF_MASS),
-        base_attachment_angle: p(vr::BASE_ATTACHMENT_ANGLE),
-    }
-}
-
-fn mechanism_params(values: &Values) -> Result<MechanismParams, Error> {
-    let mut m = MechanismParams::default();
-    for &name in MechanismParams::NAMES {
-        let v = info()
-            .by_name(name)
-            .ok_or_else(|| Error::parameter(name, "is not declared"))?;
-        m.set(name, values.get(v.vr))?;
-    }
-    Ok(m)
-}
-
-/// Everything that defines the arm, as set in `values`.
-pub fn config(values: &Values) -> Result<ArmConfig, Error> {
-    Ok(ArmConfig {
-        arm: arm_params(values),
-        mechanism: mechanism_params(values)?,
-        stroke: values.get(vr::CYLINDER_STROKE),
-        end_stop_stiffness: values.get(vr::END_STOP_STIFFNESS),
-        end_stop_damping: values.get(vr::END_STOP_DAMPING),
-        gauges: vr::GAUGE_POSITION.map(|r| values.get(r)),
-        initial_piston_position: values.get(vr::INITIAL_PISTON_POSITION),
-        initial_state: d::InitialState::from_value(values.get_int(vr::INITIAL_STATE))
-            .unwrap_or(d::INITIAL_STATE)
-            .into(),
-        base_locked: values.get_bool(vr::BASE_LOCKED),
-        tolerance: values.get(vr::SOLVER_RELATIVE_TOLERANCE),
-    })
-}
-
 /// The rod force law the inputs give, its time counted from `now` (the communication point).
 fn law(values: &Values, now: f64) -> ForceLaw {
-    ForceLaw {
-        force: values.get(vr::ROD_FORCE),
-        rate: values.get(vr::FORCE_LAW_RATE),
-        time: values.get(vr::FORCE_LAW_TIME) - now,
-        stiffness: values.get(vr::FORCE_LAW_STIFFNESS),
-        damping: values.get(vr::FORCE_LAW_DAMPING),
-        position: values.get(vr::FORCE_LAW_POSITION),
-        velocity: values.get(vr::FORCE_LAW_VELOCITY),
-        damping_band: values.get(vr::FORCE_LAW_DAMPING_BAND),
-        far_damping: values.get(vr::FORCE_LAW_FAR_DAMPING),
-    }
-}
-
-fn write(values: &mut Values, o: &ArmOutputs) {
-    for (r, x) in [
-        (vr::PISTON_POSITION, o.piston_position),
-        (vr::PISTON_VELOCITY, o.piston_velocity),
-        (vr::PISTON_ACCELERATION, o.piston_acceleration),
-        (vr::PISTON_EFFECTIVE_MASS, o.piston_effective_mass),
-        (vr::PISTON_FREE_ACCELERATION, o.piston_free_acceleration),
-        (vr::BASE_ANGLE, o.base_angle),
-        (vr::BASE_ANGULAR_VELOCITY, o.base_angular_velocity),
-        (vr::ARM_ANGLE, o.arm_angle),
-        (vr::FRAME_ANGLE, o.frame_angle),
-        (vr::TIP_DEFLECTION, o.tip_deflection),
-        (vr::TIP_DEFLECTION_FROM_ROOT, o.tip_deflection_from_root),
-        (vr::TIP_ACCELERATION, o.tip_acceleration),
-        (vr::CLAMP_TORQUE, o.clamp_torque),
-        (vr::CONSTRAINT_RESIDUAL, o.constraint_residual),
-        (vr::ENERGY_KINETIC, o.energy_kinetic),
-        (vr::ENERGY_POTENTIAL, o.energy_potential),
-        (vr::ENERGY_DISSIPATED, o.energy_dissipated),
-        (vr::ROD_WORK, o.rod_work),
-    ] {
-        values.set(r, x);
-    }
-    for (r, x) in vr::ARM_Q
-        .iter()
-        .zip(o.q)
-        .chain(vr::STRAIN.iter().zip(o.strain))
-    {
-        values.set(*r, x);
-    }
+    let mut law = ForceLaw::from(&interface::inputs(values));
+    law.time -= now;
+    law
 }
 
 /// The arm as an FMU model, with the rod force's rate over the next step
@@ -187,30 +93,24 @@ impl Model for FlexibleArmFmu {
     /// A tolerance the master set that is tighter than `solver.relativeTolerance` is used
     /// instead (down to the parameter's declared minimum).
     fn initialize(values: &mut Values, ctx: &Context) -> Result<Self, ModelError> {
-        let mut config = config(values).map_err(ModelError::new)?;
+        let mut params = interface::parameters(values);
         if let Some(tol) = ctx.experiment().tolerance {
             // The tightest the arm takes is the declared minimum of solver.relativeTolerance.
             let floor = info()
                 .variable(vr::SOLVER_RELATIVE_TOLERANCE)
                 .and_then(|v| v.min);
-            config.tolerance = config.tolerance.min(tol.max(floor.unwrap_or(0.0)));
+            let own = &mut params.solver.relative_tolerance;
+            *own = own.min(tol.max(floor.unwrap_or(0.0)));
         }
-        let tolerance = config.tolerance;
-        let arm = FlexibleArm::new(config).map_err(ModelError::new)?;
+        let tolerance = params.solver.relative_tolerance;
+        let arm = FlexibleArm::new(params).map_err(ModelError::new)?;
         ctx.info(&format!(
             "FlexibleArm: natural frequencies {:.2?} Hz (base locked), static rod force {:.1} N, relative tolerance {:e}",
-            &arm.natural_frequencies_hz()[..values.get_int(vr::ARM_MODES).max(0) as usize],
+            &arm.natural_frequencies_hz()[..params.arm.modes.max(0) as usize],
             arm.static_force(),
             tolerance,
         ));
-        values.set(vr::ROD_STATIC_FORCE, arm.static_force());
-        for (r, f) in vr::ARM_NATURAL_FREQUENCY
-            .iter()
-            .zip(arm.natural_frequencies_hz())
-        {
-            values.set(*r, f);
-        }
-        write(values, &arm.outputs(arm.force_by(&law(values, ctx.time()))));
+        interface::write_outputs(values, &arm.outputs(arm.force_by(&law(values, ctx.time()))));
         Ok(FlexibleArmFmu(arm, 0.0, ForceWatch::default()))
     }
 
@@ -221,7 +121,7 @@ impl Model for FlexibleArmFmu {
     /// The outputs with the rod force the inputs' law gives at the arm's piston now.
     fn update_outputs(&mut self, values: &mut Values, ctx: &Context) -> Result<(), ModelError> {
         let force = self.0.force_by(&law(values, ctx.time()));
-        write(values, &self.0.outputs(force));
+        interface::write_outputs(values, &self.0.outputs(force));
         Ok(())
     }
 
@@ -273,7 +173,7 @@ impl Model for FlexibleArmFmu {
             Err(Error::Stopped { reached, reason }) => Err((reached, reason)),
             Err(e) => return Err(ModelError::new(e).into()),
         };
-        write(values, &self.0.outputs(self.0.held_force()));
+        interface::write_outputs(values, &self.0.outputs(self.0.held_force()));
         reached.map_err(|(reached, reason)| {
             let reached = t + (reached - start);
             match self.2.divergence(h) {

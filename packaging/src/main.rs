@@ -31,7 +31,8 @@ use packaging::licenses::{Crate, Inventory};
 use packaging::references;
 use packaging::release::Release;
 use packaging::{report, Error};
-use physics::arm::model::{ArmConfig, FlexibleArm};
+use physics::arm::model::FlexibleArm;
+use physics::arm::types::Parameters;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
@@ -100,7 +101,7 @@ fn run(args: Args) -> Result<(), Error> {
         }
         shipped.push((crates, docs));
     }
-    let arm = FlexibleArm::new(ArmConfig::default()).map_err(|e| Error::StaticForce(e.into()))?;
+    let arm = FlexibleArm::new(Parameters::default()).map_err(|e| Error::StaticForce(e.into()))?;
     let static_force = arm.static_force();
     let dist = |name: &str| args.out.join(format!("{name}.fmu"));
     let paper = match args.no_references {

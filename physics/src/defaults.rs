@@ -5,9 +5,3 @@
 pub mod actuator {
     include!(concat!(env!("OUT_DIR"), "/defaults_PneumaticActuator.rs"));
 }
-
-/// `modelDescription/FlexibleArm.toml`.
-#[allow(clippy::approx_constant)] // the start values are the declared decimals, not constants
-pub mod arm {
-    include!(concat!(env!("OUT_DIR"), "/defaults_FlexibleArm.rs"));
-}

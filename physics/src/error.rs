@@ -18,8 +18,6 @@ pub enum Error {
         /// What is wrong with it, the value included.
         reason: String,
     },
-    /// A parameter name the model does not have.
-    UnknownParameter(String),
     /// An input outside its domain, by its declared name: "`name` `reason`".
     InvalidInput {
         /// The input's declared name.
@@ -106,7 +104,6 @@ impl std::fmt::Display for Error {
                 Some(i) => write!(f, "{name}[{i}] {reason}"),
                 None => write!(f, "{name} {reason}"),
             },
-            Error::UnknownParameter(name) => write!(f, "unknown mechanism parameter {name}"),
             Error::InvalidInput { name, reason } => write!(f, "{name} {reason}"),
             Error::InvalidArgument(m) | Error::Linkage(m) => f.write_str(m),
             Error::Unreachable { x, source } => write!(

@@ -10,7 +10,7 @@
 use super::{range, reference_at};
 use crate::reference::{ReferenceResults, ReferenceSample};
 use crate::{Error, Scenario};
-use physics::arm::model::ArmConfig;
+use physics::arm::types::Parameters;
 
 /// The shifts tabulated (s).
 pub const SHIFTS: [f64; 7] = [1e-6, 2e-6, 5e-6, 1e-5, 2e-5, 5e-5, 1e-4];
@@ -71,7 +71,7 @@ fn grid((a, b): (f64, f64)) -> Vec<f64> {
 /// The reference of `scenario` sampled every microsecond around each end-stop contact of
 /// `reference` (its grid run), and the largest change over each of [`SHIFTS`].
 pub fn floor(scenario: &Scenario, reference: &ReferenceResults) -> Result<Vec<Shift>, Error> {
-    let stroke = ArmConfig::default().stroke;
+    let stroke = Parameters::default().cylinder.stroke;
     let grids: Vec<Vec<f64>> = windows(&contacts(reference, stroke), scenario.stop_time)
         .into_iter()
         .map(grid)

@@ -22,8 +22,9 @@ use physics::actuator::chambers::{EXHAUST, P1A, P1C, P2A, P2C, STATES, SUPPLY};
 use physics::actuator::{Actuator, ActuatorParams, Inputs};
 use physics::arm::equations::{BASE, FIRST_MODE};
 use physics::arm::initial::start;
-use physics::arm::model::{ArmConfig, FlexibleArm};
+use physics::arm::model::FlexibleArm;
 use physics::arm::outputs::Probes;
+use physics::arm::types::Parameters;
 pub use series::{ReferenceResults, ReferenceSample, COLUMNS};
 use solvers::ggl::{GglSolver, Tolerances};
 
@@ -55,7 +56,7 @@ pub fn run_reference(
     stop: f64,
     output_interval: f64,
     actuator: ActuatorParams,
-    arm: ArmConfig,
+    arm: Parameters,
     tolerance: f64,
 ) -> Result<ReferenceResults, String> {
     validate_run(schedule, stop, output_interval, tolerance)?;
@@ -77,7 +78,7 @@ pub fn run_reference_at(
     schedule: &[(f64, f64)],
     times: &[f64],
     actuator: ActuatorParams,
-    arm: ArmConfig,
+    arm: Parameters,
     tolerance: f64,
 ) -> Result<ReferenceResults, String> {
     let stop = times.last().copied().unwrap_or(0.0);
@@ -164,20 +165,20 @@ struct Run {
 impl Run {
     fn new(
         mut actuator: ActuatorParams,
-        config: ArmConfig,
+        config: Parameters,
         tolerance: f64,
         min_advance: f64,
     ) -> Result<Self, physics::Error> {
         // The FlexibleArm validates the configuration exactly as the FMU does.
-        let static_force = FlexibleArm::new(config.clone())?.static_force();
+        let static_force = FlexibleArm::new(config)?.static_force();
         let arm = physics::arm::model::assemble(&config)?;
-        let theta6_0 = arm.mechanism.theta6_at(config.initial_piston_position)?;
+        let theta6_0 = arm.mechanism.theta6_at(config.initial.piston_position)?;
         let mut arm = arm;
-        let initial = start(&mut arm, theta6_0, config.initial_state)?;
+        let initial = start(&mut arm, theta6_0, config.initial.state)?;
         let x0 = arm.linkage(theta6_0)?.x;
         actuator.initial_force = static_force;
         let p0 = initial_pressures(actuator, x0)?;
-        let probes = Probes::new(&arm.bar, &config.gauges);
+        let probes = Probes::new(&arm.bar, &config.gauge.position);
         let gas = Pneumatics::new(actuator);
         let initial_masses = gas.masses(x0, &p0);
         let mut sys = CoupledSystem::new(arm, gas);

@@ -297,7 +297,7 @@ impl ArmEquations {
 #[cfg(test)]
 mod tests {
     use super::super::modes::AssumedModes;
-    use super::super::params::ModeFamily;
+    use super::super::types::ModeFamily;
     use super::*;
     use nalgebra::DVector;
     use serde_json::Value;

@@ -4,17 +4,8 @@
 use super::equations::{BASE, FRAME};
 use super::statics::static_equilibrium;
 use super::system::ArmSystem;
+use super::types::InitialState;
 use crate::error::Error;
-use serde::{Deserialize, Serialize};
-
-/// How the arm starts (contract enumeration `initial.state`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum InitialState {
-    /// At rest and sagged under gravity, held by `rod.staticForce` (the default).
-    StaticEquilibrium,
-    /// At rest with every q_r = 0 and theta from the root constraint: the arm is released.
-    Undeformed,
-}
 
 /// Coordinates at t = 0 (at rest) and the rod force of the static equilibrium.
 pub struct Start {
@@ -35,20 +26,9 @@ pub fn start(sys: &mut ArmSystem, theta6_0: f64, state: InitialState) -> Result<
         InitialState::Undeformed => {
             let mut q = vec![0.0; sys.coordinates()];
             q[BASE] = theta6_0;
-            q[FRAME] = theta6_0 + sys.bar.params.base_attachment_angle;
+            q[FRAME] = theta6_0 + sys.bar.params.base.attachment_angle;
             q
         }
     };
     Ok(Start { q, static_force })
-}
-
-impl From<crate::defaults::arm::InitialState> for InitialState {
-    fn from(item: crate::defaults::arm::InitialState) -> Self {
-        match item {
-            crate::defaults::arm::InitialState::StaticEquilibrium => {
-                InitialState::StaticEquilibrium
-            }
-            crate::defaults::arm::InitialState::Undeformed => InitialState::Undeformed,
-        }
-    }
 }

@@ -175,7 +175,7 @@ impl Coefficients {
 #[cfg(test)]
 mod tests {
     use super::super::modes::{AssumedModes, ModeValue};
-    use super::super::params::ModeFamily;
+    use super::super::types::ModeFamily;
     use super::*;
 
     /// psi_r(x) = x^p_r: every integral has a closed form.

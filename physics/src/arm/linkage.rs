@@ -170,12 +170,12 @@ impl LinkageTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::arm::model::ArmConfig;
+    use crate::arm::types::Parameters;
 
     fn mechanism() -> Mechanism {
-        let c = ArmConfig::default();
-        Mechanism::new(c.mechanism, c.stroke)
-            .and_then(|m| m.with_gravity(c.arm.gravity))
+        let c = Parameters::default();
+        Mechanism::new(c.mechanism, c.cylinder.stroke)
+            .and_then(|m| m.with_gravity(c.gravity))
             .expect("default mechanism")
     }
 

@@ -73,18 +73,18 @@ impl LockedModes {
 #[cfg(test)]
 mod tests {
     use super::super::modes::{clamped_free_root, AssumedModes};
-    use super::super::params::{ArmParams, ModeFamily};
+    use super::super::types::{ModeFamily, Parameters};
     use super::*;
 
     fn locked(family: ModeFamily, n: usize, zeta: f64) -> (LockedModes, Coefficients) {
-        let p = ArmParams::default();
-        let modes = AssumedModes::new(family, n, p.length);
+        let p = Parameters::default();
+        let modes = AssumedModes::new(family, n, p.arm.length);
         let c = Coefficients::compute(
             &modes,
-            p.mass_per_length(),
-            p.bending_stiffness(),
-            p.length,
-            p.base_radius,
+            p.arm.mass_per_length(),
+            p.arm.bending_stiffness(),
+            p.arm.length,
+            p.base.radius,
             p.gravity,
         );
         (
@@ -95,7 +95,7 @@ mod tests {
 
     /// Cantilever frequencies f_r = (beta_r L)^2 / (2 pi L^2) sqrt(EI / mu).
     fn cantilever_hz(r: usize) -> f64 {
-        let p = ArmParams::default();
+        let p = Parameters::default().arm;
         let k = clamped_free_root(r);
         k * k / (2.0 * PI * p.length.powi(2)) * (p.bending_stiffness() / p.mass_per_length()).sqrt()
     }

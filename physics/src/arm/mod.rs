@@ -1,6 +1,7 @@
 //! The flexible bar and rigid base of the FlexibleArm (paper II-A to II-C).
 //!
-//! - [`params`]: contract parameters `arm.*`, `base.*`, `gravity`.
+//! - [`types`]: the parameters, inputs and outputs, generated from the declaration.
+//! - [`params`]: what the bar's and base's parameters give, and their checks.
 //! - [`modes`]: assumed modes psi_r (II-B).
 //! - [`integrals`]: coefficient integrals of eqs. 9–16, once, by Gauss–Legendre quadrature.
 //! - [`equations`]: M(q) zdot = h(q, z) + Q, re-derived from eqs. 1–5 (see its doc).
@@ -33,15 +34,15 @@ use equations::{ArmEquations, BaseInertia, FIRST_MODE};
 use integrals::Coefficients;
 use locked::LockedModes;
 use modes::{AssumedModes, ModeShapes};
-use params::ArmParams;
 use serde::{Deserialize, Serialize};
+use types::Parameters;
 
 /// Everything about the bar and base that is fixed once the parameters are: modes, coefficient
 /// integrals, equations, constraint and locked-base modes.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct FlexibleBar {
-    /// The validated parameters.
-    pub params: ArmParams,
+    /// The validated parameters (the bar reads `arm.*`, `base.*` and `gravity`).
+    pub params: Parameters,
     /// psi_r of eq. 2.
     pub modes: AssumedModes,
     /// M(q), h(q, z), energies.
@@ -56,33 +57,31 @@ pub struct FlexibleBar {
 
 impl FlexibleBar {
     /// Validates the parameters and precomputes everything (integrals, eigen-analysis).
-    pub fn new(params: &ArmParams) -> Result<Self, Error> {
-        params.validate()?;
-        let modes = AssumedModes::new(params.mode_family, params.modes, params.length);
+    pub fn new(params: &Parameters) -> Result<Self, Error> {
+        params.validate_bar()?;
+        let (arm, base) = (&params.arm, &params.base);
+        let n = arm.mode_count()?;
+        let modes = AssumedModes::new(arm.mode_family, n, arm.length);
         let coefficients = Coefficients::compute(
             &modes,
-            params.mass_per_length(),
-            params.bending_stiffness(),
-            params.length,
-            params.base_radius,
+            arm.mass_per_length(),
+            arm.bending_stiffness(),
+            arm.length,
+            base.radius,
             params.gravity,
         );
-        let locked = LockedModes::compute(&coefficients, params.damping_ratio)?;
-        let constraint = RootConstraint::new(
-            coefficients.root_slope.clone(),
-            params.base_attachment_angle,
-        );
-        let base = BaseInertia {
-            inertia: params.base_inertia,
-            mass: params.base_mass,
-            center_of_mass: params.base_center_of_mass,
+        let locked = LockedModes::compute(&coefficients, arm.damping_ratio)?;
+        let constraint =
+            RootConstraint::new(coefficients.root_slope.clone(), base.attachment_angle);
+        let inertia = BaseInertia {
+            inertia: base.inertia,
+            mass: base.mass,
+            center_of_mass: base.center_of_mass,
         };
-        let equations = ArmEquations::new(coefficients, base, locked.damping.clone());
-        let tip_shape = (0..params.modes)
-            .map(|r| modes.eval(r, params.length).value)
-            .collect();
+        let equations = ArmEquations::new(coefficients, inertia, locked.damping.clone());
+        let tip_shape = (0..n).map(|r| modes.eval(r, arm.length).value).collect();
         Ok(Self {
-            params: params.clone(),
+            params: *params,
             modes,
             equations,
             constraint,
@@ -106,7 +105,7 @@ impl FlexibleBar {
     pub fn tip_deflection_from_root(&self, q: &[f64]) -> f64 {
         let b = self.constraint.root_angle(q);
         let tip = self.sum_modes(q, |r| self.tip_shape[r]);
-        -self.params.length * b.sin() + tip * b.cos()
+        -self.params.arm.length * b.sin() + tip * b.cos()
     }
 
     fn sum_modes(&self, q: &[f64], f: impl Fn(usize) -> f64) -> f64 {
@@ -122,10 +121,8 @@ mod tests {
 
     #[test]
     fn invalid_parameters_are_reported_not_panicked() {
-        let p = ArmParams {
-            outer_diameter: -1.0,
-            ..ArmParams::default()
-        };
+        let mut p = Parameters::default();
+        p.arm.outer_diameter = -1.0;
         let err = FlexibleBar::new(&p).unwrap_err().to_string();
         assert!(err.starts_with("arm.outerDiameter"), "{err}");
     }
@@ -133,7 +130,7 @@ mod tests {
     /// The whole bundle survives a serialisation round trip (FMU state snapshots).
     #[test]
     fn serialises_and_restores() {
-        let bar = FlexibleBar::new(&ArmParams::default()).expect("defaults");
+        let bar = FlexibleBar::new(&Parameters::default()).expect("defaults");
         let bytes = postcard::to_stdvec(&bar).expect("serialise");
         let back: FlexibleBar = postcard::from_bytes(&bytes).expect("deserialise");
         let q = [1.5, 0.0, 0.01, -0.002, 0.0005, 0.0];
@@ -151,9 +148,9 @@ mod tests {
     /// the root tangent is v(L) − L v'(0) to first order.
     #[test]
     fn shape_outputs_follow_eq_2() {
-        let bar = FlexibleBar::new(&ArmParams::default()).expect("defaults");
+        let bar = FlexibleBar::new(&Parameters::default()).expect("defaults");
         let q = [0.0, 0.0, 1e-6, -2e-7, 0.0, 3e-8];
-        let l = bar.params.length;
+        let l = bar.params.arm.length;
         let slope: f64 = (0..4)
             .map(|r| bar.modes.eval(r, 0.0).slope * q[2 + r])
             .sum();

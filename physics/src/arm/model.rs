@@ -3,11 +3,12 @@
 //! Plain Rust; the FMI layer wraps it.
 
 use super::equations::{BASE, FIRST_MODE, FRAME};
-use super::initial::{start, InitialState};
-use super::mechanism::{Mechanism, MechanismParams};
-use super::outputs::{ArmOutputs, Probes, GAUGES};
-use super::params::{ArmParams, MAX_MODES};
+use super::initial::start;
+use super::mechanism::Mechanism;
+use super::outputs::Probes;
+use super::params::MAX_MODES;
 use super::system::{ArmSystem, EndStops, Linkage, Response, MAX_DIM};
+use super::types::{name, outputs, Inputs, Outputs, Parameters};
 use super::FlexibleBar;
 use crate::error::Error;
 use crate::force_law::ForceLaw;
@@ -25,83 +26,56 @@ pub const LOCKED_EFFECTIVE_MASS: f64 = 1e12;
 /// this times their frequencies ([`ArmSystem`]'s `velocity_scales`).
 const ABSOLUTE_SCALE: f64 = 1e-3;
 
-/// Everything that defines a FlexibleArm (contract parameters plus the solver tolerance).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ArmConfig {
-    /// `arm.*`, `base.*`, `gravity`.
-    pub arm: ArmParams,
-    /// `mechanism.*`.
-    pub mechanism: MechanismParams,
-    /// `cylinder.stroke` (m).
-    pub stroke: f64,
-    /// `endStop.stiffness` (N/m).
-    pub end_stop_stiffness: f64,
-    /// `endStop.damping` (N.s/m).
-    pub end_stop_damping: f64,
-    /// `gauge.position[1…8]` (m from the root).
-    pub gauges: [f64; GAUGES],
-    /// `initial.pistonPosition` (m), inside [0, stroke].
-    pub initial_piston_position: f64,
-    /// `initial.state`.
-    pub initial_state: InitialState,
-    /// `base.locked`.
-    pub base_locked: bool,
-    /// Relative tolerance of the Radau solver (`solver.relativeTolerance`, or the master's if tighter);
-    /// the absolute tolerance is 1e-3 of it in rad and m (see `ABSOLUTE_SCALE`). Default 1e-6.
-    pub tolerance: f64,
-}
-
-impl Default for ArmConfig {
-    /// The declared defaults of `modelDescription/FlexibleArm.toml`.
-    fn default() -> Self {
-        use crate::defaults::arm as d;
-        ArmConfig {
-            arm: ArmParams::default(),
-            mechanism: MechanismParams::default(),
-            stroke: d::CYLINDER_STROKE,
-            end_stop_stiffness: d::END_STOP_STIFFNESS,
-            end_stop_damping: d::END_STOP_DAMPING,
-            gauges: d::GAUGE_POSITION,
-            initial_piston_position: d::INITIAL_PISTON_POSITION,
-            initial_state: d::INITIAL_STATE.into(),
-            base_locked: d::BASE_LOCKED,
-            tolerance: d::SOLVER_RELATIVE_TOLERANCE,
+/// Checks what the component constructors do not: gauges, initial position, tolerance
+/// (`solver.relativeTolerance`, or the master's if tighter; the absolute tolerance is
+/// `ABSOLUTE_SCALE` of it in rad and m).
+fn validate(p: &Parameters) -> Result<(), Error> {
+    let length = p.arm.length;
+    for (i, &x) in p.gauge.position.iter().enumerate() {
+        if !(x.is_finite() && (0.0..=length).contains(&x)) {
+            return Err(Error::InvalidParameter {
+                name: name::GAUGE_POSITION,
+                index: Some(i + 1),
+                reason: format!(
+                    "must lie on the arm, 0…{} = {length} m, got {x}",
+                    name::ARM_LENGTH
+                ),
+            });
         }
     }
+    let (x0, stroke) = (p.initial.piston_position, p.cylinder.stroke);
+    if !(x0.is_finite() && (0.0..=stroke).contains(&x0)) {
+        return Err(Error::parameter(
+            name::INITIAL_PISTON_POSITION,
+            format!("must lie in the stroke, 0…{stroke} m, got {x0}"),
+        ));
+    }
+    let tolerance = p.solver.relative_tolerance;
+    if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0) {
+        return Err(Error::parameter(
+            "tolerance",
+            format!("(solver relative tolerance) must be in (0, 1), got {tolerance}"),
+        ));
+    }
+    Ok(())
 }
 
-impl ArmConfig {
-    /// Checks what the component constructors do not: gauges, initial position, tolerance.
-    fn validate(&self) -> Result<(), Error> {
-        for (i, &x) in self.gauges.iter().enumerate() {
-            if !(x.is_finite() && (0.0..=self.arm.length).contains(&x)) {
-                return Err(Error::InvalidParameter {
-                    name: "gauge.position",
-                    index: Some(i + 1),
-                    reason: format!(
-                        "must lie on the arm, 0…arm.length = {} m, got {x}",
-                        self.arm.length
-                    ),
-                });
-            }
+impl From<&Inputs> for ForceLaw {
+    /// The rod force law the inputs give, its `time` as given (the caller counts it from the
+    /// step's start).
+    fn from(i: &Inputs) -> Self {
+        let law = &i.force_law;
+        ForceLaw {
+            force: i.rod.force,
+            rate: law.rate,
+            time: law.time,
+            stiffness: law.stiffness,
+            damping: law.damping,
+            position: law.position,
+            velocity: law.velocity,
+            damping_band: law.damping_band,
+            far_damping: law.far_damping,
         }
-        let x0 = self.initial_piston_position;
-        if !(x0.is_finite() && (0.0..=self.stroke).contains(&x0)) {
-            return Err(Error::parameter(
-                "initial.pistonPosition",
-                format!("must lie in the stroke, 0…{} m, got {x0}", self.stroke),
-            ));
-        }
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(Error::parameter(
-                "tolerance",
-                format!(
-                    "(solver relative tolerance) must be in (0, 1), got {}",
-                    self.tolerance
-                ),
-            ));
-        }
-        Ok(())
     }
 }
 
@@ -121,20 +95,16 @@ pub struct FlexibleArm {
     rod_work: f64,
 }
 
-/// Bar, mechanism and end stops from the configuration, with θ6 held at the initial piston
+/// Bar, mechanism and end stops from the parameters, with θ6 held at the initial piston
 /// position when `base.locked`: the constrained system both the FMU and the monolithic
 /// reference integrate.
-pub fn assemble(config: &ArmConfig) -> Result<ArmSystem, Error> {
-    let bar = FlexibleBar::new(&config.arm)?;
-    let mechanism = Mechanism::new(config.mechanism.clone(), config.stroke)?
-        .with_gravity(config.arm.gravity)?;
-    let stops = EndStops::new(
-        config.stroke,
-        config.end_stop_stiffness,
-        config.end_stop_damping,
-    )?;
-    let locked = match config.base_locked {
-        true => Some(mechanism.theta6_at(config.initial_piston_position)?),
+pub fn assemble(p: &Parameters) -> Result<ArmSystem, Error> {
+    let bar = FlexibleBar::new(p)?;
+    let stroke = p.cylinder.stroke;
+    let mechanism = Mechanism::new(p.mechanism, stroke)?.with_gravity(p.gravity)?;
+    let stops = EndStops::new(stroke, p.end_stop.stiffness, p.end_stop.damping)?;
+    let locked = match p.base.locked {
+        true => Some(mechanism.theta6_at(p.initial.piston_position)?),
         false => None,
     };
     Ok(ArmSystem::new(bar, mechanism, stops, locked))
@@ -142,15 +112,16 @@ pub fn assemble(config: &ArmConfig) -> Result<ArmSystem, Error> {
 
 impl FlexibleArm {
     /// Validates every parameter and sets up the initial state at t = 0.
-    pub fn new(config: ArmConfig) -> Result<Self, Error> {
-        let mut system = assemble(&config)?;
-        config.validate()?;
-        let theta6_0 = system.mechanism.theta6_at(config.initial_piston_position)?;
-        let probes = Probes::new(&system.bar, &config.gauges);
-        let initial = start(&mut system, theta6_0, config.initial_state)?;
+    pub fn new(params: Parameters) -> Result<Self, Error> {
+        let mut system = assemble(&params)?;
+        validate(&params)?;
+        let theta6_0 = system.mechanism.theta6_at(params.initial.piston_position)?;
+        let probes = Probes::new(&system.bar, &params.gauge.position);
+        let initial = start(&mut system, theta6_0, params.initial.state)?;
+        let tolerance = params.solver.relative_tolerance;
         let tolerances = Tolerances {
-            rtol: config.tolerance,
-            atol: config.tolerance * ABSOLUTE_SCALE,
+            rtol: tolerance,
+            atol: tolerance * ABSOLUTE_SCALE,
         };
         let q0 = DVector::from_vec(initial.q);
         let z0 = DVector::zeros(q0.len());
@@ -339,7 +310,7 @@ impl FlexibleArm {
 
     /// Every output at the current state, for this rod force (only the accelerations and the
     /// clamp torque depend on it).
-    pub fn outputs(&self, rod_force: f64) -> ArmOutputs {
+    pub fn outputs(&self, rod_force: f64) -> Outputs {
         let (q, z) = (self.solver.q().as_slice(), self.solver.z().as_slice());
         let n = q.len();
         let r = &self.response;
@@ -359,31 +330,49 @@ impl FlexibleArm {
         };
         let (kinetic, potential) = self.system.energies(q, z, l);
         let bar = &self.system.bar;
-        ArmOutputs {
-            piston_position: l.x,
-            piston_velocity: l.dx * w6,
-            piston_acceleration: piston_acceleration(zdot[BASE]),
-            piston_effective_mass: if locked {
-                LOCKED_EFFECTIVE_MASS
-            } else {
-                1.0 / (l.dx * r.per_newton[BASE])
+        Outputs {
+            piston: outputs::Piston {
+                position: l.x,
+                velocity: l.dx * w6,
+                acceleration: piston_acceleration(zdot[BASE]),
+                effective_mass: if locked {
+                    LOCKED_EFFECTIVE_MASS
+                } else {
+                    1.0 / (l.dx * r.per_newton[BASE])
+                },
+                free_acceleration: piston_acceleration(r.free[BASE]),
             },
-            piston_free_acceleration: piston_acceleration(r.free[BASE]),
-            base_angle: q[BASE],
-            base_angular_velocity: w6,
-            arm_angle: q[BASE] + bar.params.base_attachment_angle,
-            frame_angle: q[FRAME],
-            q: std::array::from_fn(|i| q.get(FIRST_MODE + i).copied().unwrap_or(0.0)),
-            tip_deflection: self.probes.tip_deflection(q),
-            tip_deflection_from_root: bar.tip_deflection_from_root(q),
-            tip_acceleration: self.probes.tip_acceleration(q, z, &zdot[..n]),
+            base: outputs::Base {
+                angle: q[BASE],
+                angular_velocity: w6,
+            },
+            arm: outputs::Arm {
+                angle: q[BASE] + bar.params.base.attachment_angle,
+                q: std::array::from_fn(|i| q.get(FIRST_MODE + i).copied().unwrap_or(0.0)),
+                natural_frequency: self.natural_frequencies_hz(),
+            },
+            frame: outputs::Frame { angle: q[FRAME] },
+            tip: outputs::Tip {
+                deflection: self.probes.tip_deflection(q),
+                deflection_from_root: bar.tip_deflection_from_root(q),
+                acceleration: self.probes.tip_acceleration(q, z, &zdot[..n]),
+            },
             strain: self.probes.strains(q),
-            clamp_torque: -r.multiplier(0, rod_force),
-            constraint_residual: bar.constraint.residual(q),
-            energy_kinetic: kinetic,
-            energy_potential: potential,
-            energy_dissipated: self.dissipated(),
-            rod_work: self.rod_work,
+            clamp: outputs::Clamp {
+                torque: -r.multiplier(0, rod_force),
+            },
+            constraint: outputs::Constraint {
+                residual: bar.constraint.residual(q),
+            },
+            energy: outputs::Energy {
+                kinetic,
+                potential,
+                dissipated: self.dissipated(),
+            },
+            rod: outputs::Rod {
+                work: self.rod_work,
+                static_force: self.static_force,
+            },
         }
     }
 }

@@ -8,7 +8,7 @@
 //! digits by cancellation. Every hyperbolic term is written as a decaying exponential, e^{-y} or
 //! e^{y - beta L}, with the large cancelling parts removed analytically.
 
-use super::params::ModeFamily;
+use super::types::ModeFamily;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 

@@ -1,4 +1,4 @@
-//! The FlexibleArm's outputs (contract table) and the mode values they read, computed once.
+//! The mode values the FlexibleArm's outputs read, computed once.
 
 use super::equations::{BASE, FIRST_MODE, FRAME};
 use super::integrals::composite_rule;
@@ -9,32 +9,6 @@ use serde::{Deserialize, Serialize};
 
 /// Number of strain gauges (`gauge.position[1…8]`, `strain[1…8]`).
 pub const GAUGES: usize = 8;
-
-/// Every output of the contract's FlexibleArm table, SI units.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ArmOutputs {
-    pub piston_position: f64,
-    pub piston_velocity: f64,
-    pub piston_acceleration: f64,
-    pub piston_effective_mass: f64,
-    pub piston_free_acceleration: f64,
-    pub base_angle: f64,
-    pub base_angular_velocity: f64,
-    pub arm_angle: f64,
-    pub frame_angle: f64,
-    /// q_r of eq. 2 (m); 0 above `arm.modes`.
-    pub q: [f64; MAX_MODES],
-    pub tip_deflection: f64,
-    pub tip_deflection_from_root: f64,
-    pub tip_acceleration: f64,
-    pub strain: [f64; GAUGES],
-    pub clamp_torque: f64,
-    pub constraint_residual: f64,
-    pub energy_kinetic: f64,
-    pub energy_potential: f64,
-    pub energy_dissipated: f64,
-    pub rod_work: f64,
-}
 
 /// Mode values at the free end and at the gauges.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -64,12 +38,12 @@ impl Probes {
     /// Evaluates the modes at x = L and at the gauges; integrates S by Gauss–Legendre.
     pub fn new(bar: &FlexibleBar, gauges: &[f64; GAUGES]) -> Self {
         let n = bar.modes.count();
-        let l = bar.params.length;
+        let l = bar.params.arm.length;
         let mut p = Self {
             modes: n,
             length: l,
-            base_radius: bar.params.base_radius,
-            half_diameter: bar.params.outer_diameter / 2.0,
+            base_radius: bar.params.base.radius,
+            half_diameter: bar.params.arm.outer_diameter / 2.0,
             tip_value: [0.0; MAX_MODES],
             tip_slope: [0.0; MAX_MODES],
             tip_stretch: [[0.0; MAX_MODES]; MAX_MODES],

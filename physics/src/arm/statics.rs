@@ -28,7 +28,7 @@ pub struct StaticState {
 pub fn static_equilibrium(bar: &FlexibleBar, theta6: f64) -> Result<StaticState, Error> {
     let dim = bar.equations.dim();
     let mut x = DVector::zeros(dim); // (theta, q_1..q_n, lambda)
-    x[0] = theta6 + bar.params.base_attachment_angle;
+    x[0] = theta6 + bar.params.base.attachment_angle;
     let mut work = Workspace::new(dim);
     for _ in 0..MAX_ITERATIONS {
         let r = residual(bar, theta6, &x, &mut work);
@@ -39,7 +39,7 @@ pub fn static_equilibrium(bar: &FlexibleBar, theta6: f64) -> Result<StaticState,
             .ok_or(Error::Statics("singular Jacobian (check arm.* parameters)"))?;
         x += &step;
         let coords = step.rows(0, dim - 1);
-        if coords.amax() < STEP_TOLERANCE * bar.params.length.max(1.0) {
+        if coords.amax() < STEP_TOLERANCE * bar.params.arm.length.max(1.0) {
             let q = work.full(theta6, &x);
             let mut grad = vec![0.0; dim];
             bar.equations.potential_gradient(&q, &mut grad);
@@ -110,16 +110,14 @@ fn jacobian(bar: &FlexibleBar, theta6: f64, x: &DVector<f64>, w: &mut Workspace)
 
 #[cfg(test)]
 mod tests {
-    use super::super::params::{ArmParams, ModeFamily};
+    use super::super::types::{ModeFamily, Parameters};
     use super::*;
 
-    fn horizontal(modes: usize) -> (FlexibleBar, StaticState) {
-        let p = ArmParams {
-            modes,
-            ..ArmParams::default()
-        };
+    fn horizontal(modes: i32) -> (FlexibleBar, StaticState) {
+        let mut p = Parameters::default();
+        p.arm.modes = modes;
         let bar = FlexibleBar::new(&p).expect("valid defaults");
-        let theta6 = -p.base_attachment_angle; // root tangent along +X
+        let theta6 = -p.base.attachment_angle; // root tangent along +X
         let s = static_equilibrium(&bar, theta6).expect("converges");
         (bar, s)
     }
@@ -129,22 +127,22 @@ mod tests {
     /// n clamped modes) and the geometric nonlinearity of the model (order (v/L)^2 ~ 1e-3).
     #[test]
     fn horizontal_cantilever_matches_beam_theory() {
-        let p = ArmParams::default();
+        let p = Parameters::default();
         let (mu, ei, l, g) = (
-            p.mass_per_length(),
-            p.bending_stiffness(),
-            p.length,
+            p.arm.mass_per_length(),
+            p.arm.bending_stiffness(),
+            p.arm.length,
             p.gravity,
         );
         let tip_exact = -mu * g * l.powi(4) / (8.0 * ei);
-        let strain_exact = (mu * g * l * l / 2.0) * (p.outer_diameter / 2.0) / ei;
+        let strain_exact = (mu * g * l * l / 2.0) * (p.arm.outer_diameter / 2.0) / ei;
         println!("horizontal arm at rest, clamped modes (beam theory: tip {:.3} mm, root strain {:.4e}):",
             tip_exact * 1e3, strain_exact);
         let mut strain_errors = Vec::new();
         for n in [1, 2, 4, 8] {
             let (bar, s) = horizontal(n);
             let tip = bar.tip_deflection_from_root(&s.q);
-            let strain = -(p.outer_diameter / 2.0) * bar.curvature(0.0, &s.q);
+            let strain = -(p.arm.outer_diameter / 2.0) * bar.curvature(0.0, &s.q);
             let (et, es) = (tip / tip_exact - 1.0, strain / strain_exact - 1.0);
             println!("  n = {n}: tip {:.3} mm ({:+.3} %), root strain {:.4e} ({:+.2} %), clamp torque {:.5} N.m (mu g L^2/2 = {:.5})",
                 tip * 1e3, 100.0 * et, strain, 100.0 * es, -s.lambda, mu * g * l * l / 2.0);
@@ -164,20 +162,18 @@ mod tests {
     /// (pinned-free modes included: the same equilibrium to truncation accuracy).
     #[test]
     fn base_torque_balances_the_weight_moments() {
-        let p = ArmParams {
-            mode_family: ModeFamily::PinnedFree,
-            ..ArmParams::default()
-        };
+        let mut p = Parameters::default();
+        p.arm.mode_family = ModeFamily::PinnedFree;
         let bar = FlexibleBar::new(&p).expect("valid");
         // The arm 21° below horizontal, where the sag's own moment stays below 1 %.
         let theta6 = -0.37;
         let s = static_equilibrium(&bar, theta6).expect("converges");
-        let (mu, l, g) = (p.mass_per_length(), p.length, p.gravity);
-        let root = theta6 + p.base_attachment_angle;
+        let (mu, l, g) = (p.arm.mass_per_length(), p.arm.length, p.gravity);
+        let root = theta6 + p.base.attachment_angle;
         // Rigid approximation: base's mass centre and the arm's centre at L/2 along its root.
         let rigid = g
-            * (p.base_mass * p.base_center_of_mass * theta6.cos()
-                + mu * l * (p.base_radius * theta6.cos() + l / 2.0 * root.cos()));
+            * (p.base.mass * p.base.center_of_mass * theta6.cos()
+                + mu * l * (p.base.radius * theta6.cos() + l / 2.0 * root.cos()));
         assert!(
             (s.base_torque / rigid - 1.0).abs() < 0.01,
             "{} vs {rigid}",

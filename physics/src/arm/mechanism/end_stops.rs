@@ -7,6 +7,7 @@
 //! not C1, at δ = 0. Power balance: F Ẋ = −d/dt(½ k δ²) − (F_n − k δ) δ̇, and (F_n − k δ) δ̇ ≥ 0
 //! in every case, so the law only stores (½ k δ²) and dissipates.
 
+use crate::arm::types::name;
 use crate::error::Error;
 
 /// Penetration over which the damping is ramped in (m): small against the penetrations of
@@ -74,8 +75,8 @@ pub fn end_stop_dissipation(x: f64, xdot: f64, stroke: f64, stiffness: f64, damp
 /// Checks `endStop.stiffness` and `endStop.damping`.
 pub fn validate_end_stop(stiffness: f64, damping: f64) -> Result<(), Error> {
     for (name, value) in [
-        ("endStop.stiffness", stiffness),
-        ("endStop.damping", damping),
+        (name::END_STOP_STIFFNESS, stiffness),
+        (name::END_STOP_DAMPING, damping),
     ] {
         if !(value.is_finite() && value >= 0.0) {
             return Err(Error::parameter(

@@ -31,8 +31,8 @@
 //! | 4 crank | 0.2 kg | 0.0424 m from O4 at θ4 + 45° | 6.0e-4 kg·m² (two 0.12 m arms at 90°) |
 //! | 5 coupler | 0.2 kg | 0.100 m from C towards D | 6.7e-4 kg·m² (0.2 m bar) |
 
+use crate::arm::types::{name, parameters};
 use crate::error::Error;
-use serde::{Deserialize, Serialize};
 
 /// What values a parameter may take; `validate` checks them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -73,125 +73,105 @@ impl Kind {
     }
 }
 
-/// Declares the parameter struct, its defaults (the declaration's constants), its names and
-/// access by name in one place.
-macro_rules! mechanism_params {
-    ($( #[doc = $doc:literal] $field:ident : $name:literal, $default:ident, $kind:ident; )*) => {
-        /// Geometry and link data of the driving mechanism; `Default` is the documented design.
-        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-        pub struct MechanismParams {
-            $( #[doc = $doc] pub $field: f64, )*
-        }
-
-        impl Default for MechanismParams {
-            /// The declared defaults (`modelDescription/FlexibleArm.toml`, the one place they live).
-            fn default() -> Self {
-                Self { $( $field: crate::defaults::arm::$default, )* }
-            }
-        }
-
-        impl MechanismParams {
-            /// Every parameter's full name (`mechanism.` prefix included), as declared in
-            /// `modelDescription/FlexibleArm.toml` (its unit and range are there).
-            pub const NAMES: &'static [&'static str] = &[$( concat!("mechanism.", $name), )*];
-
-            /// The value of the parameter with this full FMU name.
-            pub fn get(&self, name: &str) -> Option<f64> {
-                match name {
-                    $( concat!("mechanism.", $name) => Some(self.$field), )*
-                    _ => None,
-                }
-            }
-
-            /// Sets the parameter with this full FMU name (checked later by `validate`).
-            pub fn set(&mut self, name: &str, value: f64) -> Result<(), Error> {
-                match name {
-                    $( concat!("mechanism.", $name) => self.$field = value, )*
-                    _ => return Err(Error::UnknownParameter(name.to_string())),
-                }
-                Ok(())
-            }
-
-            /// Checks each value on its own; whether the linkage assembles is `Mechanism::new`'s job.
-            pub fn validate(&self) -> Result<(), Error> {
-                $( Kind::$kind.check(concat!("mechanism.", $name), self.$field)?; )*
-                Ok(())
-            }
-        }
-    };
-}
-
-mechanism_params! {
-    /// X of the barrel's ground pin A.
-    barrel_pivot_x: "barrelPivotX", MECHANISM_BARREL_PIVOT_X, Finite;
-    /// Y of the barrel's ground pin A.
-    barrel_pivot_y: "barrelPivotY", MECHANISM_BARREL_PIVOT_Y, Finite;
-    /// X of the crank's ground pin O4.
-    crank_pivot_x: "crankPivotX", MECHANISM_CRANK_PIVOT_X, Finite;
-    /// Y of the crank's ground pin O4.
-    crank_pivot_y: "crankPivotY", MECHANISM_CRANK_PIVOT_Y, Finite;
-    /// Distance O–D from the base pivot to the coupler pin on the base (link 6).
-    base_pin_radius: "basePinRadius", MECHANISM_BASE_PIN_RADIUS, Length;
-    /// Angle of O–D measured from the base's reference line (the one at angle θ6).
-    base_pin_angle: "basePinAngle", MECHANISM_BASE_PIN_ANGLE, Finite;
-    /// Distance O4–C from the crank pivot to the coupler pin on the crank.
-    crank_radius: "crankRadius", MECHANISM_CRANK_RADIUS, Length;
-    /// Distance O4–B from the crank pivot to the rod-end pin.
-    crank_rod_radius: "crankRodRadius", MECHANISM_CRANK_ROD_RADIUS, Length;
-    /// Angle from O4–C to O4–B on the crank, counter-clockwise.
-    crank_rod_angle: "crankRodAngle", MECHANISM_CRANK_ROD_ANGLE, Finite;
-    /// Coupler length C–D (link 5).
-    coupler_length: "couplerLength", MECHANISM_COUPLER_LENGTH, Length;
-    /// Pin-to-pin length A–B with the piston fully retracted (X = 0).
-    retracted_length: "retractedLength", MECHANISM_RETRACTED_LENGTH, Length;
-    /// Assembly mode of the four-bar: sign of (C − O4) × (D − C).
-    assembly_mode: "assemblyMode", MECHANISM_ASSEMBLY_MODE, Sign;
-    /// How far beyond each end of the stroke the linkage must still work (end-stop penetration).
-    stroke_margin: "strokeMargin", MECHANISM_STROKE_MARGIN, NonNegative;
-    /// Mass of the barrel (link 2).
-    barrel_mass: "barrelMass", MECHANISM_BARREL_MASS, NonNegative;
-    /// Moment of inertia of the barrel about its centre of mass.
-    barrel_inertia: "barrelInertia", MECHANISM_BARREL_INERTIA, NonNegative;
-    /// Barrel centre of mass: distance from A along the cylinder axis towards B.
-    barrel_center_of_mass: "barrelCenterOfMass", MECHANISM_BARREL_CENTER_OF_MASS, Finite;
-    /// Mass of the piston and rod (link 3).
-    rod_mass: "rodMass", MECHANISM_ROD_MASS, NonNegative;
-    /// Moment of inertia of piston and rod about their centre of mass.
-    rod_inertia: "rodInertia", MECHANISM_ROD_INERTIA, NonNegative;
-    /// Piston-and-rod centre of mass: distance from B along the axis towards A.
-    rod_center_of_mass: "rodCenterOfMass", MECHANISM_ROD_CENTER_OF_MASS, Finite;
-    /// Mass of the crank (link 4).
-    crank_mass: "crankMass", MECHANISM_CRANK_MASS, NonNegative;
-    /// Moment of inertia of the crank about its centre of mass.
-    crank_inertia: "crankInertia", MECHANISM_CRANK_INERTIA, NonNegative;
-    /// Crank centre of mass: distance from O4.
-    crank_center_of_mass_radius: "crankCenterOfMassRadius", MECHANISM_CRANK_CENTER_OF_MASS_RADIUS, NonNegative;
-    /// Crank centre of mass: angle from O4–C, counter-clockwise.
-    crank_center_of_mass_angle: "crankCenterOfMassAngle", MECHANISM_CRANK_CENTER_OF_MASS_ANGLE, Finite;
-    /// Mass of the coupler (link 5).
-    coupler_mass: "couplerMass", MECHANISM_COUPLER_MASS, NonNegative;
-    /// Moment of inertia of the coupler about its centre of mass.
-    coupler_inertia: "couplerInertia", MECHANISM_COUPLER_INERTIA, NonNegative;
-    /// Coupler centre of mass: distance from C along C–D.
-    coupler_center_of_mass: "couplerCenterOfMass", MECHANISM_COUPLER_CENTER_OF_MASS, Finite;
+impl parameters::Mechanism {
+    /// Checks each value on its own; whether the linkage assembles is `Mechanism::new`'s job.
+    /// The fields are taken apart without `..`: a parameter declared later does not compile
+    /// until it has its check.
+    pub fn validate(&self) -> Result<(), Error> {
+        use Kind::*;
+        let parameters::Mechanism {
+            barrel_pivot_x,
+            barrel_pivot_y,
+            crank_pivot_x,
+            crank_pivot_y,
+            base_pin_radius,
+            base_pin_angle,
+            crank_radius,
+            crank_rod_radius,
+            crank_rod_angle,
+            coupler_length,
+            retracted_length,
+            assembly_mode,
+            stroke_margin,
+            barrel_mass,
+            barrel_inertia,
+            barrel_center_of_mass,
+            rod_mass,
+            rod_inertia,
+            rod_center_of_mass,
+            crank_mass,
+            crank_inertia,
+            crank_center_of_mass_radius,
+            crank_center_of_mass_angle,
+            coupler_mass,
+            coupler_inertia,
+            coupler_center_of_mass,
+        } = *self;
+        let checks = [
+            (name::MECHANISM_BARREL_PIVOT_X, barrel_pivot_x, Finite),
+            (name::MECHANISM_BARREL_PIVOT_Y, barrel_pivot_y, Finite),
+            (name::MECHANISM_CRANK_PIVOT_X, crank_pivot_x, Finite),
+            (name::MECHANISM_CRANK_PIVOT_Y, crank_pivot_y, Finite),
+            (name::MECHANISM_BASE_PIN_RADIUS, base_pin_radius, Length),
+            (name::MECHANISM_BASE_PIN_ANGLE, base_pin_angle, Finite),
+            (name::MECHANISM_CRANK_RADIUS, crank_radius, Length),
+            (name::MECHANISM_CRANK_ROD_RADIUS, crank_rod_radius, Length),
+            (name::MECHANISM_CRANK_ROD_ANGLE, crank_rod_angle, Finite),
+            (name::MECHANISM_COUPLER_LENGTH, coupler_length, Length),
+            (name::MECHANISM_RETRACTED_LENGTH, retracted_length, Length),
+            (name::MECHANISM_ASSEMBLY_MODE, assembly_mode, Sign),
+            (name::MECHANISM_STROKE_MARGIN, stroke_margin, NonNegative),
+            (name::MECHANISM_BARREL_MASS, barrel_mass, NonNegative),
+            (name::MECHANISM_BARREL_INERTIA, barrel_inertia, NonNegative),
+            (
+                name::MECHANISM_BARREL_CENTER_OF_MASS,
+                barrel_center_of_mass,
+                Finite,
+            ),
+            (name::MECHANISM_ROD_MASS, rod_mass, NonNegative),
+            (name::MECHANISM_ROD_INERTIA, rod_inertia, NonNegative),
+            (
+                name::MECHANISM_ROD_CENTER_OF_MASS,
+                rod_center_of_mass,
+                Finite,
+            ),
+            (name::MECHANISM_CRANK_MASS, crank_mass, NonNegative),
+            (name::MECHANISM_CRANK_INERTIA, crank_inertia, NonNegative),
+            (
+                name::MECHANISM_CRANK_CENTER_OF_MASS_RADIUS,
+                crank_center_of_mass_radius,
+                NonNegative,
+            ),
+            (
+                name::MECHANISM_CRANK_CENTER_OF_MASS_ANGLE,
+                crank_center_of_mass_angle,
+                Finite,
+            ),
+            (name::MECHANISM_COUPLER_MASS, coupler_mass, NonNegative),
+            (
+                name::MECHANISM_COUPLER_INERTIA,
+                coupler_inertia,
+                NonNegative,
+            ),
+            (
+                name::MECHANISM_COUPLER_CENTER_OF_MASS,
+                coupler_center_of_mass,
+                Finite,
+            ),
+        ];
+        checks
+            .into_iter()
+            .try_for_each(|(name, value, kind)| kind.check(name, value))
+    }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::arm::types::{Parameters, Value};
 
     #[test]
-    fn defaults_are_valid_and_every_name_round_trips() {
-        let mut p = MechanismParams::default();
-        assert!(p.validate().is_ok());
-        for (i, &name) in MechanismParams::NAMES.iter().enumerate() {
-            assert!(name.starts_with("mechanism."));
-            let value = 1.0 + i as f64;
-            p.set(name, value).unwrap();
-            assert_eq!(p.get(name), Some(value), "{name}");
-        }
-        assert!(p.set("mechanism.noSuchThing", 1.0).is_err());
-        assert_eq!(p.get("couplerLength"), None);
+    fn defaults_are_valid() {
+        assert!(Parameters::default().mechanism.validate().is_ok());
     }
 
     #[test]
@@ -203,9 +183,9 @@ mod tests {
             ("mechanism.assemblyMode", 0.5),
         ];
         for (name, value) in cases {
-            let mut p = MechanismParams::default();
-            p.set(name, value).unwrap();
-            let err = p.validate().unwrap_err().to_string();
+            let mut p = Parameters::default();
+            p.set(name, Value::Real(value)).unwrap();
+            let err = p.mechanism.validate().unwrap_err().to_string();
             assert!(err.starts_with(name), "{err}");
         }
     }

@@ -7,8 +7,8 @@
 //! of B − A. Differentiating the four-bar loop once and twice gives two 2×2 linear systems with
 //! the matrix `[r_C e⊥(θ4), l5 e⊥(θ5)]`.
 
-use super::geometry::MechanismParams;
 use super::jet::{acute_angle, cross, unit, unit_perp, Jet, PointJet};
+use crate::arm::types::{name, parameters};
 use crate::error::Error;
 use nalgebra::Vector2;
 
@@ -58,16 +58,16 @@ impl Pose {
     }
 }
 
-fn crank_pivot(p: &MechanismParams) -> Vector2<f64> {
+fn crank_pivot(p: &parameters::Mechanism) -> Vector2<f64> {
     Vector2::new(p.crank_pivot_x, p.crank_pivot_y)
 }
 
-fn barrel_pivot(p: &MechanismParams) -> Vector2<f64> {
+fn barrel_pivot(p: &parameters::Mechanism) -> Vector2<f64> {
     Vector2::new(p.barrel_pivot_x, p.barrel_pivot_y)
 }
 
 /// The base's coupler pin D as a function of θ6.
-fn base_pin(p: &MechanismParams, theta6: f64) -> PointJet {
+fn base_pin(p: &parameters::Mechanism, theta6: f64) -> PointJet {
     PointJet::fixed(Vector2::zeros()).offset(
         p.base_pin_radius,
         Jet::coordinate(theta6).shifted(p.base_pin_angle),
@@ -81,12 +81,12 @@ fn solve2(m4: &Vector2<f64>, m5: &Vector2<f64>, rhs: &Vector2<f64>) -> (f64, f64
 }
 
 /// The four-bar loop residual D − O4 − r_C e(θ4) − l5 e(θ5).
-fn residual(p: &MechanismParams, d: &Vector2<f64>, theta4: f64, theta5: f64) -> Vector2<f64> {
+fn residual(p: &parameters::Mechanism, d: &Vector2<f64>, theta4: f64, theta5: f64) -> Vector2<f64> {
     d - crank_pivot(p) - p.crank_radius * unit(theta4) - p.coupler_length * unit(theta5)
 }
 
 /// Checks that the four-bar is away from a toggle and in the chosen assembly mode.
-pub fn check_branch(p: &MechanismParams, theta4: f64, theta5: f64) -> Result<(), Error> {
+pub fn check_branch(p: &parameters::Mechanism, theta4: f64, theta5: f64) -> Result<(), Error> {
     let sine = (theta5 - theta4).sin();
     if sine.abs() < TOGGLE_SINE {
         return Err(Error::Linkage(
@@ -103,21 +103,25 @@ pub fn check_branch(p: &MechanismParams, theta4: f64, theta5: f64) -> Result<(),
 
 /// Closed-form assembly of the four-bar at θ6 (intersection of the circles about O4 and D) in
 /// the chosen assembly mode.
-pub fn assemble_four_bar(p: &MechanismParams, theta6: f64) -> Result<(f64, f64), Error> {
+pub fn assemble_four_bar(p: &parameters::Mechanism, theta6: f64) -> Result<(f64, f64), Error> {
     let d = base_pin(p, theta6).p;
     let w = d - crank_pivot(p);
     let dist = w.norm();
     let (rc, l5) = (p.crank_radius, p.coupler_length);
     if dist > rc + l5 {
         return Err(Error::Linkage(format!(
-            "mechanism.couplerLength = {l5} m is too short: with mechanism.crankRadius = {rc} m \
-             it cannot reach from the crank to the base pin {dist:.4} m away at theta6 = {theta6}"
+            "{} = {l5} m is too short: with {} = {rc} m \
+             it cannot reach from the crank to the base pin {dist:.4} m away at theta6 = {theta6}",
+            name::MECHANISM_COUPLER_LENGTH,
+            name::MECHANISM_CRANK_RADIUS
         )));
     }
     if dist < (rc - l5).abs() {
         return Err(Error::Linkage(format!(
-            "mechanism.couplerLength = {l5} m does not fit mechanism.crankRadius = {rc} m: the base \
-             pin is only {dist:.4} m from the crank pivot at theta6 = {theta6}"
+            "{} = {l5} m does not fit {} = {rc} m: the base \
+             pin is only {dist:.4} m from the crank pivot at theta6 = {theta6}",
+            name::MECHANISM_COUPLER_LENGTH,
+            name::MECHANISM_CRANK_RADIUS
         )));
     }
     let along = (rc * rc - l5 * l5 + dist * dist) / (2.0 * dist);
@@ -132,7 +136,7 @@ pub fn assemble_four_bar(p: &MechanismParams, theta6: f64) -> Result<(f64, f64),
 }
 
 /// The full pose at θ6 from a solved four-bar (θ4, θ5): rates, accelerations, piston position.
-pub fn pose_at(p: &MechanismParams, theta6: f64, theta4: f64, theta5: f64) -> Pose {
+pub fn pose_at(p: &parameters::Mechanism, theta6: f64, theta4: f64, theta5: f64) -> Pose {
     let d = base_pin(p, theta6);
     let m4 = p.crank_radius * unit_perp(theta4);
     let m5 = p.coupler_length * unit_perp(theta5);

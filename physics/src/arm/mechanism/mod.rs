@@ -20,10 +20,10 @@ mod kinematics;
 
 pub use dynamics::Reduced;
 pub use end_stops::{end_stop_dissipation, end_stop_force, end_stop_potential, validate_end_stop};
-pub use geometry::MechanismParams;
 pub use jet::Jet;
 pub use kinematics::Pose;
 
+use crate::arm::types::{name, parameters};
 use crate::error::Error;
 use kinematics::{assemble_four_bar, check_branch, pose_at};
 use serde::{Deserialize, Serialize};
@@ -50,7 +50,7 @@ const MAX_INVERSE_ITERATIONS: usize = 50;
 /// The mechanism with its parameters.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Mechanism {
-    params: MechanismParams,
+    params: parameters::Mechanism,
     stroke: f64,
     gravity: f64,
     /// θ6 at X = −margin and at X = stroke + margin.
@@ -64,11 +64,11 @@ impl Mechanism {
     /// extending as θ6 grows, over the whole stroke plus `mechanism.strokeMargin` at each end.
     /// The reference configuration, where the inversion of X(θ6) starts, is θ6 = 0 (the arm
     /// level).
-    pub fn new(params: MechanismParams, stroke: f64) -> Result<Self, Error> {
+    pub fn new(params: parameters::Mechanism, stroke: f64) -> Result<Self, Error> {
         params.validate()?;
         if !(stroke.is_finite() && stroke > 0.0) {
             return Err(Error::parameter(
-                "cylinder.stroke",
+                name::CYLINDER_STROKE,
                 format!("must be finite and positive, got {stroke}"),
             ));
         }
@@ -98,7 +98,7 @@ impl Mechanism {
     pub fn with_gravity(mut self, gravity: f64) -> Result<Self, Error> {
         if !(gravity.is_finite() && gravity >= 0.0) {
             return Err(Error::parameter(
-                "gravity",
+                name::GRAVITY,
                 format!("must be finite and not negative, got {gravity}"),
             ));
         }
@@ -106,7 +106,7 @@ impl Mechanism {
         Ok(self)
     }
 
-    pub fn params(&self) -> &MechanismParams {
+    pub fn params(&self) -> &parameters::Mechanism {
         &self.params
     }
 
@@ -178,8 +178,11 @@ impl Mechanism {
         }
         Err(Error::Linkage(format!(
             "mechanism: dX/dtheta6 = {:.4e} m/rad at theta6 = {:.4} rad; extending the rod must \
-             raise the arm (check mechanism.crankRodAngle, mechanism.barrelPivotX/Y)",
-            pose.dx_dtheta6, pose.theta6
+             raise the arm (check {}, {}/Y)",
+            pose.dx_dtheta6,
+            pose.theta6,
+            name::MECHANISM_CRANK_ROD_ANGLE,
+            name::MECHANISM_BARREL_PIVOT_X
         )))
     }
 

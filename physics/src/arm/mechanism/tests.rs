@@ -2,12 +2,13 @@
 
 use super::jet::unit;
 use super::*;
+use crate::arm::types::{Parameters, Value};
 use nalgebra::Vector2;
 
 const STROKE: f64 = 0.102;
 
 fn default_mechanism() -> Mechanism {
-    Mechanism::new(MechanismParams::default(), STROKE).expect("default geometry assembles")
+    Mechanism::new(parameters::Mechanism::default(), STROKE).expect("default geometry assembles")
 }
 
 /// θ6 values over the working range, visited out of order to exercise warm start and fallback.
@@ -25,7 +26,7 @@ fn scattered_theta6(m: &Mechanism) -> Vec<f64> {
 #[test]
 fn loop_closure_holds_to_round_off() {
     let m = default_mechanism();
-    let p = m.params().clone();
+    let p = *m.params();
     let o4 = Vector2::new(p.crank_pivot_x, p.crank_pivot_y);
     let mut worst: f64 = 0.0;
     for theta6 in scattered_theta6(&m) {
@@ -158,9 +159,9 @@ fn default_design_meets_the_criteria() {
 #[test]
 fn geometries_that_cannot_work_are_rejected() {
     let with = |name: &str, value: f64| {
-        let mut p = MechanismParams::default();
-        p.set(name, value).unwrap();
-        Mechanism::new(p, STROKE)
+        let mut p = Parameters::default();
+        p.set(name, Value::Real(value)).unwrap();
+        Mechanism::new(p.mechanism, STROKE)
     };
     let short = with("mechanism.couplerLength", 0.05)
         .unwrap_err()
@@ -171,11 +172,11 @@ fn geometries_that_cannot_work_are_rejected() {
         .to_string();
     assert!(reversed.contains("mechanism.crankRodAngle"), "{reversed}");
     // Assembles at mid-stroke but a 0.4 m stroke would drive the four-bar through its limits.
-    let long = Mechanism::new(MechanismParams::default(), 0.4).unwrap_err();
+    let long = Mechanism::new(parameters::Mechanism::default(), 0.4).unwrap_err();
     assert!(matches!(long, Error::Unreachable { .. }), "{long}");
     let long = long.to_string();
     assert!(long.contains("cylinder.stroke"), "{long}");
-    let none = Mechanism::new(MechanismParams::default(), 0.0)
+    let none = Mechanism::new(parameters::Mechanism::default(), 0.0)
         .unwrap_err()
         .to_string();
     assert!(none.contains("cylinder.stroke"), "{none}");
@@ -377,7 +378,7 @@ fn newton_euler_per_link_agrees_with_the_reduced_form() {
     const GRAVITY: f64 = 9.81;
     const ROD_FORCE: f64 = 80.0;
     let m = default_mechanism().with_gravity(GRAVITY).unwrap();
-    let p = m.params().clone();
+    let p = *m.params();
     let a = Vector2::new(p.barrel_pivot_x, p.barrel_pivot_y);
     let o4 = Vector2::new(p.crank_pivot_x, p.crank_pivot_y);
     for (theta6, rate, accel) in [(-0.45, 3.0, -20.0), (0.0, -1.5, 40.0), (0.5, 6.0, 5.0)] {

@@ -12,15 +12,15 @@ fn drive() -> impl Strategy<Value = Vec<(f64, f64)>> {
         .prop_map(|v| v.into_iter().map(|(f, e)| (f, 10f64.powf(e))).collect())
 }
 
-fn finite(o: &ArmOutputs) -> bool {
+fn finite(o: &Outputs) -> bool {
     [
-        o.piston_position,
-        o.piston_velocity,
-        o.piston_effective_mass,
-        o.base_angle,
+        o.piston.position,
+        o.piston.velocity,
+        o.piston.effective_mass,
+        o.base.angle,
     ]
     .iter()
-    .chain(&o.q)
+    .chain(&o.arm.q)
     .all(|v| v.is_finite())
 }
 
@@ -56,7 +56,7 @@ proptest! {
 
     #[test]
     fn any_force_and_step_completes_or_stops_consistently(drive in drive()) {
-        let mut arm = FlexibleArm::new(ArmConfig::default()).expect("default arm");
+        let mut arm = FlexibleArm::new(Parameters::default()).expect("default arm");
         for (force, h) in drive {
             let slack = 1e-12 * (1.0 + arm.time());
             if checked_step(&mut arm, force, h, slack)? {

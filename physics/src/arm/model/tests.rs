@@ -3,13 +3,14 @@
 //! tolerance, and the statics of a cantilever.
 
 use super::*;
+use crate::arm::types::InitialState;
 use std::f64::consts::PI;
 
 /// The caller's macro step (s), as an FMI master would use.
 const MACRO_STEP: f64 = 1e-3;
 
-fn arm_with(edit: impl FnOnce(&mut ArmConfig)) -> FlexibleArm {
-    let mut c = ArmConfig::default();
+fn arm_with(edit: impl FnOnce(&mut Parameters)) -> FlexibleArm {
+    let mut c = Parameters::default();
     edit(&mut c);
     FlexibleArm::new(c).expect("valid configuration")
 }
@@ -22,8 +23,8 @@ fn drive(arm: &FlexibleArm, k: usize, amplitude: f64) -> f64 {
     arm.static_force() + amplitude * square + 0.1 * amplitude * (0.37 * k as f64).sin()
 }
 
-fn total_energy(o: &ArmOutputs) -> f64 {
-    o.energy_kinetic + o.energy_potential
+fn total_energy(o: &Outputs) -> f64 {
+    o.energy.kinetic + o.energy.potential
 }
 
 /// Largest |energy balance error| relative to the largest |rod.work|, the energy dissipated,
@@ -31,24 +32,24 @@ fn total_energy(o: &ArmOutputs) -> f64 {
 fn energy_balance(damping_ratio: f64, stop_damping: f64, steps: usize) -> (f64, f64, f64) {
     let mut arm = arm_with(|c| {
         c.arm.damping_ratio = damping_ratio;
-        c.end_stop_damping = stop_damping;
+        c.end_stop.damping = stop_damping;
     });
     let e0 = total_energy(&arm.outputs(arm.static_force()));
-    let stroke = ArmConfig::default().stroke;
+    let stroke = Parameters::default().cylinder.stroke;
     let (mut worst, mut exchanged, mut beyond) = (0.0_f64, 0.0_f64, 0.0_f64);
     for k in 0..steps {
         let f = drive(&arm, k, 60.0);
         arm.step(f, MACRO_STEP).expect("step");
         let o = arm.outputs(f);
-        let balance = total_energy(&o) - e0 - (o.rod_work - o.energy_dissipated);
+        let balance = total_energy(&o) - e0 - (o.rod.work - o.energy.dissipated);
         worst = worst.max(balance.abs());
-        exchanged = exchanged.max(o.rod_work.abs());
+        exchanged = exchanged.max(o.rod.work.abs());
         beyond = beyond
-            .max(-o.piston_position)
-            .max(o.piston_position - stroke);
+            .max(-o.piston.position)
+            .max(o.piston.position - stroke);
     }
     let o = arm.outputs(0.0);
-    (worst / exchanged, o.energy_dissipated, beyond)
+    (worst / exchanged, o.energy.dissipated, beyond)
 }
 
 /// (E_kin + E_pot)(t) − (E_kin + E_pot)(0) = rod.work − energy.dissipated, with modal damping,
@@ -86,9 +87,9 @@ fn static_equilibrium_holds_still() {
     for _ in 0..steps {
         arm.step(f, h).expect("step");
         let o = arm.outputs(f);
-        drift_base = drift_base.max((o.base_angle - before.base_angle).abs());
+        drift_base = drift_base.max((o.base.angle - before.base.angle).abs());
         for r in 0..MAX_MODES {
-            drift_q = drift_q.max((o.q[r] - before.q[r]).abs());
+            drift_q = drift_q.max((o.arm.q[r] - before.arm.q[r]).abs());
         }
     }
     println!(
@@ -96,7 +97,7 @@ fn static_equilibrium_holds_still() {
     );
     assert!((arm.time() - 10.0).abs() < 1e-9);
     assert!(drift_base < 1e-12 && drift_q < 1e-12);
-    assert!(before.piston_acceleration.abs() < 1e-9);
+    assert!(before.piston.acceleration.abs() < 1e-9);
 }
 
 /// Zero crossings of `signal` (linear interpolation) over samples at MACRO_STEP.
@@ -113,24 +114,24 @@ fn crossings(signal: &[f64]) -> Vec<f64> {
 /// natural frequency (from the model's own M and K), and theta6 does not move.
 #[test]
 fn undeformed_release_with_locked_base_rings_at_the_first_frequency() {
-    let sagged = arm_with(|c| c.base_locked = true);
-    let v_static = sagged.outputs(sagged.static_force()).tip_deflection;
+    let sagged = arm_with(|c| c.base.locked = true);
+    let v_static = sagged.outputs(sagged.static_force()).tip.deflection;
     let mut arm = arm_with(|c| {
-        c.base_locked = true;
-        c.initial_state = InitialState::Undeformed;
+        c.base.locked = true;
+        c.initial.state = InitialState::Undeformed;
     });
     let f = arm.static_force();
-    let theta6_0 = arm.outputs(f).base_angle;
+    let theta6_0 = arm.outputs(f).base.angle;
     let mut samples = Vec::new();
     let mut theta6_drift = 0.0_f64;
     for _ in 0..1300 {
         arm.step(f, MACRO_STEP).expect("step");
         let o = arm.outputs(f);
-        samples.push(o.tip_deflection - v_static);
-        theta6_drift = theta6_drift.max((o.base_angle - theta6_0).abs());
-        assert!(o.piston_velocity.abs() < 1e-15);
-        assert_eq!(o.piston_acceleration, 0.0);
-        assert_eq!(o.piston_effective_mass, LOCKED_EFFECTIVE_MASS);
+        samples.push(o.tip.deflection - v_static);
+        theta6_drift = theta6_drift.max((o.base.angle - theta6_0).abs());
+        assert!(o.piston.velocity.abs() < 1e-15);
+        assert_eq!(o.piston.acceleration, 0.0);
+        assert_eq!(o.piston.effective_mass, LOCKED_EFFECTIVE_MASS);
     }
     let c = crossings(&samples);
     let period = (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64;
@@ -157,29 +158,29 @@ fn swing(arm: &mut FlexibleArm, steps: usize, amplitude: f64) {
 /// 1 / effectiveMass; with F = 0 the acceleration is freeAcceleration.
 #[test]
 fn effective_mass_and_free_acceleration_match_the_response() {
-    let mut arm = arm_with(|c| c.tolerance = 1e-10);
+    let mut arm = arm_with(|c| c.solver.relative_tolerance = 1e-10);
     swing(&mut arm, 120, 20.0);
     let (f, df, h) = (drive(&arm, 120, 20.0), 10.0, 1e-5);
     let o = arm.outputs(f);
     let mut pushed = arm.clone();
     arm.step(f, h).expect("step");
     pushed.step(f + df, h).expect("step");
-    let extra = (pushed.outputs(f + df).piston_velocity - arm.outputs(f).piston_velocity) / h;
+    let extra = (pushed.outputs(f + df).piston.velocity - arm.outputs(f).piston.velocity) / h;
     println!(
         "dF/effectiveMass {:.6} m/s2, measured {extra:.6} (effective mass {:.4} kg)",
-        df / o.piston_effective_mass,
-        o.piston_effective_mass
+        df / o.piston.effective_mass,
+        o.piston.effective_mass
     );
-    assert!(o.piston_velocity.abs() > 1e-3, "the arm should be moving");
-    assert!((extra * o.piston_effective_mass / df - 1.0).abs() < 1e-3);
+    assert!(o.piston.velocity.abs() > 1e-3, "the arm should be moving");
+    assert!((extra * o.piston.effective_mass / df - 1.0).abs() < 1e-3);
 
     let mut free = pushed.clone();
     let start = free.outputs(0.0);
     free.step(0.0, h).expect("step");
     let end = free.outputs(0.0);
-    let measured = (end.piston_velocity - start.piston_velocity) / h;
+    let measured = (end.piston.velocity - start.piston.velocity) / h;
     // Trapezoid: the mean of the accelerations at both ends, error O(h^2).
-    let expected = 0.5 * (start.piston_free_acceleration + end.piston_acceleration);
+    let expected = 0.5 * (start.piston.free_acceleration + end.piston.acceleration);
     println!("free acceleration {expected:.6} m/s2, measured {measured:.6}");
     assert!((measured - expected).abs() < 1e-4 * expected.abs().max(1.0));
 }
@@ -189,7 +190,7 @@ fn effective_mass_and_free_acceleration_match_the_response() {
 /// differences of piston.position against base.angle.
 #[test]
 fn rod_power_acts_through_the_linkage() {
-    let mut arm = arm_with(|c| c.tolerance = 1e-10);
+    let mut arm = arm_with(|c| c.solver.relative_tolerance = 1e-10);
     swing(&mut arm, 150, 20.0);
     let f = drive(&arm, 150, 20.0);
     let h = 1e-5;
@@ -199,16 +200,16 @@ fn rod_power_acts_through_the_linkage() {
         arm.step(f, h).expect("step");
     }
     let [a, b, c] = [samples[0], samples[1], samples[2]];
-    let dx_dtheta6 = (c.piston_position - a.piston_position) / (c.base_angle - a.base_angle);
-    let linkage_velocity = dx_dtheta6 * b.base_angular_velocity;
+    let dx_dtheta6 = (c.piston.position - a.piston.position) / (c.base.angle - a.base.angle);
+    let linkage_velocity = dx_dtheta6 * b.base.angular_velocity;
     println!(
         "Xdot {:.8} m/s, X' theta6dot {linkage_velocity:.8}",
-        b.piston_velocity
+        b.piston.velocity
     );
-    assert!((b.piston_velocity - linkage_velocity).abs() < 1e-6 * b.piston_velocity.abs());
+    assert!((b.piston.velocity - linkage_velocity).abs() < 1e-6 * b.piston.velocity.abs());
     let rate = (total_energy(&c) - total_energy(&a)) / (2.0 * h);
-    let dissipation = (c.energy_dissipated - a.energy_dissipated) / (2.0 * h);
-    let power = f * b.piston_velocity;
+    let dissipation = (c.energy.dissipated - a.energy.dissipated) / (2.0 * h);
+    let power = f * b.piston.velocity;
     println!(
         "dE/dt {rate:.6} W, F Xdot - P_diss {:.6} W",
         power - dissipation
@@ -221,7 +222,7 @@ fn rod_power_acts_through_the_linkage() {
 fn constraint_residual_stays_at_round_off() {
     let mut arm = arm_with(|c| {
         c.arm.modes = 2;
-        c.tolerance = 1e-4;
+        c.solver.relative_tolerance = 1e-4;
     });
     let base = arm.static_force();
     let h = 0.05;
@@ -232,10 +233,10 @@ fn constraint_residual_stays_at_round_off() {
         let f = base + 15.0 * (2.0 * PI * t / 3.0).sin();
         arm.step(f, h).expect("step");
         let o = arm.outputs(f);
-        worst = worst.max(o.constraint_residual.abs());
+        worst = worst.max(o.constraint.residual.abs());
         swing_range = (
-            swing_range.0.min(o.base_angle),
-            swing_range.1.max(o.base_angle),
+            swing_range.0.min(o.base.angle),
+            swing_range.1.max(o.base.angle),
         );
     }
     println!(
@@ -249,12 +250,12 @@ fn constraint_residual_stays_at_round_off() {
 
 /// Tip deflection over a driven 0.3 s at one tolerance, sampled every macro step.
 fn tip_trajectory(tolerance: f64) -> Vec<f64> {
-    let mut arm = arm_with(|c| c.tolerance = tolerance);
+    let mut arm = arm_with(|c| c.solver.relative_tolerance = tolerance);
     (0..300)
         .map(|k| {
             let f = drive(&arm, k, 20.0);
             arm.step(f, MACRO_STEP).expect("step");
-            arm.outputs(f).tip_deflection
+            arm.outputs(f).tip.deflection
         })
         .collect()
 }
@@ -285,23 +286,23 @@ fn tip_trajectory_converges_with_the_tolerance() {
 fn clamp_torque_of_the_horizontal_arm_is_the_weight_moment() {
     let arm = arm_with(|_| {});
     let o = arm.outputs(arm.static_force());
-    let p = ArmParams::default();
-    let weight_moment = p.mass_per_length() * p.gravity * p.length.powi(2) / 2.0;
+    let p = Parameters::default();
+    let weight_moment = p.arm.mass_per_length() * p.gravity * p.arm.length.powi(2) / 2.0;
     println!(
         "clamp torque {:.5} N.m, mu g L^2/2 = {weight_moment:.5}",
-        o.clamp_torque
+        o.clamp.torque
     );
-    assert!(o.arm_angle.abs() < 1e-12, "mid-stroke is horizontal");
-    assert!((o.clamp_torque / weight_moment - 1.0).abs() < 2e-3);
+    assert!(o.arm.angle.abs() < 1e-12, "mid-stroke is horizontal");
+    assert!((o.clamp.torque / weight_moment - 1.0).abs() < 2e-3);
     // A sagging horizontal arm: tension on the +v side near the root, tip below the tangent.
-    assert!(o.strain[0] > 0.0 && o.tip_deflection_from_root < 0.0);
+    assert!(o.strain[0] > 0.0 && o.tip.deflection_from_root < 0.0);
 }
 
 /// tip.acceleration against the second central difference of the tip's inertial position,
 /// projected on the tip's normal.
 #[test]
 fn tip_acceleration_is_the_second_derivative_of_the_tip_position() {
-    let mut arm = arm_with(|c| c.tolerance = 1e-11);
+    let mut arm = arm_with(|c| c.solver.relative_tolerance = 1e-11);
     swing(&mut arm, 130, 20.0);
     let f = drive(&arm, 130, 20.0);
     let h = 2e-5;
@@ -323,13 +324,13 @@ fn tip_acceleration_is_the_second_derivative_of_the_tip_position() {
         .sum();
     println!(
         "tip acceleration {:.5} m/s2, differences {fd:.5}",
-        o.tip_acceleration
+        o.tip.acceleration
     );
     assert!(
-        o.tip_acceleration.abs() > 1.0,
+        o.tip.acceleration.abs() > 1.0,
         "the arm should be accelerating"
     );
-    assert!((o.tip_acceleration - fd).abs() < 1e-3 * o.tip_acceleration.abs());
+    assert!((o.tip.acceleration - fd).abs() < 1e-3 * o.tip.acceleration.abs());
 }
 
 #[test]
@@ -339,11 +340,11 @@ fn natural_frequencies_are_zero_above_the_modes() {
     // Model notes: 3.170 and 19.87 Hz for the clamped family.
     assert!((f[0] / 3.170 - 1.0).abs() < 1e-3 && (f[1] / 19.87 - 1.0).abs() < 1e-3);
     assert!(f[2..].iter().all(|&x| x == 0.0));
-    assert!(arm.outputs(0.0).q[2..].iter().all(|&x| x == 0.0));
+    assert!(arm.outputs(0.0).arm.q[2..].iter().all(|&x| x == 0.0));
 }
 
 /// A named change of the default configuration.
-type Edit = (&'static str, Box<dyn Fn(&mut ArmConfig)>);
+type Edit = (&'static str, Box<dyn Fn(&mut Parameters)>);
 
 #[test]
 fn bad_parameters_are_named() {
@@ -357,24 +358,24 @@ fn bad_parameters_are_named() {
             "mechanism.couplerLength",
             Box::new(|c| c.mechanism.coupler_length = -1.0),
         ),
-        ("cylinder.stroke", Box::new(|c| c.stroke = 0.0)),
+        ("cylinder.stroke", Box::new(|c| c.cylinder.stroke = 0.0)),
         (
             "endStop.stiffness",
-            Box::new(|c| c.end_stop_stiffness = -1.0),
+            Box::new(|c| c.end_stop.stiffness = -1.0),
         ),
-        ("gauge.position[3]", Box::new(|c| c.gauges[2] = 2.0)),
+        ("gauge.position[3]", Box::new(|c| c.gauge.position[2] = 2.0)),
         (
             "initial.pistonPosition",
-            Box::new(|c| c.initial_piston_position = 0.2),
+            Box::new(|c| c.initial.piston_position = 0.2),
         ),
         (
             "initial.pistonPosition",
-            Box::new(|c| c.initial_piston_position = f64::NAN),
+            Box::new(|c| c.initial.piston_position = f64::NAN),
         ),
-        ("tolerance", Box::new(|c| c.tolerance = 0.0)),
+        ("tolerance", Box::new(|c| c.solver.relative_tolerance = 0.0)),
     ];
     for (name, edit) in cases {
-        let mut c = ArmConfig::default();
+        let mut c = Parameters::default();
         edit(&mut c);
         let err = FlexibleArm::new(c).err().map(|e| e.to_string());
         let err = err.unwrap_or_default();
@@ -404,8 +405,8 @@ fn bad_inputs_leave_the_state_and_snapshots_continue() {
 #[test]
 fn contact_frequency_uses_the_effective_mass_at_the_piston() {
     let arm = arm_with(|_| {});
-    let m_eff = arm.outputs(arm.static_force()).piston_effective_mass;
-    let k = ArmConfig::default().end_stop_stiffness;
+    let m_eff = arm.outputs(arm.static_force()).piston.effective_mass;
+    let k = Parameters::default().end_stop.stiffness;
     let expected = (k / m_eff).sqrt();
     let got = arm.system.contact_frequency();
     println!("contact frequency {got:.2} rad/s, m_eff {m_eff:.4} kg");
@@ -413,7 +414,7 @@ fn contact_frequency_uses_the_effective_mass_at_the_piston() {
         (got - expected).abs() < 1e-9 * expected,
         "{got} vs {expected}"
     );
-    let locked = arm_with(|c| c.base_locked = true);
+    let locked = arm_with(|c| c.base.locked = true);
     assert!(
         locked.system.contact_frequency() < 1e-3,
         "nothing rings with the base locked"
@@ -440,7 +441,7 @@ fn a_linear_rod_force_is_the_limit_of_small_constant_steps() {
             .expect("step");
     }
     held.step(f0, h).expect("step");
-    let x = |a: &FlexibleArm| a.outputs(0.0).piston_position;
+    let x = |a: &FlexibleArm| a.outputs(0.0).piston.position;
     let (off, effect) = (
         (x(&linear) - x(&pieced)).abs(),
         (x(&held) - x(&pieced)).abs(),
@@ -466,8 +467,8 @@ fn a_force_law_is_the_limit_of_small_steps_that_evaluate_it() {
         time: 0.0,
         stiffness: 6e4,
         damping: 400.0,
-        position: o.piston_position,
-        velocity: o.piston_velocity,
+        position: o.piston.position,
+        velocity: o.piston.velocity,
         ..ForceLaw::default()
     };
     lawful.step_law(law, h).expect("step");
@@ -481,7 +482,7 @@ fn a_force_law_is_the_limit_of_small_steps_that_evaluate_it() {
         pieced.step(force, dt).expect("step");
     }
     held.step(law.force, h).expect("step");
-    let x = |a: &FlexibleArm| a.outputs(0.0).piston_position;
+    let x = |a: &FlexibleArm| a.outputs(0.0).piston.position;
     let (off, effect) = (
         (x(&lawful) - x(&pieced)).abs(),
         (x(&held) - x(&pieced)).abs(),
