@@ -1,6 +1,7 @@
 //! The crate's one error type: why a model refused its parameters, inputs or state, or why a
 //! step did not reach its end.
 
+use crate::arm::types::name;
 use solvers::SolverError;
 
 /// Why a model could not be built, checked, or stepped. Its text is the message an importer
@@ -108,10 +109,11 @@ impl std::fmt::Display for Error {
             Error::InvalidArgument(m) | Error::Linkage(m) => f.write_str(m),
             Error::Unreachable { x, source } => write!(
                 f,
-                "the linkage cannot reach X = {x} m (cylinder.stroke, mechanism.strokeMargin): \
-                 {source}"
+                "the linkage cannot reach X = {x} m ({}, {}): {source}",
+                name::CYLINDER_STROKE,
+                name::MECHANISM_STROKE_MARGIN
             ),
-            Error::Modes(m) => write!(f, "arm.modes: {m}"),
+            Error::Modes(m) => write!(f, "{}: {m}", name::ARM_MODES),
             Error::Statics(m) => write!(f, "static equilibrium: {m}"),
             Error::GasOverdrawn { velocity, h } => write!(
                 f,
