@@ -59,6 +59,9 @@ STALE = {
     r"\bgenerator\.rs\b": "the generator is the crate fmi-export-build",
     r"\bfmi2::StepError\b": "StepError is fmi_export::StepError",
     r"\bstep_linear\b": "the arm steps by FlexibleArm::step_law",
+    r"\b(?:ArmParams|ArmConfig|ArmOutputs)\b": "the arm takes physics::arm::types::Parameters, returns types::Outputs",
+    r"\b(?:MechanismParams|mechanism_params)\b": "the linkage takes types::parameters::Mechanism",
+    r"\bdefaults::arm\b": "the arm's defaults are types::Parameters::default()",
     r"\b[Ii]ssue\s+\d+|\b[Tt]he issue(?:'s)?\b": "what the thing is, not which issue asked for it",
     r"\b(?:this|last|other) (?:session|round)s?\b|\bpoint \d+ of\b": "what the thing is",
 }
@@ -92,6 +95,7 @@ def test_no_page_or_declaration_names_what_is_gone_or_how_it_came_about():
 
 @pytest.mark.parametrize("said", [
     "(see generator.rs)", "returns `fmi2::StepError`", "`FlexibleArm::step_linear`",
+    "`ArmConfig::default()`", "`MechanismParams`", "`physics::defaults::arm::ARM_LENGTH`",
     "issue 24's targets", "The issue's point", "the issue", "other sessions' builds",
     "this round", "point 3 of",
 ])
