@@ -134,14 +134,21 @@ fn start(v: &VarSpec) -> String {
     }
 }
 
+/// Declared text in a doc comment, its brackets escaped: rustdoc would read
+/// `gauge.position[i]` as a link.
+fn doc_text(s: &str) -> String {
+    s.replace('[', "\\[").replace(']', "\\]")
+}
+
 /// The doc comment of a field: name, unit, meaning, default and its source.
 fn doc(v: &VarSpec, indent: &str) -> String {
     let unit = v.unit.as_deref().unwrap_or("1");
-    let mut d = format!("{indent}/// `{}` ({unit}): {}", v.name, v.description);
+    let what = doc_text(&v.description);
+    let mut d = format!("{indent}/// `{}` ({unit}): {what}", v.name);
     if v.start.is_some() {
         let _ = write!(d, "\n{indent}///\n{indent}/// Default `{}`", start(v));
         if let Some(source) = &v.source {
-            let _ = write!(d, ": {source}");
+            let _ = write!(d, ": {}", doc_text(source));
         }
         d.push('.');
     }
@@ -210,7 +217,8 @@ fn enums(r: &mut String, spec: &Spec) {
         for (i, [item, what]) in v.items.iter().enumerate() {
             let _ = writeln!(
                 r,
-                "    /// `{item}`: {what}\n    {} = {},",
+                "    /// `{item}`: {}\n    {} = {},",
+                doc_text(what),
                 camel(item),
                 i + 1
             );
@@ -477,7 +485,7 @@ causality = "parameter"
 unit = "m"
 size = 2
 start = [0.1, 0.2]
-description = "gauges"
+description = "gauges at x[i]"
 [[variable]]
 name = "mode"
 causality = "parameter"
@@ -507,6 +515,7 @@ description = "force"
         assert!(t.contains("pub friction: parameters::Friction,"), "{t}");
         assert!(t.contains("pub kv: f64,"), "{t}");
         assert!(t.contains("pub position: [f64; 2],"), "{t}");
+        assert!(t.contains("gauges at x\\[i\\]"), "{t}");
         assert!(t.contains("pub mode: Mode,"), "{t}");
         assert!(t.contains("Default `250.0`: paper."), "{t}");
         assert!(t.contains("Self { kv: 250.0 }"), "{t}");
