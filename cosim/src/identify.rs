@@ -11,10 +11,9 @@
 
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector, SVector};
-use physics::arm::model::ArmConfig;
 use physics::arm::modes::ModeShapes;
 use physics::arm::outputs::GAUGES;
-use physics::arm::params::ArmParams;
+use physics::arm::types::Parameters;
 use physics::arm::FlexibleBar;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -47,23 +46,23 @@ pub struct Identified {
 }
 
 impl StrainIdentification {
-    /// G from the arm's modes (`arm.modes` of them) at the gauge positions (m from the root).
-    pub fn new(arm: &ArmParams, gauges: &[f64; GAUGES]) -> Result<Self> {
-        let bar = FlexibleBar::new(arm)?;
-        let l = arm.length;
-        if let Some((i, &position)) = gauges
+    /// G from the arm's modes (`arm.modes` of them) at its gauge positions (m from the root).
+    pub fn new(params: &Parameters) -> Result<Self> {
+        let bar = FlexibleBar::new(params)?;
+        let (l, gauges) = (params.arm.length, &params.gauge.position);
+        if let Some((i, x)) = gauges
             .iter()
             .enumerate()
             .find(|(_, x)| !(x.is_finite() && (0.0..=l).contains(*x)))
         {
             return Err(Error::GaugeOffArm {
                 gauge: i + 1,
-                position,
+                position: *x,
                 length: l,
             });
         }
         let n = bar.modes.count();
-        let half_d = arm.outer_diameter / 2.0;
+        let half_d = params.arm.outer_diameter / 2.0;
         let g = DMatrix::from_fn(GAUGES, n, |i, r| {
             -half_d * bar.modes.eval(r, gauges[i]).curvature
         });
@@ -86,12 +85,9 @@ impl StrainIdentification {
 
     /// With the FlexibleArm declaration's start values, `modes` modes.
     pub fn with_defaults(modes: usize) -> Result<Self> {
-        let config = ArmConfig::default();
-        let arm = ArmParams {
-            modes,
-            ..config.arm
-        };
-        Self::new(&arm, &config.gauges)
+        let mut params = Parameters::default();
+        params.arm.modes = i32::try_from(modes).unwrap_or(i32::MAX);
+        Self::new(&params)
     }
 
     /// Number of modes n.

@@ -63,6 +63,9 @@ STALE = {
     r"\bpackaging::(?:archive|licenses|provenance|release)\b|\bpackaging/licenses/": (
         "the packager of any model is the crate fmi-package"
     ),
+    r"\b(?:ArmParams|ArmConfig|ArmOutputs)\b": "the arm takes physics::arm::types::Parameters, returns types::Outputs",
+    r"\b(?:MechanismParams|mechanism_params)\b": "the linkage takes types::parameters::Mechanism",
+    r"\bdefaults::arm\b": "the arm's defaults are types::Parameters::default()",
     r"\b[Ii]ssue\s+\d+|\b[Tt]he issue(?:'s)?\b": "what the thing is, not which issue asked for it",
     r"\b(?:this|last|other) (?:session|round)s?\b|\bpoint \d+ of\b": "what the thing is",
 }
@@ -97,6 +100,7 @@ def test_no_page_or_declaration_names_what_is_gone_or_how_it_came_about():
 @pytest.mark.parametrize("said", [
     "(see generator.rs)", "`cosim::fmu::Fmu`", "returns `fmi2::StepError`", "`FlexibleArm::step_linear`",
     "`packaging::archive::write_fmu`", "into `packaging/licenses/<crate>-<version>/`",
+    "`ArmConfig::default()`", "`MechanismParams`", "`physics::defaults::arm::ARM_LENGTH`",
     "issue 24's targets", "The issue's point", "the issue", "other sessions' builds",
     "this round", "point 3 of",
 ])
