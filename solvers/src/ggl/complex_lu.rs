@@ -3,13 +3,12 @@
 //! operations to factor this way against 16/3 N³ for its real 2N form; the solves cost the same.
 
 use nalgebra::{DMatrix, DVector};
-use serde::{Deserialize, Serialize};
 
 use crate::SolverError;
 
 /// A square complex matrix re + i im and, after [`ComplexLu::factor`], its LU factors (unit L
 /// below the diagonal), column-major like [`super::lu::DenseLu`].
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
 pub(super) struct ComplexLu {
     /// Fill these with the matrix, then call `factor`.
     pub re: DMatrix<f64>,

@@ -1,5 +1,5 @@
-//! The collocation polynomial of the last accepted step, kept to predict the next step's stage
-//! values (the Newton starting guess; RADAU5 does the same).
+//! The collocation polynomial of the last accepted step, kept (in the state) to predict the
+//! next step's stage values (the Newton starting guess; RADAU5 does the same).
 
 use super::radau::Radau5;
 use nalgebra::DVector;
@@ -10,17 +10,26 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct Dense {
     d: [DVector<f64>; 3],
-    h: f64,
-    pub valid: bool,
+    /// The step the polynomial was made on; None before the first step and after a reset.
+    h: Option<f64>,
 }
 
 impl Dense {
     pub fn new(size: usize) -> Self {
         Self {
             d: std::array::from_fn(|_| DVector::zeros(size)),
-            h: 0.0,
-            valid: false,
+            h: None,
         }
+    }
+
+    /// Forgets the polynomial (its storage stays).
+    pub fn forget(&mut self) {
+        self.h = None;
+    }
+
+    /// Coefficients of `size` entries (a decoded state may hold any).
+    pub fn fits(&self, size: usize) -> bool {
+        self.d.iter().all(|d| d.len() == size)
     }
 
     /// Divided differences from the stage increments Z_i = Y_i - y0 of a step h.
@@ -37,20 +46,24 @@ impl Dense {
             d2[i] = e;
             d3[i] = e - b;
         }
-        self.h = h;
-        self.valid = true;
+        self.h = Some(h);
     }
 
-    /// Stage increments predicted for a step h from the new point (Z_i = p(c_i h / h_old)).
-    pub fn predict(&self, r: &Radau5, h: f64, z: &mut [DVector<f64>; 3]) {
+    /// Stage increments predicted for a step h from the new point (Z_i = p(c_i h / h_old));
+    /// false (z untouched) when there is no polynomial.
+    pub fn predict(&self, r: &Radau5, h: f64, z: &mut [DVector<f64>; 3]) -> bool {
+        let Some(h_old) = self.h else {
+            return false;
+        };
         let (c1, c2) = (r.c[0], r.c[1]);
         let [d1, d2, d3] = &self.d;
         for (zi, ci) in z.iter_mut().zip(r.c) {
-            let tau = ci * h / self.h;
+            let tau = ci * h / h_old;
             for k in 0..zi.len() {
                 zi[k] = tau * (d1[k] + (tau - (c2 - 1.0)) * (d2[k] + (tau - (c1 - 1.0)) * d3[k]));
             }
         }
+        true
     }
 }
 
@@ -68,7 +81,7 @@ mod tests {
         let mut dense = Dense::new(1);
         dense.update(&r, &z, 1.0);
         let mut pred: [DVector<f64>; 3] = std::array::from_fn(|_| DVector::zeros(1));
-        dense.predict(&r, 0.5, &mut pred);
+        assert!(dense.predict(&r, 0.5, &mut pred));
         for (p, ci) in pred.iter().zip(r.c) {
             let exact = y(1.0 + 0.5 * ci) - y(1.0);
             assert!((p[0] - exact).abs() < 1e-13, "{} vs {exact}", p[0]);

@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 /// Sizes: n coordinates, m constraints; y = (q, z, λ1, λ2) has 2n + 2m entries.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct Layout {
     pub n: usize,
     pub m: usize,
@@ -24,9 +24,9 @@ impl Layout {
     }
 }
 
-/// The integrated state y = (q, z, λ1, λ2).
+/// The solution y = (q, z, λ1, λ2).
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub(super) struct State {
+pub(super) struct Solution {
     pub q: DVector<f64>,
     pub z: DVector<f64>,
     pub lambda1: DVector<f64>,
@@ -62,7 +62,7 @@ impl Point {
     }
 
     /// Sets the point to `s` (plus the increment `dy` in y layout, if given).
-    pub fn set(&mut self, s: &State, dy: Option<&DVector<f64>>) {
+    pub fn set(&mut self, s: &Solution, dy: Option<&DVector<f64>>) {
         self.q.copy_from(&s.q);
         self.z.copy_from(&s.z);
         self.l1.copy_from(&s.lambda1);

@@ -32,23 +32,42 @@ const LU_REUSE_TOLERANCE: f64 = 1e-9;
 /// solution. Why not at once: where the step changes at nearly every step (variable macro
 /// steps, impacts) a factorization serves a few iterations only, and the inversion, three times
 /// the factorization's work, would be wasted.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+///
+/// A cache of the method: the state's [`Factored`] says for which step they were made from the
+/// state's Jacobian and how many solves they served, which is all it takes to make them again.
+#[derive(Clone, Debug)]
 pub(super) struct IterationMatrices {
     e1: DenseLu,
     e2: ComplexLu,
+    /// The inverses, valid while the factors have served at least as many solves as they have
+    /// rows (made at the solve that reaches it).
     inv1: DMatrix<f64>,
     inv2_re: DMatrix<f64>,
     inv2_im: DMatrix<f64>,
-    /// Solves served by the factors since they were made; at the matrices' size they are
-    /// inverted and `inverted` is set.
-    solves: usize,
-    inverted: bool,
-    /// Two work vectors of the matrices' size (not serialized: sized on use).
-    #[serde(skip)]
+    /// Two work vectors of the matrices' size.
     scratch: [DVector<f64>; 2],
-    /// Step the factors were made for.
-    pub h: f64,
-    pub valid: bool,
+}
+
+/// Which iteration matrices the state's Jacobian was factored into: part of the state, as the
+/// next attempt reuses them or not by their step, and a solve goes by the factors or by the
+/// inverses by their count.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub(super) struct Factored {
+    /// The step they were made for; None when there are none to reuse.
+    pub h: Option<f64>,
+    /// Solves they served (saturating: a decoded state may hold any count).
+    solves: usize,
+}
+
+impl Factored {
+    /// No matrices to reuse.
+    pub const NONE: Self = Self { h: None, solves: 0 };
+
+    /// The matrices can serve a step h.
+    pub fn usable(&self, h: f64) -> bool {
+        self.h
+            .is_some_and(|made| (h / made - 1.0).abs() <= LU_REUSE_TOLERANCE)
+    }
 }
 
 /// Outcome of the Newton iteration.
@@ -70,25 +89,12 @@ impl IterationMatrices {
             inv1: DMatrix::zeros(size, size),
             inv2_re: DMatrix::zeros(size, size),
             inv2_im: DMatrix::zeros(size, size),
-            solves: 0,
-            inverted: false,
             scratch: [DVector::zeros(size), DVector::zeros(size)],
-            h: 0.0,
-            valid: false,
-        }
-    }
-
-    /// Sizes the work vectors to the matrices (after deserialization they are empty).
-    fn size_scratch(&mut self) {
-        let n = self.inv1.nrows();
-        if self.scratch[0].len() != n {
-            self.scratch = [DVector::zeros(n), DVector::zeros(n)];
         }
     }
 
     /// The inverses from the factors, column by column.
     fn invert(&mut self) {
-        self.size_scratch();
         let [a, b] = &mut self.scratch;
         for j in 0..self.inv1.nrows() {
             a.fill(0.0);
@@ -104,35 +110,32 @@ impl IterationMatrices {
         }
     }
 
-    /// Counts a solve (saturating: a deserialized state may hold any count); inverts the
-    /// factors when they have served as many as they have rows.
-    fn count_solve(&mut self) {
-        self.solves = self.solves.saturating_add(1);
-        if !self.inverted && self.solves >= self.inv1.nrows() {
+    /// Counts a solve, inverting the factors at the one that reaches their size; true when the
+    /// inverses serve it.
+    fn by_inverses(&mut self, f: &mut Factored) -> bool {
+        f.solves = f.solves.saturating_add(1);
+        let size = self.inv1.nrows();
+        if f.solves == size {
             self.invert();
-            self.inverted = true;
         }
+        f.solves >= size
     }
 
     /// b ← E1⁻¹ b.
-    pub fn solve_real(&mut self, b: &mut DVector<f64>) {
-        self.count_solve();
-        if !self.inverted {
+    pub fn solve_real(&mut self, f: &mut Factored, b: &mut DVector<f64>) {
+        if !self.by_inverses(f) {
             return self.e1.solve(b);
         }
-        self.size_scratch();
         let t = &mut self.scratch[0];
         t.gemv(1.0, &self.inv1, b, 0.0);
         b.copy_from(t);
     }
 
     /// (br + i bi) ← E2⁻¹ (br + i bi).
-    pub fn solve_pair(&mut self, br: &mut DVector<f64>, bi: &mut DVector<f64>) {
-        self.count_solve();
-        if !self.inverted {
+    pub fn solve_pair(&mut self, f: &mut Factored, br: &mut DVector<f64>, bi: &mut DVector<f64>) {
+        if !self.by_inverses(f) {
             return self.e2.solve(br, bi);
         }
-        self.size_scratch();
         let (re, im) = (&self.inv2_re, &self.inv2_im);
         let [tr, ti] = &mut self.scratch;
         tr.gemv(1.0, re, br, 0.0);
@@ -143,13 +146,15 @@ impl IterationMatrices {
         bi.copy_from(ti);
     }
 
-    /// The factors can serve a step h.
-    pub fn usable(&self, h: f64) -> bool {
-        self.valid && (h / self.h - 1.0).abs() <= LU_REUSE_TOLERANCE
-    }
-
-    pub fn factor(&mut self, jac: &Jacobian, r: &Radau5, h: f64) -> Result<(), SolverError> {
-        self.valid = false;
+    /// Factors the matrices of a step h from `jac`; `f` records them (none while it fails).
+    pub fn factor(
+        &mut self,
+        jac: &Jacobian,
+        r: &Radau5,
+        h: f64,
+        f: &mut Factored,
+    ) -> Result<(), SolverError> {
+        *f = Factored::NONE;
         let n = jac.mass.nrows();
         let (alpha, beta) = (r.block[(0, 0)], r.block[(1, 0)]);
         self.e1.a.copy_from(&jac.jac);
@@ -168,9 +173,21 @@ impl IterationMatrices {
         }
         self.e1.factor("real iteration matrix")?;
         self.e2.factor("complex iteration matrix")?;
-        (self.solves, self.inverted) = (0, false);
-        self.h = h;
-        self.valid = true;
+        f.h = Some(h);
+        Ok(())
+    }
+
+    /// Makes again the matrices `f` records (for a solver continuing from a stored state): the
+    /// same factors, and the inverses if they had served enough solves.
+    pub fn restore(&mut self, jac: &Jacobian, r: &Radau5, f: Factored) -> Result<(), SolverError> {
+        let Some(h) = f.h else {
+            return Ok(());
+        };
+        let mut made = Factored::NONE;
+        self.factor(jac, r, h, &mut made)?;
+        if f.solves >= self.inv1.nrows() {
+            self.invert();
+        }
         Ok(())
     }
 }
@@ -186,7 +203,8 @@ mod tests {
             ((i * 7 + k * 3) % 5) as f64 - 2.0 + if i == k { 3.0 } else { 0.0 }
         });
         let mass = DMatrix::from_fn(3, 3, |i, k| if i == k { 2.0 } else { 0.3 });
-        (Jacobian { jac: j, mass }, Radau5::new(), 1e-3)
+        let age = super::super::jacobian::Age::Current;
+        (Jacobian { jac: j, mass, age }, Radau5::new(), 1e-3)
     }
 
     /// E1 and E2 formed independently, in complex arithmetic for E2.
@@ -205,24 +223,25 @@ mod tests {
         let (jac, r, h) = matrices();
         let (e1, e2) = dense(&jac, &r, h);
         let mut m = IterationMatrices::new(Layout { n: 3, m: 0 });
-        m.factor(&jac, &r, h).expect("regular");
+        let mut f = Factored::NONE;
+        m.factor(&jac, &r, h, &mut f).expect("regular");
         let rhs = DVector::from_fn(6, |i, _| 1.0 + i as f64);
         for k in 0..8 {
             // Solves 2k + 1 and 2k + 2: triangular first, by the inverses from the sixth on.
             let mut x = rhs.clone();
-            m.solve_real(&mut x);
+            m.solve_real(&mut f, &mut x);
             assert!(
                 (&e1 * &x - &rhs).amax() < 1e-9 * rhs.amax(),
                 "real solve {k}"
             );
             let (mut xr, mut xi) = (rhs.clone(), rhs.map(|v| -v));
-            m.solve_pair(&mut xr, &mut xi);
+            m.solve_pair(&mut f, &mut xr, &mut xi);
             let x = xr.zip_map(&xi, Complex::new);
             let b = rhs.map(|v| Complex::new(v, -v));
             let residual = (&e2 * x - b).iter().map(|c| c.norm()).fold(0.0, f64::max);
             assert!(residual < 1e-9 * rhs.amax(), "pair solve {k}");
             assert_eq!(
-                m.inverted,
+                m.inv1.amax() > 0.0,
                 2 * k + 2 >= 6,
                 "inverted after solve {}",
                 2 * k + 2

@@ -2,7 +2,7 @@
 //! matrix B(q) it was taken with. Differentiated numerically (forward differences) except where
 //! the system provides `forces_jacobian` and in the multiplier columns, which are exact (-Fᵀ).
 
-use super::eval::{Layout, Point, State};
+use super::eval::{Layout, Point, Solution};
 use super::system::GglSystem;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -12,11 +12,35 @@ const FD_RELATIVE_STEP: f64 = 1.4901161193847656e-8;
 /// Magnitude below which a coordinate's increment stops scaling with it (coordinate units).
 const FD_MIN_MAGNITUDE: f64 = 1.0;
 
-/// J at some point and M(q) there: together they define the iteration matrices.
+/// Where a linearization or a factorization was made, seen from the current point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub(super) enum Age {
+    /// Not to be used: made again before the next use.
+    Stale,
+    /// Made at an earlier point of the solution, still good enough to use.
+    Earlier,
+    /// Made at the current point: making it again would give the same.
+    Current,
+}
+
+impl Age {
+    /// The age once the state has moved on.
+    pub fn moved(self) -> Self {
+        match self {
+            Age::Current => Age::Earlier,
+            age => age,
+        }
+    }
+}
+
+/// J at some point and M(q) there: together they define the iteration matrices. Part of the
+/// state: it is kept across steps and calls while Newton contracts well, so the next step's
+/// iterates depend on it bit for bit.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct Jacobian {
     pub jac: DMatrix<f64>,
     pub mass: DMatrix<f64>,
+    pub age: Age,
 }
 
 /// Scratch for the differences.
@@ -47,10 +71,11 @@ impl Jacobian {
         Self {
             jac: DMatrix::zeros(lay.size(), lay.size()),
             mass: DMatrix::zeros(lay.n, lay.n),
+            age: Age::Stale,
         }
     }
 
-    /// Evaluates J at (t, s) with zdot the current acceleration estimate.
+    /// Evaluates J at (t, s), the current point, with zdot the current acceleration estimate.
     ///
     /// ψ is linearized about k = (z, ż) so that J includes ∂M/∂q · ż and ∂(Fᵀλ)/∂q, which keeps
     /// the Newton contraction good when M(q) changes quickly (the arm's mass matrix does).
@@ -58,7 +83,7 @@ impl Jacobian {
         &mut self,
         sys: &mut S,
         t: f64,
-        s: &State,
+        s: &Solution,
         zdot: &DVector<f64>,
         p: &mut Point,
         w: &mut FdWork,
@@ -101,5 +126,11 @@ impl Jacobian {
                 self.jac[(r, 2 * n + m + i)] = -p.fq[(i, r)];
             }
         }
+        self.age = Age::Current;
+    }
+
+    /// J and M of the sizes of `lay` (a decoded state may hold any).
+    pub fn fits(&self, lay: Layout) -> bool {
+        self.jac.shape() == (lay.size(), lay.size()) && self.mass.shape() == (lay.n, lay.n)
     }
 }

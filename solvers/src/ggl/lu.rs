@@ -3,12 +3,11 @@
 
 use nalgebra::DMatrix;
 use nalgebra::DVector;
-use serde::{Deserialize, Serialize};
 
 use crate::SolverError;
 
 /// A square matrix and, after [`DenseLu::factor`], its LU factors (unit L below the diagonal).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
 pub(super) struct DenseLu {
     /// Fill this with the matrix, then call `factor`.
     pub a: DMatrix<f64>,

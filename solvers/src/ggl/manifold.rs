@@ -13,6 +13,7 @@
 //! (the index-1 form, paper eqs. 20 and 21 differentiated twice): they are then as accurate as
 //! q and z, while the Radau stage value of a multiplier is only of order 3 for index 2.
 
+use super::jacobian::Age;
 use super::solver::GglSolver;
 use super::system::GglSystem;
 use super::work::ManifoldWork;
@@ -74,12 +75,12 @@ impl GglSolver {
         &mut self,
         sys: &mut S,
     ) -> Result<(), SolverError> {
-        let p = &mut self.ws.p;
-        sys.constraint(&self.s.q, &mut p.f);
-        sys.constraint_jacobian(&self.s.q, &mut p.fq);
+        let (p, y) = (&mut self.ws.p, &self.state.y);
+        sys.constraint(&y.q, &mut p.f);
+        sys.constraint_jacobian(&y.q, &mut p.fq);
         let pos = p.f.amax();
         let w = &mut self.ws.man;
-        w.vm.gemv(1.0, &p.fq, &self.s.z, 0.0);
+        w.vm.gemv(1.0, &p.fq, &y.z, 0.0);
         let vel = w.vm.amax();
         if !(pos <= self.tol.atol && vel <= self.tol.atol) {
             return Err(SolverError::Failed(format!(
@@ -94,14 +95,14 @@ impl GglSolver {
     pub(super) fn settle<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), SolverError> {
         if !self.project_with_last_factors(sys) {
             self.factor_at_q(sys)?;
-            let (w, s) = (&mut self.ws.man, &mut self.s);
+            let (w, s) = (&mut self.ws.man, &mut self.state.y);
             for _ in 0..POSITION_SWEEPS {
                 sys.constraint(&s.q, &mut w.vm);
                 correct(w, &mut s.q);
             }
         }
         self.factor_at_q(sys)?;
-        let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &mut self.s);
+        let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &mut self.state.y);
         w.vm.gemv(1.0, &p.fq, &s.z, 0.0);
         correct(w, &mut s.z);
         self.kkt(sys)
@@ -113,8 +114,8 @@ impl GglSolver {
     /// of M. True when f reached round-off; false (no factors yet, f growing, or too many
     /// sweeps) leaves q nearer the manifold for a projection with fresh factors.
     fn project_with_last_factors<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> bool {
-        let (w, s) = (&mut self.ws.man, &mut self.s);
-        if !w.has_factors {
+        let (w, s) = (&mut self.ws.man, &mut self.state.y);
+        if w.age == Age::Stale {
             return false;
         }
         let round_off = ROUND_OFF_ULPS * f64::EPSILON * s.q.amax().max(1.0);
@@ -148,13 +149,12 @@ impl GglSolver {
         &mut self,
         sys: &mut S,
     ) -> Result<(), SolverError> {
-        let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &self.s);
-        w.factored = false;
+        let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &self.state.y);
+        w.age = Age::Stale;
         sys.mass_matrix(&s.q, &mut p.mass);
         sys.constraint_jacobian(&s.q, &mut p.fq);
         factor_schur(w, &p.mass, &p.fq)?;
-        w.factored = true;
-        w.has_factors = true;
+        w.age = Age::Current;
         Ok(())
     }
 
@@ -178,8 +178,7 @@ impl GglSolver {
                 mult.len()
             )));
         }
-        self.ensure_work();
-        if !self.ws.man.factored {
+        if self.ws.man.age != Age::Current {
             self.factor_at_q(sys)?;
         }
         acc.copy_from(g);
@@ -189,7 +188,7 @@ impl GglSolver {
         } else {
             Err(SolverError::Failed(format!(
                 "constrained response is not finite at t = {}",
-                self.t
+                self.state.t
             )))
         }
     }
@@ -197,29 +196,25 @@ impl GglSolver {
     /// The KKT system by its Schur complement, with M and F factored at the current q:
     /// S λ1 = F M⁻¹ h + (∂(F z)/∂q) z, ż = M⁻¹ (h - Fᵀ λ1).
     fn kkt<S: GglSystem + ?Sized>(&mut self, sys: &mut S) -> Result<(), SolverError> {
-        let (p, w, s) = (&mut self.ws.p, &mut self.ws.man, &mut self.s);
+        let (p, w, state) = (&mut self.ws.p, &mut self.ws.man, &mut self.state);
+        let s = &mut state.y;
         curvature(sys, &s.q, &s.z, w);
-        sys.forces(self.t, &s.q, &s.z, &mut p.h);
-        self.settled_forces.copy_from(&p.h);
-        self.settled = true;
+        sys.forces(state.t, &s.q, &s.z, &mut p.h);
+        state.reference.hold(&p.h);
         w.vn.copy_from(&p.h);
         w.lu_m.solve(&mut w.vn);
         w.vm.gemv(1.0, &p.fq, &w.vn, 1.0);
         w.lu_s.solve(&mut w.vm);
         s.lambda1.copy_from(&w.vm);
-        self.zdot.copy_from(&w.vn);
-        self.zdot.gemv(-1.0, &w.y, &w.vm, 1.0);
-        if self
-            .zdot
-            .iter()
-            .chain(s.lambda1.iter())
-            .all(|v| v.is_finite())
-        {
+        let zdot = &mut state.zdot;
+        zdot.copy_from(&w.vn);
+        zdot.gemv(-1.0, &w.y, &w.vm, 1.0);
+        if zdot.iter().chain(s.lambda1.iter()).all(|v| v.is_finite()) {
             Ok(())
         } else {
             Err(SolverError::Failed(format!(
                 "accelerations are not finite at t = {}",
-                self.t
+                state.t
             )))
         }
     }

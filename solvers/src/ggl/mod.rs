@@ -45,7 +45,9 @@ mod quadrature;
 mod radau;
 mod solver;
 mod start;
+mod state;
 mod step_control;
+mod stored;
 mod system;
 mod work;
 
@@ -53,4 +55,5 @@ mod work;
 mod tests;
 
 pub use solver::GglSolver;
+pub use state::GglState;
 pub use system::{GglSystem, Tolerances};

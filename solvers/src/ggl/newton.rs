@@ -21,7 +21,7 @@ const OVERSHOOT_SAFETY: f64 = 0.8;
 impl GglSolver {
     /// Stage derivative K_i = (1/h) Σ_j W_ij Z_j (differential part) into `work.k`.
     fn stage_derivative(&mut self, i: usize, h: f64) {
-        let nd = self.ws.lay.nd();
+        let nd = self.lay.nd();
         let (w, zs, k) = (&self.coef.w, &self.ws.zs, &mut self.ws.k);
         for d in 0..nd {
             k[d] = (w[(i, 0)] * zs[0][d] + w[(i, 1)] * zs[1][d] + w[(i, 2)] * zs[2][d]) / h;
@@ -33,10 +33,10 @@ impl GglSolver {
         for i in 0..3 {
             self.stage_derivative(i, h);
             let ws = &mut self.ws;
-            ws.p.set(&self.s, Some(&ws.zs[i]));
+            ws.p.set(&self.state.y, Some(&ws.zs[i]));
             ws.p.psi(
                 sys,
-                self.t + self.coef.c[i] * h,
+                self.state.t + self.coef.c[i] * h,
                 &ws.k,
                 true,
                 &mut ws.psi[i],
@@ -51,7 +51,7 @@ impl GglSolver {
     /// Solves the transformed linear systems for the corrections ΔZ (left in `psi`), returns
     /// their scaled norm.
     fn corrections(&mut self) -> f64 {
-        let size = self.ws.lay.size();
+        let size = self.lay.size();
         let (ti, t) = (&self.coef.ti, &self.coef.t);
         let ws = &mut self.ws;
         for e in 0..size {
@@ -61,9 +61,9 @@ impl GglSolver {
             ws.r2[e] = tr(1);
             ws.r2i[e] = tr(2);
         }
-        let ws = &mut self.ws;
-        self.iter.solve_real(&mut ws.r1);
-        self.iter.solve_pair(&mut ws.r2, &mut ws.r2i);
+        let (ws, used) = (&mut self.ws, &mut self.state.matrices);
+        self.iter.solve_real(used, &mut ws.r1);
+        self.iter.solve_pair(used, &mut ws.r2, &mut ws.r2i);
         let mut sum = 0.0;
         for e in 0..size {
             let dw = [ws.r1[e], ws.r2[e], ws.r2i[e]];
@@ -79,18 +79,21 @@ impl GglSolver {
     }
 
     /// Simplified Newton iteration for the stage increments of a step h (RADAU5's stopping and
-    /// divergence rules: stop when θ/(1-θ)·‖ΔZ‖ ≤ κ).
-    pub(super) fn newton<S: GglSystem + ?Sized>(&mut self, sys: &mut S, h: f64) -> Newton {
-        if self.dense.valid {
-            self.dense.predict(&self.coef, h, &mut self.ws.zs);
-            if self.ws.start.jump {
-                self.add_input_jump(h);
-            }
-        } else {
+    /// divergence rules: stop when θ/(1-θ)·‖ΔZ‖ ≤ κ), started from the prediction (corrected
+    /// for the inputs' jump where `evaluate_start` measured it).
+    pub(super) fn newton<S: GglSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+        jump: bool,
+    ) -> Newton {
+        if !self.state.predictor.predict(&self.coef, h, &mut self.ws.zs) {
             self.ws.zs.iter_mut().for_each(|z| z.fill(0.0));
+        } else if jump {
+            self.add_input_jump(h);
         }
         let kappa = self.internal.newton_tol;
-        let mut faccon = self.hist.faccon.max(f64::EPSILON).powf(0.8);
+        let mut faccon = self.state.control.faccon.max(f64::EPSILON).powf(0.8);
         let (mut theta, mut thq_old, mut dyno_old) = (THETA_REUSE, 0.0, 0.0);
         for it in 1..=NEWTON_MAX_ITER {
             self.stats.newton_iterations += 1;
@@ -122,7 +125,7 @@ impl GglSolver {
                 ws.zs[i] += &ws.psi[i];
             }
             if faccon * dyno <= kappa {
-                self.hist.faccon = faccon;
+                self.state.control.faccon = faccon;
                 return Newton::Converged {
                     iterations: it,
                     theta,
@@ -134,22 +137,27 @@ impl GglSolver {
 
     /// Scaled norm of E1⁻¹ (φ(y0) + B(q0) Σ d_i Z_i / h) (HW IV.8 eq. 8.20, written for the
     /// mass-matrix form; φ(y0), M(q0) from the step's start), refined once by ψ at y0 + err
-    /// after a rejection (eq. 8.22).
-    pub(super) fn error_estimate<S: GglSystem + ?Sized>(&mut self, sys: &mut S, h: f64) -> f64 {
-        let nd = self.ws.lay.nd();
+    /// when it fails at a first step or after a rejection (`refine`; eq. 8.22).
+    pub(super) fn error_estimate<S: GglSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+        refine: bool,
+    ) -> f64 {
+        let nd = self.lay.nd();
         let dd = self.coef.dd;
-        let ws = &mut self.ws;
+        let (ws, used) = (&mut self.ws, &mut self.state.matrices);
         for d in 0..nd {
             ws.k[d] = -(dd[0] * ws.zs[0][d] + dd[1] * ws.zs[1][d] + dd[2] * ws.zs[2][d]) / h;
         }
         ws.err.copy_from(&ws.start.phi);
         subtract_inertia(&ws.start.mass, &ws.k, &mut ws.err);
-        self.iter.solve_real(&mut ws.err);
+        self.iter.solve_real(used, &mut ws.err);
         let mut err = rms(&ws.err, &ws.scal);
-        if err >= 1.0 && (self.hist.first || self.hist.reject_last) {
-            ws.p.set(&self.s, Some(&ws.err));
-            ws.p.psi(sys, self.t, &ws.k, true, &mut ws.r1);
-            self.iter.solve_real(&mut ws.r1);
+        if err >= 1.0 && refine {
+            ws.p.set(&self.state.y, Some(&ws.err));
+            ws.p.psi(sys, self.state.t, &ws.k, true, &mut ws.r1);
+            self.iter.solve_real(used, &mut ws.r1);
             err = rms(&ws.r1, &ws.scal);
         }
         if err.is_finite() {

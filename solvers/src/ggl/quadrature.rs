@@ -5,23 +5,19 @@
 
 use super::solver::GglSolver;
 use super::system::GglSystem;
-use nalgebra::DVector;
 
 impl GglSolver {
     /// Adds the accepted step's contribution (call before `accept` moves the state).
     pub(super) fn integrate_quadratures<S: GglSystem + ?Sized>(&mut self, sys: &mut S, h: f64) {
-        if self.quad.is_empty() {
+        let (ws, state) = (&mut self.ws, &mut self.state);
+        if state.quad.is_empty() {
             return;
         }
-        if self.quad_g.len() != self.quad.len() {
-            self.quad_g = DVector::zeros(self.quad.len());
-        }
         for i in 0..3 {
-            let ws = &mut self.ws;
-            ws.p.set(&self.s, Some(&ws.zs[i]));
-            let t = self.t + self.coef.c[i] * h;
-            sys.quadrature_integrands(t, &ws.p.q, &ws.p.z, &mut self.quad_g);
-            self.quad.axpy(h * self.coef.b[i], &self.quad_g, 1.0);
+            ws.p.set(&state.y, Some(&ws.zs[i]));
+            let t = state.t + self.coef.c[i] * h;
+            sys.quadrature_integrands(t, &ws.p.q, &ws.p.z, &mut ws.quad_g);
+            state.quad.axpy(h * self.coef.b[i], &ws.quad_g, 1.0);
         }
     }
 }

@@ -28,12 +28,6 @@ pub(super) struct Radau5 {
     pub dd: [f64; 3],
 }
 
-impl Default for Radau5 {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
 /// Bilinear (unconjugated) cross product: orthogonal to both rows in the sense rᵀv = 0.
 fn cross_c(a: &Vector3<Complex<f64>>, b: &Vector3<Complex<f64>>) -> Vector3<Complex<f64>> {
     Vector3::new(

@@ -10,38 +10,81 @@
 //! prediction as Δq = τ²/2 Δż, Δz = τ Δż, Δλ1 (τ = c_i h), it costs two triangular solves
 //! with the factors `settle` left behind.
 
+use super::jacobian::Age;
 use super::manifold::respond;
 use super::solver::GglSolver;
 use super::system::GglSystem;
 use crate::SolverError;
+use nalgebra::DVector;
+use serde::{Deserialize, Serialize};
+
+/// h(t, q, z) as the last consistent-acceleration solve saw it, with the inputs of then: the
+/// reference for the inputs' jump, held (in the state) until a step moves the state.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub(super) struct Reference {
+    forces: DVector<f64>,
+    held: bool,
+}
+
+impl Reference {
+    /// None held yet, for n coordinates.
+    pub fn new(n: usize) -> Self {
+        Self {
+            forces: DVector::zeros(n),
+            held: false,
+        }
+    }
+
+    /// Holds the forces at the settled point.
+    pub fn hold(&mut self, forces: &DVector<f64>) {
+        self.forces.copy_from(forces);
+        self.held = true;
+    }
+
+    /// The state moved: the forces no longer belong to it.
+    pub fn release(&mut self) {
+        self.held = false;
+    }
+
+    /// The forces while they belong to the state.
+    pub fn forces(&self) -> Option<&DVector<f64>> {
+        self.held.then_some(&self.forces)
+    }
+
+    /// Forces of n entries (a decoded state may hold any).
+    pub fn fits(&self, n: usize) -> bool {
+        self.forces.len() == n
+    }
+}
 
 impl GglSolver {
-    /// φ(t, y0), M(q0), and the response to changed inputs while the state is the settled one.
+    /// φ(t, y0), M(q0), and the response to changed inputs while the state is the settled one;
+    /// true when that response was measured (and is finite).
     pub(super) fn evaluate_start<S: GglSystem + ?Sized>(
         &mut self,
         sys: &mut S,
-    ) -> Result<(), SolverError> {
-        self.ws.start.jump = false;
-        if self.settled && !self.ws.man.factored {
-            // After deserialization: the factors are scratch, the same ones are made again.
+    ) -> Result<bool, SolverError> {
+        let settled = self.state.reference.forces().is_some();
+        if settled && self.ws.man.age != Age::Current {
+            // After a restore: the factors are scratch, the same ones are made again.
             self.factor_at_q(sys)?;
         }
         let ws = &mut self.ws;
         let st = &mut ws.start;
-        ws.p.set(&self.s, None);
-        ws.p.phi(sys, self.t, true, &mut st.phi);
+        ws.p.set(&self.state.y, None);
+        ws.p.phi(sys, self.state.t, true, &mut st.phi);
         st.mass.copy_from(&ws.p.mass);
-        if self.settled {
-            st.dzdot.copy_from(&ws.p.h);
-            st.dzdot -= &self.settled_forces;
-            respond(&mut ws.man, &mut st.dzdot, &mut st.dlambda1);
-            st.jump = st
-                .dzdot
-                .iter()
-                .chain(st.dlambda1.iter())
-                .all(|v| v.is_finite());
-        }
-        Ok(())
+        let Some(reference) = self.state.reference.forces() else {
+            return Ok(false);
+        };
+        st.dzdot.copy_from(&ws.p.h);
+        st.dzdot -= reference;
+        respond(&mut ws.man, &mut st.dzdot, &mut st.dlambda1);
+        Ok(st
+            .dzdot
+            .iter()
+            .chain(st.dlambda1.iter())
+            .all(|v| v.is_finite()))
     }
 
     /// Adds the response to the inputs' jump to the predicted stage increments of a step h.

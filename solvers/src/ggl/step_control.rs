@@ -25,7 +25,7 @@ const MAX_NEWTON_TOLERANCE: f64 = 0.03;
 /// Tolerances as the method uses them. The embedded estimate is of order 3 while the method is
 /// of order 5, so RADAU5 maps rtol to 0.1 rtol^(2/3) to make the global error roughly
 /// proportional to the requested tolerance; the Newton tolerance is RADAU5's default.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug)]
 pub(super) struct Internal {
     pub rtol: f64,
     pub atol: f64,
@@ -45,17 +45,21 @@ impl Internal {
     }
 }
 
-/// What the controller remembers between steps.
+/// What the controller remembers between steps (part of the state).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct History {
-    /// No accepted step since start or reset: a rejection cuts h by `FIRST_REJECT_FACTOR`.
-    pub first: bool,
-    /// The last attempt was rejected (error test or Newton failure).
-    pub reject_last: bool,
     /// Newton's contraction estimate θ/(1-θ), carried into the next step's first iteration.
     pub faccon: f64,
-    h_acc: f64,
-    err_acc: f64,
+    /// The last accepted step, for the predictive controller; None since start or reset (a
+    /// rejection then cuts h by `FIRST_REJECT_FACTOR`).
+    last: Option<Accepted>,
+}
+
+/// An accepted step h and its (bounded) error.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+struct Accepted {
+    h: f64,
+    err: f64,
 }
 
 /// Step ratio h_old/h_new from the error and the Newton iterations used (RADAU5's rule: fewer
@@ -69,11 +73,8 @@ fn quotient(err: f64, newton_iterations: usize, max_iterations: usize) -> f64 {
 impl History {
     pub fn new() -> Self {
         Self {
-            first: true,
-            reject_last: false,
             faccon: 1.0,
-            h_acc: 0.0,
-            err_acc: 0.0,
+            last: None,
         }
     }
 
@@ -82,29 +83,41 @@ impl History {
         *self = Self::new();
     }
 
-    /// Next step after an accepted step h with error `err`.
-    pub fn accepted(&mut self, h: f64, err: f64, newt: usize, max_newt: usize) -> f64 {
+    /// No step accepted since start or reset: the error estimate's scale is unknown.
+    pub fn first(&self) -> bool {
+        self.last.is_none()
+    }
+
+    /// Next step after an accepted step h with error `err`; after a rejected attempt at this
+    /// step (`retried`) it does not grow.
+    pub fn accepted(
+        &mut self,
+        h: f64,
+        err: f64,
+        newt: usize,
+        max_newt: usize,
+        retried: bool,
+    ) -> f64 {
         let mut quot = quotient(err, newt, max_newt);
-        if !self.first {
-            let gus = (self.h_acc / h) * (err * err / self.err_acc).powf(ERROR_EXPONENT) / SAFETY;
+        if let Some(last) = self.last {
+            let gus = (last.h / h) * (err * err / last.err).powf(ERROR_EXPONENT) / SAFETY;
             quot = quot.max(gus.clamp(1.0 / MAX_GROWTH, 1.0 / MAX_SHRINK));
         }
-        self.h_acc = h;
-        self.err_acc = err.max(MIN_REMEMBERED_ERROR);
+        self.last = Some(Accepted {
+            h,
+            err: err.max(MIN_REMEMBERED_ERROR),
+        });
         let mut h_new = h / quot;
-        if self.reject_last {
+        if retried {
             h_new = h_new.min(h);
         }
-        self.first = false;
-        self.reject_last = false;
         // Finite even after a step near the largest double (the state must stay serializable).
         h_new.min(f64::MAX)
     }
 
     /// Next attempt after the error test rejected step h.
-    pub fn rejected(&mut self, h: f64, err: f64, newt: usize, max_newt: usize) -> f64 {
-        self.reject_last = true;
-        if self.first {
+    pub fn rejected(&self, h: f64, err: f64, newt: usize, max_newt: usize) -> f64 {
+        if self.first() {
             h * FIRST_REJECT_FACTOR
         } else {
             h / quotient(err, newt, max_newt)
@@ -127,7 +140,7 @@ mod tests {
     #[test]
     fn controller_grows_on_small_errors_and_shrinks_on_large_ones() {
         let mut h = History::new();
-        let grown = h.accepted(1e-3, 1e-6, 1, 7);
+        let grown = h.accepted(1e-3, 1e-6, 1, 7, false);
         assert!(grown > 1e-3 && grown <= MAX_GROWTH * 1e-3);
         let shrunk = h.rejected(1e-3, 10.0, 2, 7);
         // err = 10 → h·0.9/10^0.25 ≈ 0.51 h (within SAFETY and the clamp).
@@ -141,12 +154,12 @@ mod tests {
     #[test]
     fn the_proposal_after_a_step_near_the_largest_double_is_finite() {
         let mut h = History::new();
-        assert_eq!(h.accepted(f64::MAX / 2.0, MIN_ERROR, 1, 7), f64::MAX);
+        assert_eq!(h.accepted(f64::MAX / 2.0, MIN_ERROR, 1, 7, false), f64::MAX);
     }
 
     #[test]
     fn first_rejection_cuts_hard() {
-        let mut h = History::new();
+        let h = History::new();
         assert_eq!(h.rejected(1.0, 2.0, 1, 7), FIRST_REJECT_FACTOR);
     }
 }

@@ -1,14 +1,13 @@
-//! Scratch space, allocated once per solver (and again after deserialization): nothing here
-//! outlives a call, so none of it is serialized.
+//! Scratch space of the method, allocated with it: nothing here is part of the state (the
+//! factors of the manifold are made again where the state needs them, see `start`).
 
 use super::eval::{Layout, Point};
-use super::jacobian::FdWork;
+use super::jacobian::{Age, FdWork};
 use super::lu::DenseLu;
 use nalgebra::{DMatrix, DVector};
 
 #[derive(Clone, Debug)]
 pub(super) struct Work {
-    pub lay: Layout,
     pub p: Point,
     pub fd: FdWork,
     /// Stage increments Z_i = Y_i - y0.
@@ -29,6 +28,8 @@ pub(super) struct Work {
     pub velocity_scales: DVector<f64>,
     pub man: ManifoldWork,
     pub start: StepStart,
+    /// The quadrature integrands at a stage.
+    pub quad_g: DVector<f64>,
 }
 
 /// Scratch for projection and consistent accelerations.
@@ -44,14 +45,13 @@ pub(super) struct ManifoldWork {
     pub qs: DVector<f64>,
     pub vm: DVector<f64>,
     pub fq2: DMatrix<f64>,
-    /// `lu_m`, `y` and `lu_s` hold the factors at the solver's current state.
-    pub factored: bool,
-    /// They hold factors at some earlier state (the last projection's).
-    pub has_factors: bool,
+    /// Where `lu_m`, `y` and `lu_s` were factored: `Earlier` is the last projection's point.
+    pub age: Age,
 }
 
 impl Work {
-    pub fn new(lay: Layout) -> Self {
+    /// Work space for `lay` and `quadratures` integrands.
+    pub fn new(lay: Layout, quadratures: usize) -> Self {
         let (n, m, size) = (lay.n, lay.m, lay.size());
         let man = ManifoldWork {
             lu_m: DenseLu::new(n),
@@ -61,11 +61,9 @@ impl Work {
             qs: DVector::zeros(n),
             vm: DVector::zeros(m),
             fq2: DMatrix::zeros(m, n),
-            factored: false,
-            has_factors: false,
+            age: Age::Stale,
         };
         Self {
-            lay,
             p: Point::new(lay),
             fd: FdWork::new(lay),
             zs: std::array::from_fn(|_| DVector::zeros(size)),
@@ -79,14 +77,8 @@ impl Work {
             velocity_scales: DVector::zeros(lay.n),
             man,
             start: StepStart::new(lay),
+            quad_g: DVector::zeros(quadratures),
         }
-    }
-}
-
-impl Default for Work {
-    /// Empty: sized on first use (see `GglSolver::ensure_work`).
-    fn default() -> Self {
-        Self::new(Layout { n: 0, m: 0 })
     }
 }
 
@@ -100,8 +92,6 @@ pub(super) struct StepStart {
     /// Δh, then the response Δż to it, and Δλ1.
     pub dzdot: DVector<f64>,
     pub dlambda1: DVector<f64>,
-    /// The inputs' jump was measured for the present step: `dzdot`, `dlambda1` hold.
-    pub jump: bool,
 }
 
 impl StepStart {
@@ -111,7 +101,6 @@ impl StepStart {
             mass: DMatrix::zeros(lay.n, lay.n),
             dzdot: DVector::zeros(lay.n),
             dlambda1: DVector::zeros(lay.m),
-            jump: false,
         }
     }
 }
