@@ -6,7 +6,6 @@ use super::dense::Dense;
 use super::eval::{Layout, Solution};
 use super::iteration::Factored;
 use super::jacobian::Jacobian;
-use super::start::Reference;
 use super::step_control::History;
 use crate::SolverError;
 use nalgebra::DVector;
@@ -83,5 +82,44 @@ impl GglState {
                 "a state whose vectors and matrices do not all fit n = {n}, m = {m}"
             )))
         }
+    }
+}
+
+/// h(t, q, z) as the last consistent-acceleration solve saw it, with the inputs of then: the
+/// reference for the inputs' jump, held (in the state) until a step moves the state.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub(super) struct Reference {
+    forces: DVector<f64>,
+    held: bool,
+}
+
+impl Reference {
+    /// None held yet, for n coordinates.
+    pub fn new(n: usize) -> Self {
+        Self {
+            forces: DVector::zeros(n),
+            held: false,
+        }
+    }
+
+    /// Holds the forces at the settled point.
+    pub fn hold(&mut self, forces: &DVector<f64>) {
+        self.forces.copy_from(forces);
+        self.held = true;
+    }
+
+    /// The state moved: the forces no longer belong to it.
+    pub fn release(&mut self) {
+        self.held = false;
+    }
+
+    /// The forces while they belong to the state.
+    pub fn forces(&self) -> Option<&DVector<f64>> {
+        self.held.then_some(&self.forces)
+    }
+
+    /// Forces of n entries (a decoded state may hold any).
+    pub fn fits(&self, n: usize) -> bool {
+        self.forces.len() == n
     }
 }
