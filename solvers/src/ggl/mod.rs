@@ -31,7 +31,16 @@
 //! corrected at the first step of a call for the caller's changed inputs (see `start`).
 //! After each call the state is projected onto f = 0, F z = 0 and λ1, ż are recomputed from the
 //! KKT system (see `manifold`).
-//! No allocation happens inside `advance_to` (all work space is sized at construction).
+//! No allocation happens inside `advance_to` (all work space is sized with the method).
+//!
+//! # State and method
+//!
+//! The integration state is one value, [`GglState`], apart from the method, as diffsol keeps
+//! its `BdfState`: everything the next step needs to continue bit for bit as the uninterrupted
+//! run (including the Jacobian, which is kept across steps and calls while Newton contracts
+//! well, and which iteration matrices were factored from it). The method, [`GglSolver`], adds
+//! the tolerances, the factors and inverses of the iteration matrices (made again from the
+//! state), the work space and the counters. A solver serializes as its tolerances and state.
 
 mod complex_lu;
 mod dense;
