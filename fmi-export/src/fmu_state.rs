@@ -78,7 +78,7 @@ impl<M> Drop for SnapshotRegistry<M> {
 /// (bytes of another model or another version are refused), the SHA-256 digest of the payload
 /// (any change to it is refused), the payload (postcard).
 fn header<M: Model>() -> Vec<u8> {
-    format!("{} FMU state v3\n", M::info().name).into_bytes()
+    format!("{} FMU state v4\n", M::info().name).into_bytes()
 }
 
 fn digest(payload: &[u8]) -> [u8; 32] {

@@ -12,7 +12,7 @@ use proptest::prelude::*;
 use sha2::{Digest, Sha256};
 use std::sync::OnceLock;
 
-const HEADER_SUFFIX: usize = b" FMU state v3\n".len();
+const HEADER_SUFFIX: usize = b" FMU state v4\n".len();
 const DIGEST: usize = 32;
 
 /// Each FMU loaded once, with a state serialized after a few steps from the defaults.

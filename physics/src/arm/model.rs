@@ -212,7 +212,8 @@ impl FlexibleArm {
         self.solver.t()
     }
 
-    /// Work counters of the solver since the start (or since the last failed step).
+    /// Work counters of the solver since the start (or since the last failed step, or since the
+    /// FMU state it was deserialized from: they are not part of the solver's state).
     pub fn solver_stats(&self) -> Stats {
         self.solver.stats()
     }
