@@ -3,7 +3,5 @@
 //! meaning.
 
 fn main() {
-    let dir = std::path::Path::new("../modelDescription");
-    fmi_export_build::generate_types(dir);
-    fmi_export_build::generate_defaults(dir);
+    fmi_export_build::generate_types(std::path::Path::new("../modelDescription"));
 }

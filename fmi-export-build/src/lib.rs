@@ -182,25 +182,6 @@ pub fn generate_types(dir: &Path) {
     }
 }
 
-/// For `build.rs` of a model crate that knows no FMI: each declaration's start values as Rust
-/// constants, `defaults_<Model>.rs` in `OUT_DIR`: `pub const ARM_LENGTH: f64 = …;` per variable
-/// (arrays also whole), with the enumeration types as Rust enums.
-pub fn generate_defaults(dir: &Path) {
-    let out = out_dir();
-    println!("cargo:rerun-if-changed={}", dir.display());
-    for path in declarations(dir).unwrap_or_else(|e| fail(&e)) {
-        let spec = read(&path).unwrap_or_else(|e| fail(&e));
-        let vars = Units::of(&spec.units)
-            .and_then(|units| declaration::expand(&spec, &units))
-            .unwrap_or_else(|e| fail_in(&path, &e));
-        let body = rust::defaults(&spec, &vars);
-        write(
-            &out.join(format!("defaults_{}.rs", spec.model_name)),
-            body.as_bytes(),
-        );
-    }
-}
-
 /// Fails the build script with `error`'s [`report`].
 fn fail(error: &Error) -> ! {
     panic!("{}", report(error))
