@@ -3,6 +3,7 @@
 //! the pneumatic spring stable at steps where the constant-velocity path diverges.
 
 use super::chambers::Geometry;
+use super::tests::moving;
 use super::*;
 use approx::assert_relative_eq;
 
@@ -105,15 +106,7 @@ fn spring_loop(connected: bool, jacobi: bool, h: f64) -> Option<f64> {
     let mut late: f64 = 0.0;
     let steps = (1.0 / h).round() as usize;
     for k in 0..steps {
-        let inputs = Inputs {
-            piston: inputs::Piston {
-                position: x,
-                velocity: v,
-                effective_mass: if connected { m } else { 0.0 },
-                ..Default::default()
-            },
-            ..Default::default()
-        };
+        let inputs = moving(x, v, if connected { m } else { 0.0 });
         act.step(&inputs, h).ok()?;
         let before = std::mem::replace(&mut reported, act.outputs(&inputs).rod.force);
         let f = if jacobi { before } else { reported };

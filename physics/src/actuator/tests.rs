@@ -8,6 +8,14 @@ use approx::assert_relative_eq;
 
 const H: f64 = 1e-3;
 
+/// The inputs of a piston at `position` moving at `velocity` against a load of
+/// `effective_mass` (0: none), the valve closed.
+pub(super) fn moving(position: f64, velocity: f64, effective_mass: f64) -> Inputs {
+    let mut inputs = Inputs::at_rest(position);
+    (inputs.piston.velocity, inputs.piston.effective_mass) = (velocity, effective_mass);
+    inputs
+}
+
 fn rt(p: &Parameters) -> f64 {
     p.gas.r * p.gas.temperature
 }
@@ -322,15 +330,7 @@ fn point_mass_loop(connected: bool) -> (usize, f64) {
     let mut changes = 0;
     let mut last_sign = 0.0;
     for _ in 0..2000 {
-        let inputs = Inputs {
-            piston: inputs::Piston {
-                position: x,
-                velocity: v,
-                effective_mass: if connected { m } else { 0.0 },
-                ..Default::default()
-            },
-            ..Default::default()
-        };
+        let inputs = moving(x, v, if connected { m } else { 0.0 });
         let out = act.outputs(&inputs);
         act.step(&inputs, H).unwrap();
         let sign = out.friction.force.signum();
