@@ -333,6 +333,14 @@ pub(crate) fn ident(name: &str) -> String {
     out
 }
 
+/// `forceLaw` → `ForceLaw`, `input` → `Input`.
+pub(crate) fn camel(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
+        .unwrap_or_default()
+}
+
 /// The FMI 3.0 value reference of the independent variable `time`, the first of
 /// `ModelVariables`. Every FMI 3.0 value reference is its variable's 1-based position there
 /// (`time` 1, the declared variables 2, 3, … in order): the standard allows any numbering, and

@@ -1,6 +1,6 @@
 //! The Rust side of a declaration: the variable table, value references and GUID as constants.
 
-use crate::declaration::{arrays, ident, Spec, Var, FMI3_TIME_VR};
+use crate::declaration::{arrays, camel, ident, Spec, Var, FMI3_TIME_VR};
 use crate::error::Error;
 use crate::fmt_real;
 use crate::shared::used_units;
@@ -122,11 +122,4 @@ fn fmi3_variables(r: &mut String, spec: &Spec, vars: &[Var]) {
         );
     }
     r.push_str("];\n");
-}
-
-fn camel(s: &str) -> String {
-    let mut c = s.chars();
-    c.next()
-        .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
-        .unwrap_or_default()
 }

@@ -4,7 +4,7 @@
 //! each variable's name as a constant. The FMU adapter's exhaustive conversion to and from the
 //! FMI values is [`convert`].
 
-use crate::declaration::{ident, Spec, Var, VarSpec};
+use crate::declaration::{camel, ident, Spec, Var, VarSpec};
 use crate::fmt_real;
 use std::fmt::Write;
 
@@ -79,45 +79,84 @@ fn fields<'a>(vars: &[&'a VarSpec]) -> Vec<Field<'a>> {
 }
 
 /// The Rust field name of a name's last part: `rodDiameter` → `rod_diameter`, `Kv` → `kv`.
-pub(crate) fn snake(name: &str) -> String {
+fn snake(name: &str) -> String {
     let last = name.rsplit('.').next().unwrap_or(name);
     ident(last).to_ascii_lowercase()
 }
 
-/// `forceLaw` → `ForceLaw`.
-fn camel(s: &str) -> String {
-    let mut c = s.chars();
-    c.next()
-        .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
-        .unwrap_or_default()
+/// A variable's scalar type, as the generated code handles it.
+#[derive(Clone, Copy)]
+enum Scalar<'a> {
+    Real,
+    Integer,
+    Boolean,
+    /// Of the enumeration type named.
+    Enumeration(&'a str),
+}
+
+impl<'a> Scalar<'a> {
+    fn of(v: &'a VarSpec) -> Self {
+        match v.ty.as_deref().unwrap_or("Real") {
+            "Integer" => Scalar::Integer,
+            "Boolean" => Scalar::Boolean,
+            "Enumeration" => Scalar::Enumeration(v.declared_type.as_deref().unwrap_or_default()),
+            _ => Scalar::Real,
+        }
+    }
+
+    /// The Rust type.
+    fn rust(self) -> &'a str {
+        match self {
+            Scalar::Real => "f64",
+            Scalar::Integer => "i32",
+            Scalar::Boolean => "bool",
+            Scalar::Enumeration(t) => t,
+        }
+    }
+
+    /// The `Value` variant that carries it (an enumeration by its item's value).
+    fn variant(self) -> &'static str {
+        match self {
+            Scalar::Real => "Real",
+            Scalar::Integer | Scalar::Enumeration(_) => "Integer",
+            Scalar::Boolean => "Boolean",
+        }
+    }
+
+    /// `expr` as the payload of its [`Self::variant`].
+    fn payload(self, expr: &str) -> String {
+        match self {
+            Scalar::Enumeration(_) => format!("{expr} as i32"),
+            _ => expr.to_string(),
+        }
+    }
+
+    /// `expr` as the `f64` the FMI values hold.
+    fn to_f64(self, expr: &str) -> String {
+        match self {
+            Scalar::Real => expr.to_string(),
+            Scalar::Integer => format!("f64::from({expr})"),
+            Scalar::Boolean => format!("f64::from(u8::from({expr}))"),
+            Scalar::Enumeration(_) => format!("f64::from({expr} as i32)"),
+        }
+    }
 }
 
 /// The Rust type of a variable (its scalar type, an array for a sized one).
 fn rust_type(v: &VarSpec) -> String {
-    let scalar = match v.ty.as_deref().unwrap_or("Real") {
-        "Integer" => "i32".to_string(),
-        "Boolean" => "bool".to_string(),
-        "Enumeration" => v.declared_type.clone().unwrap_or_default(),
-        _ => "f64".to_string(),
-    };
+    let scalar = Scalar::of(v).rust();
     match v.size {
         Some(n) => format!("[{scalar}; {n}]"),
-        None => scalar,
+        None => scalar.to_string(),
     }
 }
 
 /// The literal of one start value.
 fn literal(v: &VarSpec, value: &toml::Value) -> String {
-    match (v.ty.as_deref().unwrap_or("Real"), value) {
-        ("Real", toml::Value::Integer(i)) => fmt_real(*i as f64),
-        ("Real", toml::Value::Float(f)) => fmt_real(*f),
-        ("Enumeration", toml::Value::String(s)) => {
-            format!(
-                "{}::{}",
-                v.declared_type.as_deref().unwrap_or_default(),
-                camel(s)
-            )
-        }
+    match (Scalar::of(v), value) {
+        (Scalar::Real, toml::Value::Integer(i)) => fmt_real(*i as f64),
+        (Scalar::Real, toml::Value::Float(f)) => fmt_real(*f),
+        (Scalar::Enumeration(t), toml::Value::String(s)) => format!("{t}::{}", camel(s)),
         (_, value) => value.to_string(),
     }
 }
@@ -319,7 +358,7 @@ fn impl_default(r: &mut String, ty: &str, fields: &[String]) {
 }
 
 /// The Rust place of `v` in its struct: `friction.kv`, `gravity`.
-pub(crate) fn place(v: &VarSpec) -> String {
+fn place(v: &VarSpec) -> String {
     match v.name.split_once('.') {
         Some((group, _)) => format!("{}.{}", snake(group), snake(&v.name)),
         None => snake(&v.name),
@@ -327,7 +366,7 @@ pub(crate) fn place(v: &VarSpec) -> String {
 }
 
 /// The scalar names of `v` with their Rust places (`arm.q[2]` is `arm.q[1]`).
-pub(crate) fn scalars(v: &VarSpec) -> Vec<(String, String)> {
+fn scalars(v: &VarSpec) -> Vec<(String, String)> {
     match v.size {
         None => vec![(v.name.clone(), place(v))],
         Some(n) => (0..n)
@@ -355,32 +394,26 @@ fn access(r: &mut String, kind: &Kind, vars: &[&VarSpec]) {
     let _ = writeln!(r, "#[allow(dead_code)]\nimpl {} {{\n    /// Every scalar variable's name, in declaration order.\n    pub const NAMES: [&'static str; {}] = [{}];", kind.name, names.len(), names.join(", "));
     r.push_str("    /// The value of the scalar variable `name`.\n    pub fn get(&self, name: &str) -> Option<Value> {\n        Some(match name {\n");
     for (v, n, p) in &all {
-        let value = match v.ty.as_deref().unwrap_or("Real") {
-            "Integer" => format!("Value::Integer(self.{p})"),
-            "Boolean" => format!("Value::Boolean(self.{p})"),
-            "Enumeration" => format!("Value::Integer(self.{p} as i32)"),
-            _ => format!("Value::Real(self.{p})"),
-        };
-        let _ = writeln!(r, "            {n:?} => {value},");
+        let scalar = Scalar::of(v);
+        let value = scalar.payload(&format!("self.{p}"));
+        let _ = writeln!(
+            r,
+            "            {n:?} => Value::{}({value}),",
+            scalar.variant()
+        );
     }
     r.push_str("            _ => return None,\n        })\n    }\n");
     r.push_str("    /// Sets the scalar variable `name` (its range is the model's to check).\n    pub fn set(&mut self, name: &str, value: Value) -> Result<(), SetError> {\n        match (name, value) {\n");
     for (v, n, p) in &all {
-        let (pattern, value) = match v.ty.as_deref().unwrap_or("Real") {
-            "Integer" => ("Integer", "x".to_string()),
-            "Boolean" => ("Boolean", "x".to_string()),
-            "Enumeration" => (
-                "Integer",
-                format!(
-                    "{}::from_value(x).ok_or(SetError::Type({n:?}))?",
-                    v.declared_type.as_deref().unwrap_or_default()
-                ),
-            ),
-            _ => ("Real", "x".to_string()),
+        let scalar = Scalar::of(v);
+        let value = match scalar {
+            Scalar::Enumeration(t) => format!("{t}::from_value(x).ok_or(SetError::Type({n:?}))?"),
+            _ => "x".to_string(),
         };
         let _ = writeln!(
             r,
-            "            ({n:?}, Value::{pattern}(x)) => self.{p} = {value},"
+            "            ({n:?}, Value::{}(x)) => self.{p} = {value},",
+            scalar.variant()
         );
     }
     r.push_str("            (n, _) => {\n                return Err(match Self::NAMES.iter().find(|s| **s == n) {\n                    Some(s) => SetError::Type(s),\n                    None => SetError::Unknown(n.to_string()),\n                })\n            }\n        }\n        Ok(())\n    }\n}\n");
@@ -426,12 +459,7 @@ pub(crate) fn convert(spec: &Spec, vars: &[Var]) -> String {
     let _ = writeln!(r, "/// Writes every one of {} into `values`.\n#[allow(dead_code)]\npub fn write_outputs(values: &mut ::fmi_export::Values, o: &types::Outputs) {{", outputs.what.to_lowercase());
     for v in outputs.vars(spec) {
         for (scalar, place) in scalars(v) {
-            let x = match v.ty.as_deref().unwrap_or("Real") {
-                "Integer" => format!("f64::from(o.{place})"),
-                "Boolean" => format!("f64::from(u8::from(o.{place}))"),
-                "Enumeration" => format!("f64::from(o.{place} as i32)"),
-                _ => format!("o.{place}"),
-            };
+            let x = Scalar::of(v).to_f64(&format!("o.{place}"));
             let _ = writeln!(r, "    values.set({}, {x});", vr(&scalar));
         }
     }
@@ -442,16 +470,15 @@ pub(crate) fn convert(spec: &Spec, vars: &[Var]) -> String {
 /// The expression that reads `v` from `values` (an enumeration's start item for a value that is
 /// no item, which the declared range excludes).
 fn read(v: &VarSpec, vr: &impl Fn(&str) -> u32) -> String {
-    let one = |scalar: &str, start: Option<&toml::Value>| match v.ty.as_deref().unwrap_or("Real") {
-        "Integer" => format!("values.get_int({})", vr(scalar)),
-        "Boolean" => format!("values.get_bool({})", vr(scalar)),
-        "Enumeration" => format!(
-            "types::{}::from_value(values.get_int({})).unwrap_or(types::{})",
-            v.declared_type.as_deref().unwrap_or_default(),
+    let one = |scalar: &str, start: Option<&toml::Value>| match Scalar::of(v) {
+        Scalar::Real => format!("values.get({})", vr(scalar)),
+        Scalar::Integer => format!("values.get_int({})", vr(scalar)),
+        Scalar::Boolean => format!("values.get_bool({})", vr(scalar)),
+        Scalar::Enumeration(t) => format!(
+            "types::{t}::from_value(values.get_int({})).unwrap_or(types::{})",
             vr(scalar),
             start.map(|s| literal(v, s)).unwrap_or_default()
         ),
-        _ => format!("values.get({})", vr(scalar)),
     };
     match v.size {
         None => one(&v.name, v.start.as_ref()),
