@@ -135,32 +135,18 @@ mod tests {
                 ..
             }
         ));
-        p.arm.inner_diameter = 0.022;
-        p.arm.modes = 9;
-        assert!(p
-            .validate_bar()
-            .unwrap_err()
-            .to_string()
-            .starts_with("arm.modes"));
-        p.arm.modes = 0;
-        assert!(p
-            .validate_bar()
-            .unwrap_err()
-            .to_string()
-            .starts_with("arm.modes"));
-        p.arm.modes = 4;
-        p.arm.length = f64::NAN;
-        assert!(p
-            .validate_bar()
-            .unwrap_err()
-            .to_string()
-            .starts_with("arm.length"));
-        p.arm.length = 1.5;
-        p.base.radius = 0.0;
-        assert!(p
-            .validate_bar()
-            .unwrap_err()
-            .to_string()
-            .starts_with("base.radius"));
+        type Change = fn(&mut Parameters);
+        let cases: [(Change, &str); 4] = [
+            (|p| p.arm.modes = 9, "arm.modes"),
+            (|p| p.arm.modes = 0, "arm.modes"),
+            (|p| p.arm.length = f64::NAN, "arm.length"),
+            (|p| p.base.radius = 0.0, "base.radius"),
+        ];
+        for (set, name) in cases {
+            let mut p = Parameters::default();
+            set(&mut p);
+            let err = p.validate_bar().unwrap_err().to_string();
+            assert!(err.starts_with(name), "{err}");
+        }
     }
 }
