@@ -9,6 +9,7 @@
 //! Cholesky factor of M_red and a symmetric eigen-decomposition.
 
 use super::integrals::Coefficients;
+use super::params::MAX_MODES;
 use crate::error::Error;
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use serde::{Deserialize, Serialize};
@@ -64,9 +65,10 @@ impl LockedModes {
         })
     }
 
-    /// Natural frequencies in Hz, ascending.
-    pub fn frequencies_hz(&self) -> Vec<f64> {
-        self.omega.iter().map(|w| w / (2.0 * PI)).collect()
+    /// Natural frequencies in Hz, ascending; 0 above the number of modes (no allocation: the
+    /// arm's outputs read them at every step).
+    pub fn frequencies_hz(&self) -> [f64; MAX_MODES] {
+        std::array::from_fn(|r| self.omega.get(r).map_or(0.0, |w| w / (2.0 * PI)))
     }
 }
 

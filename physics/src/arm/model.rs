@@ -174,8 +174,7 @@ impl FlexibleArm {
 
     /// `arm.naturalFrequency[1…8]` (Hz), base locked; 0 above `arm.modes`.
     pub fn natural_frequencies_hz(&self) -> [f64; MAX_MODES] {
-        let f = self.system.bar.locked.frequencies_hz();
-        std::array::from_fn(|r| f.get(r).copied().unwrap_or(0.0))
+        self.system.bar.locked.frequencies_hz()
     }
 
     /// Time (s) since the start.
