@@ -23,9 +23,7 @@ pub fn info() -> &'static ModelInfo {
 
 /// The rod force law the inputs give, its time counted from `now` (the communication point).
 fn law(values: &Values, now: f64) -> ForceLaw {
-    let mut law = ForceLaw::from(&interface::inputs(values));
-    law.time -= now;
-    law
+    ForceLaw::from(&interface::inputs(values)).shifted(-now)
 }
 
 /// The arm as an FMU model, with the rod force's rate over the next step
