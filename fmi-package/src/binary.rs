@@ -79,6 +79,15 @@ pub fn of(model: &str, built: PathBuf, given: &[(String, Binary)]) -> Vec<Binary
         .collect()
 }
 
+/// The FMI versions a model of `binaries` is packaged in: FMI 2.0, whose API each binary must
+/// export (refused when read), and FMI 3.0 where every binary exports its API.
+pub fn versions(binaries: &[Binary]) -> Vec<Version> {
+    let fmi3 = binaries.iter().all(|b| b.exports(Version::Fmi3));
+    std::iter::once(Version::Fmi2)
+        .chain(fmi3.then_some(Version::Fmi3))
+        .collect()
+}
+
 /// The Rust targets of `binaries`, each once, in their order.
 pub fn targets<'a>(binaries: impl IntoIterator<Item = &'a Binary>) -> Vec<&'a str> {
     let mut targets = Vec::new();

@@ -1,8 +1,8 @@
 //! `fmi-package [--manifest-path Cargo.toml] [--out dist] [--binary MODEL:PLATFORM=PATH]…
 //! PACKAGE…`: builds each model package (`cargo build --release`; its cdylib is the model's
 //! binary, its build script generates the model's files with `fmi_export_build::generate_dir`)
-//! and writes `<out>/<Model>.fmu` (FMI 2.0) and `<out>/fmi3/<Model>.fmu` (FMI 3.0), each where
-//! every binary of the model exports that version's API. Each holds the generated description,
+//! and writes `<out>/<Model>.fmu` (FMI 2.0) and `<out>/fmi3/<Model>.fmu` (FMI 3.0), the latter
+//! where every binary of the model exports FMI 3.0's API. Each holds the generated description,
 //! documentation, terminals and icon, the binaries in the platform folders of their Rust
 //! targets, the commit it was built from and the licences of every crate in its binaries. The
 //! same sources give the same bytes.
@@ -70,13 +70,11 @@ fn run(args: Args) -> Result<(), Error> {
         let model = build.interface(&lib.model)?;
         let crates = inventory.crates(&lib.package, &binary::targets(binaries))?;
         let docs = release.fmu(&model, &crates)?;
-        for version in Version::ALL {
-            if binaries.iter().all(|b| b.exports(version)) {
-                let dir = folder(&args.out, version)?;
-                let path = dir.join(format!("{}.fmu", model.name));
-                archive::write_fmu(&path, &model, version, binaries, &docs, &[])?;
-                println!("fmi-package: wrote {}", path.display());
-            }
+        for version in binary::versions(binaries) {
+            let dir = folder(&args.out, version)?;
+            let path = dir.join(format!("{}.fmu", model.name));
+            archive::write_fmu(&path, &model, version, binaries, &docs, &[])?;
+            println!("fmi-package: wrote {}", path.display());
         }
     }
     Ok(())

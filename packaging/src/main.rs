@@ -81,6 +81,7 @@ fn run(args: Args) -> Result<(), Error> {
         .zip(built)
         .map(|(fmu, built)| binary::of(fmu.info.name, built, &extra))
         .collect();
+    let versions: Vec<Vec<Version>> = binaries.iter().map(|b| binary::versions(b)).collect();
     let all_targets = binary::targets(binaries.iter().flatten());
     let supplements = [Path::new(licenses::TEXTS)];
     let inventory = Inventory::new(&root, &packages, &all_targets, &supplements)?;
@@ -91,7 +92,7 @@ fn run(args: Args) -> Result<(), Error> {
     for (i, (fmu, binaries)) in fmus.iter().zip(&binaries).enumerate() {
         let crates = inventory.crates(fmu.package, &binary::targets(binaries))?;
         let docs = release.fmu(&models[i], &crates)?;
-        for version in versions(fmu) {
+        for &version in &versions[i] {
             let dir = folder(&args.out, fmu.role, version)?;
             let path = dir.join(format!("{}.fmu", fmu.info.name));
             archive::write_fmu(&path, &models[i], version, binaries, &docs, &[])?;
@@ -123,7 +124,7 @@ fn run(args: Args) -> Result<(), Error> {
         }
     }
     let crates: Vec<_> = shipped.into_iter().map(|(c, _)| c).collect();
-    write_systems(&args.out, &fmus, &crates, &release, static_force)
+    write_systems(&args.out, &fmus, &crates, &versions, &release, static_force)
 }
 
 /// The reference files of the FMU at `path`: its cases ([`cases::of`]), each with every input of
@@ -177,12 +178,6 @@ fn check_contract(path: &Path) -> Result<(), Error> {
     })
 }
 
-/// The FMI versions an FMU is packaged in.
-fn versions(fmu: &Fmu) -> Vec<Version> {
-    let fmi3 = fmu.fmi3.then_some(Version::Fmi3);
-    std::iter::once(Version::Fmi2).chain(fmi3).collect()
-}
-
 /// Where an FMU of `role` and its system go: FMI 3.0 ones under `fmi3/`, in the same layout.
 fn folder(out: &Path, role: Role, version: Version) -> Result<PathBuf, Error> {
     let out = match version {
@@ -222,55 +217,56 @@ const SYSTEMS: [(&str, Option<&str>, &str, f64); 3] = [
     ("SpringDamperSystem", None, "SpringDamperActuator", 6.0),
 ];
 
-/// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU, with the licences of every crate
-/// of its FMUs (`crates[i]`: those of `fmus[i]`). The actuator's `initial.force` is the arm's
-/// `rod.staticForce` at its defaults.
+/// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU, in each FMI version all its
+/// FMUs are packaged in (`versions[i]`: those of `fmus[i]`), with the licences of every crate of
+/// its FMUs (`crates[i]`). The actuator's `initial.force` is the arm's `rod.staticForce` at its
+/// defaults.
 fn write_systems(
     out: &Path,
     fmus: &[Fmu],
     crates: &[Vec<&Crate>],
+    versions: &[Vec<Version>],
     release: &Release,
     static_force: f64,
 ) -> Result<(), Error> {
     let find = |name: &str| {
-        fmus.iter()
-            .find(|f| f.info.name == name)
-            .ok_or_else(|| Error::NoFmu(name.into()))
+        let i = fmus.iter().position(|f| f.info.name == name);
+        i.ok_or_else(|| Error::NoFmu(name.into()))
     };
-    let crates_of = |members: &[&Fmu]| {
-        let mut all: Vec<&Crate> = fmus
+    let crates_of = |members: &[usize]| {
+        let mut all: Vec<&Crate> = members
             .iter()
-            .zip(crates)
-            .filter(|(f, _)| members.iter().any(|m| m.info.name == f.info.name))
-            .flat_map(|(_, c)| c.iter().copied())
+            .flat_map(|&i| crates[i].iter().copied())
             .collect();
         all.sort_by(|a, b| a.id.cmp(&b.id));
         all.dedup_by(|a, b| a.id == b.id);
         all
     };
+    let versions_of = |members: &[usize]| {
+        let all = |v: &Version| members.iter().all(|&i| versions[i].contains(v));
+        Version::ALL.into_iter().filter(all).collect::<Vec<_>>()
+    };
     let arm = find("FlexibleArm")?;
     for (name, source, actuator, stop_time) in SYSTEMS {
         let actuator = find(actuator)?;
         let source = source.map(find).transpose()?;
-        let members: Vec<&Fmu> = source.into_iter().chain([actuator, arm]).collect();
-        let infos: Vec<_> = members.iter().map(|f| f.info).collect();
+        let members: Vec<usize> = source.into_iter().chain([actuator, arm]).collect();
+        let infos: Vec<_> = members.iter().map(|&i| fmus[i].info).collect();
         let docs = packaging::system::documentation(release, name, &infos, &crates_of(&members))?;
-        for version in versions(actuator) {
-            if version == Version::Fmi3 && !members.iter().all(|f| f.fmi3) {
-                continue;
-            }
+        for version in versions_of(&members) {
             let parts = ssp::Parts {
                 name,
-                source: source.map(|s| s.info),
-                actuator: actuator.info,
-                arm: arm.info,
+                source: source.map(|s| fmus[s].info),
+                actuator: fmus[actuator].info,
+                arm: fmus[arm].info,
                 stop_time,
                 version,
             };
             let system = ssp::System::new(parts, static_force)?;
-            let path = folder(out, actuator.role, version)?.join(format!("{name}.ssp"));
+            let dir = folder(out, fmus[actuator].role, version)?;
+            let path = dir.join(format!("{name}.ssp"));
             let mut files = Vec::new();
-            for f in &members {
+            for f in members.iter().map(|&i| &fmus[i]) {
                 let file = folder(out, f.role, version)?.join(format!("{}.fmu", f.info.name));
                 files.push((f.info.name, file));
             }

@@ -31,10 +31,12 @@ const ENTRY_POINTS: &str = "fmi2DoStep fmi3DoStep";
 fn fake_binaries(target: &Path, with_guid: bool) {
     std::fs::create_dir_all(target.join("release")).unwrap();
     for fmu in packaging::fmus() {
+        // FMI 3.0's API only where the model's library exports it.
+        let exports = if fmu.fmi3 { ENTRY_POINTS } else { "fmi2DoStep" };
         let body = if with_guid {
-            format!("ELF...{}...{ENTRY_POINTS}", fmu.info.guid)
+            format!("ELF...{}...{exports}", fmu.info.guid)
         } else {
-            format!("ELF, another interface {ENTRY_POINTS}")
+            format!("ELF, another interface {exports}")
         };
         std::fs::write(
             target.join("release").join(host().cdylib(fmu.package)),
