@@ -162,6 +162,15 @@ pub fn read_member(zip: impl Read + Seek, archive: &Path, name: &str) -> Result<
     Ok(out)
 }
 
+/// [`read_member`] as UTF-8 text.
+pub fn read_text(zip: impl Read + Seek, archive: &Path, name: &str) -> Result<String, Error> {
+    let bytes = read_member(zip, archive, name)?;
+    String::from_utf8(bytes).map_err(|source| Error::NotUtf8 {
+        what: format!("{}: {name}", archive.display()),
+        source,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,7 +7,7 @@
 //! declared, they are checked like the others.
 
 use crate::error::Error;
-use fmi_package::archive::read_member;
+use fmi_package::archive::read_text;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -162,17 +162,11 @@ impl Contract {
 }
 
 fn read_model_description(path: &Path) -> Result<String, Error> {
-    const MEMBER: &str = "modelDescription.xml";
     let file = std::fs::File::open(path).map_err(|source| fmi_package::Error::Read {
         path: path.into(),
         source,
     })?;
-    let bytes = read_member(file, path, MEMBER)?;
-    let text = String::from_utf8(bytes).map_err(|source| fmi_package::Error::NotUtf8 {
-        what: format!("{}: {MEMBER}", path.display()),
-        source,
-    })?;
-    Ok(text)
+    Ok(read_text(file, path, "modelDescription.xml")?)
 }
 
 fn child<'a>(node: roxmltree::Node<'a, 'a>, tag: &str) -> Option<roxmltree::Node<'a, 'a>> {

@@ -5,7 +5,7 @@
 //! shows the shipped geometry and cannot drift from it.
 
 use crate::error::Error;
-use fmi_package::archive::read_member;
+use fmi_package::archive::{read_member, read_text};
 use roxmltree::{Document, Node};
 use std::fmt::Write;
 use std::io::Cursor;
@@ -39,14 +39,9 @@ pub fn svg(path: &Path) -> Result<String, Error> {
         path: path.into(),
         source,
     })?;
-    let ssd = read_member(Cursor::new(&bytes), path, SSD)?;
-    let what = || format!("{}: {SSD}", path.display());
-    let text = String::from_utf8(ssd).map_err(|source| fmi_package::Error::NotUtf8 {
-        what: what(),
-        source,
-    })?;
+    let text = read_text(Cursor::new(&bytes), path, SSD)?;
     let doc = Document::parse(&text).map_err(|source| fmi_package::Error::Xml {
-        what: what(),
+        what: format!("{}: {SSD}", path.display()),
         source,
     })?;
     let elements = doc
@@ -113,12 +108,12 @@ fn element(path: &Path, ssp: &[u8], n: Node) -> Result<Element, Error> {
     // An FMU without an icon is drawn without one.
     let icon = n.attribute("source").and_then(|s| {
         let fmu = read_member(Cursor::new(ssp), path, s).ok()?;
-        let icon = read_member(
+        read_text(
             Cursor::new(fmu),
             &path.join(s),
             "terminalsAndIcons/icon.svg",
-        );
-        String::from_utf8(icon.ok()?).ok()
+        )
+        .ok()
     });
     Ok(Element {
         name,
