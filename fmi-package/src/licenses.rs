@@ -7,7 +7,7 @@
 //! the packaging with its name.
 
 use crate::archive::Entry;
-use crate::cargo::{self, Package};
+use crate::cargo::{self, Metadata, Package};
 use crate::error::Error;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
@@ -59,16 +59,17 @@ pub struct Inventory {
 
 impl Inventory {
     /// The crates of every package of `packages` for every target of `targets`: one `cargo tree`
-    /// per target over all the packages together (as `cargo build -p …` builds them) and one
-    /// `cargo metadata`, both in the workspace at `root`. A crate of another origin than the
-    /// workspace needs licence files in its package or in `<name>-<version>/` of the first of
+    /// per target over all the packages together (as `cargo build -p …` builds them) in the
+    /// workspace of `meta`, its `cargo metadata`. A crate of another origin than the workspace
+    /// needs licence files in its package or in `<name>-<version>/` of the first of
     /// `supplements` that has it (such as [`TEXTS`]).
     pub fn new(
-        root: &Path,
+        meta: &Metadata,
         packages: &[&str],
         targets: &[&str],
         supplements: &[&Path],
     ) -> Result<Self, Error> {
+        let root = &meta.workspace_root;
         let mut trees = BTreeMap::new();
         for target in targets {
             for (package, ids) in cargo_tree(root, packages, target)? {
@@ -77,10 +78,10 @@ impl Inventory {
         }
         let listed: BTreeSet<CrateId> = trees.values().flatten().cloned().collect();
         let mut crates = BTreeMap::new();
-        for meta in cargo::metadata(root)?.packages {
+        for package in &meta.packages {
             let id = CrateId {
-                name: meta.name.clone(),
-                version: meta.version.clone(),
+                name: package.name.clone(),
+                version: package.version.clone(),
             };
             if !listed.contains(&id) {
                 continue;
@@ -91,12 +92,12 @@ impl Inventory {
                     version: id.version,
                 });
             }
-            let texts = texts(&meta, root, supplements)?;
+            let texts = texts(package, root, supplements)?;
             let c = Crate {
                 id: id.clone(),
-                license: meta.license,
-                authors: meta.authors,
-                repository: meta.repository,
+                license: package.license.clone(),
+                authors: package.authors.clone(),
+                repository: package.repository.clone(),
                 texts,
             };
             crates.insert(id, c);

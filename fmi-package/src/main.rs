@@ -64,7 +64,7 @@ fn run(args: Args) -> Result<(), Error> {
     let theirs = args.licence_texts.unwrap_or_else(|| root.join("licenses"));
     let supplements = [theirs.as_path(), Path::new(licenses::TEXTS)];
     let all_targets = binary::targets(binaries.iter().flatten());
-    let inventory = Inventory::new(root, &packages, &all_targets, &supplements)?;
+    let inventory = Inventory::new(&meta, &packages, &all_targets, &supplements)?;
     let release = Release::of(root)?;
     for (lib, binaries) in build.libraries.iter().zip(&binaries) {
         let model = build.interface(&lib.model)?;

@@ -27,9 +27,10 @@ mod ssp;
 use clap::Parser;
 use fmi_export::Causality;
 use fmi_package::binary::{self, Binary, Platform};
+use fmi_package::cargo::{self, Metadata};
 use fmi_package::licenses::{self, Crate, Inventory};
 use fmi_package::release::Release;
-use fmi_package::{archive, cargo, Interface, Version};
+use fmi_package::{archive, Interface, Version};
 use fmus::{Fmu, Role};
 use packaging::references;
 use packaging::{report, Error};
@@ -73,7 +74,8 @@ fn run(args: Args) -> Result<(), Error> {
     let fmus = packaging::fmus();
     let models: Vec<Interface> = fmus.iter().map(|f| f.info.into()).collect();
     let packages: Vec<&str> = fmus.iter().map(|f| f.package).collect();
-    let built = libraries(&root, &packages, args.no_build)?;
+    let meta = cargo::metadata(&root)?;
+    let built = libraries(&meta, &packages, args.no_build)?;
     let extra = args.extra.iter().map(|e| Binary::given(e));
     let extra = extra.collect::<Result<Vec<_>, _>>()?;
     let binaries: Vec<Vec<Binary>> = fmus
@@ -84,7 +86,7 @@ fn run(args: Args) -> Result<(), Error> {
     let versions: Vec<Vec<Version>> = binaries.iter().map(|b| binary::versions(b)).collect();
     let all_targets = binary::targets(binaries.iter().flatten());
     let supplements = [Path::new(licenses::TEXTS)];
-    let inventory = Inventory::new(&root, &packages, &all_targets, &supplements)?;
+    let inventory = Inventory::new(&meta, &packages, &all_targets, &supplements)?;
     let release = Release::of(&root)?;
     create_dir(&args.out)?;
     let mut shipped = Vec::new();
@@ -151,14 +153,15 @@ fn references_of(
 }
 
 /// The host library of each of `packages`: built by `cargo build --release` (in one build, as
-/// [`Inventory`] lists their crates), or where that build puts them (`--no-build`).
-fn libraries(root: &Path, packages: &[&str], no_build: bool) -> Result<Vec<PathBuf>, Error> {
+/// [`Inventory`] lists their crates) in the workspace of `meta`, or where that build puts them
+/// (`--no-build`).
+fn libraries(meta: &Metadata, packages: &[&str], no_build: bool) -> Result<Vec<PathBuf>, Error> {
     if no_build {
         let host = Platform::host().map_err(fmi_package::Error::Platform)?;
-        let dir = target_dir(root).join("release");
+        let dir = target_dir(&meta.workspace_root).join("release");
         return Ok(packages.iter().map(|p| dir.join(host.cdylib(p))).collect());
     }
-    let build = cargo::build(&cargo::metadata(root)?, packages)?;
+    let build = cargo::build(meta, packages)?;
     Ok(build.libraries.into_iter().map(|l| l.path).collect())
 }
 
