@@ -80,12 +80,9 @@ fn run(args: Args) -> Result<(), Error> {
     Ok(())
 }
 
-/// `out` for FMI 2.0, `out/fmi3` for FMI 3.0, made where it is not yet.
+/// [`Version::dir`] of `out`, made where it is not yet.
 fn folder(out: &Path, version: Version) -> Result<PathBuf, Error> {
-    let dir = match version {
-        Version::Fmi2 => out.to_path_buf(),
-        Version::Fmi3 => out.join("fmi3"),
-    };
+    let dir = version.dir(out);
     std::fs::create_dir_all(&dir).map_err(|source| Error::CreateDir {
         path: dir.clone(),
         source,

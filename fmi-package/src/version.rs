@@ -3,6 +3,7 @@
 
 use crate::interface::Interface;
 use fmi_platform::Platform;
+use std::path::{Path, PathBuf};
 
 /// FMI 2.0 or FMI 3.0.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,6 +21,15 @@ impl Version {
         match self {
             Version::Fmi2 => &model.model_description,
             Version::Fmi3 => &model.model_description_fmi3,
+        }
+    }
+
+    /// Where the files of this version go in the output folder `out`: `out` itself for FMI 2.0,
+    /// `out/fmi3` for FMI 3.0.
+    pub fn dir(self, out: &Path) -> PathBuf {
+        match self {
+            Version::Fmi2 => out.to_path_buf(),
+            Version::Fmi3 => out.join("fmi3"),
         }
     }
 

@@ -183,10 +183,7 @@ fn check_contract(path: &Path) -> Result<(), Error> {
 
 /// Where an FMU of `role` and its system go: FMI 3.0 ones under `fmi3/`, in the same layout.
 fn folder(out: &Path, role: Role, version: Version) -> Result<PathBuf, Error> {
-    let out = match version {
-        Version::Fmi2 => out.to_path_buf(),
-        Version::Fmi3 => out.join("fmi3"),
-    };
+    let out = version.dir(out);
     let dir = match role {
         Role::Contract => out,
         // Apart, so that `dist/*.fmu` is exactly the contract's two.
