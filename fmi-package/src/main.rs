@@ -1,8 +1,8 @@
 //! `fmi-package [--manifest-path Cargo.toml] [--out dist] [--binary MODEL:PLATFORM=PATH]…
 //! PACKAGE…`: builds each model package (`cargo build --release`; its cdylib is the model's
 //! binary, its build script generates the model's files with `fmi_export_build::generate_dir`)
-//! and writes `<out>/<Model>.fmu` (FMI 2.0) and `<out>/fmi3/<Model>.fmu` (FMI 3.0), each where
-//! every binary of the model exports that version's API. Each holds the generated description,
+//! and writes `<out>/<Model>.fmu` (FMI 2.0) and `<out>/fmi3/<Model>.fmu` (FMI 3.0), the latter
+//! where every binary of the model exports FMI 3.0's API. Each holds the generated description,
 //! documentation, terminals and icon, the binaries in the platform folders of their Rust
 //! targets, the commit it was built from and the licences of every crate in its binaries. The
 //! same sources give the same bytes.
@@ -64,30 +64,25 @@ fn run(args: Args) -> Result<(), Error> {
     let theirs = args.licence_texts.unwrap_or_else(|| root.join("licenses"));
     let supplements = [theirs.as_path(), Path::new(licenses::TEXTS)];
     let all_targets = binary::targets(binaries.iter().flatten());
-    let inventory = Inventory::new(root, &packages, &all_targets, &supplements)?;
+    let inventory = Inventory::new(&meta, &packages, &all_targets, &supplements)?;
     let release = Release::of(root)?;
     for (lib, binaries) in build.libraries.iter().zip(&binaries) {
         let model = build.interface(&lib.model)?;
         let crates = inventory.crates(&lib.package, &binary::targets(binaries))?;
         let docs = release.fmu(&model, &crates)?;
-        for version in Version::ALL {
-            if binaries.iter().all(|b| b.exports(version)) {
-                let dir = folder(&args.out, version)?;
-                let path = dir.join(format!("{}.fmu", model.name));
-                archive::write_fmu(&path, &model, version, binaries, &docs, &[])?;
-                println!("fmi-package: wrote {}", path.display());
-            }
+        for version in binary::versions(binaries) {
+            let dir = folder(&args.out, version)?;
+            let path = dir.join(format!("{}.fmu", model.name));
+            archive::write_fmu(&path, &model, version, binaries, &docs, &[])?;
+            println!("fmi-package: wrote {}", path.display());
         }
     }
     Ok(())
 }
 
-/// `out` for FMI 2.0, `out/fmi3` for FMI 3.0, made where it is not yet.
+/// [`Version::dir`] of `out`, made where it is not yet.
 fn folder(out: &Path, version: Version) -> Result<PathBuf, Error> {
-    let dir = match version {
-        Version::Fmi2 => out.to_path_buf(),
-        Version::Fmi3 => out.join("fmi3"),
-    };
+    let dir = version.dir(out);
     std::fs::create_dir_all(&dir).map_err(|source| Error::CreateDir {
         path: dir.clone(),
         source,

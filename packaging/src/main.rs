@@ -27,9 +27,10 @@ mod ssp;
 use clap::Parser;
 use fmi_export::Causality;
 use fmi_package::binary::{self, Binary, Platform};
+use fmi_package::cargo::{self, Metadata};
 use fmi_package::licenses::{self, Crate, Inventory};
 use fmi_package::release::Release;
-use fmi_package::{archive, cargo, Interface, Version};
+use fmi_package::{archive, Interface, Version};
 use fmus::{Fmu, Role};
 use packaging::references;
 use packaging::{report, Error};
@@ -73,7 +74,8 @@ fn run(args: Args) -> Result<(), Error> {
     let fmus = packaging::fmus();
     let models: Vec<Interface> = fmus.iter().map(|f| f.info.into()).collect();
     let packages: Vec<&str> = fmus.iter().map(|f| f.package).collect();
-    let built = libraries(&root, &packages, args.no_build)?;
+    let meta = cargo::metadata(&root)?;
+    let built = libraries(&meta, &packages, args.no_build)?;
     let extra = args.extra.iter().map(|e| Binary::given(e));
     let extra = extra.collect::<Result<Vec<_>, _>>()?;
     let binaries: Vec<Vec<Binary>> = fmus
@@ -81,9 +83,10 @@ fn run(args: Args) -> Result<(), Error> {
         .zip(built)
         .map(|(fmu, built)| binary::of(fmu.info.name, built, &extra))
         .collect();
+    let versions: Vec<Vec<Version>> = binaries.iter().map(|b| binary::versions(b)).collect();
     let all_targets = binary::targets(binaries.iter().flatten());
     let supplements = [Path::new(licenses::TEXTS)];
-    let inventory = Inventory::new(&root, &packages, &all_targets, &supplements)?;
+    let inventory = Inventory::new(&meta, &packages, &all_targets, &supplements)?;
     let release = Release::of(&root)?;
     create_dir(&args.out)?;
     let mut shipped = Vec::new();
@@ -91,7 +94,7 @@ fn run(args: Args) -> Result<(), Error> {
     for (i, (fmu, binaries)) in fmus.iter().zip(&binaries).enumerate() {
         let crates = inventory.crates(fmu.package, &binary::targets(binaries))?;
         let docs = release.fmu(&models[i], &crates)?;
-        for version in versions(fmu) {
+        for &version in &versions[i] {
             let dir = folder(&args.out, fmu.role, version)?;
             let path = dir.join(format!("{}.fmu", fmu.info.name));
             archive::write_fmu(&path, &models[i], version, binaries, &docs, &[])?;
@@ -123,7 +126,7 @@ fn run(args: Args) -> Result<(), Error> {
         }
     }
     let crates: Vec<_> = shipped.into_iter().map(|(c, _)| c).collect();
-    write_systems(&args.out, &fmus, &crates, &release, static_force)
+    write_systems(&args.out, &fmus, &crates, &versions, &release, static_force)
 }
 
 /// The reference files of the FMU at `path`: its cases ([`cases::of`]), each with every input of
@@ -150,14 +153,15 @@ fn references_of(
 }
 
 /// The host library of each of `packages`: built by `cargo build --release` (in one build, as
-/// [`Inventory`] lists their crates), or where that build puts them (`--no-build`).
-fn libraries(root: &Path, packages: &[&str], no_build: bool) -> Result<Vec<PathBuf>, Error> {
+/// [`Inventory`] lists their crates) in the workspace of `meta`, or where that build puts them
+/// (`--no-build`).
+fn libraries(meta: &Metadata, packages: &[&str], no_build: bool) -> Result<Vec<PathBuf>, Error> {
     if no_build {
         let host = Platform::host().map_err(fmi_package::Error::Platform)?;
-        let dir = target_dir(root).join("release");
+        let dir = target_dir(&meta.workspace_root).join("release");
         return Ok(packages.iter().map(|p| dir.join(host.cdylib(p))).collect());
     }
-    let build = cargo::build(&cargo::metadata(root)?, packages)?;
+    let build = cargo::build(meta, packages)?;
     Ok(build.libraries.into_iter().map(|l| l.path).collect())
 }
 
@@ -177,18 +181,9 @@ fn check_contract(path: &Path) -> Result<(), Error> {
     })
 }
 
-/// The FMI versions an FMU is packaged in.
-fn versions(fmu: &Fmu) -> Vec<Version> {
-    let fmi3 = fmu.fmi3.then_some(Version::Fmi3);
-    std::iter::once(Version::Fmi2).chain(fmi3).collect()
-}
-
 /// Where an FMU of `role` and its system go: FMI 3.0 ones under `fmi3/`, in the same layout.
 fn folder(out: &Path, role: Role, version: Version) -> Result<PathBuf, Error> {
-    let out = match version {
-        Version::Fmi2 => out.to_path_buf(),
-        Version::Fmi3 => out.join("fmi3"),
-    };
+    let out = version.dir(out);
     let dir = match role {
         Role::Contract => out,
         // Apart, so that `dist/*.fmu` is exactly the contract's two.
@@ -222,55 +217,56 @@ const SYSTEMS: [(&str, Option<&str>, &str, f64); 3] = [
     ("SpringDamperSystem", None, "SpringDamperActuator", 6.0),
 ];
 
-/// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU, with the licences of every crate
-/// of its FMUs (`crates[i]`: those of `fmus[i]`). The actuator's `initial.force` is the arm's
-/// `rod.staticForce` at its defaults.
+/// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU, in each FMI version all its
+/// FMUs are packaged in (`versions[i]`: those of `fmus[i]`), with the licences of every crate of
+/// its FMUs (`crates[i]`). The actuator's `initial.force` is the arm's `rod.staticForce` at its
+/// defaults.
 fn write_systems(
     out: &Path,
     fmus: &[Fmu],
     crates: &[Vec<&Crate>],
+    versions: &[Vec<Version>],
     release: &Release,
     static_force: f64,
 ) -> Result<(), Error> {
     let find = |name: &str| {
-        fmus.iter()
-            .find(|f| f.info.name == name)
-            .ok_or_else(|| Error::NoFmu(name.into()))
+        let i = fmus.iter().position(|f| f.info.name == name);
+        i.ok_or_else(|| Error::NoFmu(name.into()))
     };
-    let crates_of = |members: &[&Fmu]| {
-        let mut all: Vec<&Crate> = fmus
+    let crates_of = |members: &[usize]| {
+        let mut all: Vec<&Crate> = members
             .iter()
-            .zip(crates)
-            .filter(|(f, _)| members.iter().any(|m| m.info.name == f.info.name))
-            .flat_map(|(_, c)| c.iter().copied())
+            .flat_map(|&i| crates[i].iter().copied())
             .collect();
         all.sort_by(|a, b| a.id.cmp(&b.id));
         all.dedup_by(|a, b| a.id == b.id);
         all
     };
+    let versions_of = |members: &[usize]| {
+        let all = |v: &Version| members.iter().all(|&i| versions[i].contains(v));
+        Version::ALL.into_iter().filter(all).collect::<Vec<_>>()
+    };
     let arm = find("FlexibleArm")?;
     for (name, source, actuator, stop_time) in SYSTEMS {
         let actuator = find(actuator)?;
         let source = source.map(find).transpose()?;
-        let members: Vec<&Fmu> = source.into_iter().chain([actuator, arm]).collect();
-        let infos: Vec<_> = members.iter().map(|f| f.info).collect();
+        let members: Vec<usize> = source.into_iter().chain([actuator, arm]).collect();
+        let infos: Vec<_> = members.iter().map(|&i| fmus[i].info).collect();
         let docs = packaging::system::documentation(release, name, &infos, &crates_of(&members))?;
-        for version in versions(actuator) {
-            if version == Version::Fmi3 && !members.iter().all(|f| f.fmi3) {
-                continue;
-            }
+        for version in versions_of(&members) {
             let parts = ssp::Parts {
                 name,
-                source: source.map(|s| s.info),
-                actuator: actuator.info,
-                arm: arm.info,
+                source: source.map(|s| fmus[s].info),
+                actuator: fmus[actuator].info,
+                arm: fmus[arm].info,
                 stop_time,
                 version,
             };
             let system = ssp::System::new(parts, static_force)?;
-            let path = folder(out, actuator.role, version)?.join(format!("{name}.ssp"));
+            let dir = folder(out, fmus[actuator].role, version)?;
+            let path = dir.join(format!("{name}.ssp"));
             let mut files = Vec::new();
-            for f in &members {
+            for f in members.iter().map(|&i| &fmus[i]) {
                 let file = folder(out, f.role, version)?.join(format!("{}.fmu", f.info.name));
                 files.push((f.info.name, file));
             }
