@@ -30,7 +30,8 @@ pub struct Fmu {
     pub info: &'static ModelInfo,
     pub package: &'static str,
     pub role: Role,
-    /// Whether its library also exports FMI 3.0 (`export_fmi3!`), packaged under `dist/fmi3/`.
+    /// Whether its library also exports FMI 3.0 (`export_fmi3!`), for the tests that call it
+    /// through FMI 3.0; the packaging reads the same from the built library's exports.
     pub fmi3: bool,
 }
 
