@@ -39,6 +39,10 @@ pub struct Target {
 pub struct Metadata {
     pub packages: Vec<Package>,
     pub workspace_root: PathBuf,
+    /// The root manifest's `[workspace.metadata]` table, as the project wrote it (null where it
+    /// has none): where a project may list its models.
+    #[serde(default)]
+    pub metadata: serde_json::Value,
 }
 
 /// `cargo metadata` of the workspace that `dir` is in.
@@ -64,6 +68,27 @@ pub struct Build {
 }
 
 impl Build {
+    /// What an earlier `cargo build` of `packages` left in `profile`, a profile's folder of the
+    /// target folder (`target/release`): each package's host library there, and the generated
+    /// files in its build scripts' `build/*/out/`, the newest first where several hold a model's.
+    pub fn earlier(meta: &Metadata, packages: &[&str], profile: &Path) -> Result<Build, Error> {
+        let host = Platform::host().map_err(Error::Platform)?;
+        let libraries = packages.iter().map(|&package| {
+            let model = cdylib(meta, package)?;
+            let path = profile.join(host.cdylib(&model));
+            let package = package.into();
+            Ok(Library {
+                package,
+                model,
+                path,
+            })
+        });
+        Ok(Build {
+            libraries: libraries.collect::<Result<_, Error>>()?,
+            out_dirs: newest_first(&profile.join("build")),
+        })
+    }
+
     /// The interface of `model`, from the build script's `OUT_DIR` that holds its generated
     /// files.
     pub fn interface(&self, model: &str) -> Result<Interface, Error> {
@@ -122,16 +147,38 @@ pub fn build(meta: &Metadata, packages: &[&str]) -> Result<Build, Error> {
     })
 }
 
-/// The host library of `package` among what the build `made`.
-fn library(meta: &Metadata, package: &str, made: &[Message]) -> Result<Library, Error> {
+/// The `out/` folders of the build scripts under `dir`, the most recently written first.
+fn newest_first(dir: &Path) -> Vec<PathBuf> {
+    let entries = std::fs::read_dir(dir).into_iter().flatten().flatten();
+    let out = entries.map(|e| e.path().join("out")).filter(|o| o.is_dir());
+    let mut dated: Vec<_> = out
+        .map(|o| (o.metadata().and_then(|m| m.modified()).ok(), o))
+        .collect();
+    dated.sort_by(|a, b| b.cmp(a));
+    dated.into_iter().map(|(_, o)| o).collect()
+}
+
+/// The package called `package` in `meta`.
+fn package<'a>(meta: &'a Metadata, package: &str) -> Result<&'a Package, Error> {
     let found = meta.packages.iter().find(|p| p.name == package);
-    let found = found.ok_or_else(|| Error::NoPackage(package.into()))?;
-    let no_library = || Error::NoLibrary(package.into());
-    let lib = found
+    found.ok_or_else(|| Error::NoPackage(package.into()))
+}
+
+/// The name of `package`'s cdylib, the model's.
+fn cdylib(meta: &Metadata, name: &str) -> Result<String, Error> {
+    let lib = package(meta, name)?
         .targets
         .iter()
         .find(|t| t.kind.iter().any(|k| k == "cdylib"));
-    let model = lib.ok_or_else(no_library)?.name.clone();
+    let lib = lib.ok_or_else(|| Error::NoLibrary(name.into()))?;
+    Ok(lib.name.clone())
+}
+
+/// The host library of `package` among what the build `made`.
+fn library(meta: &Metadata, package: &str, made: &[Message]) -> Result<Library, Error> {
+    let found = self::package(meta, package)?;
+    let no_library = || Error::NoLibrary(package.into());
+    let model = cdylib(meta, package)?;
     let file = Platform::host().map_err(Error::Platform)?.cdylib(&model);
     let path = made.iter().find_map(|m| match m {
         Message::CompilerArtifact {
@@ -167,4 +214,50 @@ pub fn run(mut cmd: Command) -> Result<String, Error> {
         what: format!("the output of {cmd:?}"),
         source,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A workspace of one model package, `p`, whose cdylib is `M`.
+    fn metadata() -> Metadata {
+        let meta = serde_json::json!({
+            "packages": [{"name": "p", "version": "1.0.0", "id": "p 1.0.0", "license": null,
+                "license_file": null, "repository": null, "source": null,
+                "manifest_path": "/w/p/Cargo.toml",
+                "targets": [{"name": "M", "kind": ["cdylib"]}]}],
+            "workspace_root": "/w",
+            "metadata": {"models": ["p"]}});
+        serde_json::from_value(meta).unwrap()
+    }
+
+    #[test]
+    fn an_earlier_build_gives_the_library_and_the_newest_generated_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let write = |script: &str, guid: &str| {
+            let out = dir.path().join("build").join(script).join("out");
+            std::fs::create_dir_all(&out).unwrap();
+            let xml = format!(r#"<fmiModelDescription fmiVersion="2.0" guid="{guid}"/>"#);
+            let files = [("xml", xml.as_str()), ("fmi3.xml", ""), ("html", "")];
+            let empty = [("terminals.xml", ""), ("icon.png", ""), ("icon.svg", "")];
+            for (ext, body) in files.into_iter().chain(empty) {
+                std::fs::write(out.join(format!("M.{ext}")), body).unwrap();
+            }
+        };
+        write("p-old", "{old}");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        write("p-new", "{new}");
+        let meta = metadata();
+        assert_eq!(meta.metadata["models"][0], "p", "the workspace's own table");
+        let build = Build::earlier(&meta, &["p"], dir.path()).unwrap();
+        let host = Platform::host().unwrap();
+        assert_eq!(build.libraries[0].model, "M");
+        assert_eq!(build.libraries[0].path, dir.path().join(host.cdylib("M")));
+        assert_eq!(build.interface("M").unwrap().guid, "{new}");
+        let none = build.interface("N").unwrap_err().to_string();
+        assert!(none.contains("N.xml"), "{none}");
+        let unknown = Build::earlier(&meta, &["q"], dir.path()).err().unwrap();
+        assert!(matches!(unknown, Error::NoPackage(p) if p == "q"));
+    }
 }

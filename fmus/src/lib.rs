@@ -13,53 +13,37 @@ pub mod valve_schedule;
 
 use fmi_export::ModelInfo;
 
-/// Whether an FMU is one of the interface contract's two, a signal source that closes a system
-/// file around them, or a stand-in that shows the contract lets one model
-/// be swapped for another (both packaged apart, in `dist/extra/`, so `dist/*.fmu` is the contract's two).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Role {
-    Contract,
-    Source,
-    SwapIn,
-    /// A model of someone else's, exported with the same crates to show how (`examples/`).
-    Example,
-}
-
-/// One FMU: its interface and the workspace package whose cdylib is its binary.
+/// One FMU of this crate: its interface and the workspace package whose cdylib is its binary.
+/// (Which FMUs the project ships, and where, the root manifest lists: see `packaging`.)
 pub struct Fmu {
     pub info: &'static ModelInfo,
     pub package: &'static str,
-    pub role: Role,
     /// Whether its library also exports FMI 3.0 (`export_fmi3!`), for the tests that call it
     /// through FMI 3.0; the packaging reads the same from the built library's exports.
     pub fmi3: bool,
 }
 
-/// Every FMU of the project, in packaging order.
+/// Every FMU whose adapter this crate holds, for the tests that drive each through its C API.
 pub fn all() -> Vec<Fmu> {
     vec![
         Fmu {
             info: crate::actuator::info(),
             package: "PneumaticActuator",
-            role: Role::Contract,
             fmi3: true,
         },
         Fmu {
             info: crate::arm::info(),
             package: "FlexibleArm",
-            role: Role::Contract,
             fmi3: true,
         },
         Fmu {
             info: crate::valve_schedule::info(),
             package: "ValveSchedule",
-            role: Role::Source,
             fmi3: false,
         },
         Fmu {
             info: crate::spring_damper::info(),
             package: "SpringDamperActuator",
-            role: Role::SwapIn,
             fmi3: true,
         },
     ]

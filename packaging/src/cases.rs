@@ -1,9 +1,9 @@
 //! The reference cases of this project's FMUs ([`packaging::references`]): a short one named after
-//! each FMU, and for the contract's two also `paper`, the paper's experiment, whose inputs are
-//! what the other FMU gave in the coupled run of `scenarios/paper.toml`.
+//! each FMU (for a model this file does not know, 1 s of 10 ms steps with every input at its
+//! start value), and for the contract's two also `paper`, the paper's experiment, whose inputs
+//! are what the other FMU gave in the coupled run of `scenarios/paper.toml`.
 
 use cosim::{Results, Scenario};
-use fmi_export::ModelInfo;
 use packaging::references::Case;
 use packaging::Error;
 use std::f64::consts::TAU;
@@ -23,16 +23,17 @@ pub fn paper_run(actuator: &Path, arm: &Path) -> Result<(Scenario, Results), Err
     }
 }
 
-/// The cases of the FMU described by `info`; `static_force` is the arm's rod.staticForce.
+/// The cases of the model `name`, whose inputs are `declared` (name, start value);
+/// `static_force` is the arm's rod.staticForce.
 pub fn of(
-    info: &ModelInfo,
+    name: &str,
+    declared: &[(String, f64)],
     paper: &(Scenario, Results),
     static_force: f64,
 ) -> Result<Vec<Case>, Error> {
-    let name = info.name;
     let start = |input: &str| {
-        let declared = info.variables.iter().find(|v| v.name == input);
-        declared.and_then(|v| v.start).unwrap_or(0.0)
+        let declared = declared.iter().find(|(n, _)| n == input);
+        declared.map_or(0.0, |(_, start)| *start)
     };
     let (x0, h) = (start("piston.position"), 1e-3);
     // The piston swinging 20 mm about its start at 1 Hz.
@@ -71,7 +72,7 @@ pub fn of(
             200,
             &[("piston.position", &position)],
         ),
-        other => return Err(Error::NoCase(other.into())),
+        _ => Case::of(name, "Every input at its start value", 0.01, 100, &[]),
     };
     let mut cases = vec![own];
     let (actuator, arm) = cosim::coupling::connected_inputs(paper.0.scheme.connected());

@@ -86,9 +86,9 @@ pub enum Error {
         /// What the importer said.
         source: Box<fmi_import::Error>,
     },
-    /// A model without reference cases.
-    #[error("no reference case for {0}")]
-    NoCase(String),
+    /// The root manifest's list of FMUs does not read.
+    #[error("the list of FMUs in the root Cargo.toml ([workspace.metadata] fmus)")]
+    List(#[source] serde_json::Error),
     /// The coupled run of the paper's experiment for the references failed.
     #[error("the paper's experiment for the references")]
     PaperRun(#[source] Box<cosim::Error>),

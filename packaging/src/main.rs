@@ -25,15 +25,14 @@ mod cases;
 mod ssp;
 
 use clap::Parser;
-use fmi_export::Causality;
-use fmi_package::binary::{self, Binary, Platform};
-use fmi_package::cargo::{self, Metadata};
+use fmi_export::ModelInfo;
+use fmi_package::binary::{self, Binary};
+use fmi_package::cargo::{self, Build, Metadata};
 use fmi_package::licenses::{self, Crate, Inventory};
 use fmi_package::release::Release;
 use fmi_package::{archive, Interface, Version};
-use fmus::{Fmu, Role};
 use packaging::references;
-use packaging::{report, Error};
+use packaging::{report, Error, Listed, Role};
 use physics::arm::model::FlexibleArm;
 use physics::arm::types::Parameters;
 use std::path::{Path, PathBuf};
@@ -70,33 +69,39 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<(), Error> {
-    let root = workspace_root();
-    let fmus = packaging::fmus();
-    let models: Vec<Interface> = fmus.iter().map(|f| f.info.into()).collect();
-    let packages: Vec<&str> = fmus.iter().map(|f| f.package).collect();
-    let meta = cargo::metadata(&root)?;
-    let built = libraries(&meta, &packages, args.no_build)?;
+    let meta = cargo::metadata(&workspace_root())?;
+    let fmus = packaging::listed(&meta)?;
+    let packages: Vec<&str> = fmus.iter().map(|f| f.package.as_str()).collect();
+    let build = match args.no_build {
+        true => Build::earlier(&meta, &packages, &target_dir(&meta).join("release"))?,
+        false => cargo::build(&meta, &packages)?,
+    };
+    let models = build
+        .libraries
+        .iter()
+        .map(|lib| build.interface(&lib.model));
+    let models = models.collect::<Result<Vec<Interface>, _>>()?;
     let extra = args.extra.iter().map(|e| Binary::given(e));
     let extra = extra.collect::<Result<Vec<_>, _>>()?;
-    let binaries: Vec<Vec<Binary>> = fmus
+    let binaries: Vec<Vec<Binary>> = build
+        .libraries
         .iter()
-        .zip(built)
-        .map(|(fmu, built)| binary::of(fmu.info.name, built, &extra))
+        .map(|lib| binary::of(&lib.model, lib.path.clone(), &extra))
         .collect();
     let versions: Vec<Vec<Version>> = binaries.iter().map(|b| binary::versions(b)).collect();
     let all_targets = binary::targets(binaries.iter().flatten());
     let supplements = [Path::new(licenses::TEXTS)];
     let inventory = Inventory::new(&meta, &packages, &all_targets, &supplements)?;
-    let release = Release::of(&root)?;
+    let release = Release::of(&meta.workspace_root)?;
     create_dir(&args.out)?;
     let mut shipped = Vec::new();
     let mut written = Vec::new();
     for (i, (fmu, binaries)) in fmus.iter().zip(&binaries).enumerate() {
-        let crates = inventory.crates(fmu.package, &binary::targets(binaries))?;
+        let crates = inventory.crates(&fmu.package, &binary::targets(binaries))?;
         let docs = release.fmu(&models[i], &crates)?;
         for &version in &versions[i] {
             let dir = folder(&args.out, fmu.role, version)?;
-            let path = dir.join(format!("{}.fmu", fmu.info.name));
+            let path = dir.join(format!("{}.fmu", models[i].name));
             archive::write_fmu(&path, &models[i], version, binaries, &docs, &[])?;
             written.push((i, version, path));
         }
@@ -114,55 +119,44 @@ fn run(args: Args) -> Result<(), Error> {
     };
     // Each FMU again, with the references of a run of itself (unless left out).
     for (i, version, path) in &written {
-        let fmu = &fmus[*i];
+        let model = &models[*i];
         if let Some(paper) = &paper {
-            let extra = references_of(fmu, path, paper, static_force)?;
+            let extra = references_of(model, path, paper, static_force)?;
             let docs = &shipped[*i].1;
-            archive::write_fmu(path, &models[*i], *version, &binaries[*i], docs, &extra)?;
+            archive::write_fmu(path, model, *version, &binaries[*i], docs, &extra)?;
         }
         println!("packaging: wrote {}", path.display());
-        if fmu.role == Role::Contract {
+        if fmus[*i].role == Role::Contract {
             check_contract(path)?;
         }
     }
     let crates: Vec<_> = shipped.into_iter().map(|(c, _)| c).collect();
-    write_systems(&args.out, &fmus, &crates, &versions, &release, static_force)
+    let packed = Packed {
+        fmus: &fmus,
+        models: &models,
+        crates: &crates,
+        versions: &versions,
+    };
+    write_systems(&args.out, &packed, &release, static_force)
 }
 
-/// The reference files of the FMU at `path`: its cases ([`cases::of`]), each with every input of
-/// the FMU, run.
+/// The reference files of `model`, packaged at `path`: its cases ([`cases::of`]), each with every
+/// input of the model, run.
 fn references_of(
-    fmu: &Fmu,
+    model: &Interface,
     path: &Path,
     paper: &(cosim::Scenario, cosim::Results),
     static_force: f64,
 ) -> Result<Vec<archive::Entry>, Error> {
-    let inputs = fmu
-        .info
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Input);
-    let inputs: Vec<_> = inputs.map(|v| (v.name, v.start.unwrap_or(0.0))).collect();
+    let inputs = references::declared_inputs(&model.model_description)?;
     let mut runs = Vec::new();
-    for case in cases::of(fmu.info, paper, static_force)? {
-        let case = case.complete(inputs.iter().copied())?;
+    for case in cases::of(&model.name, &inputs, paper, static_force)? {
+        let declared = inputs.iter().map(|(n, start)| (n.as_str(), *start));
+        let case = case.complete(declared)?;
         let result = references::run(path, &case)?;
         runs.push((case, result));
     }
     Ok(references::entries(&runs))
-}
-
-/// The host library of each of `packages`: built by `cargo build --release` (in one build, as
-/// [`Inventory`] lists their crates) in the workspace of `meta`, or where that build puts them
-/// (`--no-build`).
-fn libraries(meta: &Metadata, packages: &[&str], no_build: bool) -> Result<Vec<PathBuf>, Error> {
-    if no_build {
-        let host = Platform::host().map_err(fmi_package::Error::Platform)?;
-        let dir = target_dir(&meta.workspace_root).join("release");
-        return Ok(packages.iter().map(|p| dir.join(host.cdylib(p))).collect());
-    }
-    let build = cargo::build(meta, packages)?;
-    Ok(build.libraries.into_iter().map(|l| l.path).collect())
 }
 
 /// A contract FMU that breaches the contract (`docs/contract.json`) is not shipped.
@@ -203,74 +197,97 @@ fn create_dir(dir: &Path) -> Result<(), Error> {
     Ok(())
 }
 
-/// The systems: (name, valve source FMU, actuator FMU, stop time s); the arm is always the
-/// FlexibleArm. FlexibleArmSystem's 6 s are the tests' scenario (valve +1, 0, −1, 0 in 1.5 s
-/// phases), PaperExperiment's 10 s the paper's.
-const SYSTEMS: [(&str, Option<&str>, &str, f64); 3] = [
-    ("FlexibleArmSystem", None, "PneumaticActuator", 6.0),
-    (
-        "PaperExperiment",
-        Some("ValveSchedule"),
-        "PneumaticActuator",
-        10.0,
-    ),
-    ("SpringDamperSystem", None, "SpringDamperActuator", 6.0),
-];
+/// What the packaging wrote, by the list's index: each listed FMU, its interface, the crates in
+/// its binaries and the FMI versions it was packaged in.
+struct Packed<'a> {
+    fmus: &'a [Listed],
+    models: &'a [Interface],
+    crates: &'a [Vec<&'a Crate>],
+    versions: &'a [Vec<Version>],
+}
 
-/// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU, in each FMI version all its
-/// FMUs are packaged in (`versions[i]`: those of `fmus[i]`), with the licences of every crate of
-/// its FMUs (`crates[i]`). The actuator's `initial.force` is the arm's `rod.staticForce` at its
-/// defaults.
-fn write_systems(
-    out: &Path,
-    fmus: &[Fmu],
-    crates: &[Vec<&Crate>],
-    versions: &[Vec<Version>],
-    release: &Release,
-    static_force: f64,
-) -> Result<(), Error> {
-    let find = |name: &str| {
-        let i = fmus.iter().position(|f| f.info.name == name);
-        i.ok_or_else(|| Error::NoFmu(name.into()))
-    };
-    let crates_of = |members: &[usize]| {
+impl Packed<'_> {
+    /// The index of the model `info` describes, which a system names.
+    fn find(&self, info: &ModelInfo) -> Result<usize, Error> {
+        let i = self.models.iter().position(|m| m.name == info.name);
+        i.ok_or_else(|| Error::NoFmu(info.name.into()))
+    }
+
+    /// The crates of every one of `members`, each once.
+    fn crates_of(&self, members: &[usize]) -> Vec<&Crate> {
         let mut all: Vec<&Crate> = members
             .iter()
-            .flat_map(|&i| crates[i].iter().copied())
+            .flat_map(|&i| self.crates[i].iter().copied())
             .collect();
         all.sort_by(|a, b| a.id.cmp(&b.id));
         all.dedup_by(|a, b| a.id == b.id);
         all
-    };
-    let versions_of = |members: &[usize]| {
-        let all = |v: &Version| members.iter().all(|&i| versions[i].contains(v));
-        Version::ALL.into_iter().filter(all).collect::<Vec<_>>()
-    };
-    let arm = find("FlexibleArm")?;
+    }
+
+    /// The FMI versions every one of `members` was packaged in.
+    fn versions_of(&self, members: &[usize]) -> Vec<Version> {
+        let all = |v: &Version| members.iter().all(|&i| self.versions[i].contains(v));
+        Version::ALL.into_iter().filter(all).collect()
+    }
+
+    /// Where member `i`'s `.fmu` of `version` is.
+    fn file(&self, out: &Path, i: usize, version: Version) -> Result<PathBuf, Error> {
+        let dir = folder(out, self.fmus[i].role, version)?;
+        Ok(dir.join(format!("{}.fmu", self.models[i].name)))
+    }
+}
+
+/// The declaration of one of the project's models, as a system names it.
+type Info = fn() -> &'static ModelInfo;
+
+/// The systems: (name, valve source FMU, actuator FMU, stop time s); the arm is always the
+/// FlexibleArm. FlexibleArmSystem's 6 s are the tests' scenario (valve +1, 0, −1, 0 in 1.5 s
+/// phases), PaperExperiment's 10 s the paper's.
+const SYSTEMS: [(&str, Option<Info>, Info, f64); 3] = [
+    ("FlexibleArmSystem", None, fmus::actuator::info, 6.0),
+    (
+        "PaperExperiment",
+        Some(fmus::valve_schedule::info),
+        fmus::actuator::info,
+        10.0,
+    ),
+    ("SpringDamperSystem", None, fmus::spring_damper::info, 6.0),
+];
+
+/// One `.ssp` per entry of [`SYSTEMS`], beside its actuator FMU, in each FMI version all its
+/// FMUs are packaged in, with the licences of every crate of its FMUs. The actuator's
+/// `initial.force` is the arm's `rod.staticForce` at its defaults.
+fn write_systems(
+    out: &Path,
+    packed: &Packed,
+    release: &Release,
+    static_force: f64,
+) -> Result<(), Error> {
+    let arm = fmus::arm::info();
     for (name, source, actuator, stop_time) in SYSTEMS {
-        let actuator = find(actuator)?;
-        let source = source.map(find).transpose()?;
-        let members: Vec<usize> = source.into_iter().chain([actuator, arm]).collect();
-        let infos: Vec<_> = members.iter().map(|&i| fmus[i].info).collect();
-        let docs = packaging::system::documentation(release, name, &infos, &crates_of(&members))?;
-        for version in versions_of(&members) {
+        let (source, actuator) = (source.map(|s| s()), actuator());
+        let infos: Vec<_> = source.into_iter().chain([actuator, arm]).collect();
+        let members = infos.iter().map(|info| packed.find(info));
+        let members = members.collect::<Result<Vec<usize>, _>>()?;
+        let crates = packed.crates_of(&members);
+        let docs = packaging::system::documentation(release, name, &infos, &crates)?;
+        for version in packed.versions_of(&members) {
             let parts = ssp::Parts {
                 name,
-                source: source.map(|s| fmus[s].info),
-                actuator: fmus[actuator].info,
-                arm: fmus[arm].info,
+                source,
+                actuator,
+                arm,
                 stop_time,
                 version,
             };
             let system = ssp::System::new(parts, static_force)?;
-            let dir = folder(out, fmus[actuator].role, version)?;
+            let dir = folder(out, packed.fmus[packed.find(actuator)?].role, version)?;
             let path = dir.join(format!("{name}.ssp"));
             let mut files = Vec::new();
-            for f in members.iter().map(|&i| &fmus[i]) {
-                let file = folder(out, f.role, version)?.join(format!("{}.fmu", f.info.name));
-                files.push((f.info.name, file));
+            for (info, &i) in infos.iter().zip(&members) {
+                files.push((info.name, packed.file(out, i, version)?));
             }
-            let fmu_file = |info: &fmi_export::ModelInfo| {
+            let fmu_file = |info: &ModelInfo| {
                 let file = files.iter().find(|(n, _)| *n == info.name);
                 file.map(|(_, p)| p.clone()).unwrap_or_default()
             };
@@ -288,8 +305,8 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-fn target_dir(root: &Path) -> PathBuf {
+fn target_dir(meta: &Metadata) -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"))
+        .unwrap_or_else(|| meta.workspace_root.join("target"))
 }

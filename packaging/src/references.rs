@@ -28,6 +28,35 @@ pub struct Case {
     pub inputs: Vec<(String, Vec<f64>)>,
 }
 
+/// Each input an FMI 2.0 `model_description` declares, in its order, with its start value (0
+/// where it has none): what [`Case::complete`] fills in.
+pub fn declared_inputs(model_description: &str) -> Result<Vec<(String, f64)>, Error> {
+    let doc = roxmltree::Document::parse(model_description).map_err(|source| {
+        fmi_package::Error::Xml {
+            what: "a modelDescription.xml".into(),
+            source,
+        }
+    })?;
+    let inputs = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("ScalarVariable") && n.attribute("causality") == Some("input"));
+    let start = |v: roxmltree::Node| {
+        let start = v.children().find_map(|t| t.attribute("start"));
+        match start {
+            Some("true") => 1.0,
+            Some(s) => s.parse().unwrap_or(0.0),
+            None => 0.0,
+        }
+    };
+    let named = inputs.map(|v| {
+        (
+            v.attribute("name").unwrap_or_default().to_string(),
+            start(v),
+        )
+    });
+    Ok(named.collect())
+}
+
 impl Case {
     /// A case whose inputs are functions of time, sampled at tₖ = k·`step`.
     pub fn of(
@@ -248,6 +277,20 @@ mod tests {
         assert_eq!(done.inputs[1].1, [0.0, 0.2, 0.4, 2.0 * (3.0 * 0.1)]);
         let err = case().complete([("v", 7.0)]).unwrap_err().to_string();
         assert!(err.contains("`u` is no input"), "{err}");
+    }
+
+    #[test]
+    fn the_declared_inputs_come_with_their_start_values() {
+        let xml = r#"<fmiModelDescription><ModelVariables>
+            <ScalarVariable name="p" causality="parameter"><Real start="3"/></ScalarVariable>
+            <ScalarVariable name="u" causality="input"><Real start="0.25"/></ScalarVariable>
+            <ScalarVariable name="b" causality="input"><Boolean start="true"/></ScalarVariable>
+            <ScalarVariable name="w" causality="input"><Real/></ScalarVariable>
+            </ModelVariables></fmiModelDescription>"#;
+        let want = [("u", 0.25), ("b", 1.0), ("w", 0.0)];
+        let want: Vec<_> = want.iter().map(|(n, v)| (n.to_string(), *v)).collect();
+        assert_eq!(declared_inputs(xml).unwrap(), want);
+        assert!(declared_inputs("<unclosed").is_err());
     }
 
     #[test]

@@ -1,13 +1,18 @@
 //! The packaging tool from outside: byte-identical archives from the same inputs, each file's
 //! licences those of exactly the crates `cargo tree` lists for its binaries, and clear errors for
 //! a missing or stale binary. It packages stand-in binaries in a private target folder
-//! (`--no-build`, `--no-references`: they cannot run), so these tests build nothing.
+//! (`--no-build`, `--no-references`: they cannot run), beside the generated files of a debug
+//! build of every FMU the root manifest lists, as a release build leaves them.
 
-use fmi_package::binary::{Platform, HOST};
+use fmi_package::binary::{Binary, Platform, HOST};
+use fmi_package::cargo::{self, Build};
+use fmi_package::{Interface, Version};
+use packaging::{Listed, Role};
 use std::collections::BTreeSet;
 use std::io::Read;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::OnceLock;
 
 fn package(target: &Path, out: &Path, extra: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_packaging"))
@@ -27,22 +32,77 @@ fn host() -> Platform {
 /// The names a library that exports both FMI versions' APIs holds.
 const ENTRY_POINTS: &str = "fmi2DoStep fmi3DoStep";
 
-/// A stand-in shared library that carries each model's GUID and exports, as a real build does.
+/// One FMU the root manifest lists, as a debug build made it.
+struct Built {
+    listed: Listed,
+    model: Interface,
+    /// Whether its library exports FMI 3.0's API.
+    fmi3: bool,
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap()
+}
+
+/// Every FMU the root manifest lists, built (debug) once: its interface is a release build's.
+fn built() -> &'static [Built] {
+    static BUILT: OnceLock<Vec<Built>> = OnceLock::new();
+    BUILT.get_or_init(|| {
+        let meta = cargo::metadata(root()).unwrap();
+        let listed = packaging::listed(&meta).unwrap();
+        let packages: Vec<&str> = listed.iter().map(|l| l.package.as_str()).collect();
+        let mut build = cargo::command(root());
+        build.args(["build", "-q", "--locked"]);
+        build.args(packages.iter().flat_map(|p| ["-p", p]));
+        assert!(build.status().expect("cargo runs").success());
+        let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from);
+        let target = target.unwrap_or_else(|| root().join("target"));
+        let made = Build::earlier(&meta, &packages, &target.join("debug")).unwrap();
+        let each = listed.into_iter().zip(&made.libraries);
+        each.map(|(listed, lib)| Built {
+            listed,
+            model: made.interface(&lib.model).unwrap(),
+            fmi3: Binary::host(lib.path.clone()).exports(Version::Fmi3),
+        })
+        .collect()
+    })
+}
+
+/// The generated files of every listed model, where a release build's script writes them.
+fn fake_interfaces(target: &Path) {
+    let out = target.join("release/build/stand-in/out");
+    std::fs::create_dir_all(&out).unwrap();
+    for m in built().iter().map(|b| &b.model) {
+        let (png, svg) = m.icon.clone().unwrap_or_default();
+        let terminals = m.terminals_and_icons.as_deref().unwrap_or_default();
+        let files: [(&str, &[u8]); 6] = [
+            ("xml", m.model_description.as_bytes()),
+            ("fmi3.xml", m.model_description_fmi3.as_bytes()),
+            ("html", m.documentation.as_bytes()),
+            ("terminals.xml", terminals.as_bytes()),
+            ("icon.png", &png),
+            ("icon.svg", svg.as_bytes()),
+        ];
+        for (ext, body) in files {
+            std::fs::write(out.join(format!("{}.{ext}", m.name)), body).unwrap();
+        }
+    }
+}
+
+/// A stand-in shared library that carries each model's GUID and exports, as a real build does,
+/// beside the generated files.
 fn fake_binaries(target: &Path, with_guid: bool) {
-    std::fs::create_dir_all(target.join("release")).unwrap();
-    for fmu in packaging::fmus() {
+    fake_interfaces(target);
+    for fmu in built() {
         // FMI 3.0's API only where the model's library exports it.
         let exports = if fmu.fmi3 { ENTRY_POINTS } else { "fmi2DoStep" };
         let body = if with_guid {
-            format!("ELF...{}...{exports}", fmu.info.guid)
+            format!("ELF...{}...{exports}", fmu.model.guid)
         } else {
             format!("ELF, another interface {exports}")
         };
-        std::fs::write(
-            target.join("release").join(host().cdylib(fmu.package)),
-            body,
-        )
-        .unwrap();
+        let library = host().cdylib(&fmu.model.name);
+        std::fs::write(target.join("release").join(library), body).unwrap();
     }
 }
 
@@ -60,8 +120,8 @@ fn the_same_inputs_give_byte_identical_fmus() {
     assert!(package(dir.path(), &a, &[]).status.success());
     std::thread::sleep(std::time::Duration::from_millis(1100)); // a different wall-clock second
     assert!(package(dir.path(), &b, &[]).status.success());
-    for fmu in packaging::fmus() {
-        let name = fmu_path(&fmu);
+    for fmu in built() {
+        let name = fmu_path(fmu);
         let (x, y) = (
             std::fs::read(a.join(&name)).unwrap(),
             std::fs::read(b.join(&name)).unwrap(),
@@ -73,7 +133,7 @@ fn the_same_inputs_give_byte_identical_fmus() {
         let binary = format!(
             "binaries/{}/{}",
             host().fmi2(),
-            host().binary(fmu.info.name)
+            host().binary(&fmu.model.name)
         );
         assert!(names.contains(&binary), "{binary} in {names:?}");
         assert!(
@@ -83,8 +143,8 @@ fn the_same_inputs_give_byte_identical_fmus() {
         let mut xml = String::new();
         std::io::Read::read_to_string(&mut zip.by_name("modelDescription.xml").unwrap(), &mut xml)
             .unwrap();
-        assert_eq!(xml, fmu.info.model_description);
-        says_its_version_and_source(&mut zip, fmu.info.name, &name);
+        assert_eq!(xml, fmu.model.model_description);
+        says_its_version_and_source(&mut zip, &fmu.model.name, &name);
     }
     for (ssp, members) in SYSTEMS {
         let (x, y) = (
@@ -214,8 +274,8 @@ fn each_file_carries_the_licences_of_exactly_the_crates_in_its_binaries() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let fmus = packaging::fmus();
-    let trees: Vec<_> = fmus.iter().map(|f| tree(f.package)).collect();
+    let fmus = built();
+    let trees: Vec<_> = fmus.iter().map(|f| tree(&f.listed.package)).collect();
     for (fmu, crates) in fmus.iter().zip(&trees) {
         assert!(crates.iter().any(|(n, _)| n == "fmi-export"), "{crates:?}");
         let name = fmu_path(fmu);
@@ -230,7 +290,7 @@ fn each_file_carries_the_licences_of_exactly_the_crates_in_its_binaries() {
         let union: BTreeSet<_> = fmus
             .iter()
             .zip(&trees)
-            .filter(|(f, _)| members.contains(&f.info.name))
+            .filter(|(f, _)| members.contains(&f.model.name.as_str()))
             .flat_map(|(_, t)| t.iter().cloned())
             .collect();
         assert_eq!(listed(&mut zip), union, "{ssp}");
@@ -253,29 +313,27 @@ const SYSTEMS: [(&str, &[&str]); 3] = [
     ),
 ];
 
-/// Where the packaging puts an FMU: the contract's in the output folder, the others in `extra/`.
-fn fmu_path(fmu: &fmus::Fmu) -> String {
-    match fmu.role {
-        fmus::Role::Contract => format!("{}.fmu", fmu.info.name),
-        fmus::Role::Example => format!("examples/{}.fmu", fmu.info.name),
-        fmus::Role::SwapIn | fmus::Role::Source => {
-            format!("extra/{}.fmu", fmu.info.name)
-        }
+/// Where the packaging puts an FMU: the contract's in the output folder, the others in `extra/`
+/// and `examples/`.
+fn fmu_path(fmu: &Built) -> String {
+    let name = &fmu.model.name;
+    match fmu.listed.role {
+        Role::Contract => format!("{name}.fmu"),
+        Role::Example => format!("examples/{name}.fmu"),
+        Role::SwapIn | Role::Source => format!("extra/{name}.fmu"),
     }
 }
 
 fn member_paths(members: &[&str]) -> Vec<String> {
-    let all = fmus::all();
-    members
-        .iter()
-        .map(|m| fmu_path(all.iter().find(|f| f.info.name == *m).unwrap()))
-        .collect()
+    let named = |m: &&str| built().iter().find(|f| f.model.name == *m).unwrap();
+    members.iter().map(|m| fmu_path(named(m))).collect()
 }
 
 #[test]
 fn a_missing_or_stale_binary_is_a_clear_error() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
+    fake_interfaces(dir.path());
     let missing = package(dir.path(), &out, &[]);
     assert!(!missing.status.success());
     assert!(
@@ -293,21 +351,21 @@ fn a_missing_or_stale_binary_is_a_clear_error() {
 fn binaries_of_other_platforms_are_added_and_checked() {
     let dir = tempfile::tempdir().unwrap();
     fake_binaries(dir.path(), true);
-    let fmu = &fmus::all()[0];
-    let dll = dir.path().join(format!("{}.dll", fmu.info.name));
-    std::fs::write(&dll, format!("MZ...{}{ENTRY_POINTS}", fmu.info.guid)).unwrap();
-    let spec = format!("{}:win64={}", fmu.info.name, dll.display());
+    let fmu = &built()[0];
+    let dll = dir.path().join(format!("{}.dll", fmu.model.name));
+    std::fs::write(&dll, format!("MZ...{}{ENTRY_POINTS}", fmu.model.guid)).unwrap();
+    let spec = format!("{}:win64={}", fmu.model.name, dll.display());
     let out = dir.path().join("out");
     assert!(package(dir.path(), &out, &["--binary", &spec])
         .status
         .success());
     let mut zip = zip::ZipArchive::new(
-        std::fs::File::open(out.join(format!("{}.fmu", fmu.info.name))).unwrap(),
+        std::fs::File::open(out.join(format!("{}.fmu", fmu.model.name))).unwrap(),
     )
     .unwrap();
-    assert!(entry_names(&zip).contains(&format!("binaries/win64/{}.dll", fmu.info.name)));
-    let mut both = tree(fmu.package);
-    let windows = tree_for(fmu.package, "x86_64-pc-windows-msvc");
+    assert!(entry_names(&zip).contains(&format!("binaries/win64/{}.dll", fmu.model.name)));
+    let mut both = tree(&fmu.listed.package);
+    let windows = tree_for(&fmu.listed.package, "x86_64-pc-windows-msvc");
     assert_ne!(
         windows, both,
         "the targets' crates differ, so the test tells them apart"
@@ -323,7 +381,7 @@ fn binaries_of_other_platforms_are_added_and_checked() {
         .status
         .success());
     // FMI 3.0's tuple is no platform a binary is given for: a Rust target or FMI 2.0's name is.
-    let spec = format!("{}:x86_64-windows={}", fmu.info.name, dll.display());
+    let spec = format!("{}:x86_64-windows={}", fmu.model.name, dll.display());
     let unknown = package(dir.path(), &out, &["--binary", &spec]);
     assert!(!unknown.status.success());
     let stderr = String::from_utf8_lossy(&unknown.stderr);

@@ -1,14 +1,19 @@
 //! The contract check: it passes the project's contract FMUs, names every kind of breach, and
 //! the repository's copy of the contract equals the team's reference copy where one exists.
 
-use fmus::Role;
 use packaging::contract::Contract;
-use std::path::PathBuf;
+use packaging::Role;
+use std::path::{Path, PathBuf};
 
+/// The FMUs the root manifest lists as the contract's, with their declarations.
 fn contract_fmus() -> Vec<fmus::Fmu> {
-    fmus::all()
-        .into_iter()
-        .filter(|f| f.role == Role::Contract)
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let meta = fmi_package::cargo::metadata(root).unwrap();
+    let listed = packaging::listed(&meta).unwrap();
+    let contract = listed.iter().filter(|l| l.role == Role::Contract);
+    let package = |l: &packaging::Listed| fmus::all().into_iter().find(|f| f.package == l.package);
+    contract
+        .map(|l| package(l).expect("a contract FMU of fmus"))
         .collect()
 }
 

@@ -171,11 +171,40 @@ def cycle(src):
     return next((c for root in roots(src) if (c := Crate(root).cycle())), None)
 
 
+def workspace():
+    """The root manifest's `[workspace]` table."""
+    return tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]
+
+
 def crates():
-    """The workspace's members (Cargo.toml's `members = [...]`) that have a source tree."""
-    block = re.search(r"members\s*=\s*\[(.*?)\]", (ROOT / "Cargo.toml").read_text(), re.S)
-    members = re.findall(r'"([^"]+)"', block.group(1))
+    """The workspace's members (`members = [...]`, globs expanded as cargo does) that have a
+    source tree."""
+    members = [m.relative_to(ROOT).as_posix()
+               for pattern in workspace()["members"] for m in sorted(ROOT.glob(pattern))]
     return [m for m in members if (ROOT / m / "src").is_dir()]
+
+
+def test_the_member_globs_find_each_models_crate_and_nothing_else():
+    found = crates()
+    for crate in ("fmus", "fmus/FlexibleArm", "fmus/ValveSchedule", "examples/pneumatic-spring"):
+        assert crate in found
+    assert not [c for c in found if c.startswith("fmus/") and not c.split("/")[1][0].isupper()]
+
+
+def exported_models():
+    """The workspace packages that build an FMU's binary: a cdylib that uses fmi-export."""
+    for crate in crates():
+        manifest = tomllib.loads((ROOT / crate / "Cargo.toml").read_text())
+        cdylib = "cdylib" in manifest.get("lib", {}).get("crate-type", [])
+        if cdylib and "fmi-export" in manifest.get("dependencies", {}):
+            yield manifest["package"]["name"]
+
+
+def test_every_exported_model_is_listed_once_for_the_packaging():
+    listed = [f["package"] for f in workspace()["metadata"]["fmus"]]
+    assert sorted(listed) == sorted(set(listed)), "each once"
+    assert sorted(exported_models()) == sorted(listed), \
+        "each FMU's crate has its line in the root Cargo.toml's [workspace.metadata] fmus"
 
 
 # Each crate that knows no model, and the workspace crates it may depend on (any kind).
