@@ -10,6 +10,9 @@
 //! layout (`binaries/x86_64-linux/` on an x86-64 Linux host), with the systems made of them
 //! (`dist/fmi3/FlexibleArmSystem.ssp`, `dist/fmi3/extra/SpringDamperSystem.ssp`).
 //!
+//! Which FMUs there are, and where each goes, the root `Cargo.toml` lists ([`packaging::listed`]);
+//! each one's interface comes from its build script's output, as `fmi-package` reads it.
+//!
 //! Each `.fmu` is written by the model-agnostic packager (`fmi_package::archive::write_fmu`):
 //! `modelDescription.xml` and `documentation/index.html` as generated from the model's
 //! declaration, and `binaries/<platform>/<Model>.<ext>`: the library built here, for the host
@@ -72,22 +75,7 @@ fn run(args: Args) -> Result<(), Error> {
     let meta = cargo::metadata(&workspace_root())?;
     let fmus = packaging::listed(&meta)?;
     let packages: Vec<&str> = fmus.iter().map(|f| f.package.as_str()).collect();
-    let build = match args.no_build {
-        true => Build::earlier(&meta, &packages, &target_dir(&meta).join("release"))?,
-        false => cargo::build(&meta, &packages)?,
-    };
-    let models = build
-        .libraries
-        .iter()
-        .map(|lib| build.interface(&lib.model));
-    let models = models.collect::<Result<Vec<Interface>, _>>()?;
-    let extra = args.extra.iter().map(|e| Binary::given(e));
-    let extra = extra.collect::<Result<Vec<_>, _>>()?;
-    let binaries: Vec<Vec<Binary>> = build
-        .libraries
-        .iter()
-        .map(|lib| binary::of(&lib.model, lib.path.clone(), &extra))
-        .collect();
+    let (models, binaries) = build(&args, &meta, &packages)?;
     let versions: Vec<Vec<Version>> = binaries.iter().map(|b| binary::versions(b)).collect();
     let all_targets = binary::targets(binaries.iter().flatten());
     let supplements = [Path::new(licenses::TEXTS)];
@@ -107,16 +95,12 @@ fn run(args: Args) -> Result<(), Error> {
         }
         shipped.push((crates, docs));
     }
-    let arm = FlexibleArm::new(Parameters::default()).map_err(|e| Error::StaticForce(e.into()))?;
-    let static_force = arm.static_force();
-    let dist = |name: &str| args.out.join(format!("{name}.fmu"));
-    let paper = match args.no_references {
-        true => None,
-        false => Some(cases::paper_run(
-            &dist("PneumaticActuator"),
-            &dist("FlexibleArm"),
-        )?),
-    };
+    let static_force = FlexibleArm::new(Parameters::default())
+        .map_err(|e| Error::StaticForce(e.into()))?
+        .static_force();
+    let paper = (!args.no_references)
+        .then(|| paper_run(&args.out))
+        .transpose()?;
     // Each FMU again, with the references of a run of itself (unless left out).
     for (i, version, path) in &written {
         let model = &models[*i];
@@ -138,6 +122,32 @@ fn run(args: Args) -> Result<(), Error> {
         versions: &versions,
     };
     write_systems(&args.out, &packed, &release, static_force)
+}
+
+/// The interface of each of `packages` and its binaries: the host's library, built now (or
+/// earlier, `--no-build`), and those given with `--binary`.
+fn build(
+    args: &Args,
+    meta: &Metadata,
+    packages: &[&str],
+) -> Result<(Vec<Interface>, Vec<Vec<Binary>>), Error> {
+    let build = match args.no_build {
+        true => Build::earlier(meta, packages, &target_dir(meta).join("release"))?,
+        false => cargo::build(meta, packages)?,
+    };
+    let models = build.libraries.iter().map(|l| build.interface(&l.model));
+    let models = models.collect::<Result<Vec<Interface>, _>>()?;
+    let extra = args.extra.iter().map(|e| Binary::given(e));
+    let extra = extra.collect::<Result<Vec<_>, _>>()?;
+    let binaries = build.libraries.iter();
+    let binaries = binaries.map(|l| binary::of(&l.model, l.path.clone(), &extra));
+    Ok((models, binaries.collect()))
+}
+
+/// The coupled run of the paper's experiment on the contract's two FMUs just written to `out`.
+fn paper_run(out: &Path) -> Result<(cosim::Scenario, cosim::Results), Error> {
+    let dist = |name: &str| out.join(format!("{name}.fmu"));
+    cases::paper_run(&dist("PneumaticActuator"), &dist("FlexibleArm"))
 }
 
 /// The reference files of `model`, packaged at `path`: its cases ([`cases::of`]), each with every
