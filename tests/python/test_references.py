@@ -3,6 +3,8 @@ manifest naming an MA-HS-Experiments file, whose experiments name their stimuli 
 every file named is there, the stimuli are every input of the FMU and the references every real
 output, and FMPy's simulate_fmu, run as each experiment says, reproduces every reference bit for
 bit without missing an input."""
+import pathlib
+import tomllib
 import xml.etree.ElementTree as ET
 import zipfile
 
@@ -10,15 +12,13 @@ import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
-from conftest import DIST
+from conftest import DIST, ROOT
 
 FOLDER = "extra/org.fmi-standard.fmi-ls-ref"
 LS = "{http://fmi-standard.org/fmi-ls-manifest}"
 HS = "{http://modelica.org/HSExperiments1/HSExperiments}"
-FMUS = ["PneumaticActuator.fmu", "FlexibleArm.fmu", "extra/ValveSchedule.fmu",
-        "extra/SpringDamperActuator.fmu", "examples/PneumaticSpring.fmu",
-        "fmi3/PneumaticActuator.fmu", "fmi3/FlexibleArm.fmu",
-        "fmi3/extra/SpringDamperActuator.fmu", "fmi3/examples/PneumaticSpring.fmu"]
+#: Every FMU in dist/, FMI 2.0 and (under fmi3/) FMI 3.0.
+FMUS = sorted(str(p.relative_to(DIST)) for p in DIST.rglob("*.fmu"))
 
 
 def experiments(name):
@@ -50,8 +50,11 @@ def column(result, name):
     return result[array][:, int(index) - 1]
 
 
-def test_every_packaged_fmu_is_checked_here():
-    assert sorted(str(p.relative_to(DIST)) for p in DIST.rglob("*.fmu")) == sorted(FMUS)
+def test_dist_holds_each_fmu_the_workspace_lists_and_no_other():
+    listed = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["metadata"]["fmus"]
+    fmi2 = [pathlib.PurePath(f).stem for f in FMUS if not f.startswith("fmi3/")]
+    assert sorted(fmi2) == sorted(f["package"] for f in listed)
+    assert len(FMUS) > len(fmi2), "and FMI 3.0 ones"
 
 
 @pytest.mark.parametrize("name", FMUS)
