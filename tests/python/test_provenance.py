@@ -38,7 +38,8 @@ def source():
 
 
 def test_dist_holds_every_file():
-    assert len(FMUS) == 9 and len(SSPS) == 5, "run `cargo run --release -p packaging` first"
+    # Which FMUs: test_references.py, from the workspace's list.
+    assert FMUS and len(SSPS) == 5, "run `cargo run --release -p packaging` first"
 
 
 @pytest.mark.parametrize("path", FMUS, ids=lambda p: str(p.relative_to(DIST)))
