@@ -29,7 +29,7 @@ fn actuator_inputs(t: f64) -> [f64; 3] {
     ]
 }
 
-/// A library through one API (the scalars' value references are the same in both).
+/// A library through one API.
 enum Lib {
     V2(Box<Fmu>),
     V3(Box<Fmu3>),
@@ -51,6 +51,15 @@ impl Lib {
 }
 
 impl Inst<'_> {
+    /// The value reference of the variable `name` in this instance's FMI version (FMI 3.0
+    /// numbers its variables apart from FMI 2.0's scalars).
+    fn vr(&self, info: &'static fmi_export::ModelInfo, name: &str) -> u32 {
+        match self {
+            Inst::V2(_) => vr(info, name),
+            Inst::V3(i) => i.var(name).vr,
+        }
+    }
+
     fn driver(&self) -> &dyn Driver {
         match self {
             Inst::V2(i) => i,
@@ -145,8 +154,8 @@ fn per_step<'a, const N: usize>(c: &mut Criterion, name: &str, new: impl Fn() ->
 
 fn new_actuator(fmu: &Lib) -> Run<'_, 3> {
     let info = fmus::actuator::info();
-    let inputs = ["valve.command", "piston.position", "piston.velocity"].map(|n| vr(info, n));
     let i = fmu.instantiate();
+    let inputs = ["valve.command", "piston.position", "piston.velocity"].map(|n| i.vr(info, n));
     let d = i.driver();
     assert_eq!(d.setup(0.0), OK);
     assert_eq!(d.enter_init(), OK);
@@ -193,12 +202,12 @@ fn new_arm(fmu: &Lib, modes: i32) -> Run<'_, 1> {
     let d = i.driver();
     assert_eq!(d.setup(0.0), OK);
     assert_eq!(d.enter_init(), OK);
-    assert_eq!(d.set_integer(vr(info, "arm.modes"), modes), OK);
+    assert_eq!(d.set_integer(i.vr(info, "arm.modes"), modes), OK);
     assert_eq!(d.exit_init(), OK);
-    let rest = i.get(vr(info, "rod.staticForce"));
+    let rest = i.get(i.vr(info, "rod.staticForce"));
     Run {
+        inputs: [i.vr(info, "rod.force")],
         i,
-        inputs: [vr(info, "rod.force")],
         at: Box::new(move |t| [rest + SWING_FORCE * (2.0 * PI * SWING_HZ * t).sin()]),
         t: 0.0,
     }
