@@ -47,7 +47,8 @@ struct Args {
     /// Output folder.
     #[arg(long, default_value = "dist")]
     out: PathBuf,
-    /// Package binaries that are already built instead of running `cargo build --release`.
+    /// Package binaries that are already built instead of running `cargo build --release`,
+    /// with the files their build scripts generated (the newest where several builds left one).
     #[arg(long)]
     no_build: bool,
     /// A binary built elsewhere: `MODEL:PLATFORM=PATH`, PLATFORM an FMI 2.0 platform name or a
