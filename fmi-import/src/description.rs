@@ -2,7 +2,7 @@
 //! FMI 3.0 array is seen as its scalars `name[1]`, `name[2]`, … (the FMI 2.0 naming), each with
 //! a value reference of its own in the master (see [`Element`]).
 
-use super::variable::{child, of_variable, required, VarType, Variable};
+use super::variable::{child, of_variable, required, start, VarType, Variable};
 use crate::error::{Error, Result};
 use std::collections::HashMap;
 
@@ -146,6 +146,7 @@ fn variable(
     Ok(Variable {
         causality: node.attribute("causality").unwrap_or("local").to_string(),
         unit: ty.attribute("unit").map(str::to_string),
+        start: start(ty.attribute("start"), 0),
         name,
         vr,
         element: None,
@@ -186,6 +187,7 @@ mod tests {
             e.kind,
             VarType::Enumeration(vec![("a".into(), 1), ("b".into(), 2)])
         );
+        assert_eq!((x.start, e.start), (None, Some(1.0)));
         assert!(d.variable("y").is_none());
     }
 

@@ -2,7 +2,7 @@
 //! arrays with `<Dimension start="n"/>` expanded into scalars named `name[1]` … `name[n]`; a
 //! unit given directly or through the variable's declared type (`Float64Type`).
 
-use super::variable::{child, of_variable, required, Element, VarType, Variable};
+use super::variable::{child, of_variable, required, start, Element, VarType, Variable};
 use crate::error::{Error, Result};
 use std::collections::HashMap;
 
@@ -36,6 +36,7 @@ pub(super) fn variables(
                 element: Some(Element { vr, index, len }),
                 causality: node.attribute("causality").unwrap_or("local").to_string(),
                 kind: kind.clone(),
+                start: start(node.attribute("start"), index),
                 unit: node
                     .attribute("unit")
                     .or_else(|| units.get(node.attribute("declaredType")?).copied())
@@ -100,7 +101,7 @@ mod tests {
     <Float64Type name="Length" unit="m"/></TypeDefinitions>
   <ModelVariables>
     <Float64 name="time" valueReference="0" causality="independent"/>
-    <Float64 name="q" valueReference="7" causality="output" declaredType="Length"><Dimension start="3"/></Float64>
+    <Float64 name="q" valueReference="7" causality="output" declaredType="Length" start="1 2.5 3"><Dimension start="3"/></Float64>
     <Float64 name="p" valueReference="8" causality="output" unit="Pa"/>
     <Enumeration name="e" valueReference="9" causality="parameter" declaredType="E" start="1"/>
   </ModelVariables>
@@ -122,6 +123,7 @@ mod tests {
             })
         );
         assert_eq!(q2.unit.as_deref(), Some("m"));
+        assert_eq!(q2.start, Some(2.5), "its element of the array's start");
         assert!(d.variable("q").is_none() && d.variable("q[4]").is_none());
         assert_eq!(d.variable("p").unwrap().unit.as_deref(), Some("Pa"));
         let e = d.variable("e").unwrap();

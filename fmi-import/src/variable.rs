@@ -49,6 +49,19 @@ pub struct Variable {
     pub kind: VarType,
     /// The declared unit, `None` when there is none.
     pub unit: Option<String>,
+    /// The declared start value as a number (a Boolean's as 1 or 0), `None` when there is none
+    /// or it is no number.
+    pub start: Option<f64>,
+}
+
+/// Element `index` of a `start` attribute (FMI 3.0 lists an array's values, space-separated)
+/// as a number.
+pub(super) fn start(attribute: Option<&str>, index: usize) -> Option<f64> {
+    match attribute?.split_whitespace().nth(index)? {
+        "true" => Some(1.0),
+        "false" => Some(0.0),
+        number => number.parse().ok(),
+    }
 }
 
 pub(super) fn child<'a>(

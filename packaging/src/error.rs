@@ -86,6 +86,9 @@ pub enum Error {
         /// What the importer said.
         source: Box<fmi_import::Error>,
     },
+    /// A model's description that the importer cannot read.
+    #[error("the model's description")]
+    Description(#[source] Box<fmi_import::Error>),
     /// The root manifest's list of FMUs does not read.
     #[error("the list of FMUs in the root Cargo.toml ([workspace.metadata] fmus)")]
     List(#[source] serde_json::Error),

@@ -10,7 +10,7 @@
 
 use crate::error::Error;
 use fmi_export_build::escape;
-use fmi_import::{Fmu, Instance, VarType};
+use fmi_import::{Fmu, Instance, ModelDescription, VarType};
 use fmi_package::archive::Entry;
 use std::path::Path;
 
@@ -28,33 +28,13 @@ pub struct Case {
     pub inputs: Vec<(String, Vec<f64>)>,
 }
 
-/// Each input an FMI 2.0 `model_description` declares, in its order, with its start value (0
-/// where it has none): what [`Case::complete`] fills in.
+/// Each input a `model_description` declares, in its order, with its start value (0 where it
+/// has none): what [`Case::complete`] fills in.
 pub fn declared_inputs(model_description: &str) -> Result<Vec<(String, f64)>, Error> {
-    let doc = roxmltree::Document::parse(model_description).map_err(|source| {
-        fmi_package::Error::Xml {
-            what: "a modelDescription.xml".into(),
-            source,
-        }
-    })?;
-    let inputs = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("ScalarVariable") && n.attribute("causality") == Some("input"));
-    let start = |v: roxmltree::Node| {
-        let start = v.children().find_map(|t| t.attribute("start"));
-        match start {
-            Some("true") => 1.0,
-            Some(s) => s.parse().unwrap_or(0.0),
-            None => 0.0,
-        }
-    };
-    let named = inputs.map(|v| {
-        (
-            v.attribute("name").unwrap_or_default().to_string(),
-            start(v),
-        )
-    });
-    Ok(named.collect())
+    let md = ModelDescription::parse(model_description, "modelDescription.xml")
+        .map_err(|e| Error::Description(Box::new(e)))?;
+    let inputs = md.variables.into_iter().filter(|v| v.causality == "input");
+    Ok(inputs.map(|v| (v.name, v.start.unwrap_or(0.0))).collect())
 }
 
 impl Case {
@@ -281,11 +261,12 @@ mod tests {
 
     #[test]
     fn the_declared_inputs_come_with_their_start_values() {
-        let xml = r#"<fmiModelDescription><ModelVariables>
-            <ScalarVariable name="p" causality="parameter"><Real start="3"/></ScalarVariable>
-            <ScalarVariable name="u" causality="input"><Real start="0.25"/></ScalarVariable>
-            <ScalarVariable name="b" causality="input"><Boolean start="true"/></ScalarVariable>
-            <ScalarVariable name="w" causality="input"><Real/></ScalarVariable>
+        let xml = r#"<fmiModelDescription fmiVersion="2.0" guid="{g}">
+            <CoSimulation modelIdentifier="M"/><ModelVariables>
+            <ScalarVariable name="p" valueReference="0" causality="parameter"><Real start="3"/></ScalarVariable>
+            <ScalarVariable name="u" valueReference="1" causality="input"><Real start="0.25"/></ScalarVariable>
+            <ScalarVariable name="b" valueReference="2" causality="input"><Boolean start="true"/></ScalarVariable>
+            <ScalarVariable name="w" valueReference="3" causality="input"><Real/></ScalarVariable>
             </ModelVariables></fmiModelDescription>"#;
         let want = [("u", 0.25), ("b", 1.0), ("w", 0.0)];
         let want: Vec<_> = want.iter().map(|(n, v)| (n.to_string(), *v)).collect();
