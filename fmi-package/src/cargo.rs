@@ -74,7 +74,7 @@ impl Build {
     pub fn earlier(meta: &Metadata, packages: &[&str], profile: &Path) -> Result<Build, Error> {
         let host = Platform::host().map_err(Error::Platform)?;
         let libraries = packages.iter().map(|&package| {
-            let model = cdylib(meta, package)?;
+            let model = cdylib(self::package(meta, package)?)?;
             let path = profile.join(host.cdylib(&model));
             let package = package.into();
             Ok(Library {
@@ -165,12 +165,12 @@ fn package<'a>(meta: &'a Metadata, package: &str) -> Result<&'a Package, Error> 
 }
 
 /// The name of `package`'s cdylib, the model's.
-fn cdylib(meta: &Metadata, name: &str) -> Result<String, Error> {
-    let lib = package(meta, name)?
+fn cdylib(package: &Package) -> Result<String, Error> {
+    let lib = package
         .targets
         .iter()
         .find(|t| t.kind.iter().any(|k| k == "cdylib"));
-    let lib = lib.ok_or_else(|| Error::NoLibrary(name.into()))?;
+    let lib = lib.ok_or_else(|| Error::NoLibrary(package.name.clone()))?;
     Ok(lib.name.clone())
 }
 
@@ -178,7 +178,7 @@ fn cdylib(meta: &Metadata, name: &str) -> Result<String, Error> {
 fn library(meta: &Metadata, package: &str, made: &[Message]) -> Result<Library, Error> {
     let found = self::package(meta, package)?;
     let no_library = || Error::NoLibrary(package.into());
-    let model = cdylib(meta, package)?;
+    let model = cdylib(found)?;
     let file = Platform::host().map_err(Error::Platform)?.cdylib(&model);
     let path = made.iter().find_map(|m| match m {
         Message::CompilerArtifact {

@@ -280,6 +280,7 @@ fn write_systems(
         let infos: Vec<_> = source.into_iter().chain([actuator, arm]).collect();
         let members = infos.iter().map(|info| packed.find(info));
         let members = members.collect::<Result<Vec<usize>, _>>()?;
+        let beside = packed.fmus[packed.find(actuator)?].role;
         let crates = packed.crates_of(&members);
         let docs = packaging::system::documentation(release, name, &infos, &crates)?;
         for version in packed.versions_of(&members) {
@@ -292,7 +293,7 @@ fn write_systems(
                 version,
             };
             let system = ssp::System::new(parts, static_force)?;
-            let dir = folder(out, packed.fmus[packed.find(actuator)?].role, version)?;
+            let dir = folder(out, beside, version)?;
             let path = dir.join(format!("{name}.ssp"));
             let mut files = Vec::new();
             for (info, &i) in infos.iter().zip(&members) {
